@@ -1,0 +1,277 @@
+"""The ``dxfturn`` command line (a thin adapter over the core, laid out like rio).
+
+``dxfturn IN.dxf --aircraft B744`` runs the analysis (the ``run`` command, which is
+the default); ``dxfturn aircraft list|show`` browses the aircraft library;
+``dxfturn fillet`` computes fillet figures without a drawing.
+
+Exit status: 0 success, 1 violations found with ``--fail-on-violation``, 2 usage or
+input errors (with a message that says what to do), 3 an internal error (a bug).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import traceback
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .errors import DxfturnError
+
+EXIT_VIOLATIONS = 1
+EXIT_USAGE = 2
+EXIT_BUG = 3
+
+
+class DefaultGroup(click.Group):
+    """A group whose first argument, when it is not a command name, goes to ``run``."""
+
+    def parse_args(self, ctx, args):
+        if args and args[0] not in self.commands and args[0] not in ("--help", "-h", "--version"):
+            args = ["run", *args]
+        return super().parse_args(ctx, args)
+
+    def invoke(self, ctx):
+        # user errors become a message and exit status 2, also under click's CliRunner
+        try:
+            return super().invoke(ctx)
+        except DxfturnError as exc:
+            click.echo(f"error: {exc}", err=True)
+            ctx.exit(EXIT_USAGE)
+
+
+@click.group(cls=DefaultGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="dxfturn")
+def cli():
+    """Aircraft ground-manoeuvre analysis on DXF drawings.
+
+    \b
+    dxfturn IN.dxf --aircraft B744     sweep the aircraft along the centerlines
+    dxfturn aircraft list              the aircraft library
+    dxfturn aircraft show A388         one aircraft's data and sources
+    dxfturn fillet --aircraft B744 --angle 90 --radius 45.6 --width 23
+    """
+
+
+def _fail(message: str):
+    raise DxfturnError(message)
+
+
+# -- run ------------------------------------------------------------------------------
+
+@cli.command("run")
+@click.argument("input", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--aircraft", "-a", "aircraft_name", required=True,
+              help="Aircraft: ICAO code (B744), FAA designator, common name (747-400) or a TOML file.")
+@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path),
+              help="Output DXF (default: INPUT_dxfturn.dxf beside the input).")
+@click.option("--in-place", is_flag=True, help="Write the result into the input file itself.")
+@click.option("--report", type=click.Path(dir_okay=False, path_type=Path),
+              help="JSON report (default: beside the output, same name with .json).")
+@click.option("--preview", type=click.Path(dir_okay=False, path_type=Path),
+              help="Also render the output drawing to this PNG file.")
+@click.option("--route", "routes", multiple=True, metavar="HANDLE",
+              help="Analyse only the route holding this entity handle (repeatable; default all).")
+@click.option("--centerline-layer", multiple=True, help="Layer(s) holding the centerlines (default from --layers).")
+@click.option("--pavement-layer", multiple=True, help="Layer(s) holding the pavement outlines.")
+@click.option("--exclusion-layer", multiple=True, help="Layer(s) holding unpaved islands.")
+@click.option("--obstacle-layer", multiple=True, help="Layer(s) holding obstacles.")
+@click.option("--layers", "layer_template", default="default", show_default=True,
+              help="Layer template: default, ncs (US National CAD Standard style) or a TOML file.")
+@click.option("--guide", type=click.Choice(["cockpit", "nose"]), default="cockpit", show_default=True,
+              help="Aircraft point kept on the centerline (ICAO and FAA design: cockpit).")
+@click.option("--guide-offset", type=float, default=0.0, show_default=True,
+              help="The guided point follows the centerline offset sideways by this much (left positive).")
+@click.option("--reverse", is_flag=True, help="Travel the routes against their drawn direction.")
+@click.option("--both-directions", is_flag=True, help="Travel each route both ways (layers per direction).")
+@click.option("--step", type=float, default=1.0, show_default=True,
+              help="Drawing density of the tracks; changes no result.")
+@click.option("--snapshot-every", type=float, default=50.0, show_default=True,
+              help="Distance between aircraft outline snapshots.")
+@click.option("--no-envelope", is_flag=True, help="Do not draw the swept envelope.")
+@click.option("--units", help="Drawing units when $INSUNITS is missing or wrong (m, ft, usft, mm...).")
+@click.option("--chain-tolerance", type=float,
+              help="Largest gap closed when joining LINE/ARC chains (default 0.01 m).")
+@click.option("--standard", type=click.Choice(["icao", "icao-2013", "faa"]), default="icao", show_default=True,
+              help="Rule for the default margins.")
+@click.option("--margin", type=float, help="Gear edge margin M, overriding the standard.")
+@click.option("--wingtip-clearance", type=float, help="Wingtip clearance C, overriding the standard.")
+@click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
+def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, centerline_layer,
+            pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
+            reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
+            standard, margin, wingtip_clearance, quiet):
+    """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
+
+    Lengths given here (offsets, step, margins) are in the drawing's units.
+    """
+    from . import analysis, dxfread, dxfwrite
+    from .aircraft import find_aircraft
+    from .report import build_report, summary, write_report
+    from .templates import load_template
+
+    if reverse and both_directions:
+        _fail("--reverse and --both-directions exclude each other: pick one")
+    if step <= 0 or snapshot_every <= 0:
+        _fail("--step and --snapshot-every must be positive")
+    if not input.is_file():
+        _fail(f"input drawing {input} not found")
+    out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
+    if not in_place and out.resolve() == input.resolve():
+        _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
+    report_path = report or out.with_suffix(".json")
+
+    template = load_template(layer_template)
+    ac = find_aircraft(aircraft_name)
+    drawing = dxfread.open_drawing(input, units=units)
+    k = drawing.metres_per_unit
+    settings = analysis.Settings(
+        aircraft=ac, guide=guide, guide_offset=guide_offset * k, step=step * k,
+        directions=("FWD", "REV") if both_directions else (("REV",) if reverse else ("FWD",)),
+        standard=standard, margin=None if margin is None else margin * k,
+        clearance=None if wingtip_clearance is None else wingtip_clearance * k,
+        snapshot_every=snapshot_every * k, envelope=not no_envelope)
+
+    layers = _layers(drawing, centerline_layer, template.input["centerline"], "centerline")
+    tol = None if chain_tolerance is None else chain_tolerance
+    found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=tol)
+    warnings = list(drawing.warnings)
+
+    results, features = [], []
+    with click.progressbar(found, label="sweeping", file=sys.stderr,
+                           show_pos=True, hidden=quiet or len(found) < 3,
+                           item_show_func=lambda r: r.id if r else "") as bar:
+        for route in bar:
+            res = analysis.analyse_route(route, settings)
+            results.append(res)
+            features.extend(analysis.features_for(res, settings, __version__))
+    blocks = [analysis.symbol_block(settings)]
+    warnings += dxfwrite.write_output(drawing, features, blocks, template, out)
+    rep = build_report(version=__version__, drawing=drawing, output=out, settings=settings,
+                       results=results, warnings=warnings, layer_template=template.name)
+    write_report(rep, report_path)
+    if preview:
+        from .preview import render_png
+        render_png(drawing.doc, preview)
+    if not quiet:
+        click.echo(summary(rep))
+        click.echo(f"\nwrote {out} and {report_path}" + (f" and {preview}" if preview else ""))
+
+
+def _layers(drawing, given, defaults, what):
+    """The layers to read: those given, else the template's defaults present in the drawing."""
+    if given:
+        return list(given)
+    present = {ly.dxf.name.upper(): ly.dxf.name for ly in drawing.doc.layers}
+    chosen = [present[n.upper()] for n in defaults if n.upper() in present]
+    return chosen or list(defaults)
+
+
+# -- aircraft ---------------------------------------------------------------------------
+
+@cli.group("aircraft")
+def aircraft_group():
+    """Browse the aircraft library."""
+
+
+@aircraft_group.command("list")
+@click.argument("filter", required=False)
+@click.option("--code-letter", help="Only this ICAO aerodrome reference code letter (A-F).")
+@click.option("--tdg", help="Only this FAA taxiway design group (1A, 1B, 2A, 2B, 3, 4, 5, 6).")
+@click.option("--adg", help="Only this FAA airplane design group (I-VI).")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+def aircraft_list(filter, code_letter, tdg, adg, as_json):
+    """List the library, optionally filtered by a text in code, name or maker."""
+    from .aircraft import list_aircraft
+
+    found = list_aircraft(filter, code_letter=code_letter, tdg=tdg, adg=adg)
+    if as_json:
+        click.echo(json.dumps([a.summary() for a in found], indent=2))
+        return
+    click.echo(f"{'code':<6} {'name':<42} {'d m':>7} {'T m':>6} {'span m':>7} {'ICAO':>4} {'ADG':>4} {'TDG':>4}")
+    for a in found:
+        c = a.classification
+        click.echo(f"{a.code:<6} {a.name[:42]:<42} {a.cockpit_to_main_gear:>7.2f} {a.main_gear_width:>6.2f} "
+                   f"{(a.wingspan or float('nan')):>7.2f} {c.get('icao_code_letter') or '-':>4} "
+                   f"{c.get('faa_adg') or '-':>4} {c.get('faa_tdg') or '-':>4}")
+    click.echo(f"{len(found)} aircraft")
+
+
+@aircraft_group.command("show")
+@click.argument("name")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+def aircraft_show(name, as_json):
+    """Dimensions, classification and sources of one aircraft."""
+    from .aircraft import find_aircraft
+
+    a = find_aircraft(name)
+    if as_json:
+        data = a.summary()
+        data.update(sources=a.sources, gear_legs=[vars(g) if hasattr(g, "__dict__") else g._asdict()
+                                                  for g in a.gear_legs], classification=a.classification)
+        click.echo(json.dumps(data, indent=2, default=str))
+        return
+    def row(label, value, field=None, unit="m"):
+        est = " (estimated)" if field and a.is_estimated(field) else ""
+        val = "-" if value is None else (f"{value:.3f} {unit}" if isinstance(value, float) else f"{value} {unit}")
+        click.echo(f"  {label:<34} {val}{est}")
+    click.echo(f"{a.code}: {a.name}" + (f" ({a.manufacturer})" if a.manufacturer else ""))
+    if a.aliases:
+        click.echo(f"  also known as: {', '.join(a.aliases)}")
+    row("cockpit to main gear d (CMG)", a.cockpit_to_main_gear, "cockpit_to_main_gear")
+    row("main gear width T (MGW)", a.main_gear_width, "main_gear_width")
+    row("nose gear to main gear w", a.nose_gear_to_main_gear, "nose_gear_to_main_gear")
+    row("wingspan", a.wingspan, "wingspan")
+    row("length", a.length, "length")
+    row("tail height", a.tail_height, "tail_height")
+    row("max nose steering angle", a.max_steering_angle, "max_steering_angle", "deg")
+    for leg in a.gear_legs:
+        click.echo(f"  gear leg {leg.name:<25} x {leg.x:+.3f} m, outer tyre edge {leg.y_outer:.3f} m")
+    c = a.classification
+    click.echo(f"  ICAO code letter {c.get('icao_code_letter') or '-'}, FAA ADG {c.get('faa_adg') or '-'}, "
+               f"TDG {c.get('faa_tdg') or '-'}")
+    if a.sources:
+        click.echo("  sources:")
+        for k, v in a.sources.items():
+            click.echo(f"    {k}: {v}")
+    for w in a.warnings:
+        click.echo(f"  warning: {w}")
+    if a.path:
+        click.echo(f"  file: {a.path}")
+
+
+# -- entry point ---------------------------------------------------------------------------
+
+def main(argv=None):
+    """Console entry point: runs the group and turns errors into messages and exit codes."""
+    try:
+        rv = cli.main(args=argv, prog_name="dxfturn", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except click.ClickException as exc:
+        exc.show()
+        return EXIT_USAGE
+    except click.exceptions.Abort:
+        click.echo("aborted", err=True)
+        return EXIT_USAGE
+    except DxfturnError as exc:
+        click.echo(f"error: {exc}", err=True)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        click.echo("interrupted; the output was not written", err=True)
+        return EXIT_USAGE
+    except Exception:  # noqa: BLE001 - the last line of defence: no bare traceback for a designer
+        if os.environ.get("DXFTURN_DEBUG"):
+            traceback.print_exc()
+        else:
+            click.echo("dxfturn hit an internal error (a bug). Run again with DXFTURN_DEBUG=1 to see the "
+                       "traceback and please report it with the drawing.", err=True)
+        return EXIT_BUG
+    return rv if isinstance(rv, int) else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,460 @@
+"""Guideline geometry: the path the aircraft's datum point follows.
+
+A :class:`Guideline` is a chain of segments joined end to end, each a :class:`Line`,
+an :class:`Arc` (exact, from DXF bulges and ARC entities) or a :class:`Curve` (a densely
+sampled smooth curve, from SPLINE and ELLIPSE). Station ``s`` is arc length from the
+start of the guideline. Everything here is in metres and local coordinates (see
+DEVELOPERS.md); nothing here knows about DXF.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import DxfturnError
+
+TAU = 2.0 * math.pi
+
+#: Joints whose tangent directions differ by less than this are smooth (radians).
+TANGENT_TOL = 1e-6
+
+
+def wrap_angle(a):
+    """Wrap angles to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), TAU)
+
+
+def unit(angle):
+    """Unit vectors (n, 2) for heading angles."""
+    angle = np.asarray(angle, dtype=float)
+    return np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+
+
+def left_normal(angle):
+    """Left-pointing unit normals (n, 2) for heading angles."""
+    angle = np.asarray(angle, dtype=float)
+    return np.stack([-np.sin(angle), np.cos(angle)], axis=-1)
+
+
+class Segment:
+    """One piece of a guideline, parametrised by its own arc length ``s`` in [0, length]."""
+
+    kind = "segment"
+    length: float
+
+    def point(self, s):
+        raise NotImplementedError
+
+    def heading(self, s):
+        raise NotImplementedError
+
+    def curvature(self, s):
+        raise NotImplementedError
+
+    def reversed(self) -> "Segment":
+        raise NotImplementedError
+
+    def offset(self, e: float) -> "Segment":
+        raise NotImplementedError
+
+    def distance(self, pts):
+        raise NotImplementedError
+
+    @property
+    def start(self):
+        return self.point(np.array([0.0]))[0]
+
+    @property
+    def end(self):
+        return self.point(np.array([self.length]))[0]
+
+    @property
+    def start_heading(self) -> float:
+        return float(self.heading(np.array([0.0]))[0])
+
+    @property
+    def end_heading(self) -> float:
+        return float(self.heading(np.array([self.length]))[0])
+
+    def drawing_stations(self, step: float) -> np.ndarray:
+        """Stations at which to draw this segment at about ``step`` spacing, ends included."""
+        n = max(1, int(math.ceil(self.length / step)))
+        return np.linspace(0.0, self.length, n + 1)
+
+
+@dataclass(frozen=True)
+class Line(Segment):
+    """Straight segment from ``p0`` to ``p1``."""
+
+    p0: tuple
+    p1: tuple
+    kind = "line"
+
+    def __post_init__(self):
+        d = np.subtract(self.p1, self.p0)
+        object.__setattr__(self, "length", float(math.hypot(*d)))
+        object.__setattr__(self, "_phi", float(math.atan2(d[1], d[0])))
+
+    def point(self, s):
+        s = np.asarray(s, dtype=float)
+        return np.asarray(self.p0, float) + s[:, None] * unit(self._phi)[None, :]
+
+    def heading(self, s):
+        return np.full(np.shape(s), self._phi)
+
+    def curvature(self, s):
+        return np.zeros(np.shape(s))
+
+    def reversed(self):
+        return Line(self.p1, self.p0)
+
+    def offset(self, e):
+        n = left_normal(self._phi) * e
+        return Line(tuple(np.add(self.p0, n)), tuple(np.add(self.p1, n)))
+
+    def distance(self, pts):
+        pts = np.atleast_2d(pts)
+        p0 = np.asarray(self.p0, float)
+        u = unit(self._phi)
+        rel = pts - p0
+        t = np.clip(rel @ u, 0.0, self.length)
+        return np.hypot(*(rel - t[:, None] * u).T)
+
+
+@dataclass(frozen=True)
+class Arc(Segment):
+    """Circular arc about ``center``.
+
+    Parameters
+    ----------
+    center : (x, y)
+    radius : float
+    start_angle : float
+        Polar angle (radians) of the start point seen from the centre.
+    sweep : float
+        Signed angle travelled: positive counter-clockwise (a left turn for the
+        aircraft), negative clockwise (a right turn).
+    """
+
+    center: tuple
+    radius: float
+    start_angle: float
+    sweep: float
+    kind = "arc"
+
+    def __post_init__(self):
+        if self.radius <= 0 or self.sweep == 0:
+            raise DxfturnError(f"degenerate arc (radius {self.radius}, sweep {self.sweep})")
+        object.__setattr__(self, "length", float(self.radius * abs(self.sweep)))
+
+    @property
+    def sign(self) -> float:
+        """+1 for a left (counter-clockwise) turn, -1 for a right turn."""
+        return 1.0 if self.sweep > 0 else -1.0
+
+    @property
+    def deflection(self) -> float:
+        """Change of direction, radians, unsigned."""
+        return abs(self.sweep)
+
+    def polar(self, s):
+        return self.start_angle + self.sign * np.asarray(s, dtype=float) / self.radius
+
+    def point(self, s):
+        return np.asarray(self.center, float) + self.radius * unit(self.polar(s))
+
+    def heading(self, s):
+        return self.polar(s) + self.sign * (math.pi / 2)
+
+    def curvature(self, s):
+        return np.full(np.shape(s), self.sign / self.radius)
+
+    def reversed(self):
+        return Arc(self.center, self.radius, self.start_angle + self.sweep, -self.sweep)
+
+    def offset(self, e):
+        r = self.radius - self.sign * e
+        if r <= 0:
+            raise DxfturnError(
+                f"offset {e:g} m does not fit inside an arc of radius {self.radius:g} m; "
+                "use a smaller --guide-offset"
+            )
+        return Arc(self.center, r, self.start_angle, self.sweep)
+
+    def within(self, pts):
+        """True where a point's polar angle lies inside the arc's angular span."""
+        pts = np.atleast_2d(pts)
+        ang = np.arctan2(pts[:, 1] - self.center[1], pts[:, 0] - self.center[0])
+        rel = np.mod(self.sign * (ang - self.start_angle), TAU)
+        return rel <= abs(self.sweep)
+
+    def distance(self, pts):
+        pts = np.atleast_2d(pts)
+        radial = np.abs(np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) - self.radius)
+        ends = np.minimum(np.hypot(*(pts - self.start).T), np.hypot(*(pts - self.end).T))
+        return np.where(self.within(pts), radial, ends)
+
+    def drawing_stations(self, step):
+        # at least one point every 2 degrees so arcs look round at any step
+        n = max(1, int(math.ceil(self.length / step)), int(math.ceil(abs(self.sweep) / math.radians(2))))
+        return np.linspace(0.0, self.length, n + 1)
+
+
+class Curve(Segment):
+    """A smooth curve that is neither line nor arc, sampled densely.
+
+    Built from points, unit tangents and curvature at nodes spaced by arc length;
+    positions between nodes come from cubic Hermite interpolation (error of order
+    h^4 kappa^3), headings and curvature from linear interpolation. The steering law
+    is integrated numerically on it (see :mod:`dxfturn.kinematics`).
+    """
+
+    kind = "curve"
+
+    def __init__(self, s, xy, phi, kappa):
+        self.s = np.asarray(s, dtype=float) - float(s[0])
+        self.xy = np.asarray(xy, dtype=float)
+        self.phi = np.unwrap(np.asarray(phi, dtype=float))
+        self.kappa = np.asarray(kappa, dtype=float)
+        self.length = float(self.s[-1])
+        if self.length <= 0:
+            raise DxfturnError("a curve of zero length cannot be a guideline")
+
+    @classmethod
+    def from_derivatives(cls, pts, d1, d2):
+        """Curve from samples of a parametric curve r(t) at a dense, increasing t grid.
+
+        Parameters
+        ----------
+        pts, d1, d2 : (n, 2) arrays
+            r(t), r'(t) and r''(t) at the same parameter values, equally spaced in t.
+        """
+        pts, d1, d2 = (np.asarray(a, dtype=float) for a in (pts, d1, d2))
+        speed = np.hypot(d1[:, 0], d1[:, 1])
+        if np.any(speed == 0):
+            raise DxfturnError("curve has a cusp (zero tangent); redraw it without one")
+        # arc length by the trapezoid rule on |r'| corrected with the chord lengths:
+        # chords are exact to O(h^3) and need no parameter spacing
+        chords = np.hypot(*np.diff(pts, axis=0).T)
+        s = np.concatenate([[0.0], np.cumsum(chords)])
+        phi = np.arctan2(d1[:, 1], d1[:, 0])
+        kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed**3
+        return cls(s, pts, phi, kappa)
+
+    def _locate(self, s):
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        i = np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.s) - 2)
+        h = self.s[i + 1] - self.s[i]
+        u = (s - self.s[i]) / h
+        return i, u, h
+
+    def point(self, s):
+        i, u, h = self._locate(s)
+        m0 = unit(self.phi[i]) * h[:, None]
+        m1 = unit(self.phi[i + 1]) * h[:, None]
+        u = u[:, None]
+        h00 = 2 * u**3 - 3 * u**2 + 1
+        h10 = u**3 - 2 * u**2 + u
+        h01 = -2 * u**3 + 3 * u**2
+        h11 = u**3 - u**2
+        return h00 * self.xy[i] + h10 * m0 + h01 * self.xy[i + 1] + h11 * m1
+
+    def heading(self, s):
+        i, u, _ = self._locate(s)
+        return self.phi[i] + u * (self.phi[i + 1] - self.phi[i])
+
+    def curvature(self, s):
+        i, u, _ = self._locate(s)
+        return self.kappa[i] + u * (self.kappa[i + 1] - self.kappa[i])
+
+    def reversed(self):
+        return Curve(self.length - self.s[::-1], self.xy[::-1], self.phi[::-1] + math.pi, -self.kappa[::-1])
+
+    def offset(self, e):
+        if np.any(self.kappa * e >= 1.0):
+            raise DxfturnError(f"offset {e:g} m is larger than the curve's radius somewhere")
+        xy = self.xy + e * left_normal(self.phi)
+        ds = np.diff(self.s) * (1.0 - e * 0.5 * (self.kappa[1:] + self.kappa[:-1]))
+        s = np.concatenate([[0.0], np.cumsum(ds)])
+        return Curve(s, xy, self.phi, self.kappa / (1.0 - e * self.kappa))
+
+    def distance(self, pts):
+        pts = np.atleast_2d(pts)
+        a, b = self.xy[:-1], self.xy[1:]
+        ab = b - a
+        best = np.full(len(pts), np.inf)
+        for k in range(0, len(pts), 256):  # bounded memory on long curves
+            p = pts[k : k + 256, None, :]
+            t = np.clip(np.sum((p - a) * ab, axis=2) / np.sum(ab * ab, axis=1), 0.0, 1.0)
+            dist = np.hypot(*(p - (a + t[..., None] * ab)).transpose(2, 0, 1))
+            best[k : k + 256] = dist.min(axis=1)
+        return best
+
+    def drawing_stations(self, step):
+        n = max(1, int(math.ceil(self.length / step)))
+        return np.union1d(np.linspace(0.0, self.length, n + 1), self.s[:: max(1, len(self.s) // 400)])
+
+
+@dataclass
+class Kink:
+    """A joint where the guideline's direction jumps (a vertex drawn without an arc)."""
+
+    station: float
+    index: int          # segment index after the joint
+    angle: float        # signed change of direction, radians (+ left)
+
+
+@dataclass
+class Guideline:
+    """A chain of segments joined end to end.
+
+    Parameters
+    ----------
+    segments : list of Segment
+    gaps : list of float
+        Size of each joint gap that was closed when the chain was built (drawing units
+        converted to metres), for the report.
+    """
+
+    segments: list
+    gaps: list = field(default_factory=list)
+
+    def __post_init__(self):
+        self.segments = [sg for sg in self.segments if sg.length > 0]
+        if not self.segments:
+            raise DxfturnError("the route has no length")
+        lengths = np.array([sg.length for sg in self.segments])
+        self.starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
+        self.length = float(lengths.sum())
+        self.kinks = []
+        for i in range(1, len(self.segments)):
+            jump = float(wrap_angle(self.segments[i].start_heading - self.segments[i - 1].end_heading))
+            if abs(jump) > TANGENT_TOL:
+                self.kinks.append(Kink(float(self.starts[i]), i, jump))
+
+    def locate(self, s):
+        """Segment index and local station for each station ``s``."""
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        i = np.clip(np.searchsorted(self.starts, s, side="right") - 1, 0, len(self.segments) - 1)
+        return i, s - self.starts[i]
+
+    def _per_segment(self, method, s, width):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        idx, local = self.locate(s)
+        out = np.empty((len(s), width) if width else len(s))
+        for i in np.unique(idx):
+            m = idx == i
+            out[m] = getattr(self.segments[i], method)(local[m])
+        return out
+
+    def point(self, s):
+        """Positions (n, 2) at stations ``s``."""
+        return self._per_segment("point", s, 2)
+
+    def heading(self, s):
+        """Path direction phi (radians) at stations ``s``, continuous along the route."""
+        return self._per_segment("heading", s, 0)
+
+    def curvature(self, s):
+        return self._per_segment("curvature", s, 0)
+
+    def drawing_stations(self, step: float) -> np.ndarray:
+        """Stations for drawing at about ``step`` spacing, every segment end included."""
+        parts = [st + sg.drawing_stations(step) for st, sg in zip(self.starts, self.segments)]
+        return np.unique(np.concatenate(parts))
+
+    def reversed(self) -> "Guideline":
+        """The same route travelled the other way."""
+        return Guideline([sg.reversed() for sg in reversed(self.segments)], list(self.gaps))
+
+    def offset(self, e: float) -> "Guideline":
+        """The guideline offset sideways by ``e`` (left positive).
+
+        At a kink the outer side is joined by an arc of radius ``|e|`` about the vertex
+        and the inner side by trimming two lines to their intersection.
+        """
+        if e == 0:
+            return self
+        out = [self.segments[0].offset(e)]
+        for i in range(1, len(self.segments)):
+            nxt = self.segments[i].offset(e)
+            kink = next((k for k in self.kinks if k.index == i), None)
+            if kink is not None:
+                vertex = self.segments[i].start
+                prev = out[-1]
+                outer = (kink.angle > 0) == (e < 0)
+                if outer:
+                    a0 = prev.end_heading + math.copysign(math.pi / 2, e)
+                    out.append(Arc(tuple(vertex), abs(e), a0, kink.angle))
+                elif isinstance(prev, Line) and isinstance(nxt, Line):
+                    p = _line_intersection(prev, nxt)
+                    out[-1] = Line(prev.p0, p)
+                    nxt = Line(p, nxt.p1)
+                else:
+                    raise DxfturnError(
+                        f"--guide-offset across the sharp vertex at station {kink.station:.1f} "
+                        "next to a curve is not supported; draw the vertex with an arc"
+                    )
+            out.append(nxt)
+        return Guideline(out, list(self.gaps))
+
+    def distance(self, pts, first: int = 0, last: int | None = None):
+        """Distance from points to the guideline (segments ``first`` to ``last`` only)."""
+        pts = np.atleast_2d(pts)
+        last = len(self.segments) - 1 if last is None else last
+        return np.min([self.segments[i].distance(pts) for i in range(first, last + 1)], axis=0)
+
+
+def _line_intersection(a: Line, b: Line):
+    p, r = np.asarray(a.p0, float), np.subtract(a.p1, a.p0)
+    q, t = np.asarray(b.p0, float), np.subtract(b.p1, b.p0)
+    den = r[0] * t[1] - r[1] * t[0]
+    u = ((q - p)[0] * t[1] - (q - p)[1] * t[0]) / den
+    return tuple(p + u * r)
+
+
+def bulge_arc(p0, p1, bulge: float) -> Arc:
+    """The exact arc of a polyline bulge from ``p0`` to ``p1``.
+
+    The bulge is tan(sweep/4), positive counter-clockwise (DXF).
+    """
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    chord = p1 - p0
+    c = math.hypot(*chord)
+    sweep = 4.0 * math.atan(bulge)
+    radius = c / (2.0 * abs(math.sin(sweep / 2.0)))
+    # centre lies on the chord's perpendicular bisector, on the left for a ccw bulge
+    mid = (p0 + p1) / 2.0
+    h = radius * math.cos(sweep / 2.0)
+    normal = np.array([-chord[1], chord[0]]) / c
+    center = mid + math.copysign(1.0, bulge) * h * normal
+    start = math.atan2(p0[1] - center[1], p0[0] - center[0])
+    return Arc(tuple(center), radius, start, sweep)
+
+
+def turn(radius: float, deflection_deg: float, lead_in: float, lead_out: float,
+         left: bool = True) -> Guideline:
+    """A textbook turn: straight, circular arc, straight.
+
+    The entry straight runs along +x and ends at the curve's start (PC) at the origin.
+
+    Parameters
+    ----------
+    radius : float
+        Centerline radius R.
+    deflection_deg : float
+        Change of direction of the turn, degrees (0 < Delta <= 360).
+    lead_in, lead_out : float
+        Lengths of the straights before the PC and after the PT.
+    left : bool
+        Turn direction.
+    """
+    sign = 1.0 if left else -1.0
+    sweep = sign * math.radians(deflection_deg)
+    entry = Line((-lead_in, 0.0), (0.0, 0.0))
+    arc = Arc((0.0, sign * radius), radius, -sign * math.pi / 2, sweep)
+    end, h = arc.end, arc.end_heading
+    exit_ = Line(tuple(end), tuple(end + lead_out * np.array([math.cos(h), math.sin(h)])))
+    return Guideline([entry, arc, exit_])

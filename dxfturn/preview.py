@@ -1,0 +1,47 @@
+"""PNG preview of a drawing with ezdxf's drawing add-on (matplotlib, no screen)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .errors import DxfturnError
+
+
+def render_png(doc, path: Path, extents=None, dpi: int = 150, size=(12.0, 9.0)):
+    """Render the modelspace of ``doc`` to ``path``.
+
+    Parameters
+    ----------
+    extents : (xmin, ymin, xmax, ymax), optional
+        Drawing-unit window to show (default: the whole modelspace).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from ezdxf.addons.drawing import Frontend, RenderContext
+    from ezdxf.addons.drawing.config import Configuration
+    from ezdxf.addons.drawing.matplotlib import MatplotlibBackend
+
+    fig = plt.figure(figsize=size)
+    ax = fig.add_axes([0, 0, 1, 1])
+    try:
+        ctx = RenderContext(doc)
+        backend = MatplotlibBackend(ax)
+        cfg = Configuration(background_policy=_white_background())
+        Frontend(ctx, backend, config=cfg).draw_layout(doc.modelspace(), finalize=True)
+        if extents is not None:
+            xmin, ymin, xmax, ymax = extents
+            ax.set_xlim(xmin, xmax)
+            ax.set_ylim(ymin, ymax)
+            ax.set_aspect("equal", adjustable="datalim")
+        fig.savefig(path, dpi=dpi)
+    except OSError as exc:
+        raise DxfturnError(f"cannot write the preview {path}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
+
+
+def _white_background():
+    from ezdxf.addons.drawing.config import BackgroundPolicy
+
+    return BackgroundPolicy.WHITE

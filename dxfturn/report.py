@@ -1,0 +1,174 @@
+"""The JSON report and the terminal summary.
+
+Plain data in, plain data or text out. Lengths in the report are in the drawing's
+units (``units``, ``metres_per_unit``), areas in square drawing units, angles in
+degrees; coordinates are drawing coordinates. The aircraft block keeps metres
+(``aircraft.units`` says so) because aircraft data is published in metres.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+
+class Scale:
+    """Conversion from the core's local metres to the drawing's units and coordinates."""
+
+    def __init__(self, drawing):
+        self.drawing = drawing
+        self.k = 1.0 / drawing.metres_per_unit
+
+    def length(self, metres):
+        return None if metres is None or not math.isfinite(metres) else round(float(metres) * self.k, 4)
+
+    def area(self, m2):
+        return None if m2 is None else round(float(m2) * self.k * self.k, 2)
+
+    def xy(self, x, y):
+        p = self.drawing.to_drawing(np.array([[x, y]]))[0]
+        return round(float(p[0]), 4), round(float(p[1]), 4)
+
+
+def _deg(x):
+    return None if x is None or not math.isfinite(x) else round(float(x), 4)
+
+
+def curve_entry(c, scale: Scale) -> dict:
+    """One curve of a route: the figures of issue 2 (lambda_max as ICAO defines it)."""
+    return {
+        "index": c.index,
+        "station_start": scale.length(c.station_start),
+        "station_end": scale.length(c.station_end),
+        "radius": scale.length(c.radius) if c.radius is not None else None,
+        "deflection_deg": _deg(c.deflection_deg),
+        "direction": c.direction,
+        "compound": c.compound,
+        "lambda_max": scale.length(c.lambda_max),
+        "lambda_max_station": scale.length(c.lambda_max_station),
+        "beta_end_deg": _deg(c.beta_end_deg),
+        "max_nose_steering_deg": _deg(c.max_nose_steering_deg),
+        "note": c.note,
+    }
+
+
+def route_entry(result, settings, scale: Scale) -> list[dict]:
+    """Report entries for one route, one per direction swept."""
+    out = []
+    route = result.route
+    for dr in result.directions:
+        sw = dr.sweep
+        st, ang = dr.max_nose_steering
+        entry = {
+            "id": route.id if dr.direction == "FWD" else f"{route.id}-REV",
+            "handle": route.handle,
+            "handles": list(route.handles),
+            "layer": route.layer,
+            "direction": "as drawn" if dr.direction == "FWD" else "reversed",
+            "length": scale.length(sw.guideline.length),
+            "chain_gaps": [round(g, 6) for g in route.gaps],
+            "max_nose_steering_deg": _deg(ang),
+            "max_nose_steering_station": scale.length(st),
+            "steering_limit_deg": settings.aircraft.max_steering_angle,
+            "steering_limit_exceeded": [
+                {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded
+            ],
+            "curves": [curve_entry(c, scale) for c in sw.curves],
+            "notes": list(dr.notes) + list(route.warnings),
+        }
+        out.append(entry)
+    return out
+
+
+def build_report(*, version, drawing, output, settings, results, warnings, layer_template) -> dict:
+    """The whole JSON report of a run."""
+    scale = Scale(drawing)
+    ac = settings.aircraft
+    return {
+        "dxfturn_version": version,
+        "input": str(drawing.path),
+        "output": str(output) if output else None,
+        "units": drawing.units,
+        "metres_per_unit": drawing.metres_per_unit,
+        "layer_template": layer_template,
+        "aircraft": {
+            "code": ac.code,
+            "name": ac.name,
+            "units": "m",
+            "cockpit_to_main_gear": ac.cockpit_to_main_gear,
+            "main_gear_width": ac.main_gear_width,
+            "nose_gear_to_main_gear": ac.nose_gear_to_main_gear,
+            "wingspan": ac.wingspan,
+            "length": ac.length,
+            "max_steering_angle": ac.max_steering_angle,
+            "classification": dict(ac.classification),
+            "estimated": list(ac.estimated),
+            "warnings": list(ac.warnings),
+            "source_file": ac.path,
+        },
+        "settings": {
+            "guide": settings.guide,
+            "datum_length": ac.datum_length(settings.guide),
+            "guide_offset": scale.length(settings.guide_offset),
+            "step": scale.length(settings.step),
+            "directions": list(settings.directions),
+            "standard": settings.standard,
+            "margin": scale.length(settings.margin),
+            "margin_source": settings.margin_source,
+            "wingtip_clearance": scale.length(settings.clearance),
+            "wingtip_clearance_source": settings.clearance_source,
+        },
+        "routes": [e for r in results for e in route_entry(r, settings, scale)],
+        "warnings": list(warnings),
+    }
+
+
+def write_report(report: dict, path: Path):
+    """Write the report as indented JSON (atomically)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    tmp.replace(path)
+
+
+def _f(x, nd=2):
+    return "-" if x is None else f"{x:.{nd}f}"
+
+
+def summary(report: dict) -> str:
+    """A terminal summary a designer reads at a glance."""
+    u = report["units"]
+    ac = report["aircraft"]
+    s = report["settings"]
+    lines = [
+        f"dxfturn {report['dxfturn_version']}  {report['input']} -> {report['output']}",
+        f"aircraft {ac['code']} ({ac['name']}): d {ac['cockpit_to_main_gear']:.3f} m, "
+        f"T {ac['main_gear_width']:.3f} m, steering limit "
+        f"{'unknown' if ac['max_steering_angle'] is None else format(ac['max_steering_angle'], 'g') + ' deg'}",
+        f"guide {s['guide']}, margin M {_f(s['margin'])} {u}, wingtip clearance {_f(s['wingtip_clearance'])} {u} "
+        f"({s['standard']}), units {u}",
+    ]
+    for r in report["routes"]:
+        lines.append("")
+        lines.append(f"route {r['id']} (handle {r['handle']}, layer {r['layer']}): length {_f(r['length'], 1)} {u}, "
+                     f"max nose steering {_f(r['max_nose_steering_deg'], 1)} deg")
+        if r["curves"]:
+            lines.append(f"  {'curve':>5} {'station':>16} {'radius':>8} {'defl':>6} {'lambda_max':>10} "
+                         f"{'beta_end':>8} {'steer':>6}")
+            for c in r["curves"]:
+                stn = f"{_f(c['station_start'], 1)}-{_f(c['station_end'], 1)}"
+                lines.append(f"  {c['index'] + 1:>5} {stn:>16} {_f(c['radius'], 1):>8} {_f(c['deflection_deg'], 1):>6} "
+                             f"{_f(c['lambda_max']):>10} {_f(c['beta_end_deg'], 1):>8} "
+                             f"{_f(c['max_nose_steering_deg'], 1):>6}")
+                if c["note"]:
+                    lines.append(f"        {c['note']}")
+        for iv in r["steering_limit_exceeded"]:
+            lines.append(f"  steering limit exceeded from station {_f(iv['station_start'], 1)} "
+                         f"to {_f(iv['station_end'], 1)} {u}")
+        for n in r["notes"]:
+            lines.append(f"  note: {n}")
+    for w in report["warnings"]:
+        lines.append(f"warning: {w}")
+    return "\n".join(lines)
