@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
 
 from . import standards
 from .features import BlockDef, Feature
@@ -152,6 +153,18 @@ def label_text(route, settings: Settings, direction: str, version: str) -> str:
     ])
 
 
+#: Drawn polylines drop vertices that lie within this distance (m) of the chord through
+#: their neighbours: straights collapse to a few vertices, curves keep their density.
+DRAWING_TOLERANCE = 0.002
+
+
+def thin(points, tolerance=DRAWING_TOLERANCE):
+    """Douglas-Peucker thinning of a drawn track (never moves a kept vertex)."""
+    if len(points) < 3:
+        return points
+    return np.asarray(shapely.simplify(shapely.LineString(points), tolerance).coords)
+
+
 def features_for(result: RouteResult, settings: Settings, version: str) -> list[Feature]:
     """Everything drawn for one route: tracks, envelope, snapshots, steering, label."""
     code = settings.aircraft_code
@@ -160,7 +173,7 @@ def features_for(result: RouteResult, settings: Settings, version: str) -> list[
     for dr in result.directions:
         sw = dr.sweep
         for tr in sw.tracks():
-            feats.append(Feature(tr.key, "polyline", code, dr.direction, points=tr.points, name=tr.name))
+            feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points), name=tr.name))
         if settings.envelope:
             feats.append(Feature("envelope", "polygon", code, dr.direction, geometry=sw.envelope(),
                                  hatch=True, name="swept envelope"))
@@ -171,14 +184,14 @@ def features_for(result: RouteResult, settings: Settings, version: str) -> list[
         for a, b in dr.steering_exceeded:
             st = np.linspace(a, b, max(2, int(math.ceil((b - a) / 0.5)) + 1))
             feats.append(Feature("steering", "polyline", code, dr.direction,
-                                 points=sw.centerline.point(st) if sw.centerline is sw.guideline else sw.guideline.point(st),
+                                 points=sw.guideline.point(st),
                                  name="nose-wheel steering limit exceeded"))
         # label beside the start of the route, outside the wingtip track
         p0 = sw.guideline.point(np.array([0.0]))[0]
         phi = float(sw.guideline.heading(np.array([0.0]))[0])
         span = settings.aircraft.wingspan or 30.0
         side = 1.0 if dr.direction == "FWD" else -1.0
-        pos = p0 + side * (span / 2 + 3 * h) * np.array([-math.sin(phi), math.cos(phi)])
+        pos = p0 + side * (span / 2 + settings.clearance + 4 * h) * np.array([-math.sin(phi), math.cos(phi)])
         feats.append(Feature("label", "text", code, dr.direction, points=np.array([pos]), height=h,
                              rotation=phi, text=label_text(result.route, settings, dr.direction, version)))
     return feats

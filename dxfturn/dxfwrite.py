@@ -183,6 +183,11 @@ def set_extents(doc):
     if ext.has_data:
         doc.header["$EXTMIN"] = tuple(ext.extmin)
         doc.header["$EXTMAX"] = tuple(ext.extmax)
+        msp = doc.modelspace()
+        # ezdxf copies the modelspace layout's extents into the header when saving
+        if msp.dxf.is_supported("extmin"):
+            msp.dxf.extmin = tuple(ext.extmin)
+            msp.dxf.extmax = tuple(ext.extmax)
         try:
             doc.set_modelspace_vport(height=max(ext.size.y, ext.size.x / 1.6) * 1.05, center=tuple(ext.center)[:2])
         except Exception:  # noqa: BLE001 - a view is a nicety; a missing VPORT table must not stop the save

@@ -22,18 +22,18 @@ class Scale:
         self.k = 1.0 / drawing.metres_per_unit
 
     def length(self, metres):
-        return None if metres is None or not math.isfinite(metres) else round(float(metres) * self.k, 4)
+        return None if metres is None or not math.isfinite(metres) else round(float(metres) * self.k, 6)
 
     def area(self, m2):
         return None if m2 is None else round(float(m2) * self.k * self.k, 2)
 
     def xy(self, x, y):
         p = self.drawing.to_drawing(np.array([[x, y]]))[0]
-        return round(float(p[0]), 4), round(float(p[1]), 4)
+        return round(float(p[0]), 6), round(float(p[1]), 6)
 
 
 def _deg(x):
-    return None if x is None or not math.isfinite(x) else round(float(x), 4)
+    return None if x is None or not math.isfinite(x) else round(float(x), 6)
 
 
 def curve_entry(c, scale: Scale) -> dict:

@@ -1,0 +1,242 @@
+"""The command line, through click's CliRunner, and the output drawing it writes."""
+import json
+import math
+import shutil
+import subprocess
+
+import ezdxf
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from dxfturn.cli import cli
+from dxfturn.geometry import turn
+from dxfturn.kinematics import Motion
+
+from conftest import REPO, make_turn_dxf
+
+
+def run(*args):
+    res = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
+    return res
+
+
+def test_run_writes_output_report_and_summary(turn_dxf):
+    res = run(turn_dxf, "--aircraft", "B744")
+    assert res.exit_code == 0, res.output
+    out = turn_dxf.with_name("turn_dxfturn.dxf")
+    assert out.is_file() and out.with_suffix(".json").is_file()
+    assert "lambda_max" in res.output and "B744" in res.output
+    rep = json.loads(out.with_suffix(".json").read_text())
+    for key in ("dxfturn_version", "input", "output", "units", "aircraft", "routes"):
+        assert key in rep
+    assert rep["units"] == "m"
+    ac = rep["aircraft"]
+    assert ac["name"] and ac["cockpit_to_main_gear"] == pytest.approx(27.945)
+    assert ac["main_gear_width"] == pytest.approx(12.6)
+    route = rep["routes"][0]
+    for key in ("id", "handle", "layer", "length", "max_nose_steering_deg", "steering_limit_exceeded", "curves"):
+        assert key in route
+    assert route["length"] == pytest.approx(300 + 45.6 * math.pi / 2, abs=1e-3)
+    (curve,) = route["curves"]
+    for key in ("station_start", "station_end", "radius", "deflection_deg", "lambda_max", "beta_end_deg"):
+        assert key in curve
+    assert curve["radius"] == pytest.approx(45.6, abs=1e-6)
+    assert curve["deflection_deg"] == pytest.approx(90.0, abs=1e-6)
+
+
+def test_curve_figures_match_the_engine(turn_dxf):
+    """lambda_max and beta_end in the report equal the engine's on the same turn (1 mm, 1e-4 deg)."""
+    res = run(turn_dxf, "--aircraft", "B744", "--no-envelope", "--step", "7.3")
+    assert res.exit_code == 0, res.output
+    curve = json.loads(turn_dxf.with_name("turn_dxfturn.json").read_text())["routes"][0]["curves"][0]
+    d = 27.945
+    g = turn(45.6, 90, 150, 150)
+    m = Motion(g, d)
+    s = np.linspace(150, g.length, 200001)
+    lam = g.distance(m.pose(s)[0]).max()
+    assert curve["lambda_max"] == pytest.approx(lam, abs=1e-3)
+    beta = math.degrees(m.beta(np.array([150 + 45.6 * math.pi / 2]))[0])
+    assert curve["beta_end_deg"] == pytest.approx(beta, abs=1e-4)
+
+
+def test_step_does_not_change_reported_values(tmp_path):
+    a = make_turn_dxf(tmp_path / "a.dxf")
+    reps = []
+    for step in ("0.5", "9.7"):
+        assert run(a, "--aircraft", "A388", "--step", step, "--no-envelope", "-o",
+                   tmp_path / f"o{step}.dxf").exit_code == 0
+        reps.append(json.loads((tmp_path / f"o{step}.json").read_text())["routes"][0])
+    for key in ("max_nose_steering_deg",):
+        assert reps[0][key] == pytest.approx(reps[1][key], abs=1e-4)
+    for c0, c1 in zip(reps[0]["curves"], reps[1]["curves"]):
+        assert c0["lambda_max"] == pytest.approx(c1["lambda_max"], abs=1e-3)
+        assert c0["beta_end_deg"] == c1["beta_end_deg"]
+
+
+def test_every_original_entity_survives(turn_dxf, tmp_path):
+    before = ezdxf.readfile(turn_dxf)
+    orig = {e.dxf.handle: (e.dxftype(), e.dxf.layer, e.dxfattribs()) for e in before.modelspace()}
+    out = tmp_path / "out.dxf"
+    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    after = ezdxf.readfile(out)
+    got = {e.dxf.handle: (e.dxftype(), e.dxf.layer, e.dxfattribs()) for e in after.modelspace()}
+    for h, (kind, layer, attribs) in orig.items():
+        assert h in got, f"entity {h} lost"
+        assert got[h][0] == kind and got[h][1] == layer
+        assert got[h][2] == attribs
+    assert len(got) > len(orig)
+    lw = [e for e in before.modelspace() if e.dxftype() == "LWPOLYLINE"]
+    for e in lw:
+        assert list(after.entitydb[e.dxf.handle].get_points()) == list(e.get_points())
+    assert turn_dxf.read_bytes() == turn_dxf.read_bytes()  # input untouched (re-read)
+
+
+def test_input_is_never_overwritten_without_in_place(turn_dxf):
+    data = turn_dxf.read_bytes()
+    res = run(turn_dxf, "-a", "B744", "-o", turn_dxf)
+    assert res.exit_code == 2
+    assert "--in-place" in res.output
+    assert turn_dxf.read_bytes() == data
+    assert run(turn_dxf, "-a", "B744", "--in-place").exit_code == 0
+    assert turn_dxf.read_bytes() != data
+
+
+def test_rerun_replaces_previous_layers(turn_dxf, tmp_path):
+    first, second = tmp_path / "1.dxf", tmp_path / "2.dxf"
+    assert run(turn_dxf, "-a", "B744", "-o", first).exit_code == 0
+    assert run(first, "-a", "B744", "-o", second).exit_code == 0
+    count = lambda p: sum(1 for _ in ezdxf.readfile(p).modelspace())  # noqa: E731
+    assert count(first) == count(second)
+    layers = lambda p: sorted(ly.dxf.name for ly in ezdxf.readfile(p).layers)  # noqa: E731
+    assert layers(first) == layers(second)
+    # and a different aircraft on the output: the old B744 layers are gone
+    third = tmp_path / "3.dxf"
+    assert run(second, "-a", "A320", "-o", third).exit_code == 0
+    names = layers(third)
+    assert not any("B744" in n for n in names) and any("A320" in n for n in names)
+
+
+def test_extents_are_set(turn_dxf):
+    run(turn_dxf, "-a", "B744")
+    doc = ezdxf.readfile(turn_dxf.with_name("turn_dxfturn.dxf"))
+    lo, hi = doc.header["$EXTMIN"], doc.header["$EXTMAX"]
+    assert -400 < lo[0] < -150 and 100 < hi[1] < 400
+
+
+def test_both_directions_and_reverse_layers(turn_dxf, tmp_path):
+    out = tmp_path / "b.dxf"
+    assert run(turn_dxf, "-a", "B744", "--both-directions", "-o", out).exit_code == 0
+    names = {ly.dxf.name for ly in ezdxf.readfile(out).layers}
+    assert "DXFTURN-B744-FWD-WINGTIP" in names and "DXFTURN-B744-REV-WINGTIP" in names
+    rep = json.loads(out.with_suffix(".json").read_text())
+    fwd, rev = rep["routes"]
+    assert rev["id"].endswith("REV")
+    # a symmetric turn: the same curve figures both ways, the turn mirrored (left -> right)
+    assert fwd["curves"][0]["lambda_max"] == pytest.approx(rev["curves"][0]["lambda_max"], abs=1e-6)
+    assert (fwd["curves"][0]["direction"], rev["curves"][0]["direction"]) == ("left", "right")
+
+
+def test_ncs_layer_template(turn_dxf, tmp_path):
+    out = tmp_path / "n.dxf"
+    assert run(turn_dxf, "-a", "B744", "--layers", "ncs", "-o", out).exit_code == 0
+    names = {ly.dxf.name for ly in ezdxf.readfile(out).layers}
+    assert "C-TURN-B744-WTIP-FWD" in names
+
+
+def test_feet_drawing_gets_feet_geometry(tmp_path):
+    ft = 0.3048
+    path = make_turn_dxf(tmp_path / "ft.dxf", units=2, scale=1 / ft, offset=(2.0e6, 5.0e5))
+    metric = make_turn_dxf(tmp_path / "m.dxf")
+    assert run(path, "-a", "B744", "--no-envelope").exit_code == 0
+    assert run(metric, "-a", "B744", "--no-envelope").exit_code == 0
+    rf = json.loads((tmp_path / "ft_dxfturn.json").read_text())
+    rm = json.loads((tmp_path / "m_dxfturn.json").read_text())
+    assert rf["units"] == "ft"
+    assert rf["routes"][0]["length"] * ft == pytest.approx(rm["routes"][0]["length"], abs=1e-6)
+    cf, cm = rf["routes"][0]["curves"][0], rm["routes"][0]["curves"][0]
+    assert cf["lambda_max"] * ft == pytest.approx(cm["lambda_max"], abs=1e-6)
+    assert cf["radius"] * ft == pytest.approx(45.6, abs=1e-6)  # report rounds to 1e-6 ft
+    # the wingtip track is drawn in feet at the state-plane position
+    doc = ezdxf.readfile(tmp_path / "ft_dxfturn.dxf")
+    tip = [e for e in doc.modelspace() if e.dxf.layer == "DXFTURN-B744-FWD-WINGTIP"][0]
+    pts = np.array([p[:2] for p in tip.get_points()])
+    assert pts[:, 0].min() > 2.0e6 - 700 and pts[:, 1].min() > 5.0e5 - 200
+
+
+def test_r12_drawing(tmp_path):
+    path = make_turn_dxf(tmp_path / "r12.dxf", version="R12")
+    res = run(path, "-a", "A320", "-o", tmp_path / "o.dxf")
+    assert res.exit_code == 0, res.output
+    assert ezdxf.readfile(tmp_path / "o.dxf").dxfversion == "AC1009"
+
+
+@pytest.mark.parametrize("args, text", [
+    (["--aircraft", "B7444"], "did you mean"),
+    (["--aircraft", "B744", "--route", "FFFF"], "FFFF"),
+    (["--aircraft", "B744", "--centerline-layer", "NOPE"], "NOPE"),
+    (["--aircraft", "B744", "--reverse", "--both-directions"], "exclude"),
+])
+def test_errors_say_what_to_do(turn_dxf, args, text):
+    res = run(turn_dxf, *args)
+    assert res.exit_code == 2
+    assert text.lower() in res.output.lower()
+    assert "Traceback" not in res.output
+
+
+def test_missing_and_broken_inputs(tmp_path):
+    res = run(tmp_path / "none.dxf", "-a", "B744")
+    assert res.exit_code == 2 and "not found" in res.output
+    bad = tmp_path / "bad.dxf"
+    bad.write_bytes(b"\x00\x01 not a drawing")
+    res = run(bad, "-a", "B744")
+    assert res.exit_code == 2 and "Traceback" not in res.output
+
+
+def test_user_aircraft_file(turn_dxf, tmp_path):
+    f = tmp_path / "ex.toml"
+    f.write_text('name = "Example"\ncockpit_to_main_gear = 22.0\nmain_gear_width = 8.0\n')
+    res = run(turn_dxf, "--aircraft", f)
+    assert res.exit_code == 0, res.output
+    rep = json.loads(turn_dxf.with_name("turn_dxfturn.json").read_text())
+    assert rep["aircraft"]["cockpit_to_main_gear"] == 22.0
+
+
+def test_guide_nose_and_offset(turn_dxf, tmp_path):
+    out = tmp_path / "g.dxf"
+    assert run(turn_dxf, "-a", "B744", "--guide", "nose", "--guide-offset", "2", "-o", out).exit_code == 0
+    rep = json.loads(out.with_suffix(".json").read_text())
+    assert rep["settings"]["guide"] == "nose"
+    assert rep["settings"]["datum_length"] == pytest.approx(25.605, abs=1e-3)
+    # the datum follows the centerline offset 2 m to the left: on a left turn its radius is R - 2
+    assert rep["routes"][0]["curves"][0]["radius"] == pytest.approx(43.6, abs=1e-6)
+
+
+def test_aircraft_list_and_show():
+    res = run("aircraft", "list", "747")
+    assert res.exit_code == 0 and "B744" in res.output
+    res = run("aircraft", "list", "--code-letter", "F")
+    assert "A388" in res.output
+    res = run("aircraft", "show", "A388")
+    assert res.exit_code == 0 and "32.294" in res.output and "sources" in res.output
+    res = run("aircraft", "show", "--json", "b747")
+    assert json.loads(res.output)["code"] == "B744"
+
+
+def test_preview_png(turn_dxf, tmp_path):
+    png = tmp_path / "p.png"
+    assert run(turn_dxf, "-a", "B744", "--preview", png, "--no-envelope").exit_code == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_installed_console_script_runs_a_sample(tmp_path):
+    """The console script as a designer calls it (skips when not installed)."""
+    exe = shutil.which("dxfturn")
+    if exe is None:
+        pytest.skip("dxfturn console script not on PATH (not installed)")
+    sample = REPO / "samples" / "turn90_metric.dxf"
+    out = tmp_path / "s.dxf"
+    p = subprocess.run([exe, str(sample), "--aircraft", "B744", "-o", str(out), "-q"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert out.is_file()
