@@ -99,6 +99,9 @@ def analyse_route(route, settings: Settings) -> RouteResult:
         else:
             exceeded = []
             notes.append(f"{ac.name}: maximum nose-wheel steering angle unknown, steering limit not checked")
+        if sw.ignored_turns:
+            notes.append(f"{sw.ignored_turns} arcs or sharp vertices in runs turning less than 2 degrees "
+                         "in all are not listed as curves (they still steer the aircraft)")
         if sw.motion.numeric_error > 0:
             notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
                          f"{math.degrees(sw.motion.numeric_error):.1e} deg")

@@ -400,11 +400,28 @@ class Guideline:
             out.append(nxt)
         return Guideline(out, list(self.gaps))
 
-    def distance(self, pts, first: int = 0, last: int | None = None):
-        """Distance from points to the guideline (segments ``first`` to ``last`` only)."""
+    def distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
+        """Distance from points to the guideline (segments ``first`` to ``last`` only).
+
+        With ``extend``, the route continues straight beyond its two ends (the aircraft
+        comes from and goes on to a straight taxiway), so that a main gear still behind
+        the first station measures its deviation from the line it is on, not from the
+        route's end point.
+        """
         pts = np.atleast_2d(pts)
         last = len(self.segments) - 1 if last is None else last
-        return np.min([self.segments[i].distance(pts) for i in range(first, last + 1)], axis=0)
+        pieces = [self.segments[i] for i in range(first, last + 1)]
+        if extend:
+            far = 1.0e4
+            if first == 0:
+                h0 = self.segments[0].start_heading
+                p0 = self.segments[0].start
+                pieces.append(Line(tuple(p0 - far * unit(h0)), tuple(p0)))
+            if last == len(self.segments) - 1:
+                h1 = self.segments[-1].end_heading
+                p1 = self.segments[-1].end
+                pieces.append(Line(tuple(p1), tuple(p1 + far * unit(h1))))
+        return np.min([sg.distance(pts) for sg in pieces], axis=0)
 
 
 def _line_intersection(a: Line, b: Line):

@@ -67,48 +67,78 @@ class CurveInfo:
     note: str = ""
 
 
-def _curves(guideline: Guideline) -> list[CurveInfo]:
-    """Group a guideline's segments into curves, with the exit stretch of each."""
+#: Turning elements (arcs, sharp vertices) closer than this along the route belong to
+#: one curve: digitised curves are often drawn as many short straight pieces.
+CURVE_GAP = 5.0
+#: A run of arcs and vertices turning less than this in all is not reported as a curve
+#: (digitising noise, nearly straight arcs); it still steers the aircraft.
+MIN_POLYGONAL_TURN = math.radians(2.0)
+
+
+def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
+    """Group a guideline's turning elements into curves, with the exit stretch of each.
+
+    Returns
+    -------
+    curves : list of CurveInfo
+    ignored : int
+        Number of arcs and sharp vertices left out because their run turns less than
+        MIN_POLYGONAL_TURN in all (drawing noise, or a straight drawn with a huge radius).
+    """
     segs = guideline.segments
-    kinks = {k.index: k for k in guideline.kinks}
-    found = []
-    i = 0
-    while i < len(segs):
-        if i in kinks:
-            k = kinks[i]
-            found.append(dict(start=k.station, end=k.station, segs=(i,), radius=None,
-                              turn=k.angle))
-        seg = segs[i]
+    elements = []   # (start, end, turn, segment index, is_arc)
+    for k in guideline.kinks:
+        elements.append((k.station, k.station, k.angle, k.index, False))
+    for i, seg in enumerate(segs):
         if isinstance(seg, (Arc, Curve)):
-            run = [i]
-            turn = _turn(seg)
-            j = i + 1
-            while j < len(segs) and j not in kinks and isinstance(segs[j], (Arc, Curve)) \
-                    and np.sign(_turn(segs[j])) == np.sign(turn):
-                run.append(j)
-                turn += _turn(segs[j])
-                j += 1
-            radii = [_min_radius(segs[r]) for r in run]
-            found.append(dict(start=float(guideline.starts[i]),
-                              end=float(guideline.starts[run[-1]] + segs[run[-1]].length),
-                              segs=tuple(run), radius=min(radii), turn=turn,
-                              compound=len(set(np.round(radii, 6))) > 1))
-            i = j
+            st = float(guideline.starts[i])
+            elements.append((st, st + seg.length, _turn(seg), i, True))
+    elements.sort(key=lambda e: (e[0], e[1]))
+    runs = []
+    for el in elements:
+        if runs:
+            last = runs[-1]
+            # a tiny direction change (digitising jitter) joins its neighbour whatever its sign
+            tiny = abs(el[2]) < MIN_POLYGONAL_TURN / 2
+            if el[0] - last[-1][1] <= CURVE_GAP and (tiny or np.sign(el[2]) == np.sign(sum(e[2] for e in last))):
+                last.append(el)
+                continue
+        runs.append([el])
+    found, ignored = [], 0
+    for run in runs:
+        arcs = [e for e in run if e[4]]
+        vertices = [e for e in run if not e[4]]
+        turn = sum(e[2] for e in run)
+        start, end = run[0][0], max(e[1] for e in run)
+        if abs(turn) < MIN_POLYGONAL_TURN:
+            ignored += len(run)
+            continue
+        if not arcs and len(vertices) == 1:
+            radius, compound, note = None, False, (
+                "vertex drawn without an arc: the turn has no radius, so the aircraft "
+                "pivots on the spot; draw the curve as an arc")
+        elif vertices:
+            radius = (end - start) / abs(turn) if end > start else None
+            compound = True
+            note = (f"curve drawn with {len(vertices)} sharp vertices"
+                    + (f" and {len(arcs)} arcs" if arcs else "")
+                    + "; radius is the equivalent arc radius (length / deflection)")
         else:
-            i += 1
+            radii = [_min_radius(segs[e[3]]) for e in arcs]
+            radius = min(radii)
+            compound = len(set(np.round(radii, 6))) > 1
+            note = "compound curve: radius is the smallest" if compound else ""
+        found.append(dict(start=start, end=end, turn=turn, radius=radius, compound=compound,
+                          note=note, segs=tuple(e[3] for e in (arcs or vertices))))
     out = []
     for n, c in enumerate(found):
         exit_end = found[n + 1]["start"] if n + 1 < len(found) else guideline.length
-        info = CurveInfo(
+        out.append(CurveInfo(
             index=n, station_start=c["start"], station_end=c["end"], radius=c["radius"],
             deflection_deg=abs(math.degrees(c["turn"])),
             direction="left" if c["turn"] > 0 else "right", segments=c["segs"],
-            exit_end=exit_end, compound=c.get("compound", False))
-        if c["radius"] is None:
-            info.note = ("vertex drawn without an arc: the turn has no radius, so the "
-                         "aircraft pivots on the spot; draw the curve as an arc")
-        out.append(info)
-    return out
+            exit_end=exit_end, compound=c["compound"], note=c["note"]))
+    return out, ignored
 
 
 def _turn(seg) -> float:
@@ -155,7 +185,7 @@ class Sweep:
         self.wheelbase = aircraft.nose_gear_to_main_gear
         # nose gear body x: with the cockpit guided, U is the origin and the nose gear is w ahead
         self.stations = self._drawing_stations()
-        self.curves = _curves(guideline)
+        self.curves, self.ignored_turns = _curves(guideline)
         for c in self.curves:
             self._measure_curve(c)
 
@@ -181,14 +211,16 @@ class Sweep:
 
     # -- per-curve figures ------------------------------------------------------
     def _deviation_fn(self, curve):
-        first = max(curve.segments[0] - 1, 0)
-        last_station = min(curve.exit_end, self.guideline.length)
-        last, _ = self.guideline.locate(np.array([last_station]))
-        last = int(last[0])
+        """Distance from U to the guideline near a curve and along its exit (ICAO lambda)."""
+        g = self.guideline
+        # from two datum lengths before the curve: U lags S by about d
+        a = max(curve.station_start - 2.0 * self.motion.d, 0.0)
+        idx, _ = g.locate(np.array([a, min(curve.exit_end, g.length)]))
+        first, last = int(idx[0]), int(idx[1])
 
         def lam(s):
             u, _ = self.motion.pose(s)
-            return self.guideline.distance(u, first, last)
+            return g.distance(u, first, last, extend=True)
         return lam
 
     def _measure_curve(self, c: CurveInfo):

@@ -1,0 +1,1279 @@
+"""Reading adapter: routes, pavement and obstacles out of a DXF drawing.
+
+This is the only module (with the writer) that talks to ezdxf. It turns entities
+into the core's objects, in local metres:
+
+* :func:`open_drawing` reads the file (recovering a damaged one when ezdxf can),
+  settles the units and chooses a local origin;
+* :func:`read_routes` makes one :class:`~dxfturn.geometry.Guideline` per centerline
+  (polylines as drawn, LINE/ARC/SPLINE/ELLIPSE pieces chained end to end);
+* :func:`read_pavement` makes the paved area as one shapely (Multi)Polygon;
+* :func:`read_obstacles` makes one shapely geometry per obstacle entity.
+
+Entities inside block references (INSERT, nested, MINSERT arrays) are read at their
+inserted position; entities on layer ``0`` inside a block take the layer of the
+INSERT that places them, as CAD programs display them. Such an entity's handle is
+written as the path of handles ``"<INSERT>:<entity>"`` (``"<INSERT>#k:<entity>"`` for
+the k-th copy of a MINSERT array, nested inserts add more ``:`` parts).
+
+Decisions, with the reasons:
+
+* **Units.** ``units=`` wins, then ``$INSUNITS``. A drawing without units (code 0 or
+  no header variable, which is what many exported and old R12 files are) is read as
+  metres with a warning naming the assumption and ``--units``; ``require_units=True``
+  turns that into a :class:`DrawingError` for callers that must not guess.
+* **Origin.** The centre of the modelspace extents, each coordinate rounded to a
+  whole 1000 drawing units when its size exceeds 1e4 and 0 otherwise, so local
+  coordinates stay below about 1e4 units; a double then resolves better than
+  1e-12 of them, while map-grid coordinates (1e5 to 1e7 m) would resolve only 1e-9
+  to 1e-10 m. All geometry (bulge arcs, arc centres, curve samples) is computed
+  after the shift, in local metres.
+* **Chaining.** Only single-curve entities (LINE, ARC, open SPLINE, open ELLIPSE) are
+  joined; a polyline is already a chain the designer drew and is one route, so two
+  polylines meeting end to end stay two routes. At a branch point (three or more
+  piece ends within the tolerance) every chain ends; a route is never continued
+  through a junction by guessing which branch was meant. A chain runs in the
+  direction of its earliest-drawn piece.
+* **Pavement nesting.** All closed boundaries of the pavement layers are nested
+  together: a boundary inside an odd number of others is a hole, inside an even
+  number it is paved again (CAD's normal hatch island detection); boundaries that
+  merely overlap are unioned; an exact duplicate (a hatch drawn over its own
+  boundary polyline) counts once.
+"""
+from __future__ import annotations
+
+import math
+from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+import shapely
+
+import ezdxf
+from ezdxf import bbox as ezbbox
+from ezdxf import recover as ezrecover
+from ezdxf.entities.boundary_paths import ArcEdge, EdgePath, EllipseEdge, LineEdge, PolylinePath, SplineEdge
+from ezdxf.math import BSpline, Vec3
+
+from .errors import DrawingError, DxfturnError
+from .geometry import Arc, Curve, Guideline, Line, bulge_arc
+from .units import UNITS, parse_units, unit_for_code
+
+#: Chord error allowed when arcs and curves are flattened to polygons (metres).
+FLATTEN_TOL = 0.01
+
+#: Default tolerance for joining piece ends into a chain (metres).
+CHAIN_TOL = 0.01
+
+#: Ends closer than this are one point: no gap is reported or closed (metres).
+JOIN_EPS = 1e-6
+
+#: An open pavement outline whose ends are closer than this is closed (metres).
+CLOSE_GAP = 1.0
+
+#: Largest arc-length step of a sampled curve (metres), and the fraction of its length.
+CURVE_STEP = 0.25
+CURVE_FRACTION = 1.0 / 200.0
+
+#: A bulge arc with a radius above this is drawn straight (metres): its sagitta is
+#: far below anything measurable and the arc's centre would lose precision.
+STRAIGHT_RADIUS = 1e7
+
+#: Block nesting deeper than this is taken as a cycle in the block definitions.
+MAX_BLOCK_DEPTH = 16
+
+LINEAR_TYPES = {"LINE", "ARC", "LWPOLYLINE", "POLYLINE", "SPLINE", "ELLIPSE"}
+AREA_TYPES = {"LWPOLYLINE", "POLYLINE", "HATCH", "MPOLYGON", "CIRCLE", "SOLID", "TRACE",
+              "3DFACE", "ELLIPSE", "SPLINE", "LINE", "ARC"}
+_GEOMETRIC_TYPES = LINEAR_TYPES | AREA_TYPES | {"INSERT", "POINT"}
+
+_REEXPORT = "re-export the drawing as DXF from your CAD program (AutoCAD: SAVEAS, type DXF R2013)"
+
+
+# --------------------------------------------------------------------------- opening
+
+
+@dataclass
+class Drawing:
+    """An opened drawing, its units and its local origin.
+
+    Parameters
+    ----------
+    doc : ezdxf.document.Drawing
+    path : Path
+    units : str
+        Short unit name (``"m"``, ``"ft"``, ``"usft"``, ``"mm"``, ``"in"``, ...).
+    metres_per_unit : float
+    origin : (float, float)
+        Local origin in drawing units, subtracted before any computation.
+    recovered : bool
+        True when the file was damaged and opened through ``ezdxf.recover``.
+    warnings : list of str
+        Things the user should know about the reading (assumed units, repairs, ...).
+    insunits : int
+        The drawing's own ``$INSUNITS`` code (0 when absent).
+    """
+
+    doc: "ezdxf.document.Drawing"
+    path: Path
+    units: str
+    metres_per_unit: float
+    origin: tuple
+    recovered: bool = False
+    warnings: list = field(default_factory=list)
+    insunits: int = 0
+
+    def to_local(self, xy) -> np.ndarray:
+        """Drawing coordinates (..., 2 or 3) to local metres (..., 2)."""
+        xy = np.asarray(xy, dtype=float)[..., :2]
+        return (xy - np.asarray(self.origin, float)) * self.metres_per_unit
+
+    def to_drawing(self, xy) -> np.ndarray:
+        """Local metres (..., 2) back to drawing coordinates (..., 2)."""
+        xy = np.asarray(xy, dtype=float)[..., :2]
+        return xy / self.metres_per_unit + np.asarray(self.origin, float)
+
+    def layer_names(self) -> list[str]:
+        """Names of the layers in the layer table."""
+        return [layer.dxf.name for layer in self.doc.layers]
+
+
+def open_drawing(path, units: str | None = None, require_units: bool = False) -> Drawing:
+    """Open a DXF file for reading routes, pavement and obstacles.
+
+    Parameters
+    ----------
+    path : str or Path
+    units : str, optional
+        Drawing unit (``--units``), overriding ``$INSUNITS``; any name
+        :func:`dxfturn.units.parse_units` accepts.
+    require_units : bool
+        Raise instead of assuming metres when neither ``units`` nor ``$INSUNITS``
+        gives the unit.
+
+    Returns
+    -------
+    Drawing
+
+    Raises
+    ------
+    DrawingError
+        When the file is missing, not DXF (a DWG, say), damaged beyond recovery, or
+        has no units and ``require_units`` is set.
+    """
+    path = Path(path)
+    doc, recovered, warnings = _read_document(path)
+
+    code = doc.header.get("$INSUNITS", 0)
+    own = unit_for_code(code)
+    if units is not None:
+        unit = parse_units(units)
+        if own.known and own.code != unit.code:
+            warnings.append(
+                f"--units {unit.name} overrides the drawing's own units ({own.label}, $INSUNITS {own.code})"
+            )
+    elif own.known:
+        unit = own
+    else:
+        hint = ""
+        if doc.header.get("$MEASUREMENT", 1) == 0:
+            hint = " (its $MEASUREMENT says imperial, so feet are likely)"
+        if require_units:
+            raise DrawingError(
+                f"the drawing does not say its units ($INSUNITS is {own.code}){hint}; "
+                "give --units m or --units ft"
+            )
+        unit = UNITS[6]
+        warnings.append(
+            f"the drawing does not say its units ($INSUNITS is {own.code}){hint}; "
+            "assumed metres: give --units ft (or the right unit) if that is wrong"
+        )
+
+    drawing = Drawing(doc=doc, path=path, units=unit.name, metres_per_unit=unit.metres,
+                      origin=(0.0, 0.0), recovered=recovered, warnings=warnings,
+                      insunits=own.code)
+    drawing.origin = _choose_origin(doc, warnings)
+    return drawing
+
+
+def _read_document(path: Path):
+    """Read with ezdxf, falling back to ezdxf.recover; (doc, recovered, warnings)."""
+    if not path.exists():
+        raise DrawingError(f"{path}: no such file")
+    if not path.is_file():
+        raise DrawingError(f"{path} is not a file; give the path of a .dxf drawing")
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(32)
+    except OSError as exc:
+        raise DrawingError(f"{path} cannot be read ({exc.strerror}); check its permissions") from None
+    if not head.strip():
+        raise DrawingError(f"{path} is empty; {_REEXPORT}")
+    # DWG files start with their version string (AC1015 ...) and are binary; ezdxf
+    # cannot read them and recover would "succeed" with an empty drawing.
+    if head[:4] == b"AC10" and head[4:6].isdigit():
+        raise DrawingError(f"{path} is a DWG file, not DXF; {_REEXPORT}")
+
+    try:
+        return ezdxf.readfile(path), False, []
+    except Exception as exc:  # noqa: BLE001 - any failure of the strict reader: try recover
+        first = exc
+    try:
+        doc, auditor = ezrecover.readfile(path)
+    except Exception as exc:  # noqa: BLE001 - unrecoverable: tell the user what to do
+        raise DrawingError(
+            f"{path} is not a readable DXF file ({_describe(first)}; recovery failed too: "
+            f"{_describe(exc)}); {_REEXPORT}"
+        ) from None
+    if len(doc.modelspace()) == 0 and isinstance(first, OSError):
+        # recover accepts any text; an empty result of a file ezdxf did not
+        # recognise as DXF means it is something else
+        raise DrawingError(f"{path} is not a DXF file ({_describe(first)}); {_REEXPORT}")
+    fixes = len(auditor.fixes) + len(auditor.errors)
+    return doc, True, [
+        f"the file was damaged and was recovered ({fixes} problems repaired or dropped); "
+        "check the result"
+    ]
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip() or type(exc).__name__
+    return text if len(text) < 200 else text[:197] + "..."
+
+
+def _choose_origin(doc, warnings) -> tuple:
+    """Centre of the modelspace extents, rounded (see module docstring)."""
+    msp = doc.modelspace()
+    try:
+        box = ezbbox.extents((e for e in msp if e.dxftype() in _GEOMETRIC_TYPES), fast=True)
+    except Exception:  # noqa: BLE001 - a broken entity must not stop the reading
+        box = None
+    if box is None or not box.has_data:
+        return (0.0, 0.0)
+    centre = (box.extmin + box.extmax) * 0.5
+    out = []
+    for c in (centre.x, centre.y):
+        if not math.isfinite(c) or abs(c) <= 1e4:
+            out.append(0.0)
+        else:
+            out.append(float(round(c / 1000.0) * 1000.0))
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------- entity walk
+
+
+@dataclass
+class _Item:
+    entity: object      # an ezdxf entity in WCS position (virtual when from a block)
+    layer: str          # effective layer (layer 0 in a block takes the INSERT's)
+    handle: str         # handle, or handle path for block contents
+    order: int          # drawing order
+
+
+class _Walker:
+    """Yields the entities on some layers, from modelspace and from block references."""
+
+    def __init__(self, drawing: Drawing, layers, warnings: list):
+        self.doc = drawing.doc
+        self.wanted = {str(name).lower() for name in layers}
+        self.warnings = warnings
+        self._block_layers: dict[str, set] = {}
+        self._order = 0
+
+    def __iter__(self) -> Iterator[_Item]:
+        for entity in self.doc.modelspace():
+            yield from self._visit(entity, entity.dxf.get("layer", "0"), self._handle(entity), 0)
+
+    @staticmethod
+    def _handle(entity) -> str:
+        handle = entity.dxf.get("handle")
+        if handle:
+            return str(handle)
+        source = entity.source_of_copy
+        return str(source.dxf.get("handle", "?")) if source is not None else "?"
+
+    def _visit(self, entity, layer, handle, depth):
+        if entity.dxftype() == "INSERT":
+            yield from self._expand(entity, layer, handle, depth)
+            return
+        self._order += 1
+        if layer.lower() in self.wanted:
+            yield _Item(entity, layer, handle, self._order)
+
+    def _expand(self, insert, layer, handle, depth):
+        if depth >= MAX_BLOCK_DEPTH:
+            self.warnings.append(f"block reference {handle} is nested more than {MAX_BLOCK_DEPTH} deep; its contents were skipped")
+            return
+        name = insert.dxf.get("name", "")
+        inside = self._layers_in_block(name, set())
+        if not (inside & self.wanted) and not ("0" in inside and layer.lower() in self.wanted):
+            return  # nothing of interest in this block: do not transform its contents
+
+        def skipped(entity, reason):
+            self.warnings.append(f"{entity.dxftype()} in block {name!r} (INSERT {handle}) was skipped: {reason}")
+
+        try:
+            copies = list(insert.multi_insert()) if insert.mcount > 1 else [insert]
+            for k, ins in enumerate(copies):
+                prefix = handle if len(copies) == 1 else f"{handle}#{k + 1}"
+                for sub in ins.virtual_entities(skipped_entity_callback=skipped):
+                    sub_layer = sub.dxf.get("layer", "0")
+                    if sub_layer == "0":
+                        sub_layer = layer
+                    yield from self._visit(sub, sub_layer, f"{prefix}:{self._handle(sub)}", depth + 1)
+        except Exception as exc:  # noqa: BLE001 - damaged block definitions are common
+            self.warnings.append(f"block reference {handle} ({name!r}) could not be read: {_describe(exc)}")
+
+    def _layers_in_block(self, name: str, stack: set) -> set:
+        """Lower-case layers used in a block, "0" meaning "inherits the INSERT's"."""
+        if name in self._block_layers:
+            return self._block_layers[name]
+        block = self.doc.blocks.get(name)
+        found: set = set()
+        if block is None or name in stack:
+            return found
+        stack = stack | {name}
+        for entity in block:
+            layer = entity.dxf.get("layer", "0").lower()
+            if entity.dxftype() == "INSERT":
+                nested = self._layers_in_block(entity.dxf.get("name", ""), stack)
+                found |= nested - {"0"}
+                if "0" in nested:
+                    found.add(layer)
+            else:
+                found.add(layer)
+        self._block_layers[name] = found
+        return found
+
+
+# --------------------------------------------------------------------------- entities to segments
+
+
+class _Plane:
+    """Maps an entity's object coordinate system (OCS) onto the plan, in local metres.
+
+    2D entities (LWPOLYLINE, 2D POLYLINE, ARC, CIRCLE, HATCH) store their points in
+    the OCS of their extrusion vector. For extrusion +Z the OCS is the WCS; for -Z it
+    is the WCS mirrored in x (the arbitrary-axis algorithm gives x = (-1, 0, 0)), so
+    arcs stay exact arcs with the sense of rotation flipped. A tilted plane projects
+    arcs to elliptic arcs, which become sampled curves.
+    """
+
+    def __init__(self, ocs, elevation: float, d: Drawing):
+        uz = Vec3(ocs.uz)
+        self.d = d
+        self.flat = abs(abs(uz.z) - 1.0) <= 1e-9
+        self.sign = -1.0 if uz.z < 0 else 1.0
+        ux, uy = Vec3(ocs.ux), Vec3(ocs.uy)
+        self.A = np.array([[ux.x, uy.x], [ux.y, uy.y]], dtype=float)
+        self.offset = np.array([uz.x, uz.y], dtype=float) * float(elevation)
+
+    @classmethod
+    def of(cls, entity, d: Drawing, elevation: float = 0.0) -> "_Plane":
+        return cls(entity.ocs(), elevation, d)
+
+    def points(self, xy) -> np.ndarray:
+        """OCS points (n, 2) to local metres (n, 2)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.flat:
+            # exact: no products with the big absolute coordinates, only a sign
+            return self.d.to_local(xy * np.array([self.sign, 1.0]))
+        return self.d.to_local(xy @ self.A.T + self.offset)
+
+    def vectors(self, v) -> np.ndarray:
+        """OCS vectors (n, 2) to local metres (n, 2)."""
+        v = np.asarray(v, dtype=float).reshape(-1, 2)
+        if self.flat:
+            return v * np.array([self.sign, 1.0]) * self.d.metres_per_unit
+        return (v @ self.A.T) * self.d.metres_per_unit
+
+    def arc(self, centre, radius: float, start: float, sweep: float):
+        """An OCS circular arc (radians, ``sweep`` signed, + counter-clockwise in the OCS)."""
+        if self.flat:
+            c = self.points([centre])[0]
+            a0 = start if self.sign > 0 else math.pi - start
+            return Arc((float(c[0]), float(c[1])), radius * self.d.metres_per_unit, a0, self.sign * sweep)
+        centre = np.asarray(centre, dtype=float)
+
+        def evaluate(t):
+            ang = start + sweep * t
+            cs, sn = np.cos(ang)[:, None], np.sin(ang)[:, None]
+            p = centre + radius * np.hstack([cs, sn])
+            d1 = sweep * radius * np.hstack([-sn, cs])
+            d2 = -(sweep**2) * radius * np.hstack([cs, sn])
+            return self.points(p), self.vectors(d1), self.vectors(d2)
+
+        return _sample_curve(evaluate, 0.0, 1.0)
+
+    def polyline(self, xy, bulges, closed: bool) -> list:
+        """Lines and exact arcs (sampled curves when tilted) of an OCS polyline."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        local = self.points(xy)
+        segments = []
+        n = len(xy)
+        pairs = [(i, i + 1) for i in range(n - 1)]
+        if closed and n > 1:
+            pairs.append((n - 1, 0))
+        for i, j in pairs:
+            chord = math.hypot(*(local[j] - local[i]))
+            if chord <= 1e-12:
+                continue
+            b = float(bulges[i])
+            if b == 0.0 or chord / (4.0 * abs(b)) > STRAIGHT_RADIUS:
+                segments.append(Line(tuple(local[i]), tuple(local[j])))
+            elif self.flat:
+                # the bulge is computed on local points: the arc centre never sees
+                # the big absolute coordinates; a mirror reverses the sense of rotation
+                segments.append(bulge_arc(local[i], local[j], self.sign * b))
+            else:
+                arc = bulge_arc(xy[i], xy[j], b)
+                segments.append(self.arc(arc.center, arc.radius, arc.start_angle, arc.sweep))
+        return segments
+
+
+def _polyline_segments(entity, d: Drawing):
+    """Segments (local metres) and closed flag of a LWPOLYLINE or 2D POLYLINE."""
+    if entity.dxftype() == "LWPOLYLINE":
+        raw = list(entity.get_points("xyb"))
+        plane = _Plane.of(entity, d, float(entity.dxf.get("elevation", 0.0)))
+        xy = [(x, y) for x, y, _ in raw]
+        bulges = [b for _, _, b in raw]
+        closed = bool(entity.closed)
+    else:
+        if entity.is_3d_polyline or entity.is_polygon_mesh or entity.is_poly_face_mesh:
+            raise DxfturnError("3D polylines and meshes are not read; draw a 2D polyline (LWPOLYLINE)")
+        plane = _Plane.of(entity, d, Vec3(entity.dxf.get("elevation", (0, 0, 0))).z)
+        xy, bulges = [], []
+        for v in entity.vertices:
+            if v.dxf.get("flags", 0) & 16:  # spline frame control point, not on the curve
+                continue
+            loc = Vec3(v.dxf.location)
+            xy.append((loc.x, loc.y))
+            bulges.append(float(v.dxf.get("bulge", 0.0)))
+        closed = bool(entity.is_closed)
+    return plane.polyline(xy, bulges, closed), closed
+
+
+def _arc_segment(entity, d: Drawing, full: bool = False):
+    """An ARC (or, with ``full``, a CIRCLE) as an exact Arc in local metres."""
+    plane = _Plane.of(entity, d)
+    c = Vec3(entity.dxf.center)
+    if full:
+        a0, sweep = 0.0, 2.0 * math.pi
+    else:
+        a0 = math.radians(entity.dxf.start_angle)
+        sweep = math.radians((entity.dxf.end_angle - entity.dxf.start_angle) % 360.0)
+        if sweep == 0.0:
+            raise DxfturnError("it is an arc of zero sweep")
+    return plane.arc((c.x, c.y), float(entity.dxf.radius), a0, sweep)
+
+
+def _sample_curve(evaluate, t0: float, t1: float) -> Curve:
+    """A Curve from a parametric curve given as ``evaluate(t) -> (r, r', r'')``.
+
+    ``evaluate`` takes an array of parameters and returns three (n, 2) arrays in local
+    metres. The step is chosen from a pre-sampling so that consecutive samples are at
+    most CURVE_STEP and 1/200 of the length apart in arc length, and close enough for
+    a chord error below FLATTEN_TOL where the curve is tight.
+    """
+    pre = np.linspace(t0, t1, 2001)
+    p, d1, d2 = evaluate(pre)
+    speed = np.hypot(d1[:, 0], d1[:, 1])
+    length = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
+    if length <= 0:
+        raise DxfturnError("it has no length")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed**3
+    kmax = float(np.nanmax(kappa)) if np.any(np.isfinite(kappa)) else 0.0
+    step = min(CURVE_STEP, length * CURVE_FRACTION)
+    if kmax > 0:
+        step = min(step, math.sqrt(8.0 * FLATTEN_TOL / kmax))
+    # the parameter step is set by the fastest part of the curve, +5% for the
+    # pre-sampling missing the true maximum of the speed
+    n = int(math.ceil(1.05 * float(speed.max()) * (t1 - t0) / step))
+    n = min(max(n, 200), 400_000)
+    return Curve.from_derivatives(*evaluate(np.linspace(t0, t1, n + 1)))
+
+
+def _spline_curve(entity, d: Drawing) -> tuple[Curve, bool]:
+    """A SPLINE as a densely sampled Curve in local metres, and its closed flag."""
+    tool = entity.construction_tool()
+    knots = tool.knots()
+    t0, t1 = float(knots[tool.order - 1]), float(knots[tool.count])
+    order = min(2, tool.degree)
+    mpu = d.metres_per_unit
+
+    def evaluate(t):
+        rows = list(tool.derivatives(t, n=order))
+        p = d.to_local([(r[0].x, r[0].y) for r in rows])
+        d1 = np.array([(r[1].x, r[1].y) for r in rows]) * mpu
+        d2 = np.array([(r[2].x, r[2].y) for r in rows]) * mpu if order >= 2 else np.zeros_like(d1)
+        return p, d1, d2
+
+    curve = _sample_curve(evaluate, t0, t1)
+    closed = bool(entity.closed) or float(np.hypot(*(curve.xy[0] - curve.xy[-1]))) <= JOIN_EPS
+    return curve, closed
+
+
+def _ellipse_curve(entity, d: Drawing) -> tuple[Curve, bool]:
+    """An ELLIPSE (arc) as a densely sampled Curve in local metres, and its closed flag."""
+    major = Vec3(entity.dxf.major_axis)
+    uz = Vec3(entity.dxf.get("extrusion", (0, 0, 1))).normalize()
+    minor = uz.cross(major).normalize(major.magnitude * float(entity.dxf.ratio))
+    # projecting both axes onto the plan handles mirrored (extrusion -Z) ellipses too
+    centre = d.to_local(tuple(Vec3(entity.dxf.center)))
+    a = np.array([major.x, major.y]) * d.metres_per_unit
+    b = np.array([minor.x, minor.y]) * d.metres_per_unit
+    t0 = float(entity.dxf.start_param)
+    t1 = float(entity.dxf.end_param)
+    while t1 <= t0 + 1e-12:
+        t1 += 2.0 * math.pi
+    closed = abs((t1 - t0) - 2.0 * math.pi) < 1e-9
+
+    def evaluate(t):
+        c, s = np.cos(t)[:, None], np.sin(t)[:, None]
+        return centre + a * c + b * s, -a * s + b * c, -a * c - b * s
+
+    return _sample_curve(evaluate, t0, t1), closed
+
+
+@dataclass
+class _Piece:
+    segments: list
+    handle: str
+    layer: str
+    order: int
+    dxftype: str
+    chainable: bool
+    closed: bool
+
+    @property
+    def start(self):
+        return np.asarray(self.segments[0].start, float)
+
+    @property
+    def end(self):
+        return np.asarray(self.segments[-1].end, float)
+
+
+def _entity_segments(entity, d: Drawing):
+    """Segments (local metres), closed flag and chainable flag of one linear entity.
+
+    Returns ``None`` for entity types that are not linear.
+    """
+    kind = entity.dxftype()
+    if kind in ("LWPOLYLINE", "POLYLINE"):
+        segments, closed = _polyline_segments(entity, d)
+        return segments, closed, False
+    if kind == "LINE":
+        p0 = d.to_local(tuple(entity.dxf.start))
+        p1 = d.to_local(tuple(entity.dxf.end))
+        return [Line(tuple(p0), tuple(p1))], False, True
+    if kind == "ARC":
+        return [_arc_segment(entity, d)], False, True
+    if kind == "CIRCLE":
+        return [_arc_segment(entity, d, full=True)], True, False
+    if kind == "SPLINE":
+        curve, closed = _spline_curve(entity, d)
+        return [curve], closed, not closed
+    if kind == "ELLIPSE":
+        curve, closed = _ellipse_curve(entity, d)
+        return [curve], closed, not closed
+    return None
+
+
+# --------------------------------------------------------------------------- chaining
+
+
+def _cluster(points: np.ndarray, tol: float) -> np.ndarray:
+    """Node number of each point; points within ``tol`` of a node's first point share it."""
+    tol = max(tol, 1e-9)
+    keys = np.floor(points / tol).astype(np.int64)
+    grid: dict = defaultdict(list)
+    reps: list = []
+    node = np.empty(len(points), dtype=int)
+    for k, (p, key) in enumerate(zip(points, keys)):
+        best, best_d = -1, math.inf
+        kx, ky = int(key[0]), int(key[1])
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for nid in grid.get((kx + dx, ky + dy), ()):
+                    dist = math.hypot(*(p - reps[nid]))
+                    if dist <= tol and dist < best_d:
+                        best, best_d = nid, dist
+        if best < 0:
+            best = len(reps)
+            reps.append(p)
+            grid[(kx, ky)].append(best)
+        node[k] = best
+    return node
+
+
+def _chain(starts: np.ndarray, ends: np.ndarray, tol: float):
+    """Join pieces end to end.
+
+    Parameters
+    ----------
+    starts, ends : (n, 2) arrays
+        End points of the pieces, in drawing order.
+    tol : float
+        Ends closer than this meet.
+
+    Returns
+    -------
+    chains : list of (list of (int, bool), bool, list of int)
+        For each chain: its pieces in travel order with a reversed flag, whether it is
+        closed, and the node numbers of its two ends that are branch points.
+    """
+    n = len(starts)
+    if n == 0:
+        return []
+    node = _cluster(np.vstack([starts, ends]), tol)
+    incident = defaultdict(list)
+    for k, nid in enumerate(node):
+        incident[nid].append((k % n, k // n))
+    degree = {nid: len(lst) for nid, lst in incident.items()}
+    used = [False] * n
+
+    def node_of(piece, end):
+        return node[piece + end * n]
+
+    def extend(nid):
+        """Walk on from node ``nid`` through degree-2 nodes; (piece, reversed) list."""
+        out = []
+        while degree[nid] == 2:
+            nxt = [(q, e) for q, e in incident[nid] if not used[q]]
+            if not nxt:
+                break
+            q, e = nxt[0]
+            used[q] = True
+            out.append((q, e == 1))          # entered at its end: travelled reversed
+            nid = node_of(q, 1 - e)
+        return out, nid
+
+    chains = []
+    for p in range(n):
+        if used[p]:
+            continue
+        used[p] = True
+        first = node_of(p, 0)
+        ahead, last = extend(node_of(p, 1))
+        if last == first and degree[first] == 2:
+            chains.append(([(p, False)] + ahead, True, []))
+            continue
+        behind, first = extend(first)
+        seq = [(q, not rev) for q, rev in reversed(behind)] + [(p, False)] + ahead
+        branch = [nid for nid in (first, last) if degree[nid] > 2]
+        chains.append((seq, False, branch))
+    return chains
+
+
+def _join(parts: list, closed: bool):
+    """Concatenate oriented segment lists, closing small gaps; (segments, gaps in metres)."""
+    segments = list(parts[0])
+    gaps = []
+    for part in parts[1:]:
+        part = list(part)
+        gap = _close_gap(segments, part)
+        if gap is not None:
+            gaps.append(gap)
+        segments.extend(part)
+    if closed:
+        head = [segments[0]]
+        gap = _close_gap(segments, head)
+        if gap is not None:
+            gaps.append(gap)
+            segments[0] = head[-1]
+            if len(head) == 2:      # a bridging line was needed: it ends the loop
+                segments.append(head[0])
+    return segments, gaps
+
+
+def _close_gap(segments: list, part: list):
+    """Make ``part`` continue ``segments`` (either may be changed); the gap closed, or None."""
+    a, b = np.asarray(segments[-1].end, float), np.asarray(part[0].start, float)
+    gap = float(math.hypot(*(b - a)))
+    if gap <= JOIN_EPS:
+        return None
+    # a straight piece can take the other's end exactly; arcs and curves keep theirs
+    if isinstance(part[0], Line) and math.hypot(*np.subtract(part[0].p1, a)) > 0:
+        part[0] = Line(tuple(a), part[0].p1)
+    elif isinstance(segments[-1], Line) and math.hypot(*np.subtract(b, segments[-1].p0)) > 0:
+        segments[-1] = Line(segments[-1].p0, tuple(b))
+    else:
+        part.insert(0, Line(tuple(a), tuple(b)))
+    return gap
+
+
+# --------------------------------------------------------------------------- routes
+
+
+@dataclass
+class Route:
+    """One centerline to analyse.
+
+    Parameters
+    ----------
+    id : str
+        ``"R1"``, ``"R2"``, ... in drawing order.
+    handle : str
+        Handle (or block handle path) of the route's first source entity.
+    handles : list of str
+        All source entities, in travel order.
+    layer : str
+    guideline : Guideline
+        In local metres.
+    gaps : list of float
+        Joint gaps closed when chaining, drawing units.
+    warnings : list of str
+    """
+
+    id: str
+    handle: str
+    handles: list
+    layer: str
+    guideline: Guideline
+    gaps: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    closed: bool = False
+
+
+def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float | None = None) -> list[Route]:
+    """Read the centerlines on some layers as guidelines.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+        Centerline layers, matched without regard to case.
+    handles : list of str, optional
+        Keep only the routes containing one of these entity handles (or block
+        handle paths; an INSERT's handle selects everything it places).
+    chain_tolerance : float, optional
+        Largest gap (drawing units) closed when joining LINE/ARC/SPLINE/ELLIPSE
+        pieces; default 0.01 m expressed in drawing units.
+
+    Returns
+    -------
+    list of Route
+        In drawing order of their first-drawn piece, with ids R1, R2, ... given
+        before the ``handles`` selection so that ids do not depend on it.
+
+    Raises
+    ------
+    DrawingError
+        When no centerline is on the layers, or a handle matches no route.
+    """
+    layers = list(layers)
+    mpu = drawing.metres_per_unit
+    tol_m = (CHAIN_TOL if chain_tolerance is None else float(chain_tolerance) * mpu)
+    warnings: list = []
+    pieces: list[_Piece] = []
+    skipped = Counter()
+    for item in _Walker(drawing, layers, warnings):
+        kind = item.entity.dxftype()
+        try:
+            got = _entity_segments(item.entity, drawing)
+        except Exception as exc:  # noqa: BLE001 - one bad entity must not stop the reading
+            warnings.append(f"{kind} {item.handle} on layer {item.layer} was skipped: {_describe(exc)}")
+            continue
+        if got is None or kind == "CIRCLE":
+            if kind not in ("TEXT", "MTEXT", "POINT", "DIMENSION", "ATTDEF", "ATTRIB"):
+                skipped[kind] += 1
+            continue
+        segments, closed, chainable = got
+        segments = [sg for sg in segments if sg.length > 0]
+        if not segments:
+            warnings.append(f"{kind} {item.handle} on layer {item.layer} has no length and was skipped")
+            continue
+        pieces.append(_Piece(segments, item.handle, item.layer, item.order, kind, chainable, closed))
+    for kind, count in sorted(skipped.items()):
+        warnings.append(f"{count} {kind} entit{'y' if count == 1 else 'ies'} on the centerline layers "
+                        "are not routes and were ignored")
+
+    routes = _build_routes(pieces, tol_m, mpu)
+    if not routes:
+        raise DrawingError(
+            f"no centerline found on layer(s) {', '.join(layers) or '(none given)'}; "
+            f"the drawing's layers with most lines are: {_layer_summary(drawing, LINEAR_TYPES)}; "
+            "give the right one with --centerline-layer"
+            + (f" ({'; '.join(warnings[:3])})" if warnings else "")
+        )
+    for i, route in enumerate(routes):
+        route.id = f"R{i + 1}"
+    if warnings:
+        # problems not tied to one route go with the first, so the report shows them
+        routes[0].warnings[:0] = warnings
+
+    if handles:
+        wanted = [str(h).upper() for h in handles]
+
+        def matches(route, h):
+            return any(x.upper() == h or x.upper().startswith(h + ":") or x.upper().startswith(h + "#")
+                       for x in route.handles)
+
+        unknown = [h for h in wanted if not any(matches(r, h) for r in routes)]
+        if unknown:
+            listing = ", ".join(f"{r.handle} ({r.id})" for r in routes[:40])
+            more = f" and {len(routes) - 40} more" if len(routes) > 40 else ""
+            raise DrawingError(
+                f"no route on layer(s) {', '.join(layers)} has handle {', '.join(unknown)}; "
+                f"the routes' handles are: {listing}{more}"
+            )
+        routes = [r for r in routes if any(matches(r, h) for h in wanted)]
+    return routes
+
+
+def _build_routes(pieces: list, tol_m: float, mpu: float) -> list[Route]:
+    """Routes from pieces: polylines as they are, chainable pieces joined."""
+    groups = []  # (first order, [(piece, reversed)], closed, branch)
+    chainable = [p for p in pieces if p.chainable]
+    for p in pieces:
+        if not p.chainable:
+            groups.append((p.order, [(p, False)], p.closed, False))
+    if chainable:
+        starts = np.array([p.start for p in chainable])
+        ends = np.array([p.end for p in chainable])
+        for seq, closed, branch in _chain(starts, ends, tol_m):
+            groups.append((chainable[seq[0][0]].order, [(chainable[q], rev) for q, rev in seq], closed, bool(branch)))
+    groups.sort(key=lambda g: g[0])
+
+    routes = []
+    for _, seq, closed, branch in groups:
+        parts = [[sg.reversed() for sg in reversed(p.segments)] if rev else list(p.segments) for p, rev in seq]
+        multi = len(seq) > 1
+        segments, gaps = _join(parts, closed and multi)
+        warnings = []
+        names = [p.handle for p, _ in seq]
+        for g in gaps:
+            warnings.append(f"closed a gap of {g / mpu:.4g} drawing units ({g * 1000:.3g} mm) between the "
+                            f"entities of the route {'-'.join(names)}")
+        if branch:
+            warnings.append(f"the route {'-'.join(names)} ends at a branch point where three or more "
+                            "entities meet; chains are not continued through junctions")
+        try:
+            guideline = Guideline(segments, [g for g in gaps])
+        except DxfturnError:
+            continue
+        routes.append(Route(id="", handle=names[0], handles=names, layer=seq[0][0].layer,
+                            guideline=guideline, gaps=[g / mpu for g in gaps], warnings=warnings,
+                            closed=closed))
+    return routes
+
+
+# --------------------------------------------------------------------------- outlines
+
+
+def _flatten(segments: list, tol: float = FLATTEN_TOL) -> np.ndarray:
+    """Vertices (n, 2) of segments with a chord error of at most ``tol``, ends included."""
+    out = []
+    for sg in segments:
+        if isinstance(sg, Arc):
+            if tol < sg.radius:
+                step = 2.0 * math.acos(1.0 - tol / sg.radius)
+            else:
+                step = math.pi / 2
+            n = max(1, int(math.ceil(abs(sg.sweep) / step)))
+            ang = sg.start_angle + np.linspace(0.0, sg.sweep, n + 1)
+            pts = np.asarray(sg.center, float) + sg.radius * np.stack([np.cos(ang), np.sin(ang)], axis=1)
+        elif isinstance(sg, Curve):
+            pts = sg.xy
+        else:
+            pts = np.array([sg.start, sg.end])
+        out.append(pts[:-1])
+    out.append(np.asarray(segments[-1].end, float)[None, :])
+    return np.vstack(out)
+
+
+def _orient_sequence(parts: list) -> list:
+    """Orient consecutive boundary edges (hatch edge paths) so each starts where the last ended."""
+    if len(parts) < 2:
+        return parts
+
+    def rev(part):
+        return [sg.reversed() for sg in reversed(part)]
+
+    out = []
+    first = parts[0]
+    nxt = parts[1]
+    ends = [np.asarray(nxt[0].start), np.asarray(nxt[-1].end)]
+    if min(math.hypot(*(np.asarray(first[0].start) - e)) for e in ends) < \
+            min(math.hypot(*(np.asarray(first[-1].end) - e)) for e in ends):
+        first = rev(first)
+    out.append(first)
+    for part in parts[1:]:
+        last = np.asarray(out[-1][-1].end)
+        if math.hypot(*(np.asarray(part[-1].end) - last)) < math.hypot(*(np.asarray(part[0].start) - last)):
+            part = rev(part)
+        out.append(part)
+    return out
+
+
+def _hatch_boundaries(hatch, d: Drawing) -> list:
+    """Segments (local metres) of each boundary path of a HATCH or MPOLYGON.
+
+    Edge paths are read here rather than through ezdxf's virtual entities: edges are
+    in the hatch's OCS, and arc and ellipse edges come back counter-clockwise from
+    ezdxf whatever their drawn sense, so each edge is oriented after the one before.
+    """
+    plane = _Plane.of(hatch, d, Vec3(hatch.dxf.get("elevation", (0, 0, 0))).z)
+    out = []
+    for path in hatch.paths:
+        if isinstance(path, PolylinePath):
+            xy = [(x, y) for x, y, _ in path.vertices]
+            bulges = [b for _, _, b in path.vertices]
+            out.append(plane.polyline(xy, bulges, True))
+            continue
+        if not isinstance(path, EdgePath):
+            continue
+        parts = []
+        for edge in path.edges:
+            if isinstance(edge, LineEdge):
+                p = plane.points([tuple(edge.start), tuple(edge.end)])
+                part = [Line(tuple(p[0]), tuple(p[1]))] if math.hypot(*(p[1] - p[0])) > 1e-12 else []
+            elif isinstance(edge, ArcEdge):
+                sweep = math.radians((edge.end_angle - edge.start_angle) % 360.0) or 2.0 * math.pi
+                part = [plane.arc(tuple(edge.center), float(edge.radius), math.radians(edge.start_angle), sweep)]
+            elif isinstance(edge, EllipseEdge):
+                part = [_ocs_ellipse(plane, edge)]
+            elif isinstance(edge, SplineEdge):
+                part = [_ocs_spline(plane, edge)]
+            else:
+                part = []
+            if part:
+                parts.append(part)
+        if parts:
+            out.append([sg for part in _orient_sequence(parts) for sg in part])
+    return out
+
+
+def _ocs_ellipse(plane: _Plane, edge) -> Curve:
+    centre = np.array(tuple(edge.center)[:2], float)
+    a = np.array(tuple(edge.major_axis)[:2], float)
+    b = np.array([-a[1], a[0]]) * float(edge.ratio)
+    t0, t1 = float(edge.start_param), float(edge.end_param)
+    while t1 <= t0 + 1e-12:
+        t1 += 2.0 * math.pi
+
+    def evaluate(t):
+        c, s = np.cos(t)[:, None], np.sin(t)[:, None]
+        return plane.points(centre + a * c + b * s), plane.vectors(-a * s + b * c), plane.vectors(-a * c - b * s)
+
+    return _sample_curve(evaluate, t0, t1)
+
+
+def _ocs_spline(plane: _Plane, edge) -> Curve:
+    tool = BSpline([Vec3(p) for p in edge.control_points], order=edge.degree + 1,
+                   knots=list(edge.knot_values) or None, weights=list(edge.weights) or None)
+    knots = tool.knots()
+    order = min(2, tool.degree)
+
+    def evaluate(t):
+        rows = list(tool.derivatives(t, n=order))
+        p = plane.points([(r[0].x, r[0].y) for r in rows])
+        d1 = plane.vectors([(r[1].x, r[1].y) for r in rows])
+        d2 = plane.vectors([(r[2].x, r[2].y) for r in rows]) if order >= 2 else np.zeros_like(d1)
+        return p, d1, d2
+
+    return _sample_curve(evaluate, float(knots[tool.order - 1]), float(knots[tool.count]))
+
+
+@dataclass
+class _Outline:
+    points: np.ndarray       # local metres
+    closed: bool
+    handle: str
+    layer: str
+    dxftype: str
+    group: int = -1          # hatch boundaries of one entity share a group
+
+
+def _entity_outlines(item: _Item, d: Drawing, group: int) -> list:
+    """Outlines of one entity (several for a HATCH), or a POINT as a 1-vertex outline."""
+    e, kind = item.entity, item.entity.dxftype()
+    if kind in ("HATCH", "MPOLYGON"):
+        return [_Outline(_flatten(segs), True, item.handle, item.layer, kind, group)
+                for segs in _hatch_boundaries(e, d) if segs]
+    if kind in ("SOLID", "TRACE", "3DFACE"):
+        pts = d.to_local([(v.x, v.y) for v in e.wcs_vertices()])
+        return [_Outline(pts, True, item.handle, item.layer, kind)]
+    if kind == "POINT":
+        return [_Outline(d.to_local(tuple(e.dxf.location))[None, :], False, item.handle, item.layer, kind)]
+    got = _entity_segments(e, d)
+    if got is None or not got[0]:
+        return []
+    segments, closed, _ = got
+    return [_Outline(_flatten(segments), closed, item.handle, item.layer, kind)]
+
+
+def _collect_outlines(drawing: Drawing, layers, warnings: list) -> list:
+    outlines = []
+    for k, item in enumerate(_Walker(drawing, layers, warnings)):
+        kind = item.entity.dxftype()
+        if kind not in AREA_TYPES and kind != "POINT":
+            continue
+        try:
+            outlines += _entity_outlines(item, drawing, k)
+        except Exception as exc:  # noqa: BLE001 - one bad entity must not stop the reading
+            warnings.append(f"{kind} {item.handle} on layer {item.layer} was skipped: {_describe(exc)}")
+    return outlines
+
+
+def _ring_polygon(points: np.ndarray, label: str, strict: bool, warnings: list):
+    """A valid polygon from a closed ring; repairs slips, rejects real self-crossings."""
+    pts = np.asarray(points, float)
+    # joints of chained pieces repeat a vertex up to round-off: such near-twins make
+    # needle slivers that shapely calls self-intersections
+    keep = np.concatenate([[True], np.hypot(*np.diff(pts, axis=0).T) > JOIN_EPS])
+    pts = pts[keep]
+    if len(pts) > 1 and math.hypot(*(pts[0] - pts[-1])) <= JOIN_EPS:
+        pts = pts[:-1]
+    if len(np.unique(pts, axis=0)) < 3:
+        warnings.append(f"the outline {label} has fewer than three distinct vertices and was skipped")
+        return None
+    x, y = pts[:, 0] - pts[:, 0].mean(), pts[:, 1] - pts[:, 1].mean()
+    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+    poly = shapely.Polygon(pts)
+    if poly.is_valid:
+        if poly.area <= 0:
+            warnings.append(f"the outline {label} encloses no area and was skipped")
+            return None
+        return poly
+    fixed = shapely.make_valid(poly)
+    parts = [g for g in shapely.get_parts(fixed) if isinstance(g, shapely.Polygon)]
+    biggest = max((g.area for g in parts), default=0.0)
+    parts = [g for g in parts if g.area > 1e-9 * max(biggest, area)]  # round-off slivers
+    if not parts:
+        warnings.append(f"the outline {label} encloses no area and was skipped")
+        return None
+    if len(parts) == 1 and area > 0 and abs(parts[0].area - area) <= 0.01 * area:
+        warnings.append(f"the outline {label} touched or crossed itself slightly and was repaired")
+        return parts[0]
+    if strict:
+        raise DrawingError(
+            f"the outline {label} crosses itself (it falls into {len(parts)} pieces of "
+            f"{sum(p.area for p in parts):.4g} m2 against its drawn area {area:.4g} m2); "
+            "redraw it as a simple closed polyline (AutoCAD: OVERKILL, or BOUNDARY inside it)"
+        )
+    warnings.append(f"the outline {label} crosses itself; its {len(parts)} enclosed pieces were used")
+    return shapely.union_all(parts) if parts else None
+
+
+def _even_odd(polys: list, labels: list, warnings: list):
+    """Union of polygons with holes by nesting depth (see module docstring)."""
+    if not polys:
+        return None
+    tree = shapely.STRtree(polys)
+    outer, inner = tree.query(polys, predicate="covers")
+    keep = np.ones(len(polys), dtype=bool)
+    covered_by = defaultdict(set)
+    for i, j in zip(outer, inner):
+        if i != j:
+            covered_by[j].add(i)
+    for j in range(len(polys)):
+        for i in list(covered_by[j]):
+            if j in covered_by[i] and i < j and keep[i]:
+                # two identical boundaries (a hatch over its own outline): count once
+                keep[j] = False
+                warnings.append(f"the outline {labels[j]} repeats {labels[i]} and was counted once")
+                break
+    depth = {j: sum(1 for i in covered_by[j] if keep[i]) for j in range(len(polys)) if keep[j]}
+    pieces = []
+    for i, d in depth.items():
+        if d % 2:
+            continue
+        holes = [polys[j] for j, dj in depth.items() if dj == d + 1 and i in covered_by[j]]
+        pieces.append(polys[i].difference(shapely.union_all(holes)) if holes else polys[i])
+    return shapely.union_all(pieces)
+
+
+def _rings_of_layers(drawing: Drawing, layers, strict: bool, warnings: list):
+    """Closed rings on the layers as polygons (open outlines chained and closed), with labels."""
+    outlines = _collect_outlines(drawing, layers, warnings)
+    closed = [o for o in outlines if o.closed]
+    open_ = [o for o in outlines if not o.closed and len(o.points) > 1]
+    rings = [(o.points, f"{o.dxftype} {o.handle} on layer {o.layer}", o.dxftype) for o in closed]
+    if open_:
+        starts = np.array([o.points[0] for o in open_])
+        ends = np.array([o.points[-1] for o in open_])
+        for seq, is_closed, _ in _chain(starts, ends, CHAIN_TOL):
+            pts = np.vstack([open_[q].points[::-1] if rev else open_[q].points for q, rev in seq])
+            names = "-".join(open_[q].handle for q, _ in seq)
+            label = f"{open_[seq[0][0]].dxftype if len(seq) == 1 else 'chain'} {names} on layer {open_[seq[0][0]].layer}"
+            gap = float(math.hypot(*(pts[0] - pts[-1])))
+            if is_closed or gap <= JOIN_EPS:
+                rings.append((pts, label, "chain"))
+            elif gap < CLOSE_GAP:
+                warnings.append(f"the open outline {label} was closed across its {gap:.3g} m gap")
+                rings.append((pts, label, "chain"))
+            else:
+                warnings.append(f"the open outline {label} was skipped: its ends are {gap:.3g} m apart; "
+                                "close it in CAD (PEDIT, Close)")
+    polys, labels = [], []
+    for pts, label, kind in rings:
+        # a SOLID or 3DFACE drawn in ring order shows as a bow-tie in CAD too: take
+        # the two triangles CAD fills rather than refuse the drawing
+        poly = _ring_polygon(pts, label, strict and kind not in ("SOLID", "TRACE", "3DFACE"), warnings)
+        if poly is not None:
+            for part in shapely.get_parts(poly):
+                polys.append(part)
+                labels.append(label)
+    return polys, labels
+
+
+def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
+    """The paved area of some layers, in local metres.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+        Pavement layers (closed polylines, hatches, circles, solids, 3D faces, and
+        LINE/ARC outlines that chain into closed loops).
+    exclusion_layers : list of str
+        Layers whose areas are not paved (subtracted from the result).
+
+    Returns
+    -------
+    (shapely.Polygon or shapely.MultiPolygon, list of str)
+        The area and the warnings of the reading.
+
+    Raises
+    ------
+    DrawingError
+        When an outline crosses itself beyond repair (naming its handle), or nothing
+        paved is found.
+    """
+    warnings: list = []
+    polys, labels = _rings_of_layers(drawing, layers, True, warnings)
+    area = _even_odd(polys, labels, warnings)
+    if area is None or area.is_empty:
+        raise DrawingError(
+            f"no closed pavement outline found on layer(s) {', '.join(layers) or '(none given)'}; "
+            f"the drawing's layers with most outlines are: {_layer_summary(drawing, AREA_TYPES)}; "
+            "give the right one with --pavement-layer"
+            + (f" ({'; '.join(warnings[:3])})" if warnings else "")
+        )
+    exclusion_layers = list(exclusion_layers)
+    if exclusion_layers:
+        holes, hole_labels = _rings_of_layers(drawing, exclusion_layers, True, warnings)
+        cut = _even_odd(holes, hole_labels, warnings)
+        if cut is None or cut.is_empty:
+            warnings.append(f"no closed outline on the exclusion layer(s) {', '.join(exclusion_layers)}")
+        else:
+            area = area.difference(cut)
+            if area.is_empty:
+                raise DrawingError(
+                    f"the exclusion layer(s) {', '.join(exclusion_layers)} cover all the pavement of "
+                    f"{', '.join(layers)}; check the layer names"
+                )
+    area = _polygonal(area)
+    return area, warnings
+
+
+def _polygonal(geom):
+    """Only the polygonal parts of a geometry, as Polygon or MultiPolygon."""
+    parts = [g for g in shapely.get_parts(geom) if isinstance(g, shapely.Polygon) and not g.is_empty]
+    if len(parts) == 1:
+        return parts[0]
+    return shapely.MultiPolygon(parts)
+
+
+# --------------------------------------------------------------------------- obstacles
+
+
+@dataclass
+class Obstacle:
+    """An object the aircraft must keep clear of.
+
+    Parameters
+    ----------
+    handle : str
+    layer : str
+    kind : str
+        ``"building"`` for closed outlines, circles, hatches and solids (a Polygon),
+        ``"line"`` for open ones (a LineString), ``"point"`` for POINT entities.
+    geometry : shapely.Geometry
+        In local metres.
+    dxftype : str
+        The entity type it came from.
+    """
+
+    handle: str
+    layer: str
+    kind: str
+    geometry: object
+    dxftype: str = ""
+
+
+def read_obstacles(drawing: Drawing, layers) -> list[Obstacle]:
+    """Obstacles on some layers, in local metres.
+
+    A layer missing from the drawing is not an error (the result is empty and the
+    caller says so). Warnings of the reading are appended to ``drawing.warnings``.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+
+    Returns
+    -------
+    list of Obstacle
+        One per entity (per placed entity for block contents), in drawing order.
+    """
+    warnings: list = []
+    outlines = _collect_outlines(drawing, layers, warnings)
+    obstacles = []
+    hatches = defaultdict(list)
+    for o in outlines:
+        label = f"{o.dxftype} {o.handle} on layer {o.layer}"
+        if o.group >= 0:
+            hatches[o.group].append(o)
+            if len(hatches[o.group]) > 1:
+                continue
+            obstacles.append(o.group)  # placeholder, filled below in drawing order
+            continue
+        if o.dxftype == "POINT":
+            obstacles.append(Obstacle(o.handle, o.layer, "point", shapely.Point(o.points[0]), o.dxftype))
+        elif o.closed:
+            poly = _ring_polygon(o.points, label, False, warnings)
+            if poly is not None:
+                obstacles.append(Obstacle(o.handle, o.layer, "building", poly, o.dxftype))
+        else:
+            line = shapely.LineString(o.points)
+            if line.length > 0:
+                obstacles.append(Obstacle(o.handle, o.layer, "line", line, o.dxftype))
+    out = []
+    for ob in obstacles:
+        if isinstance(ob, Obstacle):
+            out.append(ob)
+            continue
+        group = hatches[ob]
+        polys, labels = [], []
+        for o in group:
+            label = f"{o.dxftype} {o.handle} on layer {o.layer}"
+            poly = _ring_polygon(o.points, label, False, warnings)
+            if poly is not None:
+                polys.append(poly)
+                labels.append(label)
+        area = _even_odd(polys, labels, warnings)
+        if area is not None and not area.is_empty:
+            out.append(Obstacle(group[0].handle, group[0].layer, "building", _polygonal(area), group[0].dxftype))
+    drawing.warnings += warnings
+    return out
+
+
+# --------------------------------------------------------------------------- messages
+
+
+def _layer_summary(drawing: Drawing, types, limit: int = 10) -> str:
+    """The layers holding most entities of some types, for error messages."""
+    counts = Counter(e.dxf.get("layer", "0") for e in drawing.doc.modelspace() if e.dxftype() in types)
+    if not counts:
+        names = drawing.layer_names()
+        return ("none hold such entities; layers: " + ", ".join(names[:limit])) if names else "none"
+    return ", ".join(f"{name} ({n})" for name, n in counts.most_common(limit))
