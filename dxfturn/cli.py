@@ -99,11 +99,13 @@ def _fail(message: str):
               help="Rule for the default margins.")
 @click.option("--margin", type=float, help="Gear edge margin M, overriding the standard.")
 @click.option("--wingtip-clearance", type=float, help="Wingtip clearance C, overriding the standard.")
+@click.option("--fail-on-violation", is_flag=True,
+              help="Exit with status 1 when any violation is found (for regression tests of drawings).")
 @click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
 def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, centerline_layer,
             pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
             reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
-            standard, margin, wingtip_clearance, quiet):
+            standard, margin, wingtip_clearance, fail_on_violation, quiet):
     """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
@@ -135,19 +137,22 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         clearance=None if wingtip_clearance is None else wingtip_clearance * k,
         snapshot_every=snapshot_every * k, envelope=not no_envelope)
 
-    layers = _layers(drawing, centerline_layer, template.input["centerline"], "centerline")
-    tol = None if chain_tolerance is None else chain_tolerance
-    found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=tol)
-    warnings = list(drawing.warnings)
+    layers = _layers(drawing, centerline_layer, template.input["centerline"])
+    found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=chain_tolerance)
+    warnings = []
+    pavement, obstacles = _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer,
+                                                  obstacle_layer, warnings)
+    warnings = list(drawing.warnings) + warnings
 
+    fmt = analysis.Lengths(k, drawing.units)
     results, features = [], []
-    with click.progressbar(found, label="sweeping", file=sys.stderr,
+    with click.progressbar(found, label="sweeping and checking", file=sys.stderr,
                            show_pos=True, hidden=quiet or len(found) < 3,
                            item_show_func=lambda r: r.id if r else "") as bar:
         for route in bar:
-            res = analysis.analyse_route(route, settings)
+            res = analysis.analyse_route(route, settings, pavement, obstacles)
             results.append(res)
-            features.extend(analysis.features_for(res, settings, __version__))
+            features.extend(analysis.features_for(res, settings, __version__, fmt))
     blocks = [analysis.symbol_block(settings)]
     warnings += dxfwrite.write_output(drawing, features, blocks, template, out)
     rep = build_report(version=__version__, drawing=drawing, output=out, settings=settings,
@@ -159,15 +164,45 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     if not quiet:
         click.echo(summary(rep))
         click.echo(f"\nwrote {out} and {report_path}" + (f" and {preview}" if preview else ""))
+    failed = sum(len(dr.violations) for r in results for dr in r.directions)
+    if fail_on_violation and failed:
+        if not quiet:
+            click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
+        click.get_current_context().exit(EXIT_VIOLATIONS)
 
 
-def _layers(drawing, given, defaults, what):
+def _layers(drawing, given, defaults, keep_missing=True):
     """The layers to read: those given, else the template's defaults present in the drawing."""
     if given:
         return list(given)
     present = {ly.dxf.name.upper(): ly.dxf.name for ly in drawing.doc.layers}
-    chosen = [present[n.upper()] for n in defaults if n.upper() in present]
-    return chosen or list(defaults)
+    used = {e.dxf.layer.upper() for e in drawing.doc.modelspace()}
+    used |= {e.dxf.layer.upper() for b in drawing.doc.blocks for e in b}
+    chosen = [present[n.upper()] for n in defaults if n.upper() in present and n.upper() in used]
+    return chosen or (list(defaults) if keep_missing else [])
+
+
+def _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer, obstacle_layer, warnings):
+    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning."""
+    from . import dxfread
+    from .checks import PavementIndex
+
+    pave_layers = _layers(drawing, pavement_layer, template.input["pavement"], keep_missing=False)
+    if pave_layers:
+        holes = _layers(drawing, exclusion_layer, template.input.get("exclusion", []), keep_missing=False)
+        geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
+        warnings += w
+        pavement = PavementIndex(geom)
+    else:
+        pavement = None
+        warnings.append("no pavement layer found (looked for " + ", ".join(template.input["pavement"])
+                        + "): gear margins not checked; name it with --pavement-layer")
+    obs_layers = _layers(drawing, obstacle_layer, template.input["obstacles"], keep_missing=False)
+    obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
+    if not obstacles:
+        warnings.append("no obstacles found (looked on " + ", ".join(obstacle_layer or template.input["obstacles"])
+                        + "): wingtip clearance not checked; name them with --obstacle-layer")
+    return pavement, obstacles
 
 
 # -- aircraft ---------------------------------------------------------------------------

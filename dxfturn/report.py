@@ -54,6 +54,50 @@ def curve_entry(c, scale: Scale) -> dict:
     }
 
 
+def minima_entry(minima: dict, scale: Scale) -> dict | None:
+    """Smallest margin or clearance overall and per part, in drawing units and coordinates.
+
+    ``value`` is the overall minimum (None when nothing was measured); ``parts`` maps
+    each part (e.g. "main gear wing leg left") to its own minimum.
+    """
+    if not minima:
+        return None
+
+    def one(m):
+        x, y = scale.xy(m["x"], m["y"]) if m.get("x") is not None else (None, None)
+        out = {"value": scale.length(m.get("value")), "station": scale.length(m.get("station")),
+               "x": x, "y": y, "required": scale.length(m.get("required"))}
+        for key in ("part", "side", "label", "obstacle"):
+            if key in m:
+                out[key] = m[key]
+        return out
+
+    overall = one(minima["overall"]) if "overall" in minima else {"value": None}
+    overall["parts"] = {k: one(v) for k, v in minima.items() if k != "overall"}
+    return overall
+
+
+def violation_entry(v, scale: Scale) -> dict:
+    """One violation: the keys other tools read (kind, part, side, stations, worst, x, y)."""
+    x, y = scale.xy(v.x, v.y)
+    steering = v.kind == "steering"
+    return {
+        "kind": v.kind,
+        "severity": v.severity,
+        "part": v.part,
+        "side": v.side,
+        "station_start": scale.length(v.station_start),
+        "station_end": scale.length(v.station_end),
+        "worst": _deg(v.worst) if steering else scale.length(v.worst),
+        "worst_unit": "deg" if steering else scale.drawing.units,
+        "station": scale.length(v.station),
+        "required": _deg(v.required) if steering else scale.length(v.required),
+        "x": x,
+        "y": y,
+        "obstacle": v.obstacle,
+    }
+
+
 def route_entry(result, settings, scale: Scale) -> list[dict]:
     """Report entries for one route, one per direction swept."""
     out = []
@@ -76,6 +120,9 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
                 {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded
             ],
             "curves": [curve_entry(c, scale) for c in sw.curves],
+            "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
+            "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
+            "violations": [violation_entry(v, scale) for v in dr.checks.violations],
             "notes": list(dr.notes) + list(route.warnings),
         }
         out.append(entry)
@@ -164,9 +211,24 @@ def summary(report: dict) -> str:
                              f"{_f(c['max_nose_steering_deg'], 1):>6}")
                 if c["note"]:
                     lines.append(f"        {c['note']}")
-        for iv in r["steering_limit_exceeded"]:
-            lines.append(f"  steering limit exceeded from station {_f(iv['station_start'], 1)} "
-                         f"to {_f(iv['station_end'], 1)} {u}")
+        for key, what in (("min_gear_edge_margin", "gear edge margin"), ("min_obstacle_clearance", "obstacle clearance")):
+            m = r.get(key)
+            if m and m.get("value") is not None:
+                where = m.get("label") or ""
+                lines.append(f"  min {what} {_f(m['value'])} {u} ({where}, station {_f(m['station'], 1)}"
+                             + (f", obstacle {m['obstacle']}" if m.get("obstacle") else "") + ")")
+        viol = r.get("violations") or []
+        if viol:
+            lines.append(f"  {'kind':<9} {'part':<28} {'side':<5} {'stations':>19} {'worst':>9} {'required':>9}")
+            for v in viol:
+                stn = f"{_f(v['station_start'], 1)}-{_f(v['station_end'], 1)}"
+                kind = v["kind"] + ("*" if v["severity"] == "warning" else "")
+                lines.append(f"  {kind:<9} {v['part'][:28]:<28} {v['side']:<5} {stn:>19} "
+                             f"{_f(v['worst']):>9} {_f(v['required']):>9}")
+            if any(v["severity"] == "warning" for v in viol):
+                lines.append("  * design warning (FAA: nose-wheel steering beyond 50 deg), not a violation")
+        n = sum(1 for v in viol if v["severity"] == "violation")
+        lines.append(f"  result: {'no violations' if not n else str(n) + ' violation' + 's' * (n != 1)}")
         for n in r["notes"]:
             lines.append(f"  note: {n}")
     for w in report["warnings"]:

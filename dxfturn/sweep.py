@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
-from .extrema import intervals_above, refine_max
+from .extrema import refine_max
 from .geometry import Arc, Curve, Guideline, wrap_angle
 from .kinematics import Motion
 
@@ -239,17 +239,6 @@ class Sweep:
     def nose_steering_deg(self, s):
         """Nose-wheel steering angle (degrees, + left) at stations ``s``."""
         return np.degrees(self.motion.nose_steering(s, self.wheelbase))
-
-    def max_nose_steering(self):
-        """(station, |angle| in degrees) of the largest nose-wheel steering angle."""
-        f = lambda s: np.abs(self.nose_steering_deg(s))  # noqa: E731
-        return refine_max(f, self.dense_stations())
-
-    def steering_exceeded(self, limit_deg: float):
-        """Station intervals where |nose-wheel steering| exceeds ``limit_deg``."""
-        f = lambda s: np.abs(self.nose_steering_deg(s))  # noqa: E731
-        grid = self.dense_stations()
-        return intervals_above(f, grid, f(grid), limit_deg)
 
     # -- tracks -------------------------------------------------------------------
     def track(self, x, y, stations=None):
