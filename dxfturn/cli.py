@@ -175,10 +175,11 @@ def _layers(drawing, given, defaults, keep_missing=True):
     """The layers to read: those given, else the template's defaults present in the drawing."""
     if given:
         return list(given)
-    present = {ly.dxf.name.upper(): ly.dxf.name for ly in drawing.doc.layers}
-    used = {e.dxf.layer.upper() for e in drawing.doc.modelspace()}
-    used |= {e.dxf.layer.upper() for b in drawing.doc.blocks for e in b}
-    chosen = [present[n.upper()] for n in defaults if n.upper() in present and n.upper() in used]
+    # entities may name layers the layer table lacks (DXF allows it): look at both
+    used = {e.dxf.layer.upper(): e.dxf.layer for e in drawing.doc.modelspace()}
+    for b in drawing.doc.blocks:
+        used.update({e.dxf.layer.upper(): e.dxf.layer for e in b})
+    chosen = [used[n.upper()] for n in defaults if n.upper() in used]
     return chosen or (list(defaults) if keep_missing else [])
 
 
