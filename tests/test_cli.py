@@ -236,7 +236,8 @@ def test_installed_console_script_runs_a_sample(tmp_path):
         pytest.skip("dxfturn console script not on PATH (not installed)")
     sample = REPO / "samples" / "turn90_metric.dxf"
     out = tmp_path / "s.dxf"
+    # run outside the checkout so that the installed package and its data are used
     p = subprocess.run([exe, str(sample), "--aircraft", "B744", "-o", str(out), "-q"],
-                       capture_output=True, text=True)
+                       capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert out.is_file()
