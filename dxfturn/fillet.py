@@ -64,11 +64,11 @@ from typing import Any, Callable
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LineString, Polygon
 
 from .errors import DxfturnError
-from .extrema import refine_min
-from .geometry import Arc, Line, TAU, turn, unit, wrap_angle
+from .extrema import intervals_above, refine_min
+from .geometry import Arc, Line, turn, unit, wrap_angle
 from .kinematics import Motion
 from .sweep import Sweep
 
@@ -90,6 +90,9 @@ FAA_STEERING_WARNING_DEG = 50.0
 
 #: Station spacing of the margin samples (metres); minima are refined between them.
 PROOF_SPACING = 0.5
+
+#: Station spacing of the fast (unrefined) checks inside the bisections (metres).
+FAST_SPACING = 0.25
 
 #: Largest chord sagitta when arcs are drawn as polylines (metres).
 SAGITTA = 5e-4
@@ -846,7 +849,7 @@ class _Design:
         self.legs = legs
         self.probe = MarginProbe(runs, legs, aircraft=aircraft)
         # fast probe for bisections: inner-side tyre edges only, against the inner edge
-        self.inner_probe = MarginProbe(runs, legs, spacing=PROOF_SPACING, only_side=frame.sign)
+        self.inner_probe = MarginProbe(runs, legs, spacing=FAST_SPACING, only_side=frame.sign)
         self.extension = extension
 
     # -- building ------------------------------------------------------------------
@@ -903,11 +906,24 @@ class _Design:
         return prop
 
     def correction(self, method, r, l_entry, l_exit, mids_entry, mids_exit):
-        """Smallest verifying change: longer tangents (all distances scaled) or smaller r."""
-        f = self.frame
+        """Smallest verifying change: longer tangents (all distances scaled) or smaller r.
+
+        The bisections use the fast sampled check; the winner is then proved, and if the
+        proof finds it short the target is raised by the shortfall and the search redone
+        (sampling can only overestimate a minimum).
+        """
         # aim at what the proof accepts, less 2 mm for the sampling of the fast check: a
         # handbook arc gives exactly M at its deepest point, so M itself may be out of reach
         target = self.margin - VERIFY_TOL + 0.002
+        for _ in range(4):
+            out = self._correction(r, l_entry, l_exit, mids_entry, mids_exit, target)
+            if out is None or out["verified"]:
+                return out
+            target += (self.margin - VERIFY_TOL - out["min_margin"]) + 0.001
+        return out
+
+    def _correction(self, r, l_entry, l_exit, mids_entry, mids_exit, target):
+        f = self.frame
         options = []
         cap = max(0.0, min(f.exit_len, f.entry_len) - f.width)
 
@@ -1019,7 +1035,20 @@ def _exact_proposal(design: _Design, both_directions: bool):
             f"no fillet possible: on the straight the outer tyre edges are {straight:.3f} m from the "
             f"edge, less than M {design.margin:g} m; required width "
             f"{2 * (max(y for _, _, y in design.legs) + design.margin):.2f} m"])
-    m = design.margin + DESIGN_SAFETY
+    prop = None
+    safety = DESIGN_SAFETY
+    for _ in range(4):
+        prop = _exact_design(design, both_directions, design.margin + safety)
+        if prop.verified is not False:
+            return prop
+        # the fast check sampled past a sharper minimum: design to the shortfall more
+        safety += (design.margin - VERIFY_TOL - prop.min_margin) + 0.002
+    return prop
+
+
+def _exact_design(design: _Design, both_directions: bool, m: float):
+    """One exact design keeping every sampled inner tyre edge ``m`` from the edge."""
+    f = design.frame
     pts = design.inner_probe.all_points
     rel = pts - f.center
     rho = np.hypot(rel[:, 0], rel[:, 1])
@@ -1213,8 +1242,10 @@ def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float
         "steering_exceeded": [],
     }
     if limit is not None and curve.max_nose_steering_deg > limit:
-        spans = [s for s in sweep.steering_exceeded(limit)
-                 if s[1] >= curve.station_start and s[0] <= curve.exit_end]
+        steer = lambda st: np.abs(sweep.nose_steering_deg(st))  # noqa: E731
+        a, b = curve.station_start, max(curve.exit_end, curve.station_start + 1e-9)
+        grid = np.linspace(a, b, max(3, int(math.ceil((b - a) / 0.5)) + 1))
+        spans = intervals_above(steer, grid, steer(grid), limit)
         motion["steering_exceeded"] = spans
         notes.append(f"nose-wheel steering reaches {curve.max_nose_steering_deg:.1f} deg, above the "
                      f"aircraft's maximum {limit:g} deg, between stations "

@@ -235,12 +235,14 @@ class Curve(Segment):
         speed = np.hypot(d1[:, 0], d1[:, 1])
         if np.any(speed == 0):
             raise DxfturnError("curve has a cusp (zero tangent); redraw it without one")
-        # arc length by the trapezoid rule on |r'| corrected with the chord lengths:
-        # chords are exact to O(h^3) and need no parameter spacing
-        chords = np.hypot(*np.diff(pts, axis=0).T)
-        s = np.concatenate([[0.0], np.cumsum(chords)])
         phi = np.arctan2(d1[:, 1], d1[:, 0])
         kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed**3
+        # arc length from the chords, each lengthened by the arc/chord ratio of a circle
+        # of the local curvature (arc = c (1 + c^2 k^2 / 24 + ...)): independent of how
+        # the parameter is spaced, and exact to O(c^5 k^4) per chord
+        chords = np.hypot(*np.diff(pts, axis=0).T)
+        k_mid = 0.5 * (kappa[1:] + kappa[:-1])
+        s = np.concatenate([[0.0], np.cumsum(chords * (1.0 + (chords * k_mid) ** 2 / 24.0))])
         return cls(s, pts, phi, kappa)
 
     def _locate(self, s):

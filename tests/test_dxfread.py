@@ -175,8 +175,8 @@ def test_ellipse_circle_curvature(tmp_path):
     d = open_drawing(save(tmp_path, doc))
     (route,) = read_routes(d, ["CL"])
     g = route.guideline
-    # Curve measures its length by chords (geometry.py): O(h^2 kappa^2) short
-    assert g.length == pytest.approx(30 * 2.3, rel=1e-5)
+    # chords lengthened by the local arc/chord ratio (geometry.Curve): exact to O(c^5 k^4)
+    assert g.length == pytest.approx(30 * 2.3, rel=1e-9)
     assert np.allclose(g.curvature(np.linspace(0, g.length, 101)), 1 / 30, atol=1e-6)
     assert np.allclose(np.hypot(*(g.point(np.linspace(0, g.length, 33)) - (10, 20)).T), 30, atol=1e-9)
 

@@ -128,7 +128,8 @@ def oracle(radius, delta_deg, d, lead_in, lead_out, left=True):
         out = np.empty(len(s))
         for a, b, f in pieces:
             m = (s >= a) & (s <= b)
-            out[m] = f(s[m])[0]
+            if m.any():
+                out[m] = f(s[m])[0]
         return out
 
     def u_of(s):
@@ -302,11 +303,12 @@ def test_ita_added_area_magnitude_and_growth(name):
 
 
 def test_steady_state_long_arc():
-    d, R = 20.0, 50.0
+    # R/d = 3: the transient decays as exp(-sqrt(8) theta), below 1e-7 after 340 degrees
+    d, R = 20.0, 60.0
     mo = Motion(turn(R, 350.0, 10.0, 10.0), d)
     s = 10.0 + R * math.radians(340.0)
     b = float(mo.beta(np.array([s]))[0])
-    assert b == pytest.approx(math.asin(d / R), abs=1e-9)
+    assert b == pytest.approx(math.asin(d / R), abs=1e-7)
     u, _ = mo.pose(np.array([s]))
     assert math.hypot(u[0, 0] - 0.0, u[0, 1] - R) == pytest.approx(math.sqrt(R**2 - d**2), abs=1e-6)
 
