@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
-from . import standards
+from . import fillet, standards
 from .features import BlockDef, Feature
 from .checks import CheckResult, check_route, violation_tracks
 from .sweep import Sweep
@@ -29,7 +29,17 @@ class Settings:
         FWD travels each route as drawn, REV the other way.
     margin, clearance : float or None
         Overrides of the gear edge margin M and the wingtip clearance C; None takes
-        them from ``standard`` for the aircraft.
+        them from ``standard`` for the aircraft. The standard's value on curves is
+        used along the whole route (ICAO 2018 asks 1 m more on curves for some
+        aircraft): one M per run keeps the check and the drawn offsets consistent.
+    fillets : tuple of str
+        Fillet methods to propose for every curve (:data:`dxfturn.fillet.METHODS`).
+    taxiway_width : float or None
+        X for the fillets; None measures it from the pavement beside each curve, or
+        takes the standard's width when there is no pavement.
+    two_way : bool
+        The taxiways are used both ways: fillets serve both directions and the outer
+        side of each curve is checked too (also implied by both directions).
     """
 
     aircraft: object
@@ -41,8 +51,10 @@ class Settings:
     margin: float | None = None
     clearance: float | None = None
     snapshot_every: float = 50.0
-    fillet: str = "none"
+    fillets: tuple = ()
     taxiway_width: float | None = None
+    two_way: bool = False
+    m1: float = 1.5
     envelope: bool = True
 
     def __post_init__(self):
@@ -71,6 +83,7 @@ class DirectionResult:
     sweep: Sweep
     checks: CheckResult
     notes: list = field(default_factory=list)
+    fillets: dict = field(default_factory=dict)     # curve index -> CurveFillets
 
     @property
     def max_nose_steering(self):
@@ -90,6 +103,16 @@ class DirectionResult:
 
 
 @dataclass
+class CurveFillets:
+    """The fillet proposals of one curve and the taxiway width they were built for."""
+
+    width: float
+    width_source: str
+    quantities: dict
+    proposals: list
+
+
+@dataclass
 class RouteResult:
     route: object
     directions: list
@@ -101,14 +124,21 @@ def guideline_for(route, settings: Settings, direction: str):
     return centerline, centerline.offset(settings.guide_offset)
 
 
-def analyse_route(route, settings: Settings, pavement=None, obstacles=()) -> RouteResult:
-    """Sweep ``route`` in every requested direction and check it.
+def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progress=None) -> RouteResult:
+    """Sweep ``route`` in every requested direction, check it, propose fillets.
 
     Parameters
     ----------
-    pavement : shapely geometry or checks.PavementIndex, optional
+    pavement : checks.PavementIndex or shapely geometry, optional
         Existing pavement (local metres); None skips the gear-margin check.
     obstacles : sequence of Obstacle
+    progress : callable, optional
+        Called with a short text as each curve's fillets are worked on.
+
+    Notes
+    -----
+    Fillets are proposed once per curve, on the first direction swept; with both
+    directions (or ``two_way``) they are designed and proved for both.
     """
     out = []
     ac = settings.aircraft
@@ -125,8 +155,63 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=()) -> Rou
         if sw.motion.numeric_error > 0:
             notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
                          f"{math.degrees(sw.motion.numeric_error):.1e} deg")
-        out.append(DirectionResult(direction, sw, res, notes))
+        dr = DirectionResult(direction, sw, res, notes)
+        if settings.fillets and not out:
+            dr.fillets = curve_fillets(sw, settings, pavement, progress)
+        out.append(dr)
     return RouteResult(route, out)
+
+
+def curve_fillets(sw: Sweep, settings: Settings, pavement=None, progress=None) -> dict:
+    """Fillet proposals for every curve of a sweep that has a radius."""
+    geom = getattr(pavement, "geometry", pavement)
+    two_way = settings.two_way or len(settings.directions) > 1
+    out = {}
+    todo = [c for c in sw.curves if c.radius is not None]
+    for n, c in enumerate(todo):
+        if progress:
+            progress(f"fillets for curve {n + 1} of {len(todo)}")
+        width, source = taxiway_width_for(sw, c, settings, geom)
+        q = fillet.curve_quantities(sw, c, width, settings.margin, settings.m1)
+        props = fillet.propose(sw, c, width, settings.margin, settings.fillets, settings.m1, pavement=geom,
+                               sides=("inner", "outer") if two_way else ("inner",), both_directions=two_way,
+                               quantities=q)
+        out[c.index] = CurveFillets(width, source, q, props)
+    return out
+
+
+#: Widths measured wider than this are an apron or a runway beside the curve, not the
+#: taxiway: the standard's width is used instead.
+MAX_MEASURED_WIDTH = 60.0
+
+
+def taxiway_width_for(sw: Sweep, curve, settings: Settings, pavement) -> tuple[float, str]:
+    """Taxiway width X for a curve's fillets, and where it came from.
+
+    ``--taxiway-width`` first; else the narrowest paved width across the centerline at
+    10, 20 and 30 m before the curve and after it (on its straights); else the
+    standard's width for the aircraft.
+    """
+    if settings.taxiway_width is not None:
+        return settings.taxiway_width, "--taxiway-width"
+    if pavement is not None:
+        g = sw.centerline
+        st = [curve.station_start - k for k in (10.0, 20.0, 30.0)] + [curve.station_end + k for k in (10.0, 20.0, 30.0)]
+        st = np.array([x for x in st if 0.0 <= x <= g.length])
+        widths = []
+        if len(st):
+            pts, phi = g.point(st), g.heading(st)
+            for p, h in zip(pts, phi):
+                n = np.array([-math.sin(h), math.cos(h)])
+                cut = shapely.LineString([p - 200.0 * n, p + 200.0 * n]).intersection(pavement)
+                here = shapely.Point(p)
+                for piece in getattr(cut, "geoms", [cut]):
+                    if piece.length > 0 and piece.distance(here) < 1e-6:
+                        widths.append(piece.length)
+        if widths and min(widths) <= MAX_MEASURED_WIDTH:
+            return round(min(widths), 3), "measured from the drawing's pavement beside the curve"
+    sv = standards.taxiway_width(settings.aircraft, settings.standard)
+    return float(sv.value), f"{sv.provenance.source}: {sv.provenance.row}"
 
 
 def merge_unreached(notes):
@@ -180,8 +265,13 @@ class Lengths:
     def __init__(self, metres_per_unit: float = 1.0, unit: str = "m"):
         self.k, self.unit = metres_per_unit, unit
 
-    def __call__(self, metres: float, digits: int = 2) -> str:
+    def __call__(self, metres: float | None, digits: int = 2) -> str:
+        if metres is None:
+            return "-"
         return f"{metres / self.k:.{digits}f} {self.unit}"
+
+    def area(self, m2: float, digits: int = 0) -> str:
+        return f"{m2 / self.k ** 2:.{digits}f} {self.unit}2"
 
 
 def label_text(route, settings: Settings, direction: str, version: str, fmt: Lengths) -> str:
@@ -247,6 +337,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Len
                                  points=sw.guideline.point(st),
                                  name="nose-wheel steering limit exceeded"))
         feats += violation_features(dr, code, h, fmt)
+        feats += fillet_features(dr, code, h, fmt)
         # labels beside the start of the route, outside the wingtip clearance track
         p0 = sw.guideline.point(np.array([0.0]))[0]
         phi = float(sw.guideline.heading(np.array([0.0]))[0])
@@ -266,6 +357,15 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Len
     return feats
 
 
+def stack_label(pos, placed: list, h: float):
+    """Move a label down until it clears the labels already ``placed`` (and record it)."""
+    pos = np.asarray(pos, dtype=float)
+    while any(abs(pos[0] - q[0]) < 25 * h and abs(pos[1] - q[1]) < 1.6 * h for q in placed):
+        pos = pos - np.array([0.0, 1.6 * h])
+    placed.append(pos)
+    return pos
+
+
 def violation_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -> list[Feature]:
     """The offending stretch of each track, a marker and a label at each worst point."""
     feats, placed = [], []
@@ -276,14 +376,43 @@ def violation_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -
                              name=f"{v.kind} {v.part} {v.side}"))
         at = np.array([[v.x, v.y]])
         feats.append(Feature("violations", "circle", code, dr.direction, points=at, radius=0.8 * h, color=color))
-        pos = at[0] + np.array([1.2 * h, 0.6 * h])
         # worst points of several violations often sit together: stack their labels
-        while any(abs(pos[0] - q[0]) < 20 * h and abs(pos[1] - q[1]) < 1.6 * h for q in placed):
-            pos = pos - np.array([0.0, 1.6 * h])
-        placed.append(pos)
+        pos = stack_label(at[0] + np.array([1.2 * h, 0.6 * h]), placed, h)
         # a leader from the marker to its label, so stacked labels still point at their spot
         feats.append(Feature("violations", "polyline", code, dr.direction, color=color,
                              points=np.array([at[0], pos + np.array([-0.2 * h, 0.3 * h])])))
         feats.append(Feature("violations", "text", code, dr.direction, points=np.array([pos]),
                              height=h, color=color, text=violation_text(v, fmt)))
+    return feats
+
+
+def fillet_key(method: str) -> str:
+    """Layer template key of a fillet method."""
+    return "fillet_" + method.replace("-", "_")
+
+
+def fillet_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -> list[Feature]:
+    """Each fillet proposal: its new pavement edge (lines and arcs), the added area
+    hatched, and a label saying what it is and whether re-sweeping proves it."""
+    feats, placed = [], []
+    for cf in dr.fillets.values():
+        for p in cf.proposals:
+            if p.edge is None or p.added is None or p.added.is_empty:
+                continue
+            key = fillet_key(p.method)
+            feats.append(Feature(key, "edge", code, dr.direction, geometry=p.primitives,
+                                 name=f"{p.method} fillet edge ({p.side} side)"))
+            feats.append(Feature(key, "polygon", code, dr.direction, geometry=p.added, hatch=True,
+                                 name=f"{p.method} fillet added pavement"))
+            q = p.quantities
+            size = (f"r {fmt(q.get('r'))}, l {fmt(q.get('l'))}" if p.method.startswith("icao") else
+                    f"F {fmt(q.get('F'))}, L {fmt(q.get('L'))}" if p.method == "faa" else
+                    f"r {fmt(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
+            proof = {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
+            if p.min_margin is not None:
+                proof += f", min margin {fmt(p.min_margin)}"
+            area = fmt.area(p.added_area)
+            where = stack_label(np.asarray(p.added.representative_point().coords)[0], placed, 0.8 * h)
+            feats.append(Feature(key, "text", code, dr.direction, points=np.array([where]), height=0.8 * h,
+                                 text=f"{p.method} fillet ({p.side}): {size}; {proof}; +{area}"))
     return feats

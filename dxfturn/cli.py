@@ -99,19 +99,28 @@ def _fail(message: str):
               help="Rule for the default margins.")
 @click.option("--margin", type=float, help="Gear edge margin M, overriding the standard.")
 @click.option("--wingtip-clearance", type=float, help="Wingtip clearance C, overriding the standard.")
+@click.option("--fillet", "fillet_method", type=click.Choice(["icao", "icao-composite", "faa", "exact", "all", "none"]),
+              default="all", show_default=True, help="Fillet proposals for every curve, each on its own layer.")
+@click.option("--taxiway-width", type=float,
+              help="Taxiway width X for the fillets (default: measured from the pavement, else the standard's).")
+@click.option("--two-way", is_flag=True, help="Taxiways are used both ways: fillets serve both directions.")
+@click.option("--m1", type=float, default=1.5, show_default=True,
+              help="Reduced margin M1 of the ICAO composite fillet.")
 @click.option("--fail-on-violation", is_flag=True,
               help="Exit with status 1 when any violation is found (for regression tests of drawings).")
 @click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
 def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, centerline_layer,
             pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
             reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
-            standard, margin, wingtip_clearance, fail_on_violation, quiet):
+            standard, margin, wingtip_clearance, fillet_method, taxiway_width, two_way, m1,
+            fail_on_violation, quiet):
     """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
     """
     from . import analysis, dxfread, dxfwrite
     from .aircraft import find_aircraft
+    from .fillet import METHODS
     from .report import build_report, summary, write_report
     from .templates import load_template
 
@@ -135,7 +144,9 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         directions=("FWD", "REV") if both_directions else (("REV",) if reverse else ("FWD",)),
         standard=standard, margin=None if margin is None else margin * k,
         clearance=None if wingtip_clearance is None else wingtip_clearance * k,
-        snapshot_every=snapshot_every * k, envelope=not no_envelope)
+        snapshot_every=snapshot_every * k, envelope=not no_envelope,
+        fillets=() if fillet_method == "none" else (METHODS if fillet_method == "all" else (fillet_method,)),
+        taxiway_width=None if taxiway_width is None else taxiway_width * k, two_way=two_way, m1=m1 * k)
 
     layers = _layers(drawing, centerline_layer, template.input["centerline"])
     found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=chain_tolerance)
@@ -146,21 +157,24 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
 
     fmt = analysis.Lengths(k, drawing.units)
     results, features = [], []
-    with click.progressbar(found, label="sweeping and checking", file=sys.stderr,
-                           show_pos=True, hidden=quiet or len(found) < 3,
-                           item_show_func=lambda r: r.id if r else "") as bar:
-        for route in bar:
-            res = analysis.analyse_route(route, settings, pavement, obstacles)
-            results.append(res)
-            features.extend(analysis.features_for(res, settings, __version__, fmt))
+    status = _Status(quiet)
+    for n, route in enumerate(found):
+        status(f"route {route.id} ({n + 1} of {len(found)}): sweeping and checking")
+        res = analysis.analyse_route(route, settings, pavement, obstacles,
+                                     progress=lambda msg: status(f"route {route.id} ({n + 1} of {len(found)}): {msg}"))
+        results.append(res)
+        features.extend(analysis.features_for(res, settings, __version__, fmt))
+    status("writing the drawing")
     blocks = [analysis.symbol_block(settings)]
     warnings += dxfwrite.write_output(drawing, features, blocks, template, out)
     rep = build_report(version=__version__, drawing=drawing, output=out, settings=settings,
                        results=results, warnings=warnings, layer_template=template.name)
     write_report(rep, report_path)
     if preview:
+        status("rendering the preview")
         from .preview import render_png
         render_png(drawing.doc, preview)
+    status.done()
     if not quiet:
         click.echo(summary(rep))
         click.echo(f"\nwrote {out} and {report_path}" + (f" and {preview}" if preview else ""))
@@ -169,6 +183,26 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
         click.get_current_context().exit(EXIT_VIOLATIONS)
+
+
+class _Status:
+    """One progress line on stderr, rewritten in place on a terminal."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self.tty = sys.stderr.isatty()
+
+    def __call__(self, text: str):
+        if self.quiet:
+            return
+        if self.tty:
+            click.echo(f"\r\033[K{text}", err=True, nl=False)
+        else:
+            click.echo(text, err=True)
+
+    def done(self):
+        if not self.quiet and self.tty:
+            click.echo("\r\033[K", err=True, nl=False)
 
 
 def _layers(drawing, given, defaults, keep_missing=True):
@@ -204,6 +238,56 @@ def _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer, 
         warnings.append("no obstacles found (looked on " + ", ".join(obstacle_layer or template.input["obstacles"])
                         + "): wingtip clearance not checked; name them with --obstacle-layer")
     return pavement, obstacles
+
+
+# -- fillet calculator ---------------------------------------------------------------------
+
+@cli.command("fillet")
+@click.option("--aircraft", "-a", "aircraft_name", required=True, help="Aircraft code, name or TOML file.")
+@click.option("--angle", type=float, required=True, help="Change of direction of the turn, degrees.")
+@click.option("--radius", type=float, required=True, help="Centerline radius R.")
+@click.option("--width", type=float, required=True, help="Taxiway width X.")
+@click.option("--margin", type=float, help="Gear edge margin M (default from --standard).")
+@click.option("--method", type=click.Choice(["icao", "icao-composite", "faa", "exact", "all"]), default="all",
+              show_default=True)
+@click.option("--guide", type=click.Choice(["cockpit", "nose"]), default="cockpit", show_default=True)
+@click.option("--standard", type=click.Choice(["icao", "icao-2013", "faa"]), default="icao", show_default=True)
+@click.option("--m1", type=float, default=1.5, show_default=True, help="Reduced margin of the composite fillet.")
+@click.option("--right", is_flag=True, help="A right turn (default left; the figures are the mirror image).")
+@click.option("--two-way", is_flag=True, help="The taxiway is used both ways (the exact fillet serves both).")
+@click.option("--units", type=click.Choice(["m", "ft"]), default="m", show_default=True,
+              help="Units of --radius, --width, --margin and --m1. Results are in metres and degrees.")
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON object instead of a table.")
+def fillet_cmd(aircraft_name, angle, radius, width, margin, method, guide, standard, m1, right, two_way,
+               units, as_json):
+    """Fillet figures for a textbook turn, without a drawing.
+
+    ICAO arc-and-tangent (lambda_max, r, lambda_allowed, beta_max, beta_residual, F, l),
+    the ICAO composite variant, the FAA analytic method (A_max, B_max, F, L), the 13A TDG
+    table row, and the exact fillet; each proposal proved by re-sweeping the aircraft.
+    """
+    from .aircraft import find_aircraft
+    from .fillet import calculate, format_table
+
+    if angle <= 0 or angle > 360 or radius <= 0 or width <= 0:
+        _fail("--angle must be in (0, 360] degrees and --radius, --width positive")
+    ac = find_aircraft(aircraft_name)
+    res = calculate(ac, angle, radius, width, margin=margin, method=method, guide=guide, standard=standard,
+                    m1=m1, left=not right, units=units, both_directions=two_way)
+    if as_json:
+        click.echo(json.dumps(res, indent=2, default=_json_default, allow_nan=False))
+    else:
+        click.echo(format_table(res))
+
+
+def _json_default(obj):
+    import numpy as np
+
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
 # -- aircraft ---------------------------------------------------------------------------

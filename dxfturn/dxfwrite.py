@@ -128,6 +128,8 @@ class Writer:
                 self._polyline(self.msp, self.xy(f.points), f.closed, attribs)
         elif f.kind == "polygon":
             self._polygon(f, attribs, style)
+        elif f.kind == "edge":
+            self._edge(f.geometry, attribs)
         elif f.kind == "text":
             self._text(f, attribs)
         elif f.kind == "insert":
@@ -142,6 +144,19 @@ class Writer:
         else:  # pragma: no cover - programming error
             raise ValueError(f"unknown feature kind {f.kind}")
 
+    def _edge(self, primitives, attribs):
+        """Lines and counter-clockwise arcs (or polylines), as real LINE / ARC entities."""
+        for pr in primitives:
+            if pr["type"] == "line":
+                a, b = self.xy([pr["start"], pr["end"]])
+                self.msp.add_line(tuple(a), tuple(b), dxfattribs=attribs)
+            elif pr["type"] == "arc":
+                c = self.xy([pr["center"]])[0]
+                self.msp.add_arc(tuple(c), pr["radius"] * self.scale, pr["start_angle_deg"],
+                                 pr["end_angle_deg"], dxfattribs=attribs)
+            else:
+                self._polyline(self.msp, self.xy(pr["points"]), False, attribs)
+
     def _polygon(self, f, attribs, style):
         polys = [g for g in getattr(f.geometry, "geoms", [f.geometry]) if isinstance(g, shapely.Polygon) and not g.is_empty]
         for poly in polys:
@@ -153,6 +168,10 @@ class Writer:
                 hatch_attribs = dict(attribs)
                 hatch_attribs["color"] = style.hatch_color if style.hatch_color is not None else style.color
                 hatch = self.msp.add_hatch(dxfattribs=hatch_attribs)
+                if style.hatch_pattern:
+                    # ANSI31 lines are 3.175 units apart at scale 1: about 1 m here
+                    hatch.set_pattern_fill(style.hatch_pattern, color=hatch_attribs["color"],
+                                           angle=style.hatch_angle, scale=0.3 * self.scale)
                 for i, ring in enumerate(rings):
                     hatch.paths.add_polyline_path([tuple(p) for p in ring], is_closed=True,
                                                   flags=1 if i == 0 else 16)

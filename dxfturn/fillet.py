@@ -880,9 +880,23 @@ class _Design:
         return TurnFrame.added_part(fill, self.reference)
 
     # -- proposal ----------------------------------------------------------------------
+    def no_fillet(self, method, quantities, notes) -> FilletProposal:
+        """A proposal that adds nothing, proved on the pavement as it is."""
+        res = self.prove(None)
+        verified = res.min_margin >= self.margin - VERIFY_TOL
+        return FilletProposal(
+            method=method, edge=None, added=Polygon(), quantities=quantities, verified=verified,
+            min_margin=res.min_margin,
+            where_short=None if verified else (res.station, res.point[0], res.point[1]),
+            added_area=0.0, missing_area=None if self.existing is None else 0.0,
+            notes=list(notes), margin_at=res)
+
     def proposal(self, method, r, l_entry, l_exit, quantities, notes, mids_entry=(), mids_exit=(),
                  correct=True):
-        coords, fill, prims, edge_notes = self.build(r, l_entry, l_exit, mids_entry, mids_exit)
+        try:
+            coords, fill, prims, edge_notes = self.build(r, l_entry, l_exit, mids_entry, mids_exit)
+        except DxfturnError as exc:
+            return self.no_fillet(method, quantities, list(notes) + [f"no fillet edge built: {exc}"])
         res = self.prove(fill)
         added = self.added(fill)
         verified = res.min_margin >= self.margin - VERIFY_TOL
@@ -999,8 +1013,9 @@ def _icao_proposal(design: _Design, q: dict, method="icao", comp: dict | None = 
         return FilletProposal(method, None, Polygon(), q, None, notes=notes)
     r = q["r"]
     if r >= f.a:
-        notes.append("no fillet required: the wheel tracks stay inside the curve's inner edge with margin M")
-        r = f.a
+        notes.append(f"no fillet required by the {method} formula: r {r:.2f} m is not inside the curve's "
+                     f"inner edge (radius {f.a:.2f} m)")
+        return design.no_fillet(method, q, notes)
     if r <= 0:
         notes.append(f"r = {r:.2f} m <= 0: the fillet fills the inside of the curve (corner at the centre)")
         r = 0.0
@@ -1022,7 +1037,11 @@ def _faa_proposal(design: _Design, q: dict):
     if q["L"] is None:
         notes.append("no FAA fillet: the lead-in length is undefined")
         return FilletProposal("faa", None, Polygon(), q, None, notes=notes)
-    r = min(max(q["F"], 0.0), design.frame.a)
+    if q["F"] >= design.frame.a:
+        notes.append(f"no fillet required by the FAA formula: F {q['F']:.2f} m is not inside the curve's "
+                     f"inner edge (radius {design.frame.a:.2f} m)")
+        return design.no_fillet("faa", q, notes)
+    r = max(q["F"], 0.0)
     return design.proposal("faa", r, max(q["L"], 0.0), max(q["L"], 0.0), q, notes)
 
 

@@ -36,9 +36,51 @@ def _deg(x):
     return None if x is None or not math.isfinite(x) else round(float(x), 6)
 
 
-def curve_entry(c, scale: Scale) -> dict:
+def _quantities(q: dict, scale: Scale) -> dict:
+    """Fillet quantities in drawing units: *_deg stay degrees, *area* become areas."""
+    out = {}
+    for k, v in q.items():
+        if isinstance(v, dict):
+            out[k] = _quantities(v, scale)
+        elif isinstance(v, list):
+            out[k] = [_quantities(x, scale) if isinstance(x, dict) else x for x in v]
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or k.endswith("_deg") or k in ("R_over_d", "factor", "scale"):
+            out[k] = v if not isinstance(v, float) else _deg(v)
+        elif "area" in k:
+            out[k] = scale.area(v)
+        else:
+            out[k] = scale.length(v)
+    return out
+
+
+def fillet_entry(cf, scale: Scale) -> dict:
+    """A curve's ``fillet`` object: width used, then per method its quantities and proof."""
+    out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source}
+    for p in cf.proposals:
+        key = p.method if p.side == "inner" else f"{p.method}_{p.side}"
+        d = _quantities(p.quantities, scale)
+        d.update({
+            "side": p.side,
+            "verified": p.verified,
+            "min_margin": scale.length(p.min_margin),
+            "where_short": None if not p.where_short else {
+                "station": scale.length(p.where_short[0]), **dict(zip(("x", "y"), scale.xy(*p.where_short[1:3])))},
+            "added_area": scale.area(p.added_area),
+            "missing_area": scale.area(p.missing_area),
+            "correction": None if not p.correction else {
+                k: (_quantities({k: v}, scale)[k]) for k, v in p.correction.items() if k not in ("edge", "added", "primitives")},
+            "notes": list(p.notes),
+        })
+        out[key] = d
+    if cf.quantities.get("tdg_table"):
+        out["faa_tdg_table"] = cf.quantities["tdg_table"]
+    return out
+
+
+def curve_entry(c, scale: Scale, fillets=None) -> dict:
     """One curve of a route: the figures of issue 2 (lambda_max as ICAO defines it)."""
     return {
+        "fillet": None if fillets is None else fillet_entry(fillets, scale),
         "index": c.index,
         "station_start": scale.length(c.station_start),
         "station_end": scale.length(c.station_end),
@@ -119,7 +161,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "steering_limit_exceeded": [
                 {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded
             ],
-            "curves": [curve_entry(c, scale) for c in sw.curves],
+            "curves": [curve_entry(c, scale, dr.fillets.get(c.index)) for c in sw.curves],
             "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
             "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
@@ -184,6 +226,28 @@ def _f(x, nd=2):
     return "-" if x is None else f"{x:.{nd}f}"
 
 
+def _fillet_lines(f, u) -> list[str]:
+    if not f:
+        return []
+    out = [f"        fillets for taxiway width {_f(f['taxiway_width'])} {u} ({f['taxiway_width_source']}):"]
+    for key in ("icao", "icao-composite", "faa", "exact", "exact_outer"):
+        p = f.get(key)
+        if not p:
+            continue
+        size = (f"r {_f(p.get('r'))} l {_f(p.get('l'))}" if key.startswith("icao") and p.get("r") is not None
+                else f"F {_f(p.get('F'))} L {_f(p.get('L'))}" if key == "faa" and p.get("F") is not None
+                else f"r {_f(p.get('r'))}" if p.get("r") is not None else "")
+        proof = {True: "verified", False: "SHORT", None: "not proved"}[p["verified"]]
+        line = (f"          {key:<15} {size:<20} {proof:<10} min margin {_f(p['min_margin'])} "
+                f"added {_f(p['added_area'], 0)} {u}2")
+        if p.get("missing_area") is not None:
+            line += f", missing {_f(p['missing_area'], 0)} {u}2"
+        out.append(line)
+        if p.get("correction"):
+            out.append(f"          {'':<15} correction: {p['correction'].get('description', '')}")
+    return out
+
+
 def summary(report: dict) -> str:
     """A terminal summary a designer reads at a glance."""
     u = report["units"]
@@ -211,6 +275,7 @@ def summary(report: dict) -> str:
                              f"{_f(c['max_nose_steering_deg'], 1):>6}")
                 if c["note"]:
                     lines.append(f"        {c['note']}")
+                lines += _fillet_lines(c.get("fillet"), u)
         for key, what in (("min_gear_edge_margin", "gear edge margin"), ("min_obstacle_clearance", "obstacle clearance")):
             m = r.get(key)
             if m and m.get("value") is not None:

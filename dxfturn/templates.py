@@ -30,6 +30,8 @@ class LayerStyle:
     linetype: str = "CONTINUOUS"
     lineweight: int = -1
     hatch_color: int | None = None
+    hatch_pattern: str | None = None
+    hatch_angle: float = 0.0
     transparency: float | None = None
     description: str = ""
 
