@@ -1170,8 +1170,32 @@ def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
                     f"the exclusion layer(s) {', '.join(exclusion_layers)} cover all the pavement of "
                     f"{', '.join(layers)}; check the layer names"
                 )
-    area = _polygonal(area)
+    area = _close_slivers(_polygonal(area), warnings)
     return area, warnings
+
+
+#: Gaps narrower than this between pavement pieces (and holes that thin) are closed:
+#: pieces drawn edge to edge in CAD rarely meet exactly, and a 1 cm sliver between two
+#: pieces of pavement is not a pavement edge a tyre must keep clear of.
+SLIVER = 0.04
+
+
+def _close_slivers(area, warnings):
+    """Morphological closing by SLIVER/2 (mitred, so corners stay where they are)."""
+    closed = _polygonal(area.buffer(SLIVER / 2, join_style="mitre", mitre_limit=10.0)
+                        .buffer(-SLIVER / 2, join_style="mitre", mitre_limit=10.0))
+    if closed.is_empty:
+        return area
+
+    def count(g):
+        parts = list(getattr(g, "geoms", [g]))
+        return len(parts), sum(len(p.interiors) for p in parts)
+
+    before, after = count(area), count(closed)
+    if after != before:
+        warnings.append(f"closed gaps narrower than {SLIVER * 100:g} cm between pavement pieces "
+                        f"({before[0]} pieces with {before[1]} holes became {after[0]} with {after[1]})")
+    return closed
 
 
 def _polygonal(geom):

@@ -1,0 +1,158 @@
+"""Fillet proposals through the command line: the calculator and the drawing run."""
+import json
+import math
+
+import ezdxf
+import numpy as np
+import pytest
+import shapely
+from click.testing import CliRunner
+
+from dxfturn.cli import cli
+
+from conftest import make_turn_dxf
+
+ICAO_KEYS = ("lambda_max", "r", "lambda_allowed", "beta_max_deg", "beta_residual_deg", "F", "l")
+FAA_KEYS = ("A_max_deg", "B_max_deg", "F", "L")
+
+
+def run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
+
+
+def test_calculator_json_keys_and_values():
+    res = run("fillet", "--aircraft", "B744", "--angle", "90", "--radius", "45.6", "--width", "23",
+              "--margin", "4.5", "--json")
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    for k in ICAO_KEYS:
+        assert isinstance(out["icao"][k], float), k
+    for k in FAA_KEYS:
+        assert isinstance(out["faa"][k], float), k
+    i = out["icao"]
+    # ICAO identities (kinematics.md), exact to rounding
+    assert i["lambda_allowed"] == pytest.approx(23 / 2 - (4.5 + 12.6 / 2), abs=1e-9)
+    assert i["r"] == pytest.approx(45.6 - (i["lambda_max"] + 4.5 + 12.6 / 2), abs=1e-9)
+    assert i["l"] == pytest.approx(i["F"] - 27.945, abs=1e-9)
+    assert out["faa"]["A_max_deg"] == pytest.approx(math.degrees(math.asin(27.945 / 45.6)), abs=1e-9)
+
+
+def test_calculator_feet_input_gives_the_same_metres():
+    ft = 0.3048
+    m = json.loads(run("fillet", "-a", "A321", "--angle", "90", "--radius", "35", "--width", "15",
+                       "--margin", "3", "--json", "--method", "icao").output)
+    f = json.loads(run("fillet", "-a", "A321", "--angle", "90", "--radius", 35 / ft, "--width", 15 / ft,
+                       "--margin", 3 / ft, "--units", "ft", "--json", "--method", "icao").output)
+    for k in ICAO_KEYS:
+        assert f["icao"][k] == pytest.approx(m["icao"][k], abs=1e-6), k
+
+
+def test_calculator_table_and_errors():
+    res = run("fillet", "-a", "B744", "--angle", "90", "--radius", "45.6", "--width", "23")
+    assert res.exit_code == 0 and "ICAO arc-and-tangent" in res.output and "FAA" in res.output
+    res = run("fillet", "-a", "B744", "--angle", "0", "--radius", "45.6", "--width", "23")
+    assert res.exit_code == 2 and "--angle" in res.output
+
+
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    d = tmp_path_factory.mktemp("fil")
+    src = make_turn_dxf(d / "t.dxf")
+    out = d / "o.dxf"
+    res = run(src, "-a", "B744", "--no-envelope", "-o", out, "--standard", "icao-2013")
+    assert res.exit_code == 0, res.output
+    return out, json.loads(out.with_suffix(".json").read_text()), res.output
+
+
+def test_each_method_on_its_own_layer(drawn):
+    out, _, _ = drawn
+    doc = ezdxf.readfile(out)
+    for method in ("ICAO", "ICAO-COMPOSITE", "FAA", "EXACT"):
+        layer = f"DXFTURN-B744-FILLET-{method}"
+        ents = doc.modelspace().query(f'*[layer=="{layer}"]')
+        kinds = {e.dxftype() for e in ents}
+        assert {"LINE", "ARC", "HATCH", "LWPOLYLINE"} <= kinds, (layer, kinds)
+
+
+def test_report_fillet_objects(drawn):
+    _, rep, text = drawn
+    (curve,) = rep["routes"][0]["curves"]
+    fil = curve["fillet"]
+    assert fil["taxiway_width"] == pytest.approx(23.0, abs=1e-6)
+    for method in ("icao", "icao-composite", "faa", "exact"):
+        p = fil[method]
+        for k in ("verified", "min_margin", "added_area", "missing_area"):
+            assert k in p, (method, k)
+        assert p["added_area"] > 0
+    for k in ICAO_KEYS:
+        assert k in fil["icao"]
+    for k in FAA_KEYS:
+        assert k in fil["faa"]
+    assert fil["exact"]["verified"] is True
+    assert fil["faa_tdg_table"]
+    assert "fillets for taxiway width" in text
+
+
+def test_verified_fillets_keep_the_margin_when_re_swept(drawn, tmp_path):
+    """Independent re-check: pave the drawing with each verified fillet's area and run
+    dxfturn again; the gear margin around that curve must be >= M - 5 mm (the tolerance
+    of 'verified')."""
+    out, rep, _ = drawn
+    doc = ezdxf.readfile(out)
+    msp = doc.modelspace()
+    margin = rep["settings"]["margin"]
+    route = rep["routes"][0]
+    curve = route["curves"][0]
+    for method in ("icao", "faa", "exact"):
+        if not curve["fillet"][method]["verified"]:
+            continue
+        layer = f"DXFTURN-B744-FILLET-{method.upper()}"
+        test_doc = ezdxf.readfile(out)
+        tmsp = test_doc.modelspace()
+        for e in tmsp.query(f'LWPOLYLINE[layer=="{layer}"]'):
+            if e.closed:
+                e.dxf.layer = "PAVEMENT"
+        p = tmp_path / f"{method}.dxf"
+        test_doc.saveas(p)
+        res = run(p, "-a", "B744", "--no-envelope", "--fillet", "none", "--standard", "icao-2013",
+                  "-o", tmp_path / f"{method}_out.dxf")
+        assert res.exit_code == 0, res.output
+        again = json.loads((tmp_path / f"{method}_out.json").read_text())["routes"][0]
+        inner = [v for v in again["violations"] if v["kind"] == "pavement"
+                 and curve["station_start"] - 30 < v["station"] < curve["station_end"] + 120]
+        assert all(v["worst"] >= margin - 0.005 for v in inner), (method, inner)
+    assert len(list(msp)) > 0
+
+
+def test_no_fillet_option(tmp_path):
+    src = make_turn_dxf(tmp_path / "t.dxf")
+    res = run(src, "-a", "B744", "--no-envelope", "--fillet", "none")
+    assert res.exit_code == 0
+    rep = json.loads((tmp_path / "t_dxfturn.json").read_text())
+    assert rep["routes"][0]["curves"][0]["fillet"] is None
+
+
+def test_feet_drawing_fillet_in_feet(tmp_path):
+    ft = 0.3048
+    src = make_turn_dxf(tmp_path / "ft.dxf", units=2, scale=1 / ft)
+    met = make_turn_dxf(tmp_path / "m.dxf")
+    for p in (src, met):
+        assert run(p, "-a", "B744", "--no-envelope", "--fillet", "icao").exit_code == 0
+    f = json.loads((tmp_path / "ft_dxfturn.json").read_text())["routes"][0]["curves"][0]["fillet"]["icao"]
+    m = json.loads((tmp_path / "m_dxfturn.json").read_text())["routes"][0]["curves"][0]["fillet"]["icao"]
+    assert f["r"] * ft == pytest.approx(m["r"], abs=1e-5)
+    assert f["l"] * ft == pytest.approx(m["l"], abs=1e-5)
+    assert f["added_area"] * ft * ft == pytest.approx(m["added_area"], rel=1e-3)
+
+
+def test_right_turn_mirrors_left(tmp_path):
+    left = make_turn_dxf(tmp_path / "l.dxf")
+    right = make_turn_dxf(tmp_path / "r.dxf", left=False)
+    for p in (left, right):
+        assert run(p, "-a", "A388", "--no-envelope", "--fillet", "icao").exit_code == 0
+    a = json.loads((tmp_path / "l_dxfturn.json").read_text())["routes"][0]["curves"][0]
+    b = json.loads((tmp_path / "r_dxfturn.json").read_text())["routes"][0]["curves"][0]
+    assert (a["direction"], b["direction"]) == ("left", "right")
+    for k in ICAO_KEYS:
+        assert a["fillet"]["icao"][k] == pytest.approx(b["fillet"]["icao"][k], abs=1e-6)
+    assert a["fillet"]["icao"]["added_area"] == pytest.approx(b["fillet"]["icao"]["added_area"], rel=1e-3)
