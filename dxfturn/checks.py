@@ -49,8 +49,9 @@ Conventions
   within the outer ``WINGTIP_FRACTION`` (20 %) of the wing semi-span; ``horizontal
   stabiliser`` (left, right) = the outline within the outer ``STABILISER_FRACTION``
   (50 %) of the stabiliser semi-span and aft of the midpoint between wingtip and
-  stabiliser tip stations; ``fuselage`` = the rest of the outline (fuselage, nose, tail
-  and the inner wing and stabiliser). Obstacles farther than ``clearance +
+  stabiliser tip stations; ``wing`` (left, right) = the rest of the wing outboard of the
+  fuselage side; ``fuselage`` = the rest of the outline (fuselage, nose, tail
+  and the stabiliser roots). Obstacles farther than ``clearance +
   search_extra`` from a part everywhere are not measured for it.
 - Steering: nose-wheel steering angle magnitude, degrees. Above the aircraft's maximum:
   ``kind="steering"``, ``severity="violation"`` (cannot be flown); above 50 degrees (FAA
@@ -117,7 +118,7 @@ class Violation:
         ``"pavement"``, ``"obstacle"`` or ``"steering"``.
     part : str
         ``"main gear <leg> leg"``, ``"nose gear"``, ``"wingtip"``, ``"horizontal
-        stabiliser"`` or ``"fuselage"``.
+        stabiliser"``, ``"wing"`` or ``"fuselage"``.
     side : str
         ``"left"``, ``"right"`` or ``""`` (on the axis / whole part).
     station_start, station_end : float
@@ -679,7 +680,9 @@ def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fract
     -------
     list of Part
         Wingtip left/right, horizontal stabiliser left/right (when the stabiliser tip is
-        known and lies aft of the wingtip), fuselage (everything else).
+        known and lies aft of the wingtip), wing left/right (outboard of the fuselage
+        side, the outline's smallest non-zero half-width, and ahead of the tail),
+        fuselage (everything else: fuselage, nose, tail, stabiliser roots).
     """
     outline = np.asarray(aircraft.outline, float)
     poly = shapely.Polygon(outline)
@@ -702,6 +705,15 @@ def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fract
             c2 = sy * (1.0 - stabiliser_fraction)
             regions.append(("horizontal stabiliser", "left", shapely.box(minx - big, c2, xs, maxy + big)))
             regions.append(("horizontal stabiliser", "right", shapely.box(minx - big, miny - big, xs, -c2)))
+    # the rest of the wing (outboard of the fuselage side, ahead of the tail) is a part
+    # of its own: a wing root passing an obstacle is not "the fuselage"
+    ys = np.abs(outline[:, 1])
+    ys = ys[ys > 1e-9]
+    body = float(ys.min()) if len(ys) else 0.0
+    xs_tail = regions[2][2].bounds[2] if len(regions) > 2 else minx - big
+    if 0.0 < body < cut:
+        regions.append(("wing", "left", shapely.box(xs_tail, body, maxx + big, cut)))
+        regions.append(("wing", "right", shapely.box(xs_tail, -cut, maxx + big, -body)))
     parts = []
     used = []
     for name, side, box in regions:

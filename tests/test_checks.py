@@ -290,7 +290,7 @@ def test_parts_partition_the_outline():
     parts = checks.aircraft_parts(ac)
     labels = [p.label for p in parts]
     assert labels == ["wingtip left", "wingtip right", "horizontal stabiliser left",
-                      "horizontal stabiliser right", "fuselage"]
+                      "horizontal stabiliser right", "wing left", "wing right", "fuselage"]
     total = sum(shapely.Polygon(pc).area for p in parts for pc in p.pieces)
     assert total == pytest.approx(shapely.Polygon(ac.outline).area, rel=1e-9)
     tri = sum(shapely.Polygon(t).area for p in parts for t in p.triangles)
