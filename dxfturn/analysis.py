@@ -14,6 +14,7 @@ import shapely
 
 from . import fillet, standards
 from .features import BlockDef, Feature
+from .errors import DxfturnError
 from .checks import CheckResult, check_route, violation_tracks
 from .sweep import Sweep
 from .templates import load_symbol, safe_name
@@ -108,8 +109,8 @@ class CurveFillets:
 
     width: float
     width_source: str
-    quantities: dict
     proposals: list
+    note: str = ""
 
 
 @dataclass
@@ -172,11 +173,13 @@ def curve_fillets(sw: Sweep, settings: Settings, pavement=None, progress=None) -
         if progress:
             progress(f"fillets for curve {n + 1} of {len(todo)}")
         width, source = taxiway_width_for(sw, c, settings, geom)
-        q = fillet.curve_quantities(sw, c, width, settings.margin, settings.m1)
-        props = fillet.propose(sw, c, width, settings.margin, settings.fillets, settings.m1, pavement=geom,
-                               sides=("inner", "outer") if two_way else ("inner",), both_directions=two_way,
-                               quantities=q)
-        out[c.index] = CurveFillets(width, source, q, props)
+        try:
+            props = fillet.propose(sw, c, width, settings.margin, settings.fillets, settings.m1, pavement=geom,
+                                   sides=("inner", "outer") if two_way else ("inner",), both_directions=two_way)
+            note = ""
+        except DxfturnError as exc:   # a curve no construction fits must not stop the run
+            props, note = [], f"no fillet proposed: {exc}"
+        out[c.index] = CurveFillets(width, source, props, note)
     return out
 
 

@@ -59,7 +59,7 @@ core imports neither ezdxf nor click.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
@@ -472,9 +472,9 @@ class TurnFrame:
         """
         q = np.asarray(p, float) - self.center
         dist = math.hypot(q[0], q[1])
-        if dist <= r * (1.0 + 1e-12):
+        if dist <= r:
             return None
-        alpha = math.acos(r / dist) if r > 0 else math.pi / 2.0
+        alpha = math.acos(min(1.0, r / dist)) if r > 0 else math.pi / 2.0
         ang = math.atan2(q[1], q[0])
         return ang - self.sign * alpha if leaving else ang + self.sign * alpha
 
@@ -1208,14 +1208,16 @@ def _outer_proposal(design: _Design) -> FilletProposal:
 # ------------------------------------------------------------------------------------
 
 
-def frame_from_curve(guideline, curve, width: float, centerline=None) -> TurnFrame | None:
+def frame_from_curve(guideline, curve, width: float, centerline=None, entry_straight: float = 0.0) -> TurnFrame | None:
     """The :class:`TurnFrame` of a sweep curve that is one circular arc, else ``None``.
 
     The taxiway edges are offsets of the *centerline*: when the guideline is an offset
     of it, the centerline arc with the same centre is used.
     """
-    if curve.radius is None or curve.compound or len(curve.segments) != 1:
+    if curve.radius is None:
         return None
+    if curve.compound or len(curve.segments) != 1 or not isinstance(guideline.segments[curve.segments[0]], Arc):
+        return fitted_frame(centerline or guideline, curve, width, entry_straight)
     i = curve.segments[0]
     segs = guideline.segments
     arc = segs[i]
@@ -1231,6 +1233,52 @@ def frame_from_curve(guideline, curve, width: float, centerline=None) -> TurnFra
     exit_len = segs[i + 1].length if i + 1 < len(segs) and isinstance(segs[i + 1], Line) else 0.0
     return TurnFrame(np.asarray(arc.center, float), arc.radius, arc.sign, arc.start_angle,
                      arc.deflection, float(width), entry_len, exit_len)
+
+
+def fitted_frame(guideline, curve, width: float, entry_straight: float = 0.0) -> TurnFrame | None:
+    """An idealised arc-between-straights for a curve drawn otherwise (several arcs,
+    short chords, a spline), so that the fillet constructions apply to real drawings.
+
+    The entry and exit straights are the tangent lines of the guideline at the curve's
+    ends; they meet at the vertex PI with the curve's deflection. The radius is the one
+    whose arc, tangent to both, passes as far from PI as the drawn curve does (external
+    distance ``E = R (sec(Delta/2) - 1)``), so the ideal arc matches the drawing at the
+    apex, where the fillet matters. ``entry_straight`` is the length of guideline
+    drawn before the curve since the previous one. Returns None for deflections under 5
+    or above 175 degrees, where the vertex is ill-defined, when that radius is not
+    within a factor 2 of the curve's length / deflection (not a near-circular curve),
+    or when it is not larger than half the taxiway width.
+    """
+    delta = math.radians(curve.deflection_deg)
+    if not math.radians(5.0) <= delta <= math.radians(175.0):
+        return None
+    s0, s1 = curve.station_start, curve.station_end
+    p0, p1 = guideline.point(np.array([s0, s1]))
+    h0, h1 = guideline.heading(np.array([s0, s1]))
+    u0, u1 = unit(h0), unit(h1)
+    den = u0[0] * u1[1] - u0[1] * u1[0]
+    if abs(den) < 1e-9:
+        return None
+    t = ((p1 - p0)[0] * u1[1] - (p1 - p0)[1] * u1[0]) / den
+    pi = p0 + t * u0
+    pts = guideline.point(np.linspace(s0, s1, 201))
+    ext = float(np.min(np.hypot(*(pts - pi).T)))
+    radius = ext / (1.0 / math.cos(delta / 2.0) - 1.0)
+    # a drawn "curve" that is not near-circular (a kinked start, an S made of jitter) has
+    # an apex radius far from its length / deflection: no idealised arc then
+    equivalent = (s1 - s0) / delta
+    if not np.isfinite(radius) or not 0.5 * equivalent <= radius <= 2.0 * equivalent or radius <= width / 2.0:
+        return None
+    sign = 1.0 if curve.direction == "left" else -1.0
+    tangent = radius * math.tan(delta / 2.0)
+    pc = pi - tangent * u0
+    center = pc + sign * radius * np.array([-u0[1], u0[0]])
+    theta_pc = math.atan2(pc[1] - center[1], pc[0] - center[0])
+    # straights available: back to the previous curve, on to the next (from PC and PT)
+    pt = pi + tangent * u1
+    entry_len = max(0.0, entry_straight + (t - tangent))
+    exit_len = max(0.0, (curve.exit_end - s1) - float((pt - p1) @ u1))
+    return TurnFrame(center, radius, sign, theta_pc, delta, float(width), entry_len, exit_len)
 
 
 def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float = DEFAULT_M1) -> dict:
@@ -1337,8 +1385,17 @@ def propose(sweep: Sweep, curve, width: float, margin: float, methods=METHODS, m
     bad = [m for m in methods if m not in METHODS]
     if bad:
         raise DxfturnError(f"unknown fillet method {bad[0]!r}; use one of {', '.join(METHODS)}")
+    prev_end = max([c.station_end for c in sweep.curves if c.station_end <= curve.station_start] or [0.0])
+    frame = frame_from_curve(sweep.guideline, curve, width, sweep.centerline, curve.station_start - prev_end)
+    fitted = frame is not None and (curve.compound or abs(frame.radius - curve.radius) > 1e-9)
+    if fitted:
+        # the handbook formulae take the idealised arc's radius; the proof still uses
+        # the motion on the curve as drawn
+        quantities = curve_quantities(sweep, replace(curve, radius=frame.radius), width, margin, m1)
+        quantities["notes"].append(
+            f"curve not drawn as one arc: fillets built on an idealised arc R {frame.radius:.2f} m tangent "
+            "to the straights either side and passing the drawn curve's apex; proofs use the drawn curve")
     q = quantities or curve_quantities(sweep, curve, width, margin, m1)
-    frame = frame_from_curve(sweep.guideline, curve, width, sweep.centerline)
     if frame is None or "icao" not in q:
         why = ("fillet constructions need a curve drawn as one circular arc between straights"
                + (f" ({curve.note})" if curve.note else ""))
@@ -1348,7 +1405,6 @@ def propose(sweep: Sweep, curve, width: float, margin: float, methods=METHODS, m
     if both_directions:
         rev = Motion(sweep.guideline.reversed(), d)
         length = sweep.guideline.length
-        prev_end = max([c.station_end for c in sweep.curves if c.station_end <= curve.station_start] or [0.0])
         runs.append((rev, length - curve.station_end, length - prev_end, "reverse", -1.0))
     design = _Design(frame, runs, _legs(sweep.aircraft), margin, pavement, extension=d + width,
                      aircraft=sweep.aircraft)

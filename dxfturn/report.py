@@ -56,9 +56,11 @@ def _quantities(q: dict, scale: Scale) -> dict:
 def fillet_entry(cf, scale: Scale) -> dict:
     """A curve's ``fillet`` object: width used, then per method its quantities and proof."""
     out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source}
+    if cf.note:
+        out["note"] = cf.note
     for p in cf.proposals:
         key = p.method if p.side == "inner" else f"{p.method}_{p.side}"
-        d = _quantities(p.quantities, scale)
+        d = _quantities({k: v for k, v in p.quantities.items() if k != "tdg_table"}, scale)
         d.update({
             "side": p.side,
             "verified": p.verified,
@@ -72,8 +74,9 @@ def fillet_entry(cf, scale: Scale) -> dict:
             "notes": list(p.notes),
         })
         out[key] = d
-    if cf.quantities.get("tdg_table"):
-        out["faa_tdg_table"] = cf.quantities["tdg_table"]
+    faa = next((p for p in cf.proposals if p.method == "faa"), None)
+    if faa is not None and faa.quantities.get("tdg_table"):
+        out["faa_tdg_table"] = faa.quantities["tdg_table"]
     return out
 
 
