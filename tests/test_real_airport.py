@@ -1,0 +1,52 @@
+"""The whole run on a real airport drawing (Krakow EPKK, see ../shared/data/real-airports).
+
+Real input: 54 centerline polylines not split at junctions, curves digitised as arcs and
+short chords, overlapping pavement with holes, buildings on the apron. dxfturn must
+analyse it without help and say what it could not.
+"""
+import json
+
+import ezdxf
+import pytest
+from click.testing import CliRunner
+
+from dxfturn.cli import cli
+
+
+@pytest.fixture(scope="module")
+def krakow(tmp_path_factory):
+    from conftest import SHARED
+
+    src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
+    if not src.is_file():
+        pytest.skip(f"{src} not found: the real-airport test needs ../shared")
+    out = tmp_path_factory.mktemp("epkk") / "epkk.dxf"
+    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none",
+                                   "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "100"])
+    return src, out, res
+
+
+def test_runs_and_reports_every_route(krakow):
+    src, out, res = krakow
+    assert res.exit_code == 0, res.output
+    rep = json.loads(out.with_suffix(".json").read_text())
+    assert rep["units"] == "m"
+    assert len(rep["routes"]) == 54
+    assert sum(r["length"] for r in rep["routes"]) == pytest.approx(9100, rel=0.02)
+    for r in rep["routes"]:
+        assert r["min_gear_edge_margin"] is not None          # pavement was read
+        assert r["max_nose_steering_deg"] is not None
+    # buildings are obstacles: the apron stands come near them
+    assert any(r["min_obstacle_clearance"] and r["min_obstacle_clearance"]["value"] is not None
+               for r in rep["routes"])
+
+
+def test_original_drawing_kept(krakow):
+    src, out, _ = krakow
+    before = ezdxf.readfile(src)
+    after = ezdxf.readfile(out)
+    handles = {e.dxf.handle: e.dxftype() for e in before.modelspace()}
+    got = {e.dxf.handle: e.dxftype() for e in after.modelspace()}
+    assert all(got.get(h) == t for h, t in handles.items())
+    layers = {ly.dxf.name for ly in after.layers}
+    assert {"DXFTURN-B738-FWD-WINGTIP", "DXFTURN-B738-FWD-MAIN-GEAR-OUTER", "DXFTURN-B738-FWD-VIOLATIONS"} <= layers
