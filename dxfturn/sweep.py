@@ -86,13 +86,14 @@ def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
         MIN_POLYGONAL_TURN in all (drawing noise, or a straight drawn with a huge radius).
     """
     segs = guideline.segments
-    elements = []   # (start, end, turn, segment index, is_arc)
-    for k in guideline.kinks:
-        elements.append((k.station, k.station, k.angle, k.index, False))
+    # (start, end, turn, segment index, kind, smallest radius); kind: vertex, arc, curve
+    elements = [(k.station, k.station, k.angle, k.index, "vertex", None) for k in guideline.kinks]
     for i, seg in enumerate(segs):
-        if isinstance(seg, (Arc, Curve)):
-            st = float(guideline.starts[i])
-            elements.append((st, st + seg.length, _turn(seg), i, True))
+        st = float(guideline.starts[i])
+        if isinstance(seg, Arc):
+            elements.append((st, st + seg.length, seg.sweep, i, "arc", seg.radius))
+        elif isinstance(seg, Curve):
+            elements += [(st + a, st + b, turn, i, "curve", r) for a, b, turn, r in _bends(seg)]
     elements.sort(key=lambda e: (e[0], e[1]))
     runs = []
     for el in elements:
@@ -106,8 +107,8 @@ def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
         runs.append([el])
     found, ignored = [], 0
     for run in runs:
-        arcs = [e for e in run if e[4]]
-        vertices = [e for e in run if not e[4]]
+        arcs = [e for e in run if e[4] != "vertex"]
+        vertices = [e for e in run if e[4] == "vertex"]
         turn = sum(e[2] for e in run)
         start, end = run[0][0], max(e[1] for e in run)
         if abs(turn) < MIN_POLYGONAL_TURN:
@@ -124,10 +125,12 @@ def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
                     + (f" and {len(arcs)} arcs" if arcs else "")
                     + "; radius is the equivalent arc radius (length / deflection)")
         else:
-            radii = [_min_radius(segs[e[3]]) for e in arcs]
+            radii = [e[5] for e in arcs]
             radius = min(radii)
-            compound = len(set(np.round(radii, 6))) > 1
-            note = "compound curve: radius is the smallest" if compound else ""
+            numeric = any(e[4] == "curve" for e in arcs)
+            compound = numeric or len(set(np.round(radii, 6))) > 1
+            note = ("curve drawn as a spline or ellipse: radius is the smallest" if numeric else
+                    "compound curve: radius is the smallest" if compound else "")
         found.append(dict(start=start, end=end, turn=turn, radius=radius, compound=compound,
                           note=note, segs=tuple(e[3] for e in (arcs or vertices))))
     out = []
@@ -141,17 +144,27 @@ def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
     return out, ignored
 
 
-def _turn(seg) -> float:
-    if isinstance(seg, Arc):
-        return seg.sweep
-    return float(seg.phi[-1] - seg.phi[0])
+def _bends(curve: Curve):
+    """Split a numeric curve where its curvature changes sign (an S-bend is two curves).
 
-
-def _min_radius(seg) -> float:
-    if isinstance(seg, Arc):
-        return seg.radius
-    kmax = float(np.max(np.abs(seg.kappa)))
-    return math.inf if kmax == 0 else 1.0 / kmax
+    Returns
+    -------
+    list of (start, end, turn, smallest radius), stations local to the curve
+    """
+    k = curve.kappa
+    sign = np.sign(np.where(np.abs(k) < 1e-9, 0.0, k))
+    out, j0 = [], 0
+    for j in range(1, len(k) + 1):
+        if j == len(k) or (sign[j] != 0 and sign[j0] != 0 and sign[j] != sign[j0]):
+            seg_k = np.abs(k[j0:j])
+            kmax = float(seg_k.max()) if len(seg_k) else 0.0
+            end = min(j, len(k) - 1)
+            out.append((float(curve.s[j0]), float(curve.s[end]), float(curve.phi[end] - curve.phi[j0]),
+                        math.inf if kmax == 0 else 1.0 / kmax))
+            j0 = j
+        elif sign[j0] == 0:
+            j0 = j if sign[j] != 0 else j0
+    return out
 
 
 class Sweep:
