@@ -156,3 +156,56 @@ def test_right_turn_mirrors_left(tmp_path):
     for k in ICAO_KEYS:
         assert a["fillet"]["icao"][k] == pytest.approx(b["fillet"]["icao"][k], abs=1e-6)
     assert a["fillet"]["icao"]["added_area"] == pytest.approx(b["fillet"]["icao"]["added_area"], rel=1e-3)
+
+
+def test_s_bend_spline_is_two_curves_with_fillets():
+    """The junction sample's SPLINE S-bend: two bends, opposite directions, each with
+    fillets built on an idealised arc (the spline is not one arc)."""
+    from conftest import REPO
+    import shutil, tempfile
+    from pathlib import Path
+
+    tmp = Path(tempfile.mkdtemp())
+    src = tmp / "junction.dxf"
+    shutil.copy(REPO / "samples" / "junction.dxf", src)
+    res = run(src, "-a", "A320", "--no-envelope", "--fillet", "icao")
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp / "junction_dxfturn.json").read_text())
+    spline = [r for r in rep["routes"] if len(r["handles"]) == 1 and r["curves"]
+              and all("spline" in c["note"] for c in r["curves"])]
+    (route,) = spline
+    a, b = route["curves"]
+    assert {a["direction"], b["direction"]} == {"left", "right"}
+    for c in (a, b):
+        p = c["fillet"]["icao"]
+        assert p["verified"] is not None
+        assert any("idealised arc" in n for n in p["notes"])
+
+
+def test_compound_curve_gets_fillets_on_an_idealised_arc(tmp_path):
+    """Two tangent arcs (R 40 then R 60, 45 degrees each): fillets are still proposed,
+    built on one idealised arc and proved on the drawn geometry."""
+    doc = ezdxf.new("R2013")
+    doc.header["$INSUNITS"] = 6
+    msp = doc.modelspace()
+    b = math.tan(math.radians(45) / 4)
+    p1 = (40 * math.sin(math.radians(45)), 40 - 40 * math.cos(math.radians(45)))
+    c2 = (p1[0] - 60 * math.sin(math.radians(45)), p1[1] + 60 * math.cos(math.radians(45)))
+    p2 = (c2[0] + 60, c2[1])
+    msp.add_lwpolyline([(-150, 0, 0, 0, 0), (0, 0, 0, 0, b), (*p1, 0, 0, b), (*p2, 0, 0, 0),
+                        (p2[0], p2[1] + 150, 0, 0, 0)], format="xyseb", dxfattribs={"layer": "TWY_CL"})
+    path = tmp_path / "compound.dxf"
+    doc.saveas(path)
+    res = run(path, "-a", "B744", "--no-envelope", "--fillet", "all", "--taxiway-width", "23")
+    assert res.exit_code == 0, res.output
+    (curve,) = json.loads((tmp_path / "compound_dxfturn.json").read_text())["routes"][0]["curves"]
+    assert curve["compound"] and curve["deflection_deg"] == pytest.approx(90, abs=1e-6)
+    fil = curve["fillet"]
+    assert fil["taxiway_width_source"] == "--taxiway-width"
+    for m in ("icao", "faa", "exact"):
+        assert fil[m]["verified"] is not None, m
+        assert fil[m]["added_area"] > 0
+    assert fil["exact"]["verified"] is True
+    # the idealised radius lies between the two drawn radii
+    lam, r, M, T = fil["icao"]["lambda_max"], fil["icao"]["r"], 4.0, 12.6
+    assert 40 < r + lam + M + T / 2 < 60

@@ -65,7 +65,8 @@ def build(path, *, runway_only=False, obstacle_on_wingtip=False, wingtip_y=None)
 
 
 def analyse(path, aircraft, *extra):
-    res = CliRunner().invoke(cli, [str(path), "-a", aircraft, "--no-envelope", "--fail-on-violation", *extra])
+    res = CliRunner().invoke(cli, [str(path), "-a", aircraft, "--no-envelope", "--fillet", "none",
+                                   "--fail-on-violation", *extra])
     rep = json.loads(path.with_name(path.stem + "_dxfturn.json").read_text())
     return res, rep["routes"][0]
 
