@@ -17,7 +17,8 @@ from .features import BlockDef, Feature
 from .errors import DxfturnError
 from .checks import CheckResult, check_route, violation_tracks
 from .sweep import Sweep
-from .templates import load_symbol, safe_name
+from .units import DrawingLengths
+from .templates import load_symbol, safe_name, symbol_block_name
 
 
 @dataclass
@@ -150,6 +151,13 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
         res = check_route(sw.motion, ac, pavement, obstacles, settings.margin, settings.clearance,
                           step=settings.step)
         notes = merge_unreached(res.notes)
+        ends = [v for v in res.violations if v.kind == "pavement"
+                and (v.station_start <= 0.0 or v.station_end >= sw.guideline.length)]
+        if ends:
+            notes.append(f"{len(ends)} pavement violation(s) touch the route's start or end: the aircraft "
+                         f"starts with its datum on the first station and its main gear {sw.motion.d:.1f} m "
+                         "behind it, and stops with the datum on the last; extend the pavement (or shorten "
+                         "the route) if those poses are not meant to be checked")
         if sw.ignored_turns:
             notes.append(f"{sw.ignored_turns} arcs or sharp vertices in runs turning less than 2 degrees "
                          "in all are not listed as curves (they still steer the aircraft)")
@@ -234,8 +242,7 @@ def symbol_block(settings: Settings) -> BlockDef:
     """The aircraft plan-view symbol, base point at the main gear turn centre."""
     ac = settings.aircraft
     sym = load_symbol()
-    name = sym["block_name"].format(aircraft=settings.aircraft_code)
-    blk = BlockDef(name)
+    blk = BlockDef(symbol_block_name(settings.aircraft_code))
     blk.polylines.append((np.asarray(ac.outline), True, sym["outline"]["color"]))
     blk.polylines.append((np.array([[ac.nose_x, 0.0], [ac.tail_x, 0.0]]), False, sym["axis"]["color"]))
     g = sym["gear"]
@@ -262,43 +269,28 @@ def text_height(settings: Settings) -> float:
     return max(1.0, round(span / 25.0, 1))
 
 
-class Lengths:
-    """Formats local metres in the drawing's units, for text drawn in the drawing."""
-
-    def __init__(self, metres_per_unit: float = 1.0, unit: str = "m"):
-        self.k, self.unit = metres_per_unit, unit
-
-    def __call__(self, metres: float | None, digits: int = 2) -> str:
-        if metres is None:
-            return "-"
-        return f"{metres / self.k:.{digits}f} {self.unit}"
-
-    def area(self, m2: float, digits: int = 0) -> str:
-        return f"{m2 / self.k ** 2:.{digits}f} {self.unit}2"
-
-
-def label_text(route, settings: Settings, direction: str, version: str, fmt: Lengths) -> str:
+def label_text(route, settings: Settings, direction: str, version: str, fmt: DrawingLengths) -> str:
     ac = settings.aircraft
     guide = "cockpit over centerline" if settings.guide == "cockpit" else "nose gear over centerline"
     if settings.guide_offset:
-        guide += f", offset {fmt(settings.guide_offset)} (left +)"
+        guide += f", offset {fmt.text(settings.guide_offset)} (left +)"
     return "\n".join([
         f"dxfturn {version}: {ac.code} {ac.name}",
         f"route {route.id} (handle {route.handle}), {'as drawn' if direction == 'FWD' else 'reversed'}; {guide}",
         f"d {ac.datum_length(settings.guide):.3f} m, T {ac.main_gear_width:.3f} m, "
-        f"edge margin M {fmt(settings.margin)}, wingtip clearance {fmt(settings.clearance)} ({settings.standard})",
+        f"edge margin M {fmt.text(settings.margin)}, wingtip clearance {fmt.text(settings.clearance)} ({settings.standard})",
     ])
 
 
-def violation_text(v, fmt: Lengths) -> str:
+def violation_text(v, fmt: DrawingLengths) -> str:
     """What a violation marker says: kind, part, value, station."""
     what = f"{v.part} {v.side}".strip()
     if v.kind == "steering":
         value = f"{v.worst:.1f} deg > {v.required:g} deg"
     else:
-        value = f"{fmt(v.worst)} < {fmt(v.required)}"
+        value = f"{fmt.text(v.worst)} < {fmt.text(v.required)}"
     tag = "WARNING " if v.severity == "warning" else ""
-    return f"{tag}{v.kind}: {what} {value} at station {fmt(v.station, 1)}"
+    return f"{tag}{v.kind}: {what} {value} at station {fmt.text(v.station, 1)}"
 
 
 #: Drawn polylines drop vertices that lie within this distance (m) of the chord through
@@ -317,9 +309,9 @@ def thin(points, tolerance=DRAWING_TOLERANCE):
 RED, ORANGE, GREEN = 1, 30, 3
 
 
-def features_for(result: RouteResult, settings: Settings, version: str, fmt: Lengths | None = None) -> list[Feature]:
+def features_for(result: RouteResult, settings: Settings, version: str, fmt: DrawingLengths | None = None) -> list[Feature]:
     """Everything drawn for one route: tracks, envelope, snapshots, violations, labels."""
-    fmt = fmt or Lengths()
+    fmt = fmt or DrawingLengths()
     code = settings.aircraft_code
     feats = []
     h = text_height(settings)
@@ -339,25 +331,43 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Len
             feats.append(Feature("steering", "polyline", code, dr.direction,
                                  points=sw.guideline.point(st),
                                  name="nose-wheel steering limit exceeded"))
-        feats += violation_features(dr, code, h, fmt)
-        feats += fillet_features(dr, code, h, fmt)
+        placed = []     # label positions shared by violations and fillets, so none overlap
+        feats += violation_features(dr, code, h, fmt, placed)
+        feats += fillet_features(dr, code, h, fmt, placed)
         # labels beside the start of the route, outside the wingtip clearance track
         p0 = sw.guideline.point(np.array([0.0]))[0]
         phi = float(sw.guideline.heading(np.array([0.0]))[0])
         span = settings.aircraft.wingspan or 30.0
         side = 1.0 if dr.direction == "FWD" else -1.0
         normal = side * np.array([-math.sin(phi), math.cos(phi)])
-        pos = p0 + (span / 2 + settings.clearance + 4 * h) * normal
+        rot = upright(phi)
+        up = np.array([-math.sin(rot), math.cos(rot)])
+        text = label_text(result.route, settings, dr.direction, version, fmt)
+        block = 1.6 * h * len(text.splitlines())
+        # the label hangs down from its insertion point: keep the whole block outside
+        # the wingtip clearance, whichever way the text reads
+        gap = span / 2 + settings.clearance + 2 * h + (block if up @ normal > 0 else 0.0)
+        pos = p0 + gap * normal
         feats.append(Feature("label", "text", code, dr.direction, points=np.array([pos]), height=h,
-                             rotation=phi, text=label_text(result.route, settings, dr.direction, version, fmt)))
+                             rotation=rot, text=text))
         n_fail, n_warn = len(dr.violations), len(dr.checks.violations) - len(dr.violations)
         verdict = "no violations" if not n_fail else f"{n_fail} violation{'s' * (n_fail != 1)}"
         if n_warn:
             verdict += f", {n_warn} warning{'s' * (n_warn != 1)}"
-        feats.append(Feature("violations", "text", code, dr.direction, points=np.array([pos + 2.0 * h * normal]),
-                             height=1.5 * h, rotation=phi, color=RED if n_fail else (ORANGE if n_warn else GREEN),
+        feats.append(Feature("violations", "text", code, dr.direction, points=np.array([pos + 0.8 * h * up]),
+                             height=1.5 * h, rotation=rot, color=RED if n_fail else (ORANGE if n_warn else GREEN),
                              text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))
     return feats
+
+
+def upright(angle: float) -> float:
+    """A text rotation that reads left to right: folded into (-90, 90] degrees."""
+    a = math.atan2(math.sin(angle), math.cos(angle))
+    if a > math.pi / 2:
+        return a - math.pi
+    if a <= -math.pi / 2:
+        return a + math.pi
+    return a
 
 
 def stack_label(pos, placed: list, h: float):
@@ -369,9 +379,9 @@ def stack_label(pos, placed: list, h: float):
     return pos
 
 
-def violation_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -> list[Feature]:
+def violation_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths, placed: list) -> list[Feature]:
     """The offending stretch of each track, a marker and a label at each worst point."""
-    feats, placed = [], []
+    feats = []
     tracks = violation_tracks(dr.sweep.motion, dr.checks.violations)
     for v, track in zip(dr.checks.violations, tracks):
         color = RED if v.severity == "violation" else ORANGE
@@ -394,10 +404,10 @@ def fillet_key(method: str) -> str:
     return "fillet_" + method.replace("-", "_")
 
 
-def fillet_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -> list[Feature]:
+def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths, placed: list) -> list[Feature]:
     """Each fillet proposal: its new pavement edge (lines and arcs), the added area
     hatched, and a label saying what it is and whether re-sweeping proves it."""
-    feats, placed = [], []
+    feats = []
     for cf in dr.fillets.values():
         for p in cf.proposals:
             if p.edge is None or p.added is None or p.added.is_empty:
@@ -408,14 +418,14 @@ def fillet_features(dr: DirectionResult, code: str, h: float, fmt: Lengths) -> l
             feats.append(Feature(key, "polygon", code, dr.direction, geometry=p.added, hatch=True,
                                  name=f"{p.method} fillet added pavement"))
             q = p.quantities
-            size = (f"r {fmt(q.get('r'))}, l {fmt(q.get('l'))}" if p.method.startswith("icao") else
-                    f"F {fmt(q.get('F'))}, L {fmt(q.get('L'))}" if p.method == "faa" else
-                    f"r {fmt(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
+            size = (f"r {fmt.text(q.get('r'))}, l {fmt.text(q.get('l'))}" if p.method.startswith("icao") else
+                    f"F {fmt.text(q.get('F'))}, L {fmt.text(q.get('L'))}" if p.method == "faa" else
+                    f"r {fmt.text(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
             proof = {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
             if p.min_margin is not None:
-                proof += f", min margin {fmt(p.min_margin)}"
-            area = fmt.area(p.added_area)
-            where = stack_label(np.asarray(p.added.representative_point().coords)[0], placed, 0.8 * h)
+                proof += f", min margin {fmt.text(p.min_margin)}"
+            area = fmt.area_text(p.added_area)
+            where = stack_label(np.asarray(p.added.representative_point().coords)[0], placed, h)
             feats.append(Feature(key, "text", code, dr.direction, points=np.array([where]), height=0.8 * h,
                                  text=f"{p.method} fillet ({p.side}): {size}; {proof}; +{area}"))
     return feats

@@ -56,7 +56,7 @@ Conventions
 - Steering: nose-wheel steering angle magnitude, degrees. Above the aircraft's maximum:
   ``kind="steering"``, ``severity="violation"`` (cannot be flown); above 50 degrees (FAA
   design practice, tyre scrubbing): ``kind="steering"``, ``severity="warning"``.
-- A violation shallower than ``NOISE`` (1 micrometre, floating-point noise) is not
+- A violation shallower than ``NOISE`` (0.5 mm, below drawing precision) is not
   reported, so that a taxiway exactly as wide as the rule asks is not flagged.
   A violation is one maximal run of samples below the required value; two violations
   separated by less than a sample spacing may be reported as one.
@@ -85,7 +85,7 @@ TOL_STATION = 2e-3
 #: Intervals narrower than this are never split further (metres of station).
 H_MIN = 2e-4
 #: Violations shallower than this are floating-point noise, not violations.
-NOISE = 1e-6
+NOISE = 5e-4
 #: Default cap on the sampling step (metres of station).
 MAX_STEP = 1.0
 #: Cap on the aircraft heading change between samples.

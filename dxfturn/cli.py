@@ -104,8 +104,8 @@ def _fail(message: str):
 @click.option("--taxiway-width", type=float,
               help="Taxiway width X for the fillets (default: measured from the pavement, else the standard's).")
 @click.option("--two-way", is_flag=True, help="Taxiways are used both ways: fillets serve both directions.")
-@click.option("--m1", type=float, default=1.5, show_default=True,
-              help="Reduced margin M1 of the ICAO composite fillet.")
+@click.option("--m1", type=float,
+              help="Reduced margin M1 of the ICAO composite fillet (default 1.5 m).")
 @click.option("--fail-on-violation", is_flag=True,
               help="Exit with status 1 when any violation is found (for regression tests of drawings).")
 @click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
@@ -120,20 +120,30 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     """
     from . import analysis, dxfread, dxfwrite
     from .aircraft import find_aircraft
-    from .fillet import METHODS
+    from .fillet import DEFAULT_M1, METHODS
     from .report import build_report, summary, write_report
     from .templates import load_template
+    from .units import DrawingLengths
 
     if reverse and both_directions:
         _fail("--reverse and --both-directions exclude each other: pick one")
+    if in_place and output:
+        _fail("--in-place and --output exclude each other: pick one")
     if step <= 0 or snapshot_every <= 0:
         _fail("--step and --snapshot-every must be positive")
+    for name, value in (("--margin", margin), ("--wingtip-clearance", wingtip_clearance),
+                        ("--taxiway-width", taxiway_width), ("--m1", m1)):
+        if value is not None and value <= 0:
+            _fail(f"{name} must be positive")
     if not input.is_file():
         _fail(f"input drawing {input} not found")
     out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
     if not in_place and out.resolve() == input.resolve():
         _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
     report_path = report or out.with_suffix(".json")
+    for p in (out, report_path, preview):
+        if p is not None and not _writable_place(p):
+            _fail(f"cannot write {p}: its folder {p.parent} does not exist or is not a folder")
 
     template = load_template(layer_template)
     ac = find_aircraft(aircraft_name)
@@ -146,16 +156,20 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         clearance=None if wingtip_clearance is None else wingtip_clearance * k,
         snapshot_every=snapshot_every * k, envelope=not no_envelope,
         fillets=() if fillet_method == "none" else (METHODS if fillet_method == "all" else (fillet_method,)),
-        taxiway_width=None if taxiway_width is None else taxiway_width * k, two_way=two_way, m1=m1 * k)
+        taxiway_width=None if taxiway_width is None else taxiway_width * k, two_way=two_way, m1=DEFAULT_M1 if m1 is None else m1 * k)
 
     layers = _layers(drawing, centerline_layer, template.input["centerline"])
     found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=chain_tolerance)
+    total = sum(r.guideline.length for r in found) * len(settings.directions)
+    if total / settings.snapshot_every > 20000:
+        _fail(f"--snapshot-every {snapshot_every:g} would place {total / settings.snapshot_every:.0f} aircraft "
+              "snapshots; give a larger spacing")
     warnings = []
     pavement, obstacles = _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer,
                                                   obstacle_layer, warnings)
     warnings = list(drawing.warnings) + warnings
 
-    fmt = analysis.Lengths(k, drawing.units)
+    fmt = DrawingLengths(k, drawing.units)
     results, features = [], []
     status = _Status(quiet)
     for n, route in enumerate(found):
@@ -166,7 +180,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         features.extend(analysis.features_for(res, settings, __version__, fmt))
     status("writing the drawing")
     blocks = [analysis.symbol_block(settings)]
-    warnings += dxfwrite.write_output(drawing, features, blocks, template, out)
+    warnings += dxfwrite.write_output(drawing, features, blocks, template, out, settings.aircraft_code)
     rep = build_report(version=__version__, drawing=drawing, output=out, settings=settings,
                        results=results, warnings=warnings, layer_template=template.name)
     write_report(rep, report_path)
@@ -183,6 +197,14 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
         click.get_current_context().exit(EXIT_VIOLATIONS)
+
+
+def _writable_place(path: Path) -> bool:
+    """True when ``path``'s folder exists as a folder, or can be made under one."""
+    for parent in (path.parent, *path.parent.parents):
+        if parent.exists():
+            return parent.is_dir()
+    return False
 
 
 class _Status:
@@ -252,7 +274,7 @@ def _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer, 
               show_default=True)
 @click.option("--guide", type=click.Choice(["cockpit", "nose"]), default="cockpit", show_default=True)
 @click.option("--standard", type=click.Choice(["icao", "icao-2013", "faa"]), default="icao", show_default=True)
-@click.option("--m1", type=float, default=1.5, show_default=True, help="Reduced margin of the composite fillet.")
+@click.option("--m1", type=float, help="Reduced margin of the composite fillet, in --units (default 1.5 m).")
 @click.option("--right", is_flag=True, help="A right turn (default left; the figures are the mirror image).")
 @click.option("--two-way", is_flag=True, help="The taxiway is used both ways (the exact fillet serves both).")
 @click.option("--units", type=click.Choice(["m", "ft"]), default="m", show_default=True,
@@ -267,11 +289,13 @@ def fillet_cmd(aircraft_name, angle, radius, width, margin, method, guide, stand
     table row, and the exact fillet; each proposal proved by re-sweeping the aircraft.
     """
     from .aircraft import find_aircraft
-    from .fillet import calculate, format_table
+    from .fillet import DEFAULT_M1, calculate, format_table
 
     if angle <= 0 or angle > 360 or radius <= 0 or width <= 0:
         _fail("--angle must be in (0, 360] degrees and --radius, --width positive")
     ac = find_aircraft(aircraft_name)
+    if m1 is None:
+        m1 = DEFAULT_M1 / (0.3048 if units == "ft" else 1.0)   # 1.5 m, given in --units
     res = calculate(ac, angle, radius, width, margin=margin, method=method, guide=guide, standard=standard,
                     m1=m1, left=not right, units=units, both_directions=two_way)
     if as_json:

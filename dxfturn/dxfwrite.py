@@ -18,12 +18,12 @@ from pathlib import Path
 
 import numpy as np
 import shapely
-from ezdxf import bbox, colors
+from ezdxf import bbox
 from ezdxf.lldxf.const import DXF12, DXFValueError
 
 from .errors import DxfturnError
 from .features import BlockDef, Feature
-from .templates import BUILTIN, MARK, LayerTemplate, load_template
+from .templates import BUILTIN, MARK, LayerTemplate, load_template, symbol_block_name
 
 #: Linetypes the templates use, defined when the drawing lacks them.
 LINETYPES = {
@@ -41,10 +41,29 @@ def _is_dxfturn_layer(layer, prefixes) -> bool:
     return desc.startswith(MARK) or any(name.startswith(p.upper() + "-") for p in prefixes)
 
 
-def remove_previous_output(doc) -> int:
-    """Delete what an earlier dxfturn run added. Returns the number of entities removed."""
-    prefixes = {load_template(k).prefix for k in BUILTIN}
-    ours = {ly.dxf.name.upper() for ly in doc.layers if _is_dxfturn_layer(ly, prefixes)}
+def output_layer_names(aircraft: str, templates=()) -> set[str]:
+    """Every layer name dxfturn writes for one aircraft, in the built-in templates and
+    any others given, for both directions (upper case)."""
+    names = set()
+    for t in [load_template(k) for k in BUILTIN] + list(templates):
+        for key in t.layers:
+            for direction in ("FWD", "REV"):
+                names.add(t.layer(key, aircraft, direction)[0].upper())
+    return names
+
+
+def remove_previous_output(doc, aircraft: str, templates=()) -> int:
+    """Delete what an earlier dxfturn run added for this aircraft.
+
+    Layers of other aircraft stay, so that several aircraft can be compared in one
+    drawing; a re-run for the same aircraft replaces its layers instead of adding a
+    second set. Only layers dxfturn created (marked, or named with a template prefix)
+    are touched. Returns the number of entities removed.
+    """
+    prefixes = {load_template(k).prefix for k in BUILTIN} | {t.prefix for t in templates}
+    mine = output_layer_names(aircraft, templates)
+    ours = {ly.dxf.name.upper() for ly in doc.layers
+            if ly.dxf.name.upper() in mine and _is_dxfturn_layer(ly, prefixes)}
     removed = 0
     for layout in doc.layouts:
         for e in list(layout):
@@ -56,12 +75,12 @@ def remove_previous_output(doc) -> int:
             doc.layers.remove(name)
         except DXFValueError:  # the current layer or otherwise protected: leave it empty
             pass
-    for block in list(doc.blocks):
-        if block.name.upper().startswith("DXFTURN_"):
-            try:
-                doc.blocks.delete_block(block.name, safe=True)
-            except DXFValueError:
-                pass
+    block = symbol_block_name(aircraft)
+    if block in doc.blocks:
+        try:
+            doc.blocks.delete_block(block, safe=True)
+        except DXFValueError:
+            pass
     return removed
 
 
@@ -216,8 +235,11 @@ def set_extents(doc):
 def save_atomic(doc, path: Path):
     """Write ``doc`` to ``path`` through a temporary file and an atomic rename."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".dxf.tmp", dir=path.parent)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".dxf.tmp", dir=path.parent)
+    except OSError as exc:
+        raise DxfturnError(f"cannot write {path}: {exc.strerror or exc}") from None
     os.close(fd)
     try:
         doc.saveas(tmp)
@@ -230,15 +252,15 @@ def save_atomic(doc, path: Path):
         raise
 
 
-def write_output(drawing, features, blocks, template: LayerTemplate, path: Path) -> list[str]:
-    """Replace earlier dxfturn output, add ``features`` and save atomically to ``path``.
+def write_output(drawing, features, blocks, template: LayerTemplate, path: Path, aircraft: str) -> list[str]:
+    """Replace earlier dxfturn output for ``aircraft``, add ``features``, save atomically.
 
     Returns
     -------
     list of str
         Warnings for the designer.
     """
-    remove_previous_output(drawing.doc)
+    remove_previous_output(drawing.doc, aircraft, [template])
     w = Writer(drawing, template)
     for b in blocks:
         w.define_block(b)
@@ -248,7 +270,3 @@ def write_output(drawing, features, blocks, template: LayerTemplate, path: Path)
     save_atomic(drawing.doc, path)
     return sorted(set(w.warnings))
 
-
-def aci_rgb(index: int):
-    """RGB of an AutoCAD colour index (for the preview legend)."""
-    return colors.aci2rgb(index)

@@ -166,9 +166,15 @@ def icao_quantities(lambda_max: float, beta_max: float, d: float, radius: float,
         "feasible": lam_a > 0,
         "required_width": gear_width + 2.0 * margin,
     }
+    out["notes"] = []
     if lam_a > 0:
         f, l = tangent_distance(beta_max, lam_a, d)
-        out.update(beta_residual_deg=math.degrees(math.asin(min(1.0, lam_a / d))), F=f, l=l)
+        out.update(beta_residual_deg=math.degrees(math.asin(min(1.0, lam_a / d))), F=f, l=max(l, 0.0))
+        if l < 0:
+            # Q cannot lie before the curve end: the tangents start at the PC and PT
+            out["notes"].append(
+                f"l = F - d = {l:.2f} m < 0: no tangent beyond the curve end is needed (beta at the curve "
+                f"end {math.degrees(beta_max):.2f} deg, residual {out['beta_residual_deg']:.2f} deg); l taken as 0")
     return out
 
 
@@ -237,6 +243,9 @@ def faa_quantities(d: float, wheelbase: float, radius: float, width: float, gear
                         "is undefined (taxiway too narrow on the straight)")
     elif a_t > 0:
         l_in = d * math.log(4.0 * d * math.tan(a_t / 2.0) / free) - d
+        if l_in < 0:
+            warnings.append(f"L = {l_in:.2f} m < 0: no lead-in beyond the PT is needed; L taken as 0")
+            l_in = 0.0
     if f <= 0:
         warnings.append(f"fillet radius F = {f:.2f} m <= 0: the fillet fills the inside of the curve")
     return {"A_max_deg": math.degrees(a_max), "B_max_deg": math.degrees(b_max), "F": f, "L": l_in,
@@ -1337,7 +1346,7 @@ def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float
     icao = icao_quantities(lam, beta, d, radius, gear, width, margin)
     icao["R_over_d"] = radius / d
     icao["rule_R_over_d"] = "R/d = 1 used (Doc 9157)" if radius < d else "not needed (R >= d)"
-    icao["notes"] = icao_notes
+    icao["notes"] = icao_notes + icao["notes"]
     out["icao"] = icao
     out["composite"] = composite_quantities(beta, d, gear, width, margin, m1)
     out["faa"] = faa_quantities(d, wheelbase, radius, width, gear, margin, beta_end)
@@ -1420,6 +1429,7 @@ def propose(sweep: Sweep, curve, width: float, margin: float, methods=METHODS, m
             out.append(_exact_proposal(design, both_directions))
     for p in out:
         p.notes.extend(q["notes"])
+        p.quantities = {**p.quantities, "design_radius": frame.radius}
     if "outer" in sides:
         out.append(_outer_proposal(design))
     return out

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .geometry import Arc, Curve, Guideline, Line, unit
+from .geometry import Arc, Curve, Guideline, Line, unit, wrap_angle
 
 
 def propagate_line(beta0, s, d):
@@ -149,7 +149,7 @@ class Motion:
         for i, seg in enumerate(guideline.segments):
             # at a sharp vertex the path direction jumps while the aircraft's heading
             # cannot: the steering angle takes the whole jump
-            beta += kinks.get(i, 0.0)
+            beta = float(wrap_angle(beta + kinks.get(i, 0.0)))
             self.segment_beta.append(beta)
             beta = float(self._segment_beta(i, np.array([seg.length]))[0])
 
@@ -172,14 +172,14 @@ class Motion:
         raise TypeError(f"unknown segment {seg!r}")
 
     def beta(self, s):
-        """Steering angle (radians) at stations ``s``."""
+        """Steering angle (radians, in (-pi, pi]) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
         idx, local = self.guideline.locate(s)
         out = np.empty(len(s))
         for i in np.unique(idx):
             m = idx == i
             out[m] = self._segment_beta(i, local[m])
-        return out
+        return wrap_angle(out)
 
     def heading(self, s):
         """Aircraft heading psi (direction U -> S), radians."""

@@ -13,19 +13,16 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import DxfturnError
+from .units import DrawingLengths
 
-class Scale:
+
+class Scale(DrawingLengths):
     """Conversion from the core's local metres to the drawing's units and coordinates."""
 
     def __init__(self, drawing):
+        super().__init__(drawing.metres_per_unit, drawing.units)
         self.drawing = drawing
-        self.k = 1.0 / drawing.metres_per_unit
-
-    def length(self, metres):
-        return None if metres is None or not math.isfinite(metres) else round(float(metres) * self.k, 6)
-
-    def area(self, m2):
-        return None if m2 is None else round(float(m2) * self.k * self.k, 2)
 
     def xy(self, x, y):
         p = self.drawing.to_drawing(np.array([[x, y]]))[0]
@@ -53,9 +50,25 @@ def _quantities(q: dict, scale: Scale) -> dict:
     return out
 
 
+def correction_entry(corr: dict, scale: Scale) -> dict:
+    """The smallest change that verifies, in drawing units, with its description."""
+    out = _quantities({k: v for k, v in corr.items() if k not in ("edge", "added", "primitives")}, scale)
+    if corr.get("kind") == "longer tangents":
+        text = (f"tangent lengths x{corr['scale']:.3f} (l_entry {scale.text(corr['l_entry'])}, "
+                f"l_exit {scale.text(corr['l_exit'])}), r kept {scale.text(corr['r'])}")
+    elif corr.get("kind") == "smaller arc radius":
+        text = f"fillet arc radius {scale.text(corr['r'])}, tangents kept"
+    else:
+        text = corr.get("kind", "")
+    out["description"] = text + f"; added area {scale.area_text(corr.get('added_area'), 1)}"
+    return out
+
+
 def fillet_entry(cf, scale: Scale) -> dict:
     """A curve's ``fillet`` object: width used, then per method its quantities and proof."""
-    out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source}
+    out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source,
+           "design_radius": next((scale.length(p.quantities["design_radius"]) for p in cf.proposals
+                                  if "design_radius" in p.quantities), None)}
     if cf.note:
         out["note"] = cf.note
     for p in cf.proposals:
@@ -69,8 +82,7 @@ def fillet_entry(cf, scale: Scale) -> dict:
                 "station": scale.length(p.where_short[0]), **dict(zip(("x", "y"), scale.xy(*p.where_short[1:3])))},
             "added_area": scale.area(p.added_area),
             "missing_area": scale.area(p.missing_area),
-            "correction": None if not p.correction else {
-                k: (_quantities({k: v}, scale)[k]) for k, v in p.correction.items() if k not in ("edge", "added", "primitives")},
+            "correction": None if not p.correction else correction_entry(p.correction, scale),
             "notes": list(p.notes),
         })
         out[key] = d
@@ -202,7 +214,7 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
         },
         "settings": {
             "guide": settings.guide,
-            "datum_length": ac.datum_length(settings.guide),
+            "datum_length": scale.length(ac.datum_length(settings.guide)),
             "guide_offset": scale.length(settings.guide_offset),
             "step": scale.length(settings.step),
             "directions": list(settings.directions),
@@ -221,18 +233,27 @@ def write_report(report: dict, path: Path):
     """Write the report as indented JSON (atomically)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    try:
+        tmp.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+        tmp.replace(path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise DxfturnError(f"cannot write the report {path}: {exc.strerror or exc}") from None
 
 
 def _f(x, nd=2):
     return "-" if x is None else f"{x:.{nd}f}"
 
 
-def _fillet_lines(f, u) -> list[str]:
+def _fillet_lines(c, u) -> list[str]:
+    f = c.get("fillet")
     if not f:
         return []
-    out = [f"        fillets for taxiway width {_f(f['taxiway_width'])} {u} ({f['taxiway_width_source']}):"]
+    fitted = f.get("design_radius") is not None and abs(f["design_radius"] - (c["radius"] or 0)) > 1e-6
+    on = f" on an idealised arc R {_f(f['design_radius'])} {u}" if fitted else ""
+    out = [f"        fillets{on} for taxiway width {_f(f['taxiway_width'])} {u} ({f['taxiway_width_source']}):"]
+    if f.get("note"):
+        out.append(f"          {f['note']}")
     for key in ("icao", "icao-composite", "faa", "exact", "exact_outer"):
         p = f.get(key)
         if not p:
@@ -248,6 +269,8 @@ def _fillet_lines(f, u) -> list[str]:
         out.append(line)
         if p.get("correction"):
             out.append(f"          {'':<15} correction: {p['correction'].get('description', '')}")
+        elif p["verified"] is None and p.get("notes"):
+            out.append(f"          {'':<15} {p['notes'][0]}")
     return out
 
 
@@ -264,6 +287,9 @@ def summary(report: dict) -> str:
         f"guide {s['guide']}, margin M {_f(s['margin'])} {u}, wingtip clearance {_f(s['wingtip_clearance'])} {u} "
         f"({s['standard']}), units {u}",
     ]
+    if ac["estimated"]:
+        lines.append(f"aircraft data estimated, not sourced: {', '.join(ac['estimated'])} "
+                     f"(see `dxfturn aircraft show {ac['code']}`)")
     for r in report["routes"]:
         lines.append("")
         lines.append(f"route {r['id']} (handle {r['handle']}, layer {r['layer']}): length {_f(r['length'], 1)} {u}, "
@@ -278,7 +304,7 @@ def summary(report: dict) -> str:
                              f"{_f(c['max_nose_steering_deg'], 1):>6}")
                 if c["note"]:
                     lines.append(f"        {c['note']}")
-                lines += _fillet_lines(c.get("fillet"), u)
+                lines += _fillet_lines(c, u)
         for key, what in (("min_gear_edge_margin", "gear edge margin"), ("min_obstacle_clearance", "obstacle clearance")):
             m = r.get(key)
             if m and m.get("value") is not None:

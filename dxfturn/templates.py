@@ -80,3 +80,8 @@ def load_template(name_or_path: str = "default") -> LayerTemplate:
 def load_symbol() -> dict:
     """The aircraft symbol definition (templates/symbol.toml)."""
     return tomllib.loads((templates_dir() / "symbol.toml").read_text(encoding="utf-8"))
+
+
+def symbol_block_name(aircraft: str) -> str:
+    """Name of the aircraft symbol block (templates/symbol.toml)."""
+    return load_symbol()["block_name"].format(aircraft=safe_name(aircraft))

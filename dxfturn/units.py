@@ -156,3 +156,35 @@ def parse_units(text: str) -> Unit:
             f"(or any of: {', '.join(u.name for u in UNITS.values() if u.known)})"
         )
     return unit
+
+
+class DrawingLengths:
+    """Metres of the core expressed in a drawing's units, as numbers or as text.
+
+    Parameters
+    ----------
+    metres_per_unit : float
+    unit : str
+        Short name of the drawing unit, for text ("m", "ft", ...).
+    """
+
+    def __init__(self, metres_per_unit: float = 1.0, unit: str = "m"):
+        self.k = 1.0 / metres_per_unit
+        self.unit = unit
+
+    def length(self, metres):
+        """A length in drawing units (None and non-finite values give None)."""
+        if metres is None or not math.isfinite(metres):
+            return None
+        return round(float(metres) * self.k, 6)
+
+    def area(self, m2):
+        """An area in square drawing units."""
+        return None if m2 is None else round(float(m2) * self.k * self.k, 2)
+
+    def text(self, metres, digits: int = 2) -> str:
+        """A length as text with its unit, e.g. ``"4.50 m"``."""
+        return "-" if metres is None else f"{metres * self.k:.{digits}f} {self.unit}"
+
+    def area_text(self, m2, digits: int = 0) -> str:
+        return "-" if m2 is None else f"{m2 * self.k ** 2:.{digits}f} {self.unit}2"

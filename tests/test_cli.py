@@ -110,11 +110,16 @@ def test_rerun_replaces_previous_layers(turn_dxf, tmp_path):
     assert count(first) == count(second)
     layers = lambda p: sorted(ly.dxf.name for ly in ezdxf.readfile(p).layers)  # noqa: E731
     assert layers(first) == layers(second)
-    # and a different aircraft on the output: the old B744 layers are gone
-    third = tmp_path / "3.dxf"
+    # a different aircraft on the output adds its own set beside the B744's, to compare
+    third, fourth = tmp_path / "3.dxf", tmp_path / "4.dxf"
     assert run(second, "-a", "A320", "-o", third).exit_code == 0
     names = layers(third)
-    assert not any("B744" in n for n in names) and any("A320" in n for n in names)
+    assert any("B744" in n for n in names) and any("A320" in n for n in names)
+    b744 = [n for n in names if "B744" in n]
+    assert b744 == [n for n in layers(first) if "B744" in n]
+    # and re-running the B744 on that replaces only the B744 set
+    assert run(third, "-a", "B744", "-o", fourth).exit_code == 0
+    assert count(fourth) == count(third)
 
 
 def test_extents_are_set(turn_dxf):
