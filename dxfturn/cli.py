@@ -10,7 +10,6 @@ input errors (with a message that says what to do), 3 an internal error (a bug).
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 import traceback
@@ -331,6 +330,11 @@ def aircraft_list(filter, code_letter, tdg, adg, as_json):
     """List the library, optionally filtered by a text in code, name or maker."""
     from .aircraft import list_aircraft
 
+    for name, value, allowed in (("--code-letter", code_letter, "A B C D E F"),
+                                 ("--tdg", tdg, "1A 1B 2A 2B 3 4 5 6 7"),
+                                 ("--adg", adg, "I II III IV V VI")):
+        if value is not None and value.upper() not in allowed.split():
+            _fail(f"{name} {value!r} is not one of {allowed}")
     found = list_aircraft(filter, code_letter=code_letter, tdg=tdg, adg=adg)
     if as_json:
         click.echo(json.dumps([a.summary() for a in found], indent=2))

@@ -27,8 +27,8 @@ Every proposal is then *proved*: the same :class:`~dxfturn.kinematics.Motion` is
 against pavement = existing pavement (or, without a drawing, the plain taxiway) united
 with the fillet polygon, and the smallest distance from any outer tyre edge (every
 leg, both sides) to the pavement boundary over the curve and its exit is found to
-better than 1 cm (samples every 0.5 m, every low local minimum refined by
-golden-section search). A proposal is ``verified`` when that margin is at least
+1 mm by :func:`dxfturn.checks.gear_margins` (branch and bound between samples, so the
+minimum holds whatever the sampling). A proposal is ``verified`` when that margin is at least
 ``M - VERIFY_TOL`` (5 mm: below drawing precision, and far below the handbook
 approximations this check exists to catch). Where a handbook method falls short, the
 smallest verifying correction (longer tangents, or a smaller arc radius, by bisection)
@@ -60,14 +60,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
+from . import checks
 from .errors import DxfturnError
-from .extrema import intervals_above, refine_min
+from .extrema import intervals_above
 from .geometry import Arc, Line, turn, unit, wrap_angle
 from .kinematics import Motion
 from .sweep import Sweep
@@ -621,7 +621,7 @@ class MarginProbe:
         +1 / -1: keep only the left / right tyre edges (times the run's ``flip``): the
         inner side of the turn, for the fast checks inside bisections.
     aircraft : Aircraft, optional
-        Needed by :func:`checks_margin_check`.
+        Needed by :func:`margin_check` (the proof); the fast probes go without.
     """
 
     def __init__(self, runs, legs, spacing=PROOF_SPACING, only_side=None, aircraft=None):
@@ -664,58 +664,12 @@ class MarginProbe:
         boundary = pavement.boundary if boundary is None else boundary
         return float(np.min(self.signed_distance(pavement, boundary, self.all_points, self._geoms)))
 
-    def refined_min(self, pavement, window: float = 0.1, candidates: int = 8) -> MarginResult:
-        """Smallest margin, every low local minimum refined to better than 1 cm.
 
-        Samples every ``spacing``; each local minimum of the sampled margin within
-        ``window`` metres of the lowest is refined by golden-section search on the exact
-        motion (the margin is smooth near its minima, so the refined value is exact to
-        far below 1 cm).
-        """
-        shapely.prepare(pavement)
-        boundary = pavement.boundary
-        best = None
-        for motion, st, pts, label, xs, ys, names, _ in self.runs:
-            sd = self.signed_distance(pavement, boundary, pts.reshape(-1, 2)).reshape(pts.shape[:2])
-            g = sd.min(axis=1)
+def margin_check(probe: MarginProbe, pavement) -> MarginResult:
+    """The proof of a pavement: :func:`dxfturn.checks.gear_margins` (branch and bound, 1 mm).
 
-            def f(s, motion=motion, xs=xs, ys=ys):
-                p = motion.body_points(np.atleast_1d(s), xs, ys)
-                v = self.signed_distance(pavement, boundary, p.reshape(-1, 2)).reshape(p.shape[:2])
-                return v.min(axis=1)
-
-            interior = np.r_[True, g[1:] <= g[:-1]] & np.r_[g[:-1] <= g[1:], True]
-            idx = np.nonzero(interior & (g <= g.min() + window))[0]
-            idx = idx[np.argsort(g[idx])][:candidates]
-            for i in idx:
-                lo, hi = max(i - 1, 0), min(i + 1, len(st) - 1)
-                s, v = refine_min(f, st[lo:hi + 1], g[lo:hi + 1], tol=1e-4)
-                if best is None or v < best[0]:
-                    p = motion.body_points(np.array([s]), xs, ys)[0]
-                    k = int(np.argmin(self.signed_distance(pavement, boundary, p)))
-                    best = (float(v), float(s), (float(p[k, 0]), float(p[k, 1])), names[k], label)
-        return MarginResult(*best)
-
-
-def own_margin_check(probe: MarginProbe, pavement) -> MarginResult:
-    """The proof used until :mod:`dxfturn.checks` provides one: see :class:`MarginProbe`.
-
-    Kept behind :data:`margin_check` so that the project's pavement checks can replace
-    it without touching the fillet code.
+    Main gear tyre edges only (every leg, both sides), over each run's station range.
     """
-    return probe.refined_min(pavement)
-
-
-def checks_margin_check(probe: MarginProbe, pavement) -> MarginResult:
-    """The proof by :func:`dxfturn.checks.gear_margins` (branch and bound, 1 mm).
-
-    Main gear tyre edges only (every leg, both sides), over each run's station range;
-    falls back to :func:`own_margin_check` when the probe has no aircraft.
-    """
-    if probe.aircraft is None:
-        return own_margin_check(probe, pavement)
-    from . import checks
-
     index = checks.PavementIndex(pavement)
     best = None
     for run in probe.runs:
@@ -729,20 +683,6 @@ def checks_margin_check(probe: MarginProbe, pavement) -> MarginResult:
                 best = MarginResult(float(v["value"]), float(v["station"]), (float(v["x"]), float(v["y"])),
                                     key, label)
     return best
-
-
-def _default_margin_check():
-    try:
-        from . import checks  # noqa: F401
-
-        return checks_margin_check if hasattr(checks, "gear_margins") else own_margin_check
-    except ImportError:  # pragma: no cover - checks.py absent
-        return own_margin_check
-
-
-#: The function that proves a pavement: ``(probe, pavement) -> MarginResult``. The
-#: project's :func:`dxfturn.checks.gear_margins` when present, else :func:`own_margin_check`.
-margin_check: Callable[[MarginProbe, Any], MarginResult] = _default_margin_check()
 
 
 # ------------------------------------------------------------------------------------
@@ -882,8 +822,7 @@ class _Design:
         return self.inner_probe.sampled_min(self.pavement(fill))
 
     def prove(self, fill) -> MarginResult:
-        # looked up at call time so that a swapped module attribute takes effect
-        return globals()["margin_check"](self.probe, self.pavement(fill))
+        return margin_check(self.probe, self.pavement(fill))
 
     def added(self, fill) -> Polygon:
         return TurnFrame.added_part(fill, self.reference)
@@ -1542,14 +1481,14 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
             "verified": f"min_margin >= M - {VERIFY_TOL * 1000:g} mm",
         },
     }
-    blocks = {"icao": "icao", "icao-composite": "composite", "faa": "faa", "exact": "exact"}
-    for m in methods:
-        key = blocks[m]
+    # result blocks are named like the methods (and the drawing report's fillet keys)
+    for key in methods:
+        source = "composite" if key == "icao-composite" else key
         if key == "exact":
             result["exact"] = {"lambda_max": q["motion"]["lambda_max"], "beta_max_deg": q["motion"]["beta_max_deg"]}
-        elif key in q:
-            result[key] = _plain({kk: vv for kk, vv in q[key].items()})
-            if key == "composite":
+        elif source in q:
+            result[key] = _plain({kk: vv for kk, vv in q[source].items()})
+            if key == "icao-composite":
                 result[key]["lambda_max"] = q["icao"]["lambda_max"]
                 result[key]["r"] = q["icao"]["r"]
                 result[key]["l"] = q["icao"]["l"]
@@ -1558,7 +1497,7 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
     if geometry and "icao" in q:
         props = propose(sweep, curve, width, margin, methods, m1, None, sides, both_directions, q)
         for p in props:
-            key = "outer" if p.side == "outer" else blocks[p.method]
+            key = "outer" if p.side == "outer" else p.method
             result.setdefault(key, {})["proposal"] = p.as_dict()
         if keep_geometry:
             result["_proposals"] = props
@@ -1600,8 +1539,8 @@ def format_table(result: dict) -> str:
                  ("  F (m)", _fmt(i["F"])), ("  l (m)", _fmt(i["l"]))]
         if not i["feasible"]:
             rows.append(("  required width (m)", _fmt(i["required_width"])))
-    if "composite" in result and "l1" in result["composite"]:
-        c = result["composite"]
+    if "icao-composite" in result and "l1" in result["icao-composite"]:
+        c = result["icao-composite"]
         rows += [("ICAO composite", ""), ("  M1 (m)", _fmt(c["m1"])),
                  ("  lambda allowed M1 (m)", _fmt(c["lambda_allowed_m1"], 3)),
                  ("  beta residual M1 (deg)", _fmt(c["beta_residual_m1_deg"])),
@@ -1620,7 +1559,7 @@ def format_table(result: dict) -> str:
     width = max(len(a) for a, _ in rows) if rows else 0
     lines += [f"  {a.ljust(width)}  {b}" for a, b in rows]
     proofs = []
-    for key, label in (("icao", "icao"), ("composite", "icao-composite"), ("faa", "faa"),
+    for key, label in (("icao", "icao"), ("icao-composite", "icao-composite"), ("faa", "faa"),
                        ("exact", "exact"), ("outer", "outer side")):
         p = result.get(key, {}).get("proposal")
         if p is None:

@@ -7,13 +7,13 @@ drawn. Maxima (deviation, steering) are refined between samples.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
 from .extrema import refine_max
-from .geometry import Arc, Curve, Guideline, wrap_angle
+from .geometry import Arc, Curve, Guideline
 from .kinematics import Motion
 
 #: Heading change between drawn samples, at most (radians); keeps tracks smooth.
@@ -325,8 +325,3 @@ def normal_offset(points, e):
     norm[norm == 0] = 1.0
     n = np.stack([-t[:, 1], t[:, 0]], axis=1) / norm[:, None]
     return p + e * n
-
-
-def heading_change(psi) -> float:
-    """Total absolute heading change of a sampled heading, radians."""
-    return float(np.sum(np.abs(wrap_angle(np.diff(psi)))))

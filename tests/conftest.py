@@ -50,7 +50,6 @@ def make_turn_dxf(path, radius=45.6, deflection=90.0, lead=150.0, width=23.0, un
         msp.add_lwpolyline([(*d(p0), 0, 0, 0), (*d(pc), 0, 0, bulge), (*d(pt), 0, 0, 0), (*d(p3), 0, 0, 0)],
                            format="xyseb", dxfattribs={"layer": "TWY_CL"})
     # pavement: two straight strips and the curved strip, as closed outlines
-    import shapely
     from shapely.geometry import LineString
     import numpy as np
     arc_pts = [(cx + radius * math.sin(t), cy - sign * radius * math.cos(t)) for t in np.linspace(0, delta, 90)]

@@ -248,7 +248,7 @@ def test_ntua_arc_and_tangent(ntua):
 
 
 def test_ntua_composite(ntua):
-    c = ntua["composite"]
+    c = ntua["icao-composite"]
     assert c["lambda_allowed_m1"] == pytest.approx(1.525, abs=1e-9)
     assert c["beta_residual_m1_deg"] == pytest.approx(5.0, abs=0.5)       # exact 5.18
     assert c["l1"] == pytest.approx(12.1, rel=L_REL_TOL)                   # exact 11.55
@@ -361,11 +361,11 @@ def test_too_narrow_taxiway(a380_legs):
 
 def _numbers(res):
     out = {}
-    for key in ("icao", "composite", "faa"):
+    for key in ("icao", "icao-composite", "faa"):
         for k, v in res[key].items():
             if isinstance(v, float):
                 out[f"{key}.{k}"] = v
-    for key in ("icao", "composite", "faa", "exact"):
+    for key in ("icao", "icao-composite", "faa", "exact"):
         p = res[key]["proposal"]
         out[f"{key}.area"] = p["added_area"]
         out[f"{key}.margin"] = p["min_margin"]
@@ -411,17 +411,6 @@ def test_deflections_and_verified_fillets_keep_the_margin(a380_legs, delta):
             assert p.where_short is not None
 
 
-def test_own_proof_agrees_with_checks(a380_legs):
-    """The fallback proof (fillet's own sampling + golden refinement) against checks.py."""
-    res = fillet.calculate(a380_legs, 90.0, 46.8, 25.0, 4.5, method="icao", keep_geometry=True)
-    p, ctx = res["_proposals"][0], res["_context"]
-    sw, c = ctx["sweep"], ctx["curve"]
-    probe = fillet.MarginProbe([(sw.motion, c.station_start, c.exit_end, "forward")], fillet._legs(sw.aircraft))
-    pav = shapely.union_all([ctx["reference"], p.added.buffer(1e-6)])
-    own = fillet.own_margin_check(probe, pav)
-    assert own.min_margin == pytest.approx(p.min_margin, abs=2e-3)
-
-
 def test_both_directions_and_outer_side(a380_legs):
     res = fillet.calculate(a380_legs, 90.0, 46.8, 25.0, 4.5, method="exact", both_directions=True,
                            sides=("inner", "outer"), keep_geometry=True)
@@ -438,7 +427,7 @@ def test_feet_input_gives_metre_results(a380_legs):
     m = fillet.calculate(a380_legs, 90.0, 45.6, 23.0, 4.5, geometry=False)
     ft = fillet.calculate(a380_legs, 90.0, 45.6 / FT, 23.0 / FT, 4.5 / FT, m1=1.5 / FT, units="ft",
                           geometry=False)
-    for key in ("icao", "composite", "faa"):
+    for key in ("icao", "icao-composite", "faa"):
         for k, v in m[key].items():
             if isinstance(v, float):
                 assert ft[key][k] == pytest.approx(v, rel=1e-9, abs=1e-9), (key, k)

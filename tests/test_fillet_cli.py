@@ -3,9 +3,7 @@ import json
 import math
 
 import ezdxf
-import numpy as np
 import pytest
-import shapely
 from click.testing import CliRunner
 
 from dxfturn.cli import cli

@@ -4,8 +4,6 @@ GDAL comes as the ``ogrinfo`` program (Debian's gdal-bin, installed by .ci/run) 
 pyogrio's bundled library (test extra). Each test skips with a reason when its reader
 is missing.
 """
-import json
-import math
 import shutil
 import subprocess
 
