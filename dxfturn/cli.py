@@ -186,7 +186,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     if preview:
         status("rendering the preview")
         from .preview import render_png
-        render_png(drawing.doc, preview)
+        render_png(drawing.doc, preview, extents=_routes_window(drawing, found, ac))
     status.done()
     if not quiet:
         click.echo(summary(rep))
@@ -196,6 +196,18 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
         click.get_current_context().exit(EXIT_VIOLATIONS)
+
+
+def _routes_window(drawing, routes, aircraft):
+    """Drawing-unit window around the analysed routes (not the whole drawing), padded by
+    a wingspan, so that the preview shows what was checked."""
+    import numpy as np
+
+    pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in routes])
+    pad = (aircraft.wingspan or 40.0)
+    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
+    (x0, y0), (x1, y1) = drawing.to_drawing(np.array([lo, hi]))
+    return x0, y0, x1, y1
 
 
 def _writable_place(path: Path) -> bool:

@@ -30,10 +30,15 @@ def render_png(doc, path: Path, extents=None, dpi: int = 150, size=(12.0, 9.0)):
         cfg = Configuration(background_policy=_white_background())
         Frontend(ctx, backend, config=cfg).draw_layout(doc.modelspace(), finalize=True)
         if extents is not None:
+            # keep the window's centre and grow its short side to the figure's aspect
             xmin, ymin, xmax, ymax = extents
-            ax.set_xlim(xmin, xmax)
-            ax.set_ylim(ymin, ymax)
-            ax.set_aspect("equal", adjustable="datalim")
+            cx, cy = (xmin + xmax) / 2, (ymin + ymax) / 2
+            w, h = xmax - xmin, ymax - ymin
+            aspect = size[0] / size[1]
+            w, h = max(w, h * aspect), max(h, w / aspect)
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_xlim(cx - w / 2, cx + w / 2)
+            ax.set_ylim(cy - h / 2, cy + h / 2)
         fig.savefig(path, dpi=dpi)
     except OSError as exc:
         raise DxfturnError(f"cannot write the preview {path}: {exc.strerror or exc}") from None
