@@ -29,6 +29,8 @@ def render_png(doc, path: Path, extents=None, dpi: int = 150, size=(12.0, 9.0)):
         backend = MatplotlibBackend(ax)
         cfg = Configuration(background_policy=_white_background())
         Frontend(ctx, backend, config=cfg).draw_layout(doc.modelspace(), finalize=True)
+        # finalize() resizes the figure to the whole drawing's aspect: restore ours
+        fig.set_size_inches(*size)
         if extents is not None:
             # keep the window's centre and grow its short side to the figure's aspect
             xmin, ymin, xmax, ymax = extents
