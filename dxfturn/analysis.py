@@ -61,9 +61,16 @@ class Settings:
 
     def __post_init__(self):
         ac = self.aircraft
+        self.warnings = []
         if self.margin is None:
             sv = standards.gear_margin(ac, self.standard, on_curve=True)
             self.margin, self.margin_source = float(sv.value), sv.as_dict()
+            straight = float(standards.gear_margin(ac, self.standard, on_curve=False).value)
+            if straight != self.margin:
+                self.warnings.append(
+                    f"{sv.provenance.source} asks M {straight:g} m on straights and {self.margin:g} m on curves "
+                    f"for this aircraft; dxfturn applies {self.margin:g} m along the whole route (conservative): "
+                    f"give --margin to check the straights at their own value")
         else:
             self.margin_source = {"value": self.margin, "unit": "m", "provenance": {"rule": "--margin"}}
         if self.clearance is None:

@@ -166,7 +166,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     warnings = []
     pavement, obstacles = _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer,
                                                   obstacle_layer, warnings)
-    warnings = list(drawing.warnings) + warnings
+    warnings = list(drawing.warnings) + settings.warnings + warnings
 
     fmt = DrawingLengths(k, drawing.units)
     results, features = [], []
