@@ -1,7 +1,8 @@
 """Speed of dxfturn, as ratios measured in one run (not a test).
 
 For each drawing: the time ezdxf needs just to load and save it (the floor any
-file-in/file-out tool pays), the time of a full dxfturn run on it, and their ratio.
+file-in/file-out tool pays), the time of a dxfturn run without and with fillet
+proposals (each proposal is proved by re-sweeping), and their ratios to the floor.
 Then the engine itself: closed-form evaluation against the discrete "graphical
 method" of the NTUA program (kinematics.md), at equal accuracy targets.
 
@@ -57,19 +58,21 @@ def main(argv=None):
     args = ap.parse_args(argv)
     drawings = args.drawings or [REPO / "samples" / "turn90_metric.dxf", REPO / "samples" / "santorini.dxf"]
     tmp = Path(tempfile.mkdtemp())
-    print(f"{'drawing':<28} {'load+save s':>12} {'dxfturn s':>10} {'ratio':>7}")
+    print(f"{'drawing':<24} {'load+save s':>12} {'sweep+checks s':>15} {'ratio':>7} {'+ fillets s':>12} {'ratio':>7}")
     for path in drawings:
         def load_save():
             ezdxf.readfile(path).saveas(tmp / "copy.dxf")
 
-        def run():
-            rc = dxfturn_main([str(path), "--aircraft", args.aircraft, "-o", str(tmp / "out.dxf"), "-q"])
+        def run(*extra):
+            rc = dxfturn_main([str(path), "--aircraft", args.aircraft, "-o", str(tmp / "out.dxf"), "-q", *extra])
             if rc not in (0, 1):
                 raise SystemExit(f"dxfturn failed on {path} (exit {rc})")
 
+        run("--fillet", "none")  # warm-up: imports and the aircraft library cache
         base = best_of(load_save, args.repeat)
+        checked = best_of(lambda: run("--fillet", "none"), args.repeat)
         full = best_of(run, args.repeat)
-        print(f"{path.name:<28} {base:>12.3f} {full:>10.3f} {full / base:>7.1f}")
+        print(f"{path.name:<24} {base:>12.3f} {checked:>15.3f} {checked / base:>7.0f} {full:>12.3f} {full / base:>7.0f}")
 
     # engine: exact closed form vs the graphical method on a 90 degree turn, A320-like d
     d, g = 15.3, turn(35.0, 90, 200, 300)
