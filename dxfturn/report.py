@@ -182,6 +182,12 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
             "notes": list(dr.notes) + list(route.warnings),
         }
+        if dr is not result.directions[0] and result.directions[0].fillets:
+            # fillets are designed once, for both directions, with the first direction's curves
+            for c in entry["curves"]:
+                if c["fillet"] is None and c["radius"] is not None:
+                    c["fillet"] = {"note": f"see route {out[0]['id']}: fillets are proposed once per curve "
+                                           "and proved for both directions"}
         out.append(entry)
     return out
 
@@ -249,6 +255,8 @@ def _fillet_lines(c, u) -> list[str]:
     f = c.get("fillet")
     if not f:
         return []
+    if "taxiway_width" not in f:
+        return [f"        fillets: {f.get('note', '')}"]
     fitted = f.get("design_radius") is not None and abs(f["design_radius"] - (c["radius"] or 0)) > 1e-6
     on = f" on an idealised arc R {_f(f['design_radius'])} {u}" if fitted else ""
     out = [f"        fillets{on} for taxiway width {_f(f['taxiway_width'])} {u} ({f['taxiway_width_source']}):"]
