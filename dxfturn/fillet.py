@@ -94,6 +94,10 @@ PROOF_SPACING = 0.5
 #: Station spacing of the fast (unrefined) checks inside the bisections (metres).
 FAST_SPACING = 0.25
 
+#: The fast checks inside bisections see the pavement only this far (metres) beyond
+#: the inner tyre edges; margins they compare are a few metres.
+LOCAL_WINDOW = 60.0
+
 #: Largest chord sagitta when arcs are drawn as polylines (metres).
 SAGITTA = 5e-4
 
@@ -800,6 +804,12 @@ class _Design:
         # fast probe for bisections: inner-side tyre edges only, against the inner edge
         self.inner_probe = MarginProbe(runs, legs, spacing=FAST_SPACING, only_side=frame.sign)
         self.extension = extension
+        # the bisections only need the pavement near the inner tyre edges: clipping it
+        # LOCAL_WINDOW beyond them keeps every distance below that exact and makes each
+        # of the thousands of fast checks cheap on a large airport's pavement
+        pts = self.inner_probe.all_points
+        lo, hi = pts.min(axis=0) - LOCAL_WINDOW, pts.max(axis=0) + LOCAL_WINDOW
+        self.local_base = self.base.intersection(shapely.box(lo[0], lo[1], hi[0], hi[1]))
 
     # -- building ------------------------------------------------------------------
     def build(self, r, l_entry, l_exit, mids_entry=(), mids_exit=()):
@@ -818,8 +828,11 @@ class _Design:
         return shapely.union_all([self.base, fill])
 
     def fast_margin(self, fill) -> float:
-        """Sampled smallest margin of the inner-side tyre edges (for bisections)."""
-        return self.inner_probe.sampled_min(self.pavement(fill))
+        """Sampled smallest margin of the inner-side tyre edges (for bisections; exact
+        while below LOCAL_WINDOW, which every margin these bisections compare is)."""
+        base = self.local_base
+        pav = base if fill is None or fill.is_empty else shapely.union_all([base, fill])
+        return self.inner_probe.sampled_min(pav)
 
     def prove(self, fill) -> MarginResult:
         return margin_check(self.probe, self.pavement(fill))
