@@ -320,6 +320,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
     """Everything drawn for one route: tracks, envelope, snapshots, violations, labels."""
     fmt = fmt or DrawingLengths()
     code = settings.aircraft_code
+    placed = []     # label positions shared by violations and fillets of both directions
     feats = []
     h = text_height(settings)
     for dr in result.directions:
@@ -338,7 +339,6 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
             feats.append(Feature("steering", "polyline", code, dr.direction,
                                  points=sw.guideline.point(st),
                                  name="nose-wheel steering limit exceeded"))
-        placed = []     # label positions shared by violations and fillets, so none overlap
         feats += violation_features(dr, code, h, fmt, placed)
         feats += fillet_features(dr, code, h, fmt, placed)
         # labels beside the start of the route, outside the wingtip clearance track

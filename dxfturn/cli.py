@@ -139,10 +139,22 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
     if not in_place and out.resolve() == input.resolve():
         _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
+    if not out.name or (report is not None and not report.name) or (preview is not None and not preview.name):
+        _fail("an output path is empty: give a file name")
     report_path = report or out.with_suffix(".json")
     for p in (out, report_path, preview):
         if p is not None and not _writable_place(p):
             _fail(f"cannot write {p}: its folder {p.parent} does not exist or is not a folder")
+    # three different files, none of them the input (unless the drawing itself, --in-place)
+    targets = [("--report", report_path), ("--preview", preview)]
+    for name, p in targets:
+        if p is not None and p.resolve() in (input.resolve(), out.resolve()):
+            _fail(f"{name} {p} would overwrite the {'input drawing' if p.resolve() == input.resolve() else 'output drawing'}; "
+                  "give another file name")
+    if preview is not None and report_path.resolve() == preview.resolve():
+        _fail("--report and --preview name the same file; give two file names")
+    if preview is not None and preview.suffix.lower() not in (".png", ".svg", ".pdf"):
+        _fail(f"--preview {preview}: the preview is written as .png (or .svg, .pdf); give one of those")
 
     template = load_template(layer_template)
     ac = find_aircraft(aircraft_name)
@@ -160,6 +172,9 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     layers = _layers(drawing, centerline_layer, template.input["centerline"])
     found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=chain_tolerance)
     total = sum(r.guideline.length for r in found) * len(settings.directions)
+    if total / settings.step > 2.0e6:
+        _fail(f"--step {step:g} would draw {total / settings.step:.0f} points per track; give a larger step "
+              "(results do not depend on it)")
     if total / settings.snapshot_every > 20000:
         _fail(f"--snapshot-every {snapshot_every:g} would place {total / settings.snapshot_every:.0f} aircraft "
               "snapshots; give a larger spacing")
@@ -204,7 +219,8 @@ def _routes_window(drawing, routes, aircraft):
     import numpy as np
 
     pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in routes])
-    pad = (aircraft.wingspan or 40.0)
+    # room for the wingtip tracks and the labels beside the route starts
+    pad = 1.5 * (aircraft.wingspan or 40.0) + 40.0
     lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
     (x0, y0), (x1, y1) = drawing.to_drawing(np.array([lo, hi]))
     return x0, y0, x1, y1
@@ -302,8 +318,16 @@ def fillet_cmd(aircraft_name, angle, radius, width, margin, method, guide, stand
     from .aircraft import find_aircraft
     from .fillet import DEFAULT_M1, calculate, format_table
 
-    if angle <= 0 or angle > 360 or radius <= 0 or width <= 0:
-        _fail("--angle must be in (0, 360] degrees and --radius, --width positive")
+    import math
+
+    if not all(math.isfinite(v) for v in (angle, radius, width)):
+        _fail("--angle, --radius and --width must be finite numbers")
+    if angle < 2 or angle > 360 or radius <= 0 or width <= 0:
+        _fail("--angle must be in [2, 360] degrees (smaller changes of direction are not curves) "
+              "and --radius, --width positive")
+    for name, value in (("--margin", margin), ("--m1", m1)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            _fail(f"{name} must be a positive number")
     ac = find_aircraft(aircraft_name)
     if m1 is None:
         m1 = DEFAULT_M1 / (0.3048 if units == "ft" else 1.0)   # 1.5 m, given in --units

@@ -243,6 +243,15 @@ def save_atomic(doc, path: Path):
     os.close(fd)
     try:
         doc.saveas(tmp)
+        # mkstemp makes the file private (0600): give it the mode the target had, or the
+        # one a new file gets under the user's umask
+        if path.exists():
+            mode = path.stat().st_mode & 0o777
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)

@@ -630,6 +630,7 @@ class MarginProbe:
 
     def __init__(self, runs, legs, spacing=PROOF_SPACING, only_side=None, aircraft=None):
         self.aircraft = aircraft
+        self.only_side = only_side
         self.runs = []
         for run in runs:
             motion, s0, s1, label = run[:4]
@@ -677,11 +678,14 @@ def margin_check(probe: MarginProbe, pavement) -> MarginResult:
     index = checks.PavementIndex(pavement)
     best = None
     for run in probe.runs:
-        motion, st, label = run[0], run[1], run[3]
+        motion, st, label, flip = run[0], run[1], run[3], run[7]
+        side = None if probe.only_side is None else ("left" if probe.only_side * flip > 0 else "right")
         mins, _, _ = checks.gear_margins(motion, probe.aircraft, index, None,
                                          station_range=(float(st[0]), float(st[-1])))
         for key, v in mins.items():
             if key == "overall" or not str(v["part"]).startswith("main gear"):
+                continue
+            if side is not None and v["side"] != side:
                 continue
             if best is None or v["value"] < best.min_margin:
                 best = MarginResult(float(v["value"]), float(v["station"]), (float(v["x"]), float(v["y"])),
@@ -800,7 +804,9 @@ class _Design:
         self.reference = frame.reference_taxiway(extension)
         self.base = existing if existing is not None else self.reference
         self.legs = legs
-        self.probe = MarginProbe(runs, legs, aircraft=aircraft)
+        # a fillet serves the inner side of its curve: the proof counts those tyre edges
+        # (the outer side is the outer proposal's, and the next curve's inner side its own)
+        self.probe = MarginProbe(runs, legs, aircraft=aircraft, only_side=frame.sign)
         # fast probe for bisections: inner-side tyre edges only, against the inner edge
         self.inner_probe = MarginProbe(runs, legs, spacing=FAST_SPACING, only_side=frame.sign)
         self.extension = extension
@@ -1139,7 +1145,7 @@ def _outer_proposal(design: _Design) -> FilletProposal:
     if straight < design.margin:
         return FilletProposal("exact", None, Polygon(), {"straight_margin": straight}, None, side="outer",
                               notes=["outer side: no widening proposed, the taxiway is too narrow on the straight"])
-    outer = MarginProbe(design.probe.run_specs(), design.legs, only_side=-f.sign)
+    outer = MarginProbe(design.probe.run_specs(), design.legs, only_side=-f.sign, aircraft=design.probe.aircraft)
     pav = design.base
     shapely.prepare(pav)
     low = float(np.min(MarginProbe.signed_distance(pav, pav.boundary, outer.all_points)))
@@ -1153,7 +1159,7 @@ def _outer_proposal(design: _Design) -> FilletProposal:
     # grow by 2 cm then simplify by 1 cm: the polyline still contains the envelope
     fill = need.buffer(0.02).simplify(0.01)
     added = design.added(fill)
-    res = design.prove(fill)
+    res = margin_check(outer, design.pavement(fill))
     ok = res.min_margin >= design.margin - VERIFY_TOL
     return FilletProposal(
         "exact", added.boundary if not added.is_empty else None, added, q, ok, res.min_margin,
@@ -1362,11 +1368,14 @@ def propose(sweep: Sweep, curve, width: float, margin: float, methods=METHODS, m
                + (f" ({curve.note})" if curve.note else ""))
         return [FilletProposal(m, None, Polygon(), {}, None, notes=[why]) for m in methods]
     d = sweep.motion.d
-    runs = [(sweep.motion, curve.station_start, curve.exit_end, "forward")]
+    # the first datum length of a run is the aircraft still entering the route (its main
+    # gear behind the first station): not the fillet's business, so proofs start after it
+    runs = [(sweep.motion, max(curve.station_start, min(d, curve.exit_end)), curve.exit_end, "forward")]
     if both_directions:
         rev = Motion(sweep.guideline.reversed(), d)
         length = sweep.guideline.length
-        runs.append((rev, length - curve.station_end, length - prev_end, "reverse", -1.0))
+        r0, r1 = length - curve.station_end, length - prev_end
+        runs.append((rev, max(r0, min(d, r1)), r1, "reverse", -1.0))
     design = _Design(frame, runs, _legs(sweep.aircraft), margin, pavement, extension=d + width,
                      aircraft=sweep.aircraft)
     out = []

@@ -246,3 +246,34 @@ def test_installed_console_script_runs_a_sample(tmp_path):
                        capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert out.is_file()
+
+
+def test_report_and_preview_never_overwrite_drawings(turn_dxf, tmp_path):
+    data = turn_dxf.read_bytes()
+    for args in (["--report", turn_dxf], ["--preview", turn_dxf], ["-o", tmp_path / "a.dxf", "--report", tmp_path / "a.dxf"]):
+        res = run(turn_dxf, "-a", "B744", *args)
+        assert res.exit_code == 2 and "overwrite" in res.output, args
+    assert turn_dxf.read_bytes() == data
+    assert run(turn_dxf, "-a", "B744", "--preview", tmp_path / "p.txt").exit_code == 2
+
+
+def test_output_keeps_a_normal_file_mode(turn_dxf, tmp_path):
+    import os
+    import stat
+
+    out = tmp_path / "o.dxf"
+    assert run(turn_dxf, "-a", "B744", "-o", out, "--fillet", "none").exit_code == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask
+    turn_dxf.chmod(0o640)
+    assert run(turn_dxf, "-a", "B744", "--in-place", "--fillet", "none").exit_code == 0
+    assert stat.S_IMODE(turn_dxf.stat().st_mode) == 0o640
+
+
+@pytest.mark.parametrize("args", [["--angle", "1"], ["--radius", "inf"], ["--margin", "-4"], ["--m1", "0"]])
+def test_calculator_rejects_bad_numbers(args):
+    base = {"--angle": "90", "--radius": "45.6", "--width": "23"}
+    base.update(dict(zip(args[::2], args[1::2])))
+    res = run("fillet", "-a", "B744", *[x for kv in base.items() for x in kv])
+    assert res.exit_code == 2 and "Traceback" not in res.output
