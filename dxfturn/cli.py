@@ -134,27 +134,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
                         ("--taxiway-width", taxiway_width), ("--m1", m1)):
         if value is not None and value <= 0:
             _fail(f"{name} must be positive")
-    if not input.is_file():
-        _fail(f"input drawing {input} not found")
-    out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
-    if not in_place and out.resolve() == input.resolve():
-        _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
-    if not out.name or (report is not None and not report.name) or (preview is not None and not preview.name):
-        _fail("an output path is empty: give a file name")
-    report_path = report or out.with_suffix(".json")
-    for p in (out, report_path, preview):
-        if p is not None and not _writable_place(p):
-            _fail(f"cannot write {p}: its folder {p.parent} does not exist or is not a folder")
-    # three different files, none of them the input (unless the drawing itself, --in-place)
-    targets = [("--report", report_path), ("--preview", preview)]
-    for name, p in targets:
-        if p is not None and p.resolve() in (input.resolve(), out.resolve()):
-            _fail(f"{name} {p} would overwrite the {'input drawing' if p.resolve() == input.resolve() else 'output drawing'}; "
-                  "give another file name")
-    if preview is not None and report_path.resolve() == preview.resolve():
-        _fail("--report and --preview name the same file; give two file names")
-    if preview is not None and preview.suffix.lower() not in (".png", ".svg", ".pdf"):
-        _fail(f"--preview {preview}: the preview is written as .png (or .svg, .pdf); give one of those")
+    out, report_path = _output_paths(input, output, in_place, report, preview)
 
     template = load_template(layer_template)
     ac = find_aircraft(aircraft_name)
@@ -211,6 +191,32 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
         click.get_current_context().exit(EXIT_VIOLATIONS)
+
+
+def _output_paths(input, output, in_place, report, preview):
+    """The output drawing and report paths, checked before anything is computed: three
+    different writable files, none of them the input (unless ``--in-place``)."""
+    if not input.is_file():
+        _fail(f"input drawing {input} not found")
+    out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
+    if not in_place and out.resolve() == input.resolve():
+        _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
+    if not out.name or (report is not None and not report.name) or (preview is not None and not preview.name):
+        _fail("an output path is empty: give a file name")
+    report_path = report or out.with_suffix(".json")
+    for p in (out, report_path, preview):
+        if p is not None and not _writable_place(p):
+            _fail(f"cannot write {p}: its folder {p.parent} does not exist or is not a folder")
+    targets = [("--report", report_path), ("--preview", preview)]
+    for name, p in targets:
+        if p is not None and p.resolve() in (input.resolve(), out.resolve()):
+            _fail(f"{name} {p} would overwrite the {'input drawing' if p.resolve() == input.resolve() else 'output drawing'}; "
+                  "give another file name")
+    if preview is not None and report_path.resolve() == preview.resolve():
+        _fail("--report and --preview name the same file; give two file names")
+    if preview is not None and preview.suffix.lower() not in (".png", ".svg", ".pdf"):
+        _fail(f"--preview {preview}: the preview is written as .png (or .svg, .pdf); give one of those")
+    return out, report_path
 
 
 def _routes_window(drawing, routes, aircraft):
