@@ -438,13 +438,21 @@ def aircraft_from_dict(data: dict, path: str | None = None) -> Aircraft:
     steer = _number(data, "max_steering_angle", where)
     if steer is not None and steer > 90.0:
         raise DxfturnError(f"{where}: 'max_steering_angle' is in degrees and must be at most 90, got {steer:g}")
+    # dimensions that cannot belong to one aircraft are typos (feet for metres, swapped
+    # keys); some FAA rows have them too, so they are flagged, not refused
+    implausible = []
+    if wingspan is not None and wingspan < T:
+        implausible.append(f"wingspan {wingspan:g} m is smaller than the main gear width {T:g} m")
+    if length is not None and length < max(d, w or 0.0):
+        implausible.append(f"length {length:g} m is shorter than the cockpit-to-main-gear or "
+                           "nose-gear-to-main-gear distance")
 
     sources = data.get("sources", {})
     if not isinstance(sources, dict) or not all(isinstance(v, str) for v in sources.values()):
         raise DxfturnError(f"{where}: [sources] must map field names to citation strings")
     sources = dict(sources)
     estimated = list(_strings(data, "estimated", where))
-    warnings = list(_strings(data, "warnings", where))
+    warnings = list(_strings(data, "warnings", where)) + [f"implausible: {x}; check the file" for x in implausible]
 
     def mark(field_name: str) -> None:
         if field_name not in estimated:

@@ -295,6 +295,9 @@ def summary(report: dict) -> str:
         f"guide {s['guide']}, margin M {_f(s['margin'])} {u}, wingtip clearance {_f(s['wingtip_clearance'])} {u} "
         f"({s['standard']}), units {u}",
     ]
+    for w in ac["warnings"]:
+        if w.startswith("implausible"):
+            lines.append(f"aircraft data {w}")
     if ac["estimated"]:
         lines.append(f"aircraft data estimated, not sourced: {', '.join(ac['estimated'])} "
                      f"(see `dxfturn aircraft show {ac['code']}`)")
