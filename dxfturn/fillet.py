@@ -67,7 +67,6 @@ from shapely.geometry import LineString, Polygon
 
 from . import checks
 from .errors import DxfturnError
-from .extrema import intervals_above
 from .geometry import Arc, Line, turn, unit, wrap_angle
 from .kinematics import Motion
 from .sweep import Sweep
@@ -1276,10 +1275,10 @@ def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float
         "steering_exceeded": [],
     }
     if limit is not None and curve.max_nose_steering_deg > limit:
-        steer = lambda st: np.abs(sweep.nose_steering_deg(st))  # noqa: E731
-        a, b = curve.station_start, max(curve.exit_end, curve.station_start + 1e-9)
-        grid = np.linspace(a, b, max(3, int(math.ceil((b - a) / 0.5)) + 1))
-        spans = intervals_above(steer, grid, steer(grid), limit)
+        # the same stretches the route's steering check reports, over this curve and exit
+        _, found, _ = checks.steering_checks(sweep.motion, ac, station_range=(
+            curve.station_start, max(curve.exit_end, curve.station_start + 1e-9)))
+        spans = [(v.station_start, v.station_end) for v in found if v.severity == "violation"]
         motion["steering_exceeded"] = spans
         notes.append(f"nose-wheel steering reaches {curve.max_nose_steering_deg:.1f} deg, above the "
                      f"aircraft's maximum {limit:g} deg, between stations "
