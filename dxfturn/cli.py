@@ -264,10 +264,7 @@ def _layers(drawing, given, defaults, keep_missing=True):
     """The layers to read: those given, else the template's defaults present in the drawing."""
     if given:
         return list(given)
-    # entities may name layers the layer table lacks (DXF allows it): look at both
-    used = {e.dxf.layer.upper(): e.dxf.layer for e in drawing.doc.modelspace()}
-    for b in drawing.doc.blocks:
-        used.update({e.dxf.layer.upper(): e.dxf.layer for e in b})
+    used = drawing.used_layers()
     chosen = [used[n.upper()] for n in defaults if n.upper() in used]
     return chosen or (list(defaults) if keep_missing else [])
 

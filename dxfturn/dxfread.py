@@ -124,6 +124,7 @@ class Drawing:
     recovered: bool = False
     warnings: list = field(default_factory=list)
     insunits: int = 0
+    _used: dict | None = field(default=None, repr=False, compare=False)
 
     def to_local(self, xy) -> np.ndarray:
         """Drawing coordinates (..., 2 or 3) to local metres (..., 2)."""
@@ -138,6 +139,19 @@ class Drawing:
     def layer_names(self) -> list[str]:
         """Names of the layers in the layer table."""
         return [layer.dxf.name for layer in self.doc.layers]
+
+    def used_layers(self) -> dict[str, str]:
+        """Layers entities are on, in modelspace and in blocks: upper case -> as written.
+
+        Entities may name layers the layer table lacks (DXF allows it), so this looks
+        at the entities themselves. Computed once per drawing.
+        """
+        if self._used is None:
+            used = {e.dxf.layer.upper(): e.dxf.layer for e in self.doc.modelspace()}
+            for block in self.doc.blocks:
+                used.update({e.dxf.layer.upper(): e.dxf.layer for e in block})
+            self._used = used
+        return self._used
 
 
 def open_drawing(path, units: str | None = None, require_units: bool = False) -> Drawing:
