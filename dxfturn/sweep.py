@@ -271,7 +271,8 @@ class Sweep:
                 for leg in ac.gear_legs:
                     out.append(Track("main_gear_legs", f"{leg.name} gear outer wheel, {side}", side,
                                      self.track(leg.x, sgn * leg.y_outer)))
-            out.append(Track("wingtip", f"wingtip, {side}", side, self.track(ac.wingtip[0], sgn * ac.wingtip[1])))
+            tip = self.track(ac.wingtip[0], sgn * ac.wingtip[1])
+            out.append(Track("wingtip", f"wingtip, {side}", side, tip))
             out.append(Track("stabiliser", f"horizontal stabiliser tip, {side}", side,
                              self.track(ac.stabiliser_tip[0], sgn * ac.stabiliser_tip[1])))
             if self.margin is not None:
@@ -281,7 +282,6 @@ class Sweep:
                     out.append(Track("gear_margin", f"{leg.name} gear edge margin {self.margin:g} m, {side}",
                                      side, self.track(leg.x, sgn * (leg.y_outer + self.margin))))
             if self.clearance is not None:
-                tip = self.track(ac.wingtip[0], sgn * ac.wingtip[1])
                 out.append(Track("wingtip_clearance", f"wingtip clearance {self.clearance:g} m, {side}",
                                  side, normal_offset(tip, sgn * self.clearance)))
         return out
