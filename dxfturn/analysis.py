@@ -330,7 +330,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         if settings.envelope:
             feats.append(Feature("envelope", "polygon", code, dr.direction, geometry=sw.envelope(),
                                  hatch=True, name="swept envelope"))
-        block = symbol_block(settings).name
+        block = symbol_block_name(code)
         for st, u, psi in sw.snapshots(settings.snapshot_every):
             feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]),
                                  rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
