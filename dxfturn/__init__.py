@@ -1,1 +1,17 @@
-__version__ = "0.1.0"
+"""dxfturn: aircraft ground-manoeuvre analysis on DXF drawings.
+
+``dxfturn.run(path, aircraft, ...)`` analyses a drawing and ``dxfturn.write(result,
+out)`` writes the result (see :mod:`dxfturn.pipeline`); both are loaded on first use,
+so that importing the core does not import the DXF adapters.
+"""
+__version__ = "0.2.0.dev0"
+
+__all__ = ["run", "write", "Options", "__version__"]
+
+
+def __getattr__(name):
+    if name in ("run", "write", "Options", "Result"):
+        from . import pipeline
+
+        return getattr(pipeline, name)
+    raise AttributeError(f"module 'dxfturn' has no attribute {name!r}")

@@ -40,8 +40,9 @@ class Settings:
         X for the fillets; None measures it from the pavement beside each curve, or
         takes the standard's width when there is no pavement.
     two_way : bool
-        The taxiways are used both ways: fillets serve both directions and the outer
-        side of each curve is checked too (also implied by both directions).
+        The taxiways are used both ways: both directions are swept and checked, the
+        fillets serve and are proved for both, and the outer side of each curve is
+        checked too (also implied by two directions).
     """
 
     aircraft: object
@@ -62,6 +63,9 @@ class Settings:
     def __post_init__(self):
         ac = self.aircraft
         self.warnings = []
+        if self.two_way and len(self.directions) == 1:
+            # fillets that serve both directions are proved on both directions' motions
+            self.directions = (self.directions[0], "REV" if self.directions[0] == "FWD" else "FWD")
         if self.margin is None:
             sv = standards.gear_margin(ac, self.standard, on_curve=True)
             self.margin, self.margin_source = float(sv.value), sv.as_dict()
@@ -112,19 +116,15 @@ class DirectionResult:
 
 
 @dataclass
-class CurveFillets:
-    """The fillet proposals of one curve and the taxiway width they were built for."""
-
-    width: float
-    width_source: str
-    proposals: list
-    note: str = ""
-
-
-@dataclass
 class RouteResult:
+    """One route: its directions, and each fillet method proved over all of them.
+
+    ``proofs`` maps a method to its :class:`dxfturn.fillet.RouteProof`.
+    """
+
     route: object
     directions: list
+    proofs: dict = field(default_factory=dict)
 
 
 def guideline_for(route, settings: Settings, direction: str):
@@ -134,7 +134,7 @@ def guideline_for(route, settings: Settings, direction: str):
 
 
 def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progress=None) -> RouteResult:
-    """Sweep ``route`` in every requested direction, check it, propose fillets.
+    """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
 
     Parameters
     ----------
@@ -146,8 +146,9 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
 
     Notes
     -----
-    Fillets are proposed once per curve, on the first direction swept; with both
-    directions (or ``two_way``) they are designed and proved for both.
+    Fillets are designed once per curve, on the first direction swept, and proved on
+    every direction's own motion: per curve, and then every method's fillets together
+    over the whole route (:func:`dxfturn.fillet.design_route`).
     """
     out = []
     ac = settings.aircraft
@@ -171,30 +172,50 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
         if sw.motion.numeric_error > 0:
             notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
                          f"{math.degrees(sw.motion.numeric_error):.1e} deg")
-        dr = DirectionResult(direction, sw, res, notes)
-        if settings.fillets and not out:
-            dr.fillets = curve_fillets(sw, settings, pavement, progress)
-        out.append(dr)
-    return RouteResult(route, out)
+        out.append(DirectionResult(direction, sw, res, notes))
+    result = RouteResult(route, out)
+    if settings.fillets:
+        geom = getattr(pavement, "geometry", pavement)
+        sweeps = [(dr.direction, dr.sweep) for dr in out]
+        out[0].fillets = curve_fillets(sweeps, settings, geom, progress)
+        if out[0].fillets:
+            if progress:
+                progress("proving each method's fillets over the whole route")
+            base = geom if geom is not None else taxiway_band(out[0].sweep, settings)
+            result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
+    return result
 
 
-def curve_fillets(sw: Sweep, settings: Settings, pavement=None, progress=None) -> dict:
-    """Fillet proposals for every curve of a sweep that has a radius."""
-    geom = getattr(pavement, "geometry", pavement)
+def taxiway_band(sw: Sweep, settings: Settings):
+    """The plain taxiway along a route when the drawing has no pavement: width X (the
+    standard's, or ``--taxiway-width``), its straight ends run on by d + X."""
+    width = settings.taxiway_width or float(standards.taxiway_width(settings.aircraft, settings.standard).value)
+    g = sw.centerline
+    run_on = sw.motion.d + width
+    pts = g.point(g.drawing_stations(0.5))
+    h0, h1 = g.heading(np.array([0.0, g.length]))
+    pts = np.vstack([pts[0] - run_on * np.array([math.cos(h0), math.sin(h0)]), pts,
+                     pts[-1] + run_on * np.array([math.cos(h1), math.sin(h1)])])
+    return shapely.LineString(pts).buffer(width / 2.0, cap_style="flat", quad_segs=32)
+
+
+def curve_fillets(sweeps, settings: Settings, pavement=None, progress=None) -> dict:
+    """Fillet proposals for every curve of the first sweep that has a radius."""
+    sw = sweeps[0][1]
     two_way = settings.two_way or len(settings.directions) > 1
     out = {}
     todo = [c for c in sw.curves if c.radius is not None]
     for n, c in enumerate(todo):
         if progress:
             progress(f"fillets for curve {n + 1} of {len(todo)}")
-        width, source = taxiway_width_for(sw, c, settings, geom)
+        width, source = taxiway_width_for(sw, c, settings, pavement)
         try:
-            props = fillet.propose(sw, c, width, settings.margin, settings.fillets, settings.m1, pavement=geom,
-                                   sides=("inner", "outer") if two_way else ("inner",), both_directions=two_way)
+            props = fillet.propose(sweeps, c, width, settings.margin, settings.fillets, settings.m1,
+                                   pavement=pavement, two_way=two_way)
             note = ""
         except DxfturnError as exc:   # a curve no construction fits must not stop the run
             props, note = [], f"no fillet proposed: {exc}"
-        out[c.index] = CurveFillets(width, source, props, note)
+        out[c.index] = fillet.CurveFillets(width, source, props, note)
     return out
 
 
@@ -412,27 +433,33 @@ def fillet_key(method: str) -> str:
 
 
 def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths, placed: list) -> list[Feature]:
-    """Each fillet proposal: its new pavement edge (lines and arcs), the added area
-    hatched, and a label saying what it is and whether re-sweeping proves it."""
+    """Each fillet proposal: its new pavement edge (lines and arcs), the pavement it adds
+    hatched (exactly what was proved: pave it and the proof holds), and a label saying
+    what it is and whether re-sweeping proves it."""
     feats = []
     for cf in dr.fillets.values():
         for p in cf.proposals:
-            if p.edge is None or p.added is None or p.added.is_empty:
+            drawn = p.drawn
+            if not drawn:
                 continue
             key = fillet_key(p.method)
-            feats.append(Feature(key, "edge", code, dr.direction, geometry=p.primitives,
-                                 name=f"{p.method} fillet edge ({p.side} side)"))
-            feats.append(Feature(key, "polygon", code, dr.direction, geometry=p.added, hatch=True,
-                                 name=f"{p.method} fillet added pavement"))
+            if p.edge:
+                feats.append(Feature(key, "edge", code, dr.direction, geometry=p.edge,
+                                     name=f"{p.method} fillet edge ({p.side} side)"))
+            for poly in drawn:
+                feats.append(Feature(key, "polygon", code, dr.direction, geometry=poly, hatch=True,
+                                     name=f"{p.method} fillet pavement"))
             q = p.quantities
             size = (f"r {fmt.text(q.get('r'))}, l {fmt.text(q.get('l'))}" if p.method.startswith("icao") else
                     f"F {fmt.text(q.get('F'))}, L {fmt.text(q.get('L'))}" if p.method == "faa" else
                     f"r {fmt.text(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
+            if p.patches:
+                size += f" + {len(p.patches)} route patch{'es' * (len(p.patches) > 1)}"
             proof = {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
             if p.min_margin is not None:
                 proof += f", min margin {fmt.text(p.min_margin)}"
             area = fmt.area_text(p.added_area)
-            where = stack_label(np.asarray(p.added.representative_point().coords)[0], placed, h)
+            where = stack_label(np.asarray(drawn[0].representative_point().coords)[0], placed, h)
             feats.append(Feature(key, "text", code, dr.direction, points=np.array([where]), height=0.8 * h,
                                  text=f"{p.method} fillet ({p.side}): {size}; {proof}; +{area}"))
     return feats

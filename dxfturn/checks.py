@@ -56,8 +56,12 @@ Conventions
 - Steering: nose-wheel steering angle magnitude, degrees. Above the aircraft's maximum:
   ``kind="steering"``, ``severity="violation"`` (cannot be flown); above 50 degrees (FAA
   design practice, tyre scrubbing): ``kind="steering"``, ``severity="warning"``.
-- A violation shallower than ``NOISE`` (0.5 mm, below drawing precision) is not
-  reported, so that a taxiway exactly as wide as the rule asks is not flagged.
+- **One tolerance.** A requirement counts as met when the value is at least the
+  required value less :data:`TOLERANCE` (5 mm, below the precision pavement is drawn
+  and built to): a violation is a stretch below the required value whose worst point
+  is deeper than that, and its ends are where the value crosses the required value.
+  The same tolerance decides every check here and every fillet proof
+  (:mod:`dxfturn.proof`), so that pavement proved to pass passes the check too.
   A violation is one maximal run of samples below the required value; two violations
   separated by less than a sample spacing may be reported as one.
 
@@ -75,6 +79,7 @@ from shapely import STRtree
 
 from .errors import DxfturnError
 from .geometry import Arc, Curve, Line, unit
+from .kinematics import MAX_TURN, clip_range as _range, sample_stations  # noqa: F401 (re-exported)
 
 #: Minima are found to this tolerance (metres for distances).
 TOL_VALUE = 1e-3
@@ -84,12 +89,11 @@ TOL_ANGLE = 1e-2
 TOL_STATION = 2e-3
 #: Intervals narrower than this are never split further (metres of station).
 H_MIN = 2e-4
-#: Violations shallower than this are floating-point noise, not violations.
-NOISE = 5e-4
+#: A requirement is met within this (metres for margins and clearances, degrees for
+#: steering): below drawing precision. Shared by the checks and the fillet proofs.
+TOLERANCE = 5e-3
 #: Default cap on the sampling step (metres of station).
 MAX_STEP = 1.0
-#: Cap on the aircraft heading change between samples.
-MAX_TURN = math.radians(2.0)
 #: FAA design practice flags nose-wheel steering angles above this (degrees).
 STEERING_WARNING_DEG = 50.0
 #: Outer fraction of the wing semi-span that is "wingtip".
@@ -98,8 +102,6 @@ WINGTIP_FRACTION = 0.2
 STABILISER_FRACTION = 0.5
 #: Obstacles within clearance + this distance of a part are measured for it (metres).
 SEARCH_EXTRA = 10.0
-#: Station offset used to sample the approach side of a sharp vertex.
-_KINK_EPS = 1e-7
 #: First search radius for the nearest pavement edge (metres).
 NEAREST_REACH = 30.0
 _MAX_ITER = 80
@@ -190,57 +192,6 @@ class CheckResult:
 # --------------------------------------------------------------------------- sampling
 
 
-def sample_stations(motion, step: float = 1.0, station_range=None, max_step: float | None = MAX_STEP):
-    """Stations at which the checks start: spacing <= step (and <= max_step), <= 2 deg turn.
-
-    Parameters
-    ----------
-    motion : Motion
-    step : float
-        Requested sampling step (m).
-    station_range : (float, float), optional
-        Stations to check; default the whole route.
-    max_step : float or None
-        Cap on the step; None uses ``step`` as given (results do not change, only the
-        amount of refinement does).
-
-    Returns
-    -------
-    numpy.ndarray
-        Sorted unique stations, both ends, every segment end and the approach side of
-        every sharp vertex included.
-    """
-    g = motion.guideline
-    s0, s1 = _range(motion, station_range)
-    h = float(step) if max_step is None else min(float(step), float(max_step))
-    if not h > 0:
-        raise DxfturnError(f"the check step must be positive (got {step})")
-    n = max(1, int(math.ceil((s1 - s0) / h)))
-    parts = [np.linspace(s0, s1, n + 1), g.starts, [g.length]]
-    # the approach side of a sharp vertex: beta (and the steering angle) jumps there
-    parts.append([k.station - _KINK_EPS for k in g.kinks])
-    s = np.unique(np.concatenate([np.asarray(p, float) for p in parts]))
-    s = s[(s >= s0) & (s <= s1)]
-    # heading changes by at most ~1/d per metre; split where it turned more than 2 deg
-    psi = np.unwrap(motion.heading(s))
-    k = np.ceil(np.abs(np.diff(psi)) / MAX_TURN).astype(int)
-    if np.any(k > 1):
-        extra = [np.linspace(a, b, m + 1)[1:-1] for a, b, m in zip(s[:-1], s[1:], k) if m > 1]
-        s = np.unique(np.concatenate([s] + extra))
-    return s
-
-
-def _range(motion, station_range):
-    length = motion.guideline.length
-    if station_range is None:
-        return 0.0, length
-    a, b = (float(v) for v in station_range)
-    a, b = max(0.0, min(a, b)), min(length, max(a, b))
-    if b < a:
-        raise DxfturnError(f"station range {station_range} lies outside the route (0 to {length:.3f} m)")
-    return a, b
-
-
 def _segment_kmax(guideline) -> np.ndarray:
     """Largest |curvature| on each segment (for the chord-deviation bound)."""
     out = []
@@ -323,7 +274,7 @@ def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True)
         if n < 2:
             break
         req = required[ch]
-        below = f < req - NOISE
+        below = f < req
         valid = (ch[:-1] == ch[1:]) & ~gap[:-1]
         width = s[1:] - s[:-1]
         # group minima and violation runs (maximal runs of samples below the threshold)
@@ -390,11 +341,14 @@ def _summaries(ch, s, f, gap, required, n_channels):
         fc, sc, gc = f[a:b], s[a:b], gap[a:b]
         i = int(np.argmin(fc))
         minima[c] = (float(fc[i]), float(sc[i]))
-        below = fc < required[c] - NOISE
+        below = fc < required[c]
         if not below.any():
             continue
         edges = np.diff(np.concatenate([[0], below.astype(int), [0]]))
         for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1):
+            # a run that never goes deeper than the tolerance meets the requirement
+            if fc[r0 : r1 + 1].min() >= required[c] - TOLERANCE:
+                continue
             # each end is the middle of its crossing bracket (or the range end)
             st = sc[r0] if r0 == 0 or gc[r0 - 1] else 0.5 * (sc[r0 - 1] + sc[r0])
             en = sc[r1] if r1 == len(sc) - 1 or gc[r1] else 0.5 * (sc[r1] + sc[r1 + 1])
@@ -492,14 +446,19 @@ def _leg_part(name: str) -> str:
     return name if "gear" in name.lower() else f"main gear {name} leg"
 
 
-def gear_points(aircraft):
-    """The tyre edge points checked against the pavement edge.
+def tyre_edges(aircraft, side=None):
+    """The outer tyre edge points of the main gear: every leg, both sides.
+
+    Parameters
+    ----------
+    side : {"left", "right"}, optional
+        Only that side.
 
     Returns
     -------
     list of (part, side, x, y)
-        Body frame, metres. Main gear legs on both sides at their outer tyre edge;
-        the nose gear on the axis, or at +-nose_gear_width/2 when the aircraft has it.
+        Body frame, metres; one leg at U of half the main gear width when the aircraft
+        gives no legs.
     """
     pts = []
     legs = tuple(getattr(aircraft, "gear_legs", ()) or ())
@@ -510,6 +469,19 @@ def gear_points(aircraft):
         part = _leg_part(leg.name)
         y = abs(float(leg.y_outer))
         pts += [(part, "left", float(leg.x), y), (part, "right", float(leg.x), -y)]
+    return [p for p in pts if side is None or p[1] == side]
+
+
+def gear_points(aircraft):
+    """The tyre edge points checked against the pavement edge.
+
+    Returns
+    -------
+    list of (part, side, x, y)
+        Body frame, metres. :func:`tyre_edges` of the main gear, then the nose gear on
+        the axis, or at +-nose_gear_width/2 when the aircraft has it.
+    """
+    pts = tyre_edges(aircraft)
     w = float(aircraft.nose_gear_to_main_gear)
     nw = getattr(aircraft, "nose_gear_width", None)
     if nw:
@@ -569,7 +541,7 @@ def _required(value, parts, default=-np.inf):
 
 
 def gear_margins(motion, aircraft, pavement, margin=None, station_range=None, step=1.0, max_step=MAX_STEP,
-                 stations=None):
+                 stations=None, points=None):
     """Pavement-edge margin of every gear tyre edge point along the route.
 
     Parameters
@@ -584,6 +556,8 @@ def gear_margins(motion, aircraft, pavement, margin=None, station_range=None, st
         See :func:`sample_stations`.
     stations : array, optional
         Precomputed sample stations (overrides step).
+    points : list of (part, side, x, y), optional
+        The tyre edges to measure; default :func:`gear_points` (main and nose gear).
 
     Returns
     -------
@@ -593,7 +567,7 @@ def gear_margins(motion, aircraft, pavement, margin=None, station_range=None, st
     notes : list of str
     """
     index = pavement if isinstance(pavement, PavementIndex) else PavementIndex(pavement)
-    pts = gear_points(aircraft)
+    pts = gear_points(aircraft) if points is None else list(points)
     notes = []
     if pts[-1][0] == "nose gear" and pts[-1][1] == "":
         notes.append("nose gear tyre width unknown: the nose gear is checked as a point on the axis")

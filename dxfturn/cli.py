@@ -117,12 +117,8 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
     """
-    from . import analysis, dxfread, dxfwrite
-    from .aircraft import find_aircraft
-    from .fillet import DEFAULT_M1, METHODS
-    from .report import build_report, summary, write_report
-    from .templates import load_template
-    from .units import DrawingLengths
+    from . import pipeline
+    from .report import summary
 
     if reverse and both_directions:
         _fail("--reverse and --both-directions exclude each other: pick one")
@@ -135,58 +131,22 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if value is not None and value <= 0:
             _fail(f"{name} must be positive")
     out, report_path = _output_paths(input, output, in_place, report, preview)
-
-    template = load_template(layer_template)
-    ac = find_aircraft(aircraft_name)
-    drawing = dxfread.open_drawing(input, units=units)
-    k = drawing.metres_per_unit
-    settings = analysis.Settings(
-        aircraft=ac, guide=guide, guide_offset=guide_offset * k, step=step * k,
+    options = pipeline.Options(
+        layers=layer_template, centerline_layers=centerline_layer, pavement_layers=pavement_layer,
+        exclusion_layers=exclusion_layer, obstacle_layers=obstacle_layer, routes=routes, units=units,
+        chain_tolerance=chain_tolerance, guide=guide, guide_offset=guide_offset, step=step,
+        snapshot_every=snapshot_every, envelope=not no_envelope,
         directions=("FWD", "REV") if both_directions else (("REV",) if reverse else ("FWD",)),
-        standard=standard, margin=None if margin is None else margin * k,
-        clearance=None if wingtip_clearance is None else wingtip_clearance * k,
-        snapshot_every=snapshot_every * k, envelope=not no_envelope,
-        fillets=() if fillet_method == "none" else (METHODS if fillet_method == "all" else (fillet_method,)),
-        taxiway_width=None if taxiway_width is None else taxiway_width * k, two_way=two_way, m1=DEFAULT_M1 if m1 is None else m1 * k)
-
-    layers = _layers(drawing, centerline_layer, template.input["centerline"])
-    found = dxfread.read_routes(drawing, layers, handles=list(routes) or None, chain_tolerance=chain_tolerance)
-    total = sum(r.guideline.length for r in found) * len(settings.directions)
-    if total / settings.step > 2.0e6:
-        _fail(f"--step {step:g} would draw {total / settings.step:.0f} points per track; give a larger step "
-              "(results do not depend on it)")
-    if total / settings.snapshot_every > 20000:
-        _fail(f"--snapshot-every {snapshot_every:g} would place {total / settings.snapshot_every:.0f} aircraft "
-              "snapshots; give a larger spacing")
-    warnings = []
-    pavement, obstacles = _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer,
-                                                  obstacle_layer, warnings)
-    warnings = list(drawing.warnings) + settings.warnings + warnings
-
-    fmt = DrawingLengths(k, drawing.units)
-    results, features = [], []
+        standard=standard, margin=margin, wingtip_clearance=wingtip_clearance, fillets=fillet_method,
+        taxiway_width=taxiway_width, two_way=two_way, m1=m1)
     status = _Status(quiet)
-    for n, route in enumerate(found):
-        status(f"route {route.id} ({n + 1} of {len(found)}): sweeping and checking")
-        res = analysis.analyse_route(route, settings, pavement, obstacles,
-                                     progress=lambda msg: status(f"route {route.id} ({n + 1} of {len(found)}): {msg}"))
-        results.append(res)
-        features.extend(analysis.features_for(res, settings, __version__, fmt))
-    status("writing the drawing")
-    blocks = [analysis.symbol_block(settings)]
-    warnings += dxfwrite.write_output(drawing, features, blocks, template, out, settings.aircraft_code)
-    rep = build_report(version=__version__, drawing=drawing, output=out, settings=settings,
-                       results=results, warnings=warnings, layer_template=template.name)
-    write_report(rep, report_path)
-    if preview:
-        status("rendering the preview")
-        from .preview import render_png
-        render_png(drawing.doc, preview, extents=_routes_window(drawing, found, ac))
+    result = pipeline.run(input, aircraft_name, options, progress=status)
+    rep = pipeline.write(result, out, report_path, preview, progress=status)
     status.done()
     if not quiet:
         click.echo(summary(rep))
         click.echo(f"\nwrote {out} and {report_path}" + (f" and {preview}" if preview else ""))
-    failed = sum(len(dr.violations) for r in results for dr in r.directions)
+    failed = result.failed
     if fail_on_violation and failed:
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
@@ -219,19 +179,6 @@ def _output_paths(input, output, in_place, report, preview):
     return out, report_path
 
 
-def _routes_window(drawing, routes, aircraft):
-    """Drawing-unit window around the analysed routes (not the whole drawing), padded by
-    a wingspan, so that the preview shows what was checked."""
-    import numpy as np
-
-    pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in routes])
-    # room for the wingtip tracks and the labels beside the route starts
-    pad = 1.5 * (aircraft.wingspan or 40.0) + 40.0
-    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
-    (x0, y0), (x1, y1) = drawing.to_drawing(np.array([lo, hi]))
-    return x0, y0, x1, y1
-
-
 def _writable_place(path: Path) -> bool:
     """True when ``path``'s folder exists as a folder, or can be made under one."""
     for parent in (path.parent, *path.parent.parents):
@@ -260,38 +207,6 @@ class _Status:
             click.echo("\r\033[K", err=True, nl=False)
 
 
-def _layers(drawing, given, defaults, keep_missing=True):
-    """The layers to read: those given, else the template's defaults present in the drawing."""
-    if given:
-        return list(given)
-    used = drawing.used_layers()
-    chosen = [used[n.upper()] for n in defaults if n.upper() in used]
-    return chosen or (list(defaults) if keep_missing else [])
-
-
-def _pavement_and_obstacles(drawing, template, pavement_layer, exclusion_layer, obstacle_layer, warnings):
-    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning."""
-    from . import dxfread
-    from .checks import PavementIndex
-
-    pave_layers = _layers(drawing, pavement_layer, template.input["pavement"], keep_missing=False)
-    if pave_layers:
-        holes = _layers(drawing, exclusion_layer, template.input.get("exclusion", []), keep_missing=False)
-        geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
-        warnings += w
-        pavement = PavementIndex(geom)
-    else:
-        pavement = None
-        warnings.append("no pavement layer found (looked for " + ", ".join(template.input["pavement"])
-                        + "): gear margins not checked; name it with --pavement-layer")
-    obs_layers = _layers(drawing, obstacle_layer, template.input["obstacles"], keep_missing=False)
-    obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
-    if not obstacles:
-        warnings.append("no obstacles found (looked on " + ", ".join(obstacle_layer or template.input["obstacles"])
-                        + "): wingtip clearance not checked; name them with --obstacle-layer")
-    return pavement, obstacles
-
-
 # -- fillet calculator ---------------------------------------------------------------------
 
 @cli.command("fillet")
@@ -318,10 +233,13 @@ def fillet_cmd(aircraft_name, angle, radius, width, margin, method, guide, stand
     the ICAO composite variant, the FAA analytic method (A_max, B_max, F, L), the 13A TDG
     table row, and the exact fillet; each proposal proved by re-sweeping the aircraft.
     """
-    from .aircraft import find_aircraft
-    from .fillet import DEFAULT_M1, calculate, format_table
-
     import math
+
+    from .aircraft import find_aircraft
+    from .fillet import calculate
+    from .handbook import DEFAULT_M1
+    from .report import calculator_entry, calculator_table
+    from .units import parse_units
 
     if not all(math.isfinite(v) for v in (angle, radius, width)):
         _fail("--angle, --radius and --width must be finite numbers")
@@ -333,13 +251,14 @@ def fillet_cmd(aircraft_name, angle, radius, width, margin, method, guide, stand
             _fail(f"{name} must be a positive number")
     ac = find_aircraft(aircraft_name)
     if m1 is None:
-        m1 = DEFAULT_M1 / (0.3048 if units == "ft" else 1.0)   # 1.5 m, given in --units
-    res = calculate(ac, angle, radius, width, margin=margin, method=method, guide=guide, standard=standard,
-                    m1=m1, left=not right, units=units, both_directions=two_way)
+        m1 = DEFAULT_M1 / parse_units(units).metres   # 1.5 m, given in --units
+    res = calculator_entry(calculate(ac, angle, radius, width, margin=margin, method=method, guide=guide,
+                                     standard=standard, m1=m1, left=not right, units=units,
+                                     both_directions=two_way))
     if as_json:
         click.echo(json.dumps(res, indent=2, default=_json_default, allow_nan=False))
     else:
-        click.echo(format_table(res))
+        click.echo(calculator_table(res))
 
 
 def _json_default(obj):

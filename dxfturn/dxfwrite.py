@@ -23,6 +23,7 @@ from ezdxf.lldxf.const import DXF12, DXFValueError
 
 from .errors import DxfturnError
 from .features import BlockDef, Feature
+from .geometry import Arc, Line
 from .templates import BUILTIN, MARK, LayerTemplate, load_template, symbol_block_name
 
 #: Linetypes the templates use, defined when the drawing lacks them.
@@ -163,18 +164,20 @@ class Writer:
         else:  # pragma: no cover - programming error
             raise ValueError(f"unknown feature kind {f.kind}")
 
-    def _edge(self, primitives, attribs):
-        """Lines and counter-clockwise arcs (or polylines), as real LINE / ARC entities."""
-        for pr in primitives:
-            if pr["type"] == "line":
-                a, b = self.xy([pr["start"], pr["end"]])
+    def _edge(self, segments, attribs):
+        """An edge as real LINE and ARC entities (polylines for (n, 2) arrays)."""
+        for sg in segments:
+            if isinstance(sg, Line):
+                a, b = self.xy([sg.p0, sg.p1])
                 self.msp.add_line(tuple(a), tuple(b), dxfattribs=attribs)
-            elif pr["type"] == "arc":
-                c = self.xy([pr["center"]])[0]
-                self.msp.add_arc(tuple(c), pr["radius"] * self.scale, pr["start_angle_deg"],
-                                 pr["end_angle_deg"], dxfattribs=attribs)
+            elif isinstance(sg, Arc):
+                c = self.xy([sg.center])[0]
+                # DXF arcs run counter-clockwise from start to end
+                a0, a1 = sorted((sg.start_angle, sg.start_angle + sg.sweep))
+                self.msp.add_arc(tuple(c), sg.radius * self.scale, math.degrees(a0) % 360.0,
+                                 math.degrees(a1) % 360.0, dxfattribs=attribs)
             else:
-                self._polyline(self.msp, self.xy(pr["points"]), False, attribs)
+                self._polyline(self.msp, self.xy(sg), False, attribs)
 
     def _polygon(self, f, attribs, style):
         polys = [g for g in getattr(f.geometry, "geoms", [f.geometry]) if isinstance(g, shapely.Polygon) and not g.is_empty]

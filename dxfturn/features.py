@@ -22,8 +22,9 @@ class Feature:
         Layer template key (e.g. ``"wingtip"``).
     kind : str
         ``polyline`` (points), ``polygon`` (shapely geometry, drawn as closed
-        polylines and optionally hatched), ``edge`` (``geometry`` is a list of line /
-        arc / polyline primitives, see :attr:`dxfturn.fillet.FilletProposal.primitives`),
+        polylines and optionally hatched), ``edge`` (``geometry`` is a list of
+        :class:`~dxfturn.geometry.Line` / :class:`~dxfturn.geometry.Arc` segments or
+        (n, 2) polylines, see :attr:`dxfturn.fillet.FilletProposal.edge`),
         ``text``, ``insert`` (block reference), ``circle``, ``point``.
     points : array (n, 2), optional
         Local metres; for ``text``/``insert``/``circle``/``point`` the first point is

@@ -62,6 +62,10 @@ class Segment:
     def distance(self, pts):
         raise NotImplementedError
 
+    def side(self, pts):
+        """+1 for points left of the segment (seen along it), -1 right, from its nearest point."""
+        raise NotImplementedError
+
     @property
     def start(self):
         return self.point(np.array([0.0]))[0]
@@ -121,6 +125,11 @@ class Line(Segment):
         rel = pts - p0
         t = np.clip(rel @ u, 0.0, self.length)
         return np.hypot(*(rel - t[:, None] * u).T)
+
+    def side(self, pts):
+        rel = np.atleast_2d(pts) - np.asarray(self.p0, float)
+        u = unit(self._phi)
+        return np.where(u[0] * rel[:, 1] - u[1] * rel[:, 0] >= 0.0, 1.0, -1.0)
 
 
 @dataclass(frozen=True)
@@ -195,6 +204,16 @@ class Arc(Segment):
         radial = np.abs(np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) - self.radius)
         ends = np.minimum(np.hypot(*(pts - self.start).T), np.hypot(*(pts - self.end).T))
         return np.where(self.within(pts), radial, ends)
+
+    def side(self, pts):
+        pts = np.atleast_2d(pts)
+        inside = np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) < self.radius
+        radial = np.where(inside, self.sign, -self.sign)
+        # beyond the arc's span the nearest point is an end: the side of its tangent line
+        near_start = np.hypot(*(pts - self.start).T) <= np.hypot(*(pts - self.end).T)
+        at_start = Line(tuple(self.start - unit(self.start_heading)), tuple(self.start)).side(pts)
+        at_end = Line(tuple(self.end), tuple(self.end + unit(self.end_heading))).side(pts)
+        return np.where(self.within(pts), radial, np.where(near_start, at_start, at_end))
 
     def drawing_stations(self, step):
         # at least one point every 2 degrees so arcs look round at any step
@@ -294,6 +313,19 @@ class Curve(Segment):
             best[k : k + 256] = dist.min(axis=1)
         return best
 
+    def side(self, pts):
+        pts = np.atleast_2d(pts)
+        a, b = self.xy[:-1], self.xy[1:]
+        out = np.empty(len(pts))
+        for k in range(0, len(pts), 256):
+            p = pts[k : k + 256, None, :]
+            ab = b - a
+            t = np.clip(np.sum((p - a) * ab, axis=2) / np.sum(ab * ab, axis=1), 0.0, 1.0)
+            j = np.argmin(np.hypot(*(p - (a + t[..., None] * ab)).transpose(2, 0, 1)), axis=1)
+            rel = pts[k : k + 256] - a[j]
+            out[k : k + 256] = np.where(ab[j, 0] * rel[:, 1] - ab[j, 1] * rel[:, 0] >= 0.0, 1.0, -1.0)
+        return out
+
     def drawing_stations(self, step):
         n = max(1, int(math.ceil(self.length / step)))
         return np.union1d(np.linspace(0.0, self.length, n + 1), self.s[:: max(1, len(self.s) // 400)])
@@ -391,7 +423,8 @@ class Guideline:
                     a0 = prev.end_heading + math.copysign(math.pi / 2, e)
                     out.append(Arc(tuple(vertex), abs(e), a0, kink.angle))
                 elif isinstance(prev, Line) and isinstance(nxt, Line):
-                    p = _line_intersection(prev, nxt)
+                    p = tuple(line_intersection(prev.p0, np.subtract(prev.p1, prev.p0),
+                                                nxt.p0, np.subtract(nxt.p1, nxt.p0)))
                     out[-1] = Line(prev.p0, p)
                     nxt = Line(p, nxt.p1)
                 else:
@@ -402,15 +435,7 @@ class Guideline:
             out.append(nxt)
         return Guideline(out, list(self.gaps))
 
-    def distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
-        """Distance from points to the guideline (segments ``first`` to ``last`` only).
-
-        With ``extend``, the route continues straight beyond its two ends (the aircraft
-        comes from and goes on to a straight taxiway), so that a main gear still behind
-        the first station measures its deviation from the line it is on, not from the
-        route's end point.
-        """
-        pts = np.atleast_2d(pts)
+    def _pieces(self, first: int, last: int | None, extend: bool) -> list:
         last = len(self.segments) - 1 if last is None else last
         pieces = [self.segments[i] for i in range(first, last + 1)]
         if extend:
@@ -423,15 +448,60 @@ class Guideline:
                 h1 = self.segments[-1].end_heading
                 p1 = self.segments[-1].end
                 pieces.append(Line(tuple(p1), tuple(p1 + far * unit(h1))))
-        return np.min([sg.distance(pts) for sg in pieces], axis=0)
+        return pieces
+
+    def distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
+        """Distance from points to the guideline (segments ``first`` to ``last`` only).
+
+        With ``extend``, the route continues straight beyond its two ends (the aircraft
+        comes from and goes on to a straight taxiway), so that a main gear still behind
+        the first station measures its deviation from the line it is on, not from the
+        route's end point.
+        """
+        pts = np.atleast_2d(pts)
+        return np.min([sg.distance(pts) for sg in self._pieces(first, last, extend)], axis=0)
+
+    def signed_distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
+        """:meth:`distance`, positive left of the guideline and negative right of it
+        (the side of the nearest segment)."""
+        pts = np.atleast_2d(pts)
+        pieces = self._pieces(first, last, extend)
+        dist = np.array([sg.distance(pts) for sg in pieces])
+        j = np.argmin(dist, axis=0)
+        sides = np.empty(len(pts))
+        for k in np.unique(j):
+            m = j == k
+            sides[m] = pieces[k].side(pts[m])
+        return sides * dist[j, np.arange(len(pts))]
 
 
-def _line_intersection(a: Line, b: Line):
-    p, r = np.asarray(a.p0, float), np.subtract(a.p1, a.p0)
-    q, t = np.asarray(b.p0, float), np.subtract(b.p1, b.p0)
-    den = r[0] * t[1] - r[1] * t[0]
-    u = ((q - p)[0] * t[1] - (q - p)[1] * t[0]) / den
-    return tuple(p + u * r)
+def line_intersection(p, u, q, v):
+    """Intersection of the lines ``p + s u`` and ``q + t v``; None when parallel."""
+    p, u, q, v = (np.asarray(a, float) for a in (p, u, q, v))
+    den = u[0] * v[1] - u[1] * v[0]
+    if abs(den) < 1e-12:
+        return None
+    s = ((q[0] - p[0]) * v[1] - (q[1] - p[1]) * v[0]) / den
+    return p + s * u
+
+
+def arc_points(center, radius: float, a0: float, a1: float, sagitta: float, outside: bool = False) -> np.ndarray:
+    """Polyline of the arc from polar angle ``a0`` to ``a1`` (signed), chord error <= ``sagitta``.
+
+    The chords are inscribed (they cut inside the circle) unless ``outside``, which
+    puts every vertex, the two ends included, on the circle of radius
+    ``radius / cos(half chord angle)`` so that every chord touches the arc from
+    outside: a region outside the circle bounded by the arc then loses area, never
+    gains it (used for fillet edges, whose pavement lies outside their arc).
+    """
+    span = abs(a1 - a0)
+    if radius <= sagitta or span == 0:
+        n = 1
+    else:
+        n = max(1, int(math.ceil(span / (2.0 * math.acos(max(-1.0, 1.0 - sagitta / radius))))))
+    ang = np.linspace(a0, a1, n + 1)
+    rho = radius / math.cos(min(span / n / 2.0, 1.0)) if outside else radius
+    return np.asarray(center, float) + rho * unit(ang)
 
 
 def bulge_arc(p0, p1, bulge: float) -> Arc:

@@ -13,20 +13,31 @@ from pathlib import Path
 
 import numpy as np
 
+from .checks import TOLERANCE
 from .errors import DxfturnError
 from .units import DrawingLengths
 
 
 class Scale(DrawingLengths):
-    """Conversion from the core's local metres to the drawing's units and coordinates."""
+    """Conversion from the core's local metres to the drawing's units and coordinates.
 
-    def __init__(self, drawing):
-        super().__init__(drawing.metres_per_unit, drawing.units)
+    Without a drawing (the fillet calculator) coordinates stay as they are.
+    """
+
+    def __init__(self, drawing=None, metres_per_unit: float = 1.0, units: str = "m"):
+        if drawing is not None:
+            metres_per_unit, units = drawing.metres_per_unit, drawing.units
+        super().__init__(metres_per_unit, units)
         self.drawing = drawing
 
     def xy(self, x, y):
+        if self.drawing is None:
+            return round(float(x) * self.k, 6), round(float(y) * self.k, 6)
         p = self.drawing.to_drawing(np.array([[x, y]]))[0]
         return round(float(p[0]), 6), round(float(p[1]), 6)
+
+    def coords(self, pts):
+        return [list(self.xy(x, y)) for x, y in np.asarray(pts, float).reshape(-1, 2)]
 
 
 def _deg(x):
@@ -39,10 +50,11 @@ def _quantities(q: dict, scale: Scale) -> dict:
     for k, v in q.items():
         if isinstance(v, dict):
             out[k] = _quantities(v, scale)
-        elif isinstance(v, list):
+        elif isinstance(v, (list, tuple)):
             out[k] = [_quantities(x, scale) if isinstance(x, dict) else x for x in v]
-        elif isinstance(v, bool) or not isinstance(v, (int, float)) or k.endswith("_deg") or k in ("R_over_d", "factor", "scale"):
-            out[k] = v if not isinstance(v, float) else _deg(v)
+        elif isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or k.endswith("_deg") \
+                or k in ("R_over_d", "factor", "scale"):
+            out[k] = v if not isinstance(v, (float, np.floating)) else _deg(v)
         elif "area" in k:
             out[k] = scale.area(v)
         else:
@@ -50,18 +62,72 @@ def _quantities(q: dict, scale: Scale) -> dict:
     return out
 
 
-def correction_entry(corr: dict, scale: Scale) -> dict:
-    """The smallest change that verifies, in drawing units, with its description."""
-    out = _quantities({k: v for k, v in corr.items() if k not in ("edge", "added", "primitives")}, scale)
-    if corr.get("kind") == "longer tangents":
-        text = (f"tangent lengths x{corr['scale']:.3f} (l_entry {scale.text(corr['l_entry'])}, "
-                f"l_exit {scale.text(corr['l_exit'])}), r kept {scale.text(corr['r'])}")
-    elif corr.get("kind") == "smaller arc radius":
-        text = f"fillet arc radius {scale.text(corr['r'])}, tangents kept"
-    else:
-        text = corr.get("kind", "")
-    out["description"] = text + f"; added area {scale.area_text(corr.get('added_area'), 1)}"
+def edge_entry(edge, scale: Scale):
+    """An edge as plain data: lines, counter-clockwise arcs (degrees) and polylines."""
+    from .geometry import Arc, Line
+
+    if not edge:
+        return None
+    out = []
+    for sg in edge:
+        if isinstance(sg, Line):
+            out.append({"type": "line", "start": list(scale.xy(*sg.p0)), "end": list(scale.xy(*sg.p1))})
+        elif isinstance(sg, Arc):
+            a0, a1 = sorted((sg.start_angle, sg.start_angle + sg.sweep))
+            out.append({"type": "arc", "center": list(scale.xy(*sg.center)), "radius": scale.length(sg.radius),
+                        "start_angle_deg": _deg(math.degrees(a0) % 360.0),
+                        "end_angle_deg": _deg(math.degrees(a1) % 360.0)})
+        else:
+            out.append({"type": "polyline", "points": scale.coords(sg)})
     return out
+
+
+def correction_text(corr, scale: Scale) -> str:
+    """What a designer reads of a correction."""
+    p = corr.params
+    if corr.kind == "longer tangents":
+        text = (f"tangent lengths x{p['scale']:.3f} (l_entry {scale.text(p['l_entry'])}, "
+                f"l_exit {scale.text(p['l_exit'])}), r kept {scale.text(p['r'])}")
+    else:
+        text = f"fillet arc radius {scale.text(p['r'])} (was {scale.text(p['was_r'])}), tangents kept"
+    return text + f"; added area {scale.area_text(corr.added_area, 1)}"
+
+
+def correction_entry(corr, scale: Scale) -> dict:
+    """The smallest change that verifies, in drawing units, with its description."""
+    out = {"kind": corr.kind, **_quantities(corr.params, scale),
+           "min_margin": scale.length(corr.min_margin), "verified": corr.verified,
+           "added_area": scale.area(corr.added_area), "edge": edge_entry(corr.edge, scale),
+           "alternatives": [_quantities(a, scale) for a in corr.alternatives]}
+    out["description"] = correction_text(corr, scale)
+    return out
+
+
+def margin_at_entry(m, scale: Scale):
+    if m is None:
+        return None
+    x, y = scale.xy(*m.point)
+    return {"station": scale.length(m.station), "x": x, "y": y, "leg": m.leg, "direction": m.direction}
+
+
+def proposal_entry(p, scale: Scale) -> dict:
+    """One fillet proposal: its quantities (flat) and its proof, in drawing units."""
+    d = _quantities({k: v for k, v in p.quantities.items() if k != "tdg_table"}, scale)
+    d.update({
+        "method": p.method,
+        "side": p.side,
+        "verified": p.verified,
+        "min_margin": scale.length(p.min_margin),
+        "min_margin_at": margin_at_entry(p.margin_at, scale),
+        "where_short": None if p.verified is not False else margin_at_entry(p.margin_at, scale),
+        "added_area": scale.area(p.added_area),
+        "missing_area": scale.area(p.missing_area),
+        "route_patches": len(p.patches),
+        "correction": None if not p.correction else correction_entry(p.correction, scale),
+        "notes": list(p.notes),
+        "edge": edge_entry(p.edge, scale),
+    })
+    return d
 
 
 def fillet_entry(cf, scale: Scale) -> dict:
@@ -72,23 +138,32 @@ def fillet_entry(cf, scale: Scale) -> dict:
     if cf.note:
         out["note"] = cf.note
     for p in cf.proposals:
-        key = p.method if p.side == "inner" else f"{p.method}_{p.side}"
-        d = _quantities({k: v for k, v in p.quantities.items() if k != "tdg_table"}, scale)
-        d.update({
-            "side": p.side,
-            "verified": p.verified,
-            "min_margin": scale.length(p.min_margin),
-            "where_short": None if not p.where_short else {
-                "station": scale.length(p.where_short[0]), **dict(zip(("x", "y"), scale.xy(*p.where_short[1:3])))},
-            "added_area": scale.area(p.added_area),
-            "missing_area": scale.area(p.missing_area),
-            "correction": None if not p.correction else correction_entry(p.correction, scale),
-            "notes": list(p.notes),
-        })
-        out[key] = d
+        out[p.method if p.side == "inner" else f"{p.method}_{p.side}"] = proposal_entry(p, scale)
     faa = next((p for p in cf.proposals if p.method == "faa"), None)
     if faa is not None and faa.quantities.get("tdg_table"):
         out["faa_tdg_table"] = faa.quantities["tdg_table"]
+    return out
+
+
+def route_proof_entry(rp, scale: Scale, curve_ids=None) -> dict:
+    """One method's route-level proof (see :class:`dxfturn.fillet.RouteProof`)."""
+    def short(s, c):
+        x, y = scale.xy(*s.point)
+        return {"direction": s.direction, "part": s.part, "side": s.side,
+                "station_start": scale.length(s.station_start), "station_end": scale.length(s.station_end),
+                "worst": scale.length(s.worst), "station": scale.length(s.station), "x": x, "y": y,
+                "curve": c, "served_by_a_fillet": c is not None}
+
+    out = {"verified": rp.verified, "min_margin": scale.length(rp.min_margin),
+           "min_margin_at": margin_at_entry(rp.at, scale),
+           "shortfalls": [short(s, c) for s, c in rp.shortfalls],
+           "route_patches_area": scale.area(rp.patch_area) if rp.patches else 0.0}
+    if rp.corrected is not None:
+        out["correction"] = {"description": f"add {len(rp.patches)} envelope patch(es) of "
+                                            f"{scale.area_text(rp.patch_area, 1)} in all",
+                             "verified": rp.corrected.verified, "min_margin": scale.length(rp.corrected.min_margin),
+                             "patches": [scale.coords(np.asarray(g.exterior.coords)) for g, _ in rp.patches
+                                         if g.geom_type == "Polygon"]}
     return out
 
 
@@ -105,6 +180,8 @@ def curve_entry(c, scale: Scale, fillets=None) -> dict:
         "compound": c.compound,
         "lambda_max": scale.length(c.lambda_max),
         "lambda_max_station": scale.length(c.lambda_max_station),
+        "lambda_max_side": c.direction,
+        "influence_end": scale.length(c.influence_end),
         "beta_end_deg": _deg(c.beta_end_deg),
         "max_nose_steering_deg": _deg(c.max_nose_steering_deg),
         "note": c.note,
@@ -182,6 +259,9 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
             "notes": list(dr.notes) + list(route.warnings),
         }
+        if dr is result.directions[0] and result.proofs:
+            # every method's fillets proved together over the route, all directions
+            entry["fillet_proofs"] = {m: route_proof_entry(rp, scale) for m, rp in result.proofs.items()}
         if dr is not result.directions[0] and result.directions[0].fillets:
             # fillets are designed once, for both directions, with the first direction's curves
             for c in entry["curves"]:
@@ -229,6 +309,9 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
             "margin_source": settings.margin_source,
             "wingtip_clearance": scale.length(settings.clearance),
             "wingtip_clearance_source": settings.clearance_source,
+            "tolerance": scale.length(TOLERANCE),
+            "tolerance_rule": "a margin or clearance meets its requirement when at least the required value "
+                              "less this tolerance; the same for the checks and the fillet proofs",
         },
         "routes": [e for r in results for e in route_entry(r, settings, scale)],
         "warnings": list(warnings),
@@ -338,4 +421,135 @@ def summary(report: dict) -> str:
             lines.append(f"  note: {n}")
     for w in report["warnings"]:
         lines.append(f"warning: {w}")
+    return "\n".join(lines)
+
+
+# -- the fillet calculator ---------------------------------------------------------------
+
+def calculator_entry(result: dict) -> dict:
+    """A :func:`dxfturn.fillet.calculate` result as plain data (metres and degrees).
+
+    One block per method, named like the methods (and the drawing report's fillet
+    keys): its handbook quantities and its ``proposal`` with the proof; ``outer`` for
+    the outer side, ``route`` for the proofs of the whole turn, ``definitions``.
+    """
+    scale = Scale()
+    q = result["quantities"]
+    out = {k: result[k] for k in ("inputs", "aircraft", "margin_source", "notes")}
+    out["motion"] = q["motion"]
+    out["definitions"] = {
+        "added_area": "fillet area outside the reference taxiway: straight strips of width X on the entry "
+                      "and exit straights and the arc strip of width X (inner edge radius R - X/2)",
+        "margin": "smallest distance from any outer main wheel edge (every leg, both sides) to the pavement "
+                  "edge over the curve and its exit, by re-sweeping",
+        "verified": f"min_margin >= M - {TOLERANCE * 1000:g} mm, per curve and over the whole turn",
+    }
+    for key in result["methods"]:
+        if key == "exact":
+            out["exact"] = {"lambda_max": q["motion"]["lambda_max"], "beta_max_deg": q["motion"]["beta_max_deg"]}
+        elif key == "icao-composite" and "composite" in q:
+            out[key] = {**q["composite"], "lambda_max": q["icao"]["lambda_max"], "r": q["icao"]["r"],
+                        "l": q["icao"]["l"]}
+        elif key in q:
+            out[key] = dict(q[key])
+    if "faa" in result["methods"]:
+        out["tdg_table"] = q.get("tdg_table")
+    for p in result["proposals"]:
+        out.setdefault("outer" if p.side == "outer" else p.method, {})["proposal"] = proposal_entry(p, scale)
+    if result["route"]:
+        out["route"] = {m: route_proof_entry(rp, scale) for m, rp in result["route"].items()}
+    for k in ("_proposals", "_context"):
+        if k in result:
+            out[k] = result[k]
+    return _plain(out)
+
+
+def _plain(obj):
+    if isinstance(obj, dict):
+        return {k: (v if k.startswith("_") else _plain(v)) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    return obj
+
+
+def _fmt(v, nd=2):
+    """A table cell."""
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, float)):
+        return f"{v:.{nd}f}"
+    return str(v)
+
+
+def calculator_table(result: dict) -> str:
+    """A plain-text table of a :func:`calculator_entry` for the terminal."""
+    inp, ac = result["inputs"], result["aircraft"]
+    lines = [f"{ac['name']}: {inp['direction']} turn {inp['angle_deg']:g} deg, R {inp['radius']:.2f} m, "
+             f"taxiway {inp['width']:.2f} m, M {inp['margin']:.2f} m, guide {inp['guide']} "
+             f"(d {ac['datum_length']:.3f} m, T {ac['main_gear_width']:.3f} m)"]
+    src = result["margin_source"].get("provenance", {})
+    lines.append(f"  margin M from: {src.get('source', src.get('rule', '?'))} {src.get('row', '')}".rstrip())
+    mo = result["motion"]
+    lines.append(f"  exact motion: lambda_max {mo['lambda_max']:.3f} m ({mo['lambda_max_after_curve_end']:.1f} m "
+                 f"after the curve end), beta at curve end {mo['beta_max_deg']:.2f} deg, max nose steering "
+                 f"{mo['max_nose_steering_deg']:.1f} deg")
+    rows = []
+    if "icao" in result and "r" in result["icao"]:
+        i = result["icao"]
+        rows += [("ICAO arc-and-tangent", ""), ("  lambda_max (m)", _fmt(i["lambda_max"], 3)),
+                 ("  r (m)", _fmt(i["r"])), ("  lambda allowed (m)", _fmt(i["lambda_allowed"], 3)),
+                 ("  beta_max (deg)", _fmt(i["beta_max_deg"])),
+                 ("  beta residual (deg)", _fmt(i["beta_residual_deg"], 3)),
+                 ("  F (m)", _fmt(i["F"])), ("  l (m)", _fmt(i["l"]))]
+        if not i["feasible"]:
+            rows.append(("  required width (m)", _fmt(i["required_width"])))
+    if "icao-composite" in result and "l1" in result["icao-composite"]:
+        c = result["icao-composite"]
+        rows += [("ICAO composite", ""), ("  M1 (m)", _fmt(c["m1"])),
+                 ("  lambda allowed M1 (m)", _fmt(c["lambda_allowed_m1"], 3)),
+                 ("  beta residual M1 (deg)", _fmt(c["beta_residual_m1_deg"])),
+                 ("  intermediate point l1 (m)", _fmt(c["l1"])), ("  offset M - M1 (m)", _fmt(c["offset"]))]
+    if "faa" in result and "A_max_deg" in result["faa"]:
+        f = result["faa"]
+        rows += [("FAA analytic (1989)", ""), ("  A_max (deg)", _fmt(f["A_max_deg"])),
+                 ("  B_max (deg)", _fmt(f["B_max_deg"])), ("  A_t (deg)", _fmt(f["A_t_deg"])),
+                 ("  F fillet radius (m)", _fmt(f["F"])), ("  L lead-in (m)", _fmt(f["L"]))]
+    if "exact" in result and "proposal" in result["exact"]:
+        e = result["exact"]["proposal"]
+        rows += [("Exact fillet", ""), ("  arc radius (m)", _fmt(e.get("r"))),
+                 ("  tangent start, entry (m)", _fmt(e.get("l_entry"))),
+                 ("  tangent start, exit (m)", _fmt(e.get("l_exit"))),
+                 ("  envelope area (m2)", _fmt(e.get("envelope_added_area"), 1))]
+    width = max(len(a) for a, _ in rows) if rows else 0
+    lines += [f"  {a.ljust(width)}  {b}" for a, b in rows]
+    proofs = []
+    for key, label in (("icao", "icao"), ("icao-composite", "icao-composite"), ("faa", "faa"),
+                       ("exact", "exact"), ("outer", "outer side")):
+        p = result.get(key, {}).get("proposal")
+        if p is None:
+            continue
+        mm = "-" if p["min_margin"] is None else f"{p['min_margin']:.3f}"
+        v = {True: "verified", False: "SHORT", None: "not proved"}[p["verified"]]
+        proofs.append(f"  {label:15s} {v:10s} min margin {mm:>7s} m  added {p['added_area']:8.1f} m2")
+        if p["correction"]:
+            proofs.append(f"  {'':15s} correction: {p['correction']['description']}")
+    if proofs:
+        lines.append("  proof (re-sweep):")
+        lines += proofs
+    tdg = result.get("tdg_table")
+    if tdg and "values_ft" in tdg:
+        vals = ", ".join(f"{k} {v:g}" for k, v in tdg["values_ft"].items() if v is not None)
+        lines.append(f"  FAA 13A TDG {tdg['table_group']} table, Delta {tdg['table_deflection_deg']} deg "
+                     f"(table values, ft): {vals}")
+    notes = list(result.get("notes", []))
+    for key in ("icao", "faa"):
+        notes += result.get(key, {}).get("notes", []) if key == "icao" else result.get(key, {}).get("warnings", [])
+    for n in dict.fromkeys(notes):
+        lines.append(f"  note: {n}")
     return "\n".join(lines)

@@ -32,9 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import DxfturnError
-
-FT = 0.3048
-"""Metres per international foot (exact)."""
+from .units import FOOT as FT
 
 _DATA_FILE = Path(__file__).with_name("standards.toml")
 

@@ -14,7 +14,7 @@ import shapely
 
 from .extrema import refine_max
 from .geometry import Arc, Curve, Guideline
-from .kinematics import Motion
+from .kinematics import Motion, sample_stations
 
 #: Heading change between drawn samples, at most (radians); keeps tracks smooth.
 MAX_HEADING_STEP = math.radians(1.0)
@@ -49,6 +49,15 @@ class CurveInfo:
 
     A curve is a run of tangent arcs (or numeric curve segments) turning the same
     way; a vertex drawn without an arc is a curve with ``radius=None``.
+
+    ``lambda_max`` is the curve's own deviation (ICAO Doc 9157 lambda): the largest
+    distance of the main gear turn centre U from the guideline *towards the curve's
+    inner side* (``direction``), from the curve's start to ``influence_end``: the first
+    station after the curve's end where that deviation has decayed below
+    :data:`DECAY`, or the start of the next curve turning the same way (which takes
+    the deviation over on the same side), or the route's end. A curve that follows at
+    once in the other direction does not cut it off: overlapping curves of opposite
+    hand each report their own inner-side maximum.
     """
 
     index: int
@@ -58,7 +67,8 @@ class CurveInfo:
     deflection_deg: float
     direction: str                  # "left" | "right"
     segments: tuple                 # indices into guideline.segments
-    exit_end: float                 # end of the exit stretch used for lambda_max
+    exit_end: float                 # end of the straight after the curve (the next curve's start)
+    influence_end: float = float("nan")     # where this curve's inner-side deviation has decayed
     lambda_max: float = float("nan")
     lambda_max_station: float = float("nan")
     beta_end_deg: float = float("nan")
@@ -73,6 +83,10 @@ CURVE_GAP = 5.0
 #: A run of arcs and vertices turning less than this in all is not reported as a curve
 #: (digitising noise, nearly straight arcs); it still steers the aircraft.
 MIN_POLYGONAL_TURN = math.radians(2.0)
+#: A curve's inner-side deviation has decayed once it is below this (metres).
+DECAY = 0.01
+#: Station spacing of the samples behind the per-curve maxima (refined between them).
+CURVE_SPACING = 0.5
 
 
 def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
@@ -199,8 +213,9 @@ class Sweep:
         # nose gear body x: with the cockpit guided, U is the origin and the nose gear is w ahead
         self.stations = self._drawing_stations()
         self.curves, self.ignored_turns = _curves(guideline)
-        for c in self.curves:
-            self._measure_curve(c)
+        for n, c in enumerate(self.curves):
+            same = [o.station_start for o in self.curves[n + 1:] if o.direction == c.direction]
+            self._measure_curve(c, same[0] if same else guideline.length)
 
     # -- sampling ---------------------------------------------------------------
     def _drawing_stations(self):
@@ -215,32 +230,46 @@ class Sweep:
         return np.unique(np.concatenate([base, *extra])) if extra else base
 
     def dense_stations(self, spacing=0.5):
-        """Stations at most ``spacing`` apart (and 1 degree of heading), for measuring."""
-        if self.step <= spacing:
-            return self.stations
-        parts = [np.linspace(a, b, max(2, int(math.ceil((b - a) / spacing)) + 1))
-                 for a, b in zip(self.stations[:-1], self.stations[1:])]
-        return np.unique(np.concatenate(parts))
+        """Stations at most ``spacing`` apart (and 2 degrees of heading), for measuring."""
+        return sample_stations(self.motion, spacing, max_step=None)
 
     # -- per-curve figures ------------------------------------------------------
-    def _deviation_fn(self, curve):
-        """Distance from U to the guideline near a curve and along its exit (ICAO lambda)."""
-        g = self.guideline
-        # from two datum lengths before the curve: U lags S by about d
-        a = max(curve.station_start - 2.0 * self.motion.d, 0.0)
-        idx, _ = g.locate(np.array([a, min(curve.exit_end, g.length)]))
-        first, last = int(idx[0]), int(idx[1])
+    def inner_deviation(self, curve):
+        """Signed deviation of U from the guideline towards ``curve``'s inner side.
+
+        A vectorised function of station. Each batch of stations is measured against
+        the guideline segments from three datum lengths behind its first station to its
+        last (U trails S by about d), so that a route that comes back near itself is
+        not measured against its other part.
+        """
+        g, d = self.guideline, self.motion.d
+        sigma = 1.0 if curve.direction == "left" else -1.0
 
         def lam(s):
-            u, _ = self.motion.pose(s)
-            return g.distance(u, first, last, extend=True)
+            s = np.atleast_1d(np.asarray(s, dtype=float))
+            out = np.empty(len(s))
+            for k in range(0, len(s), 64):
+                ss = s[k:k + 64]
+                idx, _ = g.locate(np.array([ss.min() - 3.0 * d, ss.max()]))
+                u, _ = self.motion.pose(ss)
+                out[k:k + 64] = sigma * g.signed_distance(u, int(idx[0]), int(idx[1]), extend=True)
+            return out
         return lam
 
-    def _measure_curve(self, c: CurveInfo):
-        lam = self._deviation_fn(c)
-        a, b = c.station_start, max(c.exit_end, c.station_start + 1e-9)
-        grid = np.linspace(a, b, max(3, int(math.ceil((b - a) / 0.5)) + 1))
-        c.lambda_max_station, c.lambda_max = refine_max(lam, grid)
+    def _measure_curve(self, c: CurveInfo, next_same: float):
+        lam = self.inner_deviation(c)
+        g = self.guideline
+        a, b = c.station_start, max(c.station_end, c.station_start + 1e-9)
+        # the deviation carries on after the curve: follow it until it has decayed
+        cap = max(min(next_same, g.length), b)
+        after = sample_stations(self.motion, CURVE_SPACING, (b, cap), None)
+        tail = lam(after)
+        low = np.flatnonzero((tail < DECAY) & (after > b))
+        c.influence_end = float(after[low[0]]) if len(low) else cap
+        inside, keep = sample_stations(self.motion, CURVE_SPACING, (a, b), None)[:-1], after <= c.influence_end
+        grid = np.concatenate([inside, after[keep]])
+        values = np.concatenate([lam(inside), tail[keep]])
+        c.lambda_max_station, c.lambda_max = refine_max(lam, grid, values)
         c.beta_end_deg = math.degrees(float(self.motion.beta(np.array([c.station_end]))[0]))
         if c.radius is None:
             # at a sharp vertex beta jumps there: report the value just after the jump
@@ -287,12 +316,6 @@ class Sweep:
         return out
 
     # -- envelope and snapshots -------------------------------------------------------
-    def outline_at(self, stations):
-        """Aircraft plan outlines (list of (m, 2) arrays) at ``stations``."""
-        ol = np.asarray(self.aircraft.outline, dtype=float)
-        pts = self.motion.body_points(np.atleast_1d(stations), ol[:, 0], ol[:, 1])
-        return list(pts)
-
     def envelope(self, spacing=0.5):
         """The area swept by the whole plan outline, as a shapely Polygon.
 

@@ -51,6 +51,8 @@ class Unit:
 
 # decimal literals rather than products, so that 1 ft is exactly the double 0.3048
 _INCH = 0.0254
+#: Metres per international foot (exact).
+FOOT = 0.3048
 _US_FOOT = 1200.0 / 3937.0
 _AU = 149_597_870_700.0
 
@@ -60,7 +62,7 @@ UNITS: dict[int, Unit] = {
     for u in (
         Unit(0, "unitless", "unitless", math.nan, ("none", "unitless", "0")),
         Unit(1, "in", "inches", _INCH, ("inch", "inches", '"')),
-        Unit(2, "ft", "feet", 0.3048, ("foot", "feet", "'", "intft", "international feet")),
+        Unit(2, "ft", "feet", FOOT, ("foot", "feet", "'", "intft", "international feet")),
         Unit(3, "mi", "miles", 1609.344, ("mile", "miles")),
         Unit(4, "mm", "millimetres", 1e-3, ("millimetre", "millimetres", "millimeter", "millimeters")),
         Unit(5, "cm", "centimetres", 1e-2, ("centimetre", "centimetres", "centimeter", "centimeters")),
@@ -115,11 +117,6 @@ def unit_for_code(code) -> Unit:
 def metres_per_unit(code) -> float:
     """Metres in one drawing unit for an ``$INSUNITS`` code (``nan`` when unitless)."""
     return unit_for_code(code).metres
-
-
-def unit_name(code) -> str:
-    """Short name (``"m"``, ``"ft"``, ``"usft"``, ...) of an ``$INSUNITS`` code."""
-    return unit_for_code(code).name
 
 
 def parse_units(text: str) -> Unit:

@@ -14,15 +14,21 @@ import numpy as np
 import pytest
 import shapely
 
-from dxfturn import fillet
+from dxfturn import checks, fillet, handbook, report
 from dxfturn.aircraft import GearLeg, find_aircraft
-from dxfturn.geometry import turn
+from dxfturn.geometry import Arc, turn
 from dxfturn.kinematics import Motion, propagate_line
 from dxfturn.sweep import Sweep
+from dxfturn.turnframe import frame_from_curve
 
 solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
 
 FT = 0.3048
+
+
+def calc(*args, **kw):
+    """The calculator as the command line prints it (plain data, metres)."""
+    return report.calculator_entry(fillet.calculate(*args, **kw))
 
 
 def study_aircraft(code, d, T, w=None, legs=None, **kw):
@@ -176,7 +182,7 @@ def test_ita_exact_values_match_oracle_and_charts(name, delta):
     """Engine vs DOP853 oracle (1 mm lambda_max, 1e-6 rad beta_max); chart values within reading error."""
     code, d, T, X, R, lam_a_pub, table = ITA[name]
     ac = study_aircraft(code, d, T)
-    res = fillet.calculate(ac, delta, R, X, M_ITA, method="icao", geometry=False)
+    res = calc(ac, delta, R, X, M_ITA, method="icao", geometry=False)
     icao = res["icao"]
     # the oracle, on the same textbook turn
     lead = 10.0 * d
@@ -202,7 +208,7 @@ def test_ita_steering_bias_charts_read_high():
     diffs = []
     for name, delta in ita_cases():
         code, d, T, X, R, _, table = ITA[name]
-        res = fillet.calculate(study_aircraft(code, d, T), delta, R, X, M_ITA, method="icao", geometry=False)
+        res = calc(study_aircraft(code, d, T), delta, R, X, M_ITA, method="icao", geometry=False)
         diffs.append(res["icao"]["beta_max_deg"] - table[delta][1])
     assert np.mean(diffs) < 0 and max(diffs) < 0.25
 
@@ -235,7 +241,7 @@ def a321():
 
 @pytest.fixture(scope="module")
 def ntua(a321):
-    return fillet.calculate(a321, 90.0, 35.0, 15.0, 3.0, m1=1.5, keep_geometry=True)
+    return calc(a321, 90.0, 35.0, 15.0, 3.0, m1=1.5, keep_geometry=True)
 
 
 def test_ntua_arc_and_tangent(ntua):
@@ -256,7 +262,7 @@ def test_ntua_composite(ntua):
 
 
 def test_ntua_faa_formulas_exact():
-    q = fillet.faa_quantities(16.9, 16.9, 35.0, 15.0, 8.95, 3.0, math.radians(28.0))
+    q = handbook.faa_quantities(16.9, 16.9, 35.0, 15.0, 8.95, 3.0, math.radians(28.0))
     assert q["A_max_deg"] == pytest.approx(28.87, abs=0.005)
     assert q["F"] == pytest.approx(23.18, abs=0.01)
     assert q["L"] == pytest.approx(81.46, abs=0.01)
@@ -273,7 +279,7 @@ def test_ntua_proposals_verified_or_corrected(ntua):
     by = {p.method: p for p in ntua["_proposals"]}
     assert by["exact"].verified
     for p in ntua["_proposals"]:
-        assert p.verified or (p.correction is not None and p.correction["verified"])
+        assert p.verified or (p.correction is not None and p.correction.verified)
 
 
 # ------------------------------------------------------------------------------------
@@ -290,7 +296,7 @@ ITA_AREA = {
 def test_ita_added_area_magnitude_and_growth(name):
     code, d, T, X, R, _, table = ITA[name]
     ac = study_aircraft(code, d, T)
-    areas = [fillet.calculate(ac, delta, R, X, M_ITA, method="icao")["icao"]["proposal"]["added_area"]
+    areas = [calc(ac, delta, R, X, M_ITA, method="icao")["icao"]["proposal"]["added_area"]
              for delta in table]
     assert all(b > a for a, b in zip(areas, areas[1:]))            # grows with Delta
     for mine, pub in zip(areas, ITA_AREA[name]):
@@ -322,12 +328,12 @@ def a380_legs():
 
 @pytest.mark.parametrize("radius", [32.294, 25.0])
 def test_r_over_d_at_most_one(a380_legs, radius):
-    res = fillet.calculate(a380_legs, 90.0, radius, 25.0, 4.5, keep_geometry=True)
+    res = calc(a380_legs, 90.0, radius, 25.0, 4.5, keep_geometry=True)
     i = res["icao"]
     assert i["R_over_d"] <= 1.0 + 1e-12
     if radius < 32.294:
         # Doc 9157 rule: chart quantities at R/d = 1 with the same deflection
-        at_one = fillet.calculate(a380_legs, 90.0, 32.294, 25.0, 4.5, method="icao", geometry=False)["icao"]
+        at_one = calc(a380_legs, 90.0, 32.294, 25.0, 4.5, method="icao", geometry=False)["icao"]
         assert i["lambda_max"] == pytest.approx(at_one["lambda_max"], abs=1e-9)
         assert i["beta_max_deg"] == pytest.approx(at_one["beta_max_deg"], abs=1e-9)
         assert i["r"] == pytest.approx(radius - (at_one["lambda_max"] + 4.5 + 7.168), abs=1e-9)
@@ -339,19 +345,19 @@ def test_r_over_d_at_most_one(a380_legs, radius):
 
 def test_steering_limit_reported(a380_legs):
     tight = dataclasses.replace(a380_legs, max_steering_angle=45.0)
-    res = fillet.calculate(tight, 90.0, 25.0, 25.0, 4.5, geometry=False)
+    res = calc(tight, 90.0, 25.0, 25.0, 4.5, geometry=False)
     assert res["motion"]["steering_exceeded"]
     assert any("steering" in n for n in res["notes"])
 
 
 def test_faa_steering_warning():
-    q = fillet.faa_quantities(34.85, 31.22, 40.0, 23.0, 12.878, 4.5, math.radians(40.0))
+    q = handbook.faa_quantities(34.85, 31.22, 40.0, 23.0, 12.878, 4.5, math.radians(40.0))
     assert q["B_max_deg"] > 50.0
     assert any("50 deg" in w for w in q["warnings"])
 
 
 def test_too_narrow_taxiway(a380_legs):
-    res = fillet.calculate(a380_legs, 90.0, 46.8, 20.0, 4.5)
+    res = calc(a380_legs, 90.0, 46.8, 20.0, 4.5)
     i = res["icao"]
     assert not i["feasible"] and i["F"] is None and i["l"] is None
     assert i["required_width"] == pytest.approx(14.336 + 9.0)
@@ -373,8 +379,8 @@ def _numbers(res):
 
 
 def test_right_turn_mirrors_left(a380_legs):
-    left = _numbers(fillet.calculate(a380_legs, 75.0, 46.8, 25.0, 4.5, left=True))
-    right = _numbers(fillet.calculate(a380_legs, 75.0, 46.8, 25.0, 4.5, left=False))
+    left = _numbers(calc(a380_legs, 75.0, 46.8, 25.0, 4.5, left=True))
+    right = _numbers(calc(a380_legs, 75.0, 46.8, 25.0, 4.5, left=False))
     for k in left:
         assert right[k] == pytest.approx(left[k], rel=1e-6, abs=2e-3), k
 
@@ -382,9 +388,9 @@ def test_right_turn_mirrors_left(a380_legs):
 def dense_margin(ctx, proposal, spacing=0.05):
     """Independent check: every leg, both sides, every 5 cm, plain shapely, no refinement."""
     sw, c = ctx["sweep"], ctx["curve"]
-    pav = shapely.union_all([ctx["reference"], proposal.added.buffer(1e-6)])
+    pav = shapely.union_all([ctx["reference"], *proposal.drawn])
     shapely.prepare(pav)
-    st = np.arange(c.station_start, c.exit_end, spacing)
+    st = np.arange(c.station_start, c.influence_end, spacing)
     xs, ys = [], []
     for leg in sw.aircraft.gear_legs:
         xs += [leg.x, leg.x]
@@ -397,35 +403,34 @@ def dense_margin(ctx, proposal, spacing=0.05):
 
 @pytest.mark.parametrize("delta", [10.0, 45.0, 90.0, 135.0, 180.0])
 def test_deflections_and_verified_fillets_keep_the_margin(a380_legs, delta):
-    res = fillet.calculate(a380_legs, delta, 46.8, 25.0, 4.5, keep_geometry=True)
+    res = calc(a380_legs, delta, 46.8, 25.0, 4.5, keep_geometry=True)
     ctx = res["_context"]
     assert res["exact"]["proposal"]["verified"]
     for p in res["_proposals"]:
         if p.verified:
             dense = dense_margin(ctx, p)
-            assert dense >= 4.5 - fillet.VERIFY_TOL - 1e-3
+            assert dense >= 4.5 - checks.TOLERANCE - 1e-3
             assert abs(dense - p.min_margin) < 0.01      # the proof's minimum to 1 cm
         else:
             # handbook approximations may fall short; then a verified correction is offered
-            assert p.correction is not None and p.correction["verified"]
-            assert p.where_short is not None
+            assert p.correction is not None and p.correction.verified
+            assert p.margin_at is not None
 
 
 def test_both_directions_and_outer_side(a380_legs):
-    res = fillet.calculate(a380_legs, 90.0, 46.8, 25.0, 4.5, method="exact", both_directions=True,
-                           sides=("inner", "outer"), keep_geometry=True)
-    one_way = fillet.calculate(a380_legs, 90.0, 46.8, 25.0, 4.5, method="exact")
+    res = calc(a380_legs, 90.0, 46.8, 25.0, 4.5, method="exact", both_directions=True, keep_geometry=True)
+    one_way = calc(a380_legs, 90.0, 46.8, 25.0, 4.5, method="exact")
     two = res["exact"]["proposal"]
     assert two["verified"]
     # serving the reverse direction needs the long tangent on the entry side too
-    assert two["quantities"]["l_entry"] == pytest.approx(two["quantities"]["l_exit"], abs=0.05)
+    assert two["l_entry"] == pytest.approx(two["l_exit"], abs=0.05)
     assert two["added_area"] > one_way["exact"]["proposal"]["added_area"]
     assert res["outer"]["proposal"]["verified"] and res["outer"]["proposal"]["added_area"] == 0.0
 
 
 def test_feet_input_gives_metre_results(a380_legs):
-    m = fillet.calculate(a380_legs, 90.0, 45.6, 23.0, 4.5, geometry=False)
-    ft = fillet.calculate(a380_legs, 90.0, 45.6 / FT, 23.0 / FT, 4.5 / FT, m1=1.5 / FT, units="ft",
+    m = calc(a380_legs, 90.0, 45.6, 23.0, 4.5, geometry=False)
+    ft = calc(a380_legs, 90.0, 45.6 / FT, 23.0 / FT, 4.5 / FT, m1=1.5 / FT, units="ft",
                           geometry=False)
     for key in ("icao", "icao-composite", "faa"):
         for k, v in m[key].items():
@@ -435,7 +440,7 @@ def test_feet_input_gives_metre_results(a380_legs):
 
 def test_default_margin_has_provenance():
     ac = find_aircraft("B744")
-    res = fillet.calculate(ac, 90.0, 45.6, 23.0, method="icao", geometry=False)
+    res = calc(ac, 90.0, 45.6, 23.0, method="icao", geometry=False)
     assert res["inputs"]["margin"] == pytest.approx(res["margin_source"]["value"])
     assert res["margin_source"]["provenance"]["rule"].startswith("clearance distance M")
 
@@ -444,7 +449,7 @@ def test_tdg_table_and_format(ntua):
     tdg = ntua["tdg_table"]
     assert tdg is not None and "table values" in tdg["label"]
     assert tdg["table_deflection_deg"] == 90
-    text = fillet.format_table(ntua)
+    text = report.calculator_table(ntua)
     for token in ("lambda_max", "r (m)", "A_max", "L lead-in", "proof", "TDG"):
         assert token in text
 
@@ -461,10 +466,10 @@ def test_propose_on_a_drawn_route(a380_legs):
     g = turn(46.8, 90.0, 300.0, 300.0)
     sw = Sweep(g, a380_legs)
     c = sw.curves[0]
-    frame = fillet.frame_from_curve(g, c, 25.0)
+    frame = frame_from_curve(g, c, 25.0)
     existing = frame.reference_taxiway(60.0)
     props = fillet.propose(sw, c, 25.0, 4.5, methods=("icao", "exact"), pavement=existing)
     for p in props:
         assert p.verified
         assert p.missing_area == pytest.approx(p.added_area, rel=1e-3)
-        assert p.primitives and any(pr["type"] == "arc" for pr in p.primitives)
+        assert p.edge and any(isinstance(sg, Arc) for sg in p.edge)

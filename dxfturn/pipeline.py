@@ -1,0 +1,270 @@
+"""One dxfturn run as a library call: read, sweep, check, design and prove, then write.
+
+>>> import dxfturn
+>>> result = dxfturn.run("in.dxf", "B744", fillets="exact")    # doctest: +SKIP
+>>> result.failed, result.report()["routes"][0]["fillet_proofs"]  # doctest: +SKIP
+>>> dxfturn.write(result, "out.dxf")                              # doctest: +SKIP
+
+:func:`run` does all the analysis and returns a :class:`Result`; :func:`write` puts
+its layers into the drawing, and the JSON report and the preview beside it. The command
+line only parses options, calls these two and prints: whatever a test of the pipeline
+proves holds for the command line too.
+
+Lengths given in :class:`Options` are in the drawing's units (like on the command line);
+the core works in metres.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, analysis, dxfread
+from .aircraft import find_aircraft
+from .checks import PavementIndex
+from .errors import DxfturnError
+from .fillet import METHODS
+from .handbook import DEFAULT_M1
+from .templates import load_template
+from .units import DrawingLengths
+
+
+@dataclass
+class Options:
+    """What to read and how to analyse it; lengths in the drawing's units.
+
+    Attributes
+    ----------
+    layers : str
+        Layer template: ``default``, ``ncs`` or a TOML file.
+    centerline_layers, pavement_layers, exclusion_layers, obstacle_layers : tuple of str
+        Input layers; empty takes the template's defaults present in the drawing.
+    routes : tuple of str
+        Only the routes holding these entity handles.
+    units : str, optional
+        Drawing units when ``$INSUNITS`` is missing or wrong.
+    chain_tolerance : float, optional
+        Largest gap closed when joining LINE/ARC chains (metres).
+    guide, guide_offset, step, snapshot_every, envelope :
+        See :class:`dxfturn.analysis.Settings`.
+    directions : tuple of {"FWD", "REV"}
+    standard, margin, wingtip_clearance : 
+        Where the margins come from; ``margin`` and ``wingtip_clearance`` override it.
+    fillets : str or tuple of str
+        ``all``, ``none``, a method or methods (:data:`dxfturn.fillet.METHODS`).
+    taxiway_width, two_way, m1 :
+        Fillet design (see :class:`dxfturn.analysis.Settings`).
+    """
+
+    layers: str = "default"
+    centerline_layers: tuple = ()
+    pavement_layers: tuple = ()
+    exclusion_layers: tuple = ()
+    obstacle_layers: tuple = ()
+    routes: tuple = ()
+    units: str | None = None
+    chain_tolerance: float | None = None
+    guide: str = "cockpit"
+    guide_offset: float = 0.0
+    step: float = 1.0
+    snapshot_every: float = 50.0
+    envelope: bool = True
+    directions: tuple = ("FWD",)
+    standard: str = "icao"
+    margin: float | None = None
+    wingtip_clearance: float | None = None
+    fillets: object = "all"
+    taxiway_width: float | None = None
+    two_way: bool = False
+    m1: float | None = None
+
+    def methods(self) -> tuple:
+        f = self.fillets
+        if f in (None, "none", ()):
+            return ()
+        if f == "all":
+            return METHODS
+        return (f,) if isinstance(f, str) else tuple(f)
+
+
+@dataclass
+class Result:
+    """Everything one run found, ready for the writer and the report.
+
+    Attributes
+    ----------
+    drawing : dxfread.Drawing
+    settings : analysis.Settings
+    routes : list of RouteResult
+        One per route read, every direction and fillet proof inside.
+    features : list of Feature
+        What is drawn, in local metres.
+    blocks : list of BlockDef
+    warnings : list of str
+    template : LayerTemplate
+    """
+
+    drawing: object
+    settings: analysis.Settings
+    routes: list
+    features: list
+    blocks: list
+    warnings: list
+    template: object
+    found: list = field(default_factory=list)
+
+    @property
+    def failed(self) -> int:
+        """Number of violations over every route and direction."""
+        return sum(len(dr.violations) for r in self.routes for dr in r.directions)
+
+    def report(self, output=None) -> dict:
+        """The JSON report (:func:`dxfturn.report.build_report`)."""
+        from .report import build_report
+
+        return build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
+                            results=self.routes, warnings=self.warnings, layer_template=self.template.name)
+
+
+def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> Result:
+    """Analyse a drawing: read it, sweep every route, check, propose and prove fillets.
+
+    Parameters
+    ----------
+    path : str or Path
+        The DXF drawing.
+    aircraft : str or Aircraft
+        An aircraft (or its code, designator, name or TOML file).
+    options : Options, optional
+    progress : callable, optional
+        Called with a short text as the run goes.
+    **kw
+        :class:`Options` fields, overriding ``options``.
+
+    Returns
+    -------
+    Result
+    """
+    names = {f.name for f in fields(Options)}
+    bad = sorted(set(kw) - names)
+    if bad:
+        raise TypeError(f"unknown option(s) {', '.join(bad)}")
+    opt = Options(**{**(vars(options) if options else {}), **kw})
+    say = progress or (lambda text: None)
+    template = load_template(opt.layers)
+    ac = find_aircraft(aircraft) if isinstance(aircraft, (str, Path)) else aircraft
+    drawing = dxfread.open_drawing(Path(path), units=opt.units)
+    k = drawing.metres_per_unit
+
+    def metres(v):
+        return None if v is None else v * k
+
+    settings = analysis.Settings(
+        aircraft=ac, guide=opt.guide, guide_offset=opt.guide_offset * k, step=opt.step * k,
+        directions=tuple(opt.directions), standard=opt.standard, margin=metres(opt.margin),
+        clearance=metres(opt.wingtip_clearance), snapshot_every=opt.snapshot_every * k, envelope=opt.envelope,
+        fillets=opt.methods(), taxiway_width=metres(opt.taxiway_width), two_way=opt.two_way,
+        m1=DEFAULT_M1 if opt.m1 is None else opt.m1 * k)
+
+    layers = _layers(drawing, opt.centerline_layers, template.input["centerline"])
+    found = dxfread.read_routes(drawing, layers, handles=list(opt.routes) or None,
+                                chain_tolerance=opt.chain_tolerance)
+    total = sum(r.guideline.length for r in found) * len(settings.directions)
+    if total / settings.step > 2.0e6:
+        raise DxfturnError(f"--step {opt.step:g} would draw {total / settings.step:.0f} points per track; give a "
+                           "larger step (results do not depend on it)")
+    if total / settings.snapshot_every > 20000:
+        raise DxfturnError(f"--snapshot-every {opt.snapshot_every:g} would place "
+                           f"{total / settings.snapshot_every:.0f} aircraft snapshots; give a larger spacing")
+    warnings = []
+    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings)
+    warnings = list(drawing.warnings) + settings.warnings + warnings
+
+    fmt = DrawingLengths(k, drawing.units)
+    results, features = [], []
+    for n, route in enumerate(found):
+        where = f"route {route.id} ({n + 1} of {len(found)})"
+        say(f"{where}: sweeping and checking")
+        res = analysis.analyse_route(route, settings, pavement, obstacles,
+                                     progress=lambda msg, where=where: say(f"{where}: {msg}"))
+        results.append(res)
+        features.extend(analysis.features_for(res, settings, __version__, fmt))
+    return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings, template,
+                  found)
+
+
+def write(result: Result, output, report=None, preview=None, progress=None) -> dict:
+    """Write the result: the drawing with dxfturn's layers, the JSON report, a preview.
+
+    Parameters
+    ----------
+    output : str or Path
+        The output drawing (replaced atomically).
+    report : str or Path, optional
+        The JSON report; default beside the output with ``.json``.
+    preview : str or Path, optional
+        A PNG (or SVG, PDF) rendering of the analysed routes.
+
+    Returns
+    -------
+    dict
+        The report written.
+    """
+    from . import dxfwrite
+    from .report import write_report
+
+    say = progress or (lambda text: None)
+    output = Path(output)
+    report_path = Path(report) if report else output.with_suffix(".json")
+    say("writing the drawing")
+    result.warnings += dxfwrite.write_output(result.drawing, result.features, result.blocks, result.template,
+                                             output, result.settings.aircraft_code)
+    rep = result.report(output)
+    write_report(rep, report_path)
+    if preview:
+        say("rendering the preview")
+        from .preview import render_png
+
+        render_png(result.drawing.doc, Path(preview), extents=_routes_window(result))
+    return rep
+
+
+def _routes_window(result: Result):
+    """Drawing-unit window around the analysed routes (not the whole drawing), padded by
+    a wingspan, so that the preview shows what was checked."""
+    pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in result.found])
+    # room for the wingtip tracks and the labels beside the route starts
+    pad = 1.5 * (result.settings.aircraft.wingspan or 40.0) + 40.0
+    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
+    (x0, y0), (x1, y1) = result.drawing.to_drawing(np.array([lo, hi]))
+    return x0, y0, x1, y1
+
+
+def _layers(drawing, given, defaults, keep_missing=True):
+    """The layers to read: those given, else the template's defaults present in the drawing."""
+    if given:
+        return list(given)
+    used = drawing.used_layers()
+    chosen = [used[n.upper()] for n in defaults if n.upper() in used]
+    return chosen or (list(defaults) if keep_missing else [])
+
+
+def _pavement_and_obstacles(drawing, template, opt: Options, warnings):
+    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning."""
+    pave_layers = _layers(drawing, opt.pavement_layers, template.input["pavement"], keep_missing=False)
+    if pave_layers:
+        holes = _layers(drawing, opt.exclusion_layers, template.input.get("exclusion", []), keep_missing=False)
+        geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
+        warnings += w
+        pavement = PavementIndex(geom)
+    else:
+        pavement = None
+        warnings.append("no pavement layer found (looked for " + ", ".join(template.input["pavement"])
+                        + "): gear margins not checked; name it with --pavement-layer")
+    obs_layers = _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)
+    obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
+    if not obstacles:
+        warnings.append("no obstacles found (looked on " + ", ".join(opt.obstacle_layers or template.input["obstacles"])
+                        + "): wingtip clearance not checked; name them with --obstacle-layer")
+    return pavement, obstacles

@@ -1,0 +1,211 @@
+"""Proofs: how close the gear comes to the pavement edge over the motions a run swept.
+
+A fillet is *proved* by measuring, on the very motions the run swept (same guideline,
+guide offset and direction), the smallest distance from the gear's tyre edges to the
+edge of the pavement it would give. Two measurements serve:
+
+:func:`measure` and :func:`shortfalls`
+    The proof itself: :func:`dxfturn.checks.gear_margins`, the route check's own branch
+    and bound (minima to 1 mm whatever the sampling), so a proof and the check of the
+    paved drawing cannot disagree. A requirement is met within
+    :data:`dxfturn.checks.TOLERANCE`, the one tolerance of checks and proofs.
+:class:`Tracks`
+    Tyre edge tracks sampled every :data:`FAST_SPACING`: the fast, unrefined margin the
+    design searches (bisections) compare, and the disc-union *envelope* of the tracks,
+    the least pavement that keeps a margin (:func:`envelope`).
+
+Distances need the pavement only near the gear: :func:`window` clips it
+:data:`LOCAL_WINDOW` beyond the tracks, which leaves every distance below that exact
+(adding or removing pavement farther away cannot change them) and keeps each proof
+cheap on a whole airport's pavement.
+
+Metres, local coordinates; core: no DXF, no click.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon
+
+from . import checks
+from .checks import TOLERANCE, PavementIndex
+from .kinematics import Motion, sample_stations
+
+#: Extra margin the designs aim at (metres), so that the samples between which the
+#: fast checks do not look can never put a design below ``M - TOLERANCE``.
+DESIGN_SAFETY = 0.003
+
+#: Station spacing of the fast (unrefined) tracks (metres).
+FAST_SPACING = 0.25
+
+#: Pavement farther than this from every track is left out of a proof (metres).
+LOCAL_WINDOW = 60.0
+
+__all__ = ["TOLERANCE", "DESIGN_SAFETY", "Run", "MarginResult", "Shortfall", "passes", "measure",
+           "shortfalls", "Tracks", "envelope", "window"]
+
+
+@dataclass
+class Run:
+    """One motion of the run over one stretch of its stations.
+
+    Attributes
+    ----------
+    motion : Motion
+        As swept by the run (its guideline is the guided point's path).
+    start, end : float
+        Stations of that guideline.
+    direction : str
+        ``"FWD"`` (as drawn) or ``"REV"``.
+    side : {"left", "right"} or None
+        Only that side's tyre edges (the inner side of a curve); None both.
+    """
+
+    motion: Motion
+    start: float
+    end: float
+    direction: str = "FWD"
+    side: str | None = None
+
+
+@dataclass
+class MarginResult:
+    """The smallest margin found, and where.
+
+    Attributes
+    ----------
+    min_margin : float
+        Metres; negative when a tyre edge is off the pavement.
+    station : float
+        Station of the run's guideline at the minimum.
+    point : (x, y)
+        Position of the tyre edge there.
+    leg : str
+        Gear leg and side, e.g. ``"main gear wing leg left"``.
+    direction : str
+    """
+
+    min_margin: float
+    station: float
+    point: tuple
+    leg: str
+    direction: str = "FWD"
+
+
+@dataclass
+class Shortfall:
+    """A stretch where a tyre edge comes closer to the pavement edge than the margin.
+
+    ``body`` is the tyre edge's body point (x, y), for its track.
+    """
+
+    direction: str
+    part: str
+    side: str
+    station_start: float
+    station_end: float
+    worst: float
+    station: float
+    point: tuple
+    body: tuple
+
+
+def passes(value: float, required: float) -> bool:
+    """A margin meets its requirement: at least ``required - TOLERANCE``."""
+    return value >= required - TOLERANCE
+
+
+def _index(pavement):
+    return pavement if isinstance(pavement, PavementIndex) else PavementIndex(pavement)
+
+
+def measure(runs, aircraft, pavement) -> MarginResult:
+    """Smallest margin of the main gear tyre edges over the runs (refined to 1 mm).
+
+    Parameters
+    ----------
+    runs : iterable of Run
+    aircraft : Aircraft
+    pavement : shapely geometry or PavementIndex
+    """
+    index = _index(pavement)
+    best = None
+    for run in runs:
+        mins, _, _ = checks.gear_margins(run.motion, aircraft, index, None, station_range=(run.start, run.end),
+                                         points=checks.tyre_edges(aircraft, run.side))
+        for key, v in mins.items():
+            if key != "overall" and (best is None or v["value"] < best.min_margin):
+                best = MarginResult(float(v["value"]), float(v["station"]), (float(v["x"]), float(v["y"])),
+                                    key, run.direction)
+    return best
+
+
+def shortfalls(runs, aircraft, pavement, margin: float) -> tuple[MarginResult, list[Shortfall]]:
+    """Every gear point the route check judges (main and nose gear, both sides) over the
+    runs: the smallest margin and each stretch that fails ``margin``.
+
+    This is the route check's pavement test itself, so pavement with no shortfall here
+    gives no pavement violation when the drawing is checked.
+    """
+    index = _index(pavement)
+    best, out = None, []
+    for run in runs:
+        mins, viol, _ = checks.gear_margins(run.motion, aircraft, index, margin,
+                                            station_range=(run.start, run.end))
+        for key, v in mins.items():
+            if key != "overall" and (best is None or v["value"] < best.min_margin):
+                best = MarginResult(float(v["value"]), float(v["station"]), (float(v["x"]), float(v["y"])),
+                                    key, run.direction)
+        out += [Shortfall(run.direction, v.part, v.side, v.station_start, v.station_end, v.worst, v.station,
+                          (v.x, v.y), (v.body_x, v.body_y)) for v in viol]
+    return best, out
+
+
+class Tracks:
+    """Tyre edge tracks of runs, sampled every :data:`FAST_SPACING` (unrefined).
+
+    Parameters
+    ----------
+    runs : iterable of Run
+    aircraft : Aircraft
+    points : list of (part, side, x, y), optional
+        Body points; default each run's :func:`dxfturn.checks.tyre_edges` (its side).
+    """
+
+    def __init__(self, runs, aircraft, points=None, spacing=FAST_SPACING):
+        self.tracks = []
+        for run in runs:
+            pts = checks.tyre_edges(aircraft, run.side) if points is None else points
+            st = sample_stations(run.motion, spacing, (run.start, run.end), None)
+            xs, ys = np.array([p[2] for p in pts]), np.array([p[3] for p in pts])
+            body = run.motion.body_points(st, xs, ys)          # (n, k, 2)
+            self.tracks += [body[:, k, :] for k in range(body.shape[1])]
+        self.points = np.concatenate([t for t in self.tracks]) if self.tracks else np.zeros((0, 2))
+
+    def min_margin(self, pavement) -> float:
+        """Smallest sampled signed distance to the pavement edge (fast, no refinement)."""
+        return float(np.min(_index(pavement).signed_distance(self.points)))
+
+    def envelope(self, radius: float) -> Polygon:
+        """:func:`envelope` of these tracks."""
+        return envelope(self.tracks, radius)
+
+
+def envelope(tracks, radius: float):
+    """The disc union of tracks: every point within ``radius`` of one of them.
+
+    The Minkowski sum of each track with a disc, the exact region a margin of
+    ``radius`` asks to be paved (with the sideways slip of legs ahead of or behind U).
+    Buffer polygons are inscribed in their circles, so the region is never overstated.
+    """
+    parts = [LineString(t).buffer(radius, quad_segs=16) for t in tracks if len(t) >= 2]
+    return shapely.union_all(parts) if parts else Polygon()
+
+
+def window(geometry, points, pad: float = LOCAL_WINDOW):
+    """``geometry`` clipped to the box around ``points`` grown by ``pad``."""
+    pts = np.asarray(points, float).reshape(-1, 2)
+    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
+    return geometry.intersection(shapely.box(lo[0], lo[1], hi[0], hi[1]))
