@@ -34,11 +34,13 @@ Decisions, with the reasons:
   piece ends within the tolerance) every chain ends; a route is never continued
   through a junction by guessing which branch was meant. A chain runs in the
   direction of its earliest-drawn piece.
-* **Pavement nesting.** All closed boundaries of the pavement layers are nested
+* **Pavement nesting.** The closed boundaries of each pavement layer are nested
   together: a boundary inside an odd number of others is a hole, inside an even
   number it is paved again (CAD's normal hatch island detection); boundaries that
   merely overlap are unioned; an exact duplicate (a hatch drawn over its own
-  boundary polyline) counts once.
+  boundary polyline) counts once. The layers then unite: pavement on another layer
+  (a fillet drawn over an apron, say) adds pavement, it never cuts a hole. Holes
+  drawn on a layer of their own belong on an exclusion layer, which is subtracted.
 """
 from __future__ import annotations
 
@@ -1162,8 +1164,11 @@ def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
         paved is found.
     """
     warnings: list = []
-    polys, labels = _rings_of_layers(drawing, layers, True, warnings)
-    area = _even_odd(polys, labels, warnings)
+    # each layer's outlines nest among themselves; layers unite (pavement drawn on
+    # another layer, e.g. a fillet, never cuts a hole)
+    areas = [_even_odd(*_rings_of_layers(drawing, [layer], True, warnings), warnings) for layer in layers]
+    areas = [a for a in areas if a is not None and not a.is_empty]
+    area = shapely.union_all(areas) if areas else None
     if area is None or area.is_empty:
         raise DrawingError(
             f"no closed pavement outline found on layer(s) {', '.join(layers) or '(none given)'}; "

@@ -122,7 +122,13 @@ class FilletProposal:
         :class:`~dxfturn.geometry.Line` / :class:`~dxfturn.geometry.Arc` segments, or
         (n, 2) polylines; ``None`` when the method gives no edge.
     fill : Polygon
-        The pavement the proposal adds: what is drawn and what is proved.
+        The fillet's pavement: from its edge to inside the old taxiway.
+    pave : list of Polygon
+        What is drawn on the method's layer to be paved: the fill (and patches) less the
+        existing pavement grown by :data:`PAVE_CLEARANCE`. Drawn this way a piece lies
+        clearly outside every existing outline or clearly inside an unpaved island, so
+        that CAD island detection (and dxfturn's reader, which nests the outlines of the
+        pavement layers) never takes it for a hole; the reader closes the hair gap.
     added : Polygon
         The fill outside the reference taxiway.
     quantities : dict
@@ -154,15 +160,22 @@ class FilletProposal:
     notes: list = field(default_factory=list)
     side: str = "inner"
     patches: list = field(default_factory=list)
+    pave: list = field(default_factory=list)
+    existing_given: bool = False
 
     @property
     def added_area(self) -> float:
         return float(self.added.area) + sum(float(p.area) for p in self.patches)
 
     @property
+    def proved(self) -> list:
+        """The pavement the proofs add to the existing one: the fill and the patches."""
+        return [g for g in shapely.get_parts([self.fill, *self.patches]) if not g.is_empty and g.area > 0]
+
+    @property
     def drawn(self) -> list:
-        """The polygons to pave: the fill and the patches."""
-        return [g for g in [self.fill, *self.patches] if g is not None and not g.is_empty]
+        """The polygons drawn on the method's layer, to be paved (see ``pave``)."""
+        return list(self.pave) if self.existing_given else self.proved
 
 
 def _empty(method, quantities, notes, side="inner", verified=None):
@@ -223,15 +236,20 @@ class _Design:
     def added(self, fill) -> Polygon:
         return TurnFrame.added_part(fill, self.reference)
 
-    def missing(self, fill):
-        return None if self.existing is None else float(fill.difference(self.existing).area)
+    def with_fill(self, prop: "FilletProposal") -> "FilletProposal":
+        """Set a proposal's ``pave`` and ``missing_area`` from its fill."""
+        prop.existing_given = self.existing is not None
+        if prop.existing_given:
+            prop.missing_area = float(prop.fill.difference(self.existing).area) if not prop.fill.is_empty else 0.0
+            prop.pave = paving(prop.fill, self.existing)
+        return prop
 
     def no_fillet(self, method, quantities, notes) -> FilletProposal:
         """A proposal that adds nothing, proved on the pavement as it is."""
         res = self.prove(None)
-        return FilletProposal(method, None, Polygon(), Polygon(), quantities, passes(res.min_margin, self.margin),
-                              res.min_margin, res, missing_area=None if self.existing is None else 0.0,
-                              notes=list(notes))
+        return self.with_fill(FilletProposal(method, None, Polygon(), Polygon(), quantities,
+                                             passes(res.min_margin, self.margin), res.min_margin, res,
+                                             notes=list(notes)))
 
     def proposal(self, method, r, l_entry, l_exit, quantities, notes, mids_entry=(), mids_exit=(),
                  correct=True) -> FilletProposal:
@@ -240,9 +258,9 @@ class _Design:
         except DxfturnError as exc:
             return self.no_fillet(method, quantities, list(notes) + [f"no fillet edge built: {exc}"])
         res = self.prove(fill)
-        prop = FilletProposal(method, segments, fill, self.added(fill), quantities,
-                              passes(res.min_margin, self.margin), res.min_margin, res,
-                              missing_area=self.missing(fill), notes=list(notes) + edge_notes)
+        prop = self.with_fill(FilletProposal(method, segments, fill, self.added(fill), quantities,
+                                             passes(res.min_margin, self.margin), res.min_margin, res,
+                                             notes=list(notes) + edge_notes))
         if not prop.verified:
             prop.notes.append(
                 f"falls short: smallest margin {res.min_margin:.3f} m < M {self.margin:g} m "
@@ -308,6 +326,19 @@ class _Design:
         return Correction(kind, params, segments, fill, added[best], res.min_margin,
                           passes(res.min_margin, self.margin),
                           [{"kind": o[0], "added_area": float(a.area), **o[1]} for o, a in zip(options, added)])
+
+
+#: Drawn pavement keeps this far from the existing outlines (metres); see ``pave``.
+PAVE_CLEARANCE = 0.005
+
+
+def paving(fill, existing) -> list:
+    """The pieces of ``fill`` to draw for paving: outside ``existing`` grown by
+    :data:`PAVE_CLEARANCE`, pieces under 1 cm2 left out."""
+    if fill is None or fill.is_empty:
+        return []
+    rest = fill.difference(existing.buffer(PAVE_CLEARANCE, quad_segs=4))
+    return [g for g in shapely.get_parts(rest) if g.geom_type == "Polygon" and g.area >= 1e-4]
 
 
 def _bisect(ok, lo, hi, tol):
@@ -449,13 +480,16 @@ def _envelope_proposal(design: _Design, quantities: dict, notes: list, side: str
     """The tyre-edge envelope + M itself, as a polyline polygon."""
     fill = _envelope_fill(design.tracks, design.margin + DESIGN_SAFETY, design.base)
     res = design.prove(fill)
-    edge = None
+    prop = design.with_fill(FilletProposal(
+        "exact", None, fill, design.added(fill),
+        {**quantities, "r": None, "l_entry": None, "l_exit": None, "polyline": True},
+        passes(res.min_margin, design.margin), res.min_margin, res, notes=list(notes), side=side))
+    # the new edge: the fill's boundary where it leaves the old pavement (open lines, never
+    # a closed ring, which a reader would take for another outline)
     if not fill.is_empty:
-        edge = [np.asarray(g.exterior.coords) for g in shapely.get_parts(fill) if g.geom_type == "Polygon"]
-    return FilletProposal("exact", edge, fill, design.added(fill),
-                          {**quantities, "r": None, "l_entry": None, "l_exit": None, "polyline": True},
-                          passes(res.min_margin, design.margin), res.min_margin, res,
-                          missing_area=design.missing(fill), notes=list(notes), side=side)
+        new = shapely.line_merge(fill.boundary.difference(design.base.buffer(0.005)))
+        prop.edge = [np.asarray(g.coords) for g in shapely.get_parts(new) if g.length > 0.01] or None
+    return prop
 
 
 def _phis(f: TurnFrame, pts) -> np.ndarray:
@@ -764,7 +798,7 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
     methods = list(dict.fromkeys(p.method for cf in curve_fillets.values() for p in cf.proposals))
     out = {}
     for m in methods:
-        fills = [g for cf in curve_fillets.values() for p in cf.proposals if p.method == m for g in p.drawn]
+        fills = [g for cf in curve_fillets.values() for p in cf.proposals if p.method == m for g in p.proved]
         rp = prove_route(sweeps, aircraft, margin, base, fills, m)
         patches = [] if rp.verified else route_patches(sweeps, aircraft, margin, base, fills, rp)
         if patches:
@@ -776,11 +810,15 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
                     p = _exact_inner(curve_fillets.get(c))
                     if p is not None:
                         p.patches.append(poly)
+                        if p.existing_given:
+                            near = proof.window(base, np.asarray(poly.envelope.exterior.coords), 1.0)
+                            p.pave += paving(poly, near)
                         p.notes.append(f"route-level patch of {poly.area:.1f} m2 (tyre-edge envelope + M) where "
                                        "this curve's deviation meets another curve's or the route's")
                 rp = after
             else:
                 rp.patches, rp.corrected = patches, after
+        _disjoint_pave([p for cf in curve_fillets.values() for p in cf.proposals if p.method == m])
         for s, c in rp.shortfalls:
             for p in getattr(curve_fillets.get(c), "proposals", ()):
                 if p.method == m and p.verified:
@@ -790,6 +828,20 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
                                    f"{s.direction}) with all {m} fillets of the route paved")
         out[m] = rp
     return out
+
+
+def _disjoint_pave(props):
+    """Make the pieces drawn for one method's proposals disjoint: a piece drawn over
+    another on the same layer would be nested in it, and nesting makes holes."""
+    seen = Polygon()
+    for p in props:
+        pieces = []
+        for g in p.pave:
+            rest = g.difference(seen) if not seen.is_empty else g
+            pieces += [q for q in shapely.get_parts(rest) if q.geom_type == "Polygon" and q.area >= 1e-4]
+        p.pave = pieces
+        if pieces:
+            seen = shapely.union_all([seen, *pieces])
 
 
 def _exact_inner(cf):

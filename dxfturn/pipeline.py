@@ -103,6 +103,11 @@ class Result:
     blocks : list of BlockDef
     warnings : list of str
     template : LayerTemplate
+    layers : dict
+        The layers read for each role (``centerline``, ``pavement``, ``exclusion``,
+        ``obstacles``).
+    found : list of Route
+        The routes read.
     """
 
     drawing: object
@@ -112,6 +117,7 @@ class Result:
     blocks: list
     warnings: list
     template: object
+    layers: dict = field(default_factory=dict)
     found: list = field(default_factory=list)
 
     @property
@@ -123,8 +129,10 @@ class Result:
         """The JSON report (:func:`dxfturn.report.build_report`)."""
         from .report import build_report
 
-        return build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
-                            results=self.routes, warnings=self.warnings, layer_template=self.template.name)
+        rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
+                           results=self.routes, warnings=self.warnings, layer_template=self.template.name)
+        rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
+        return rep
 
 
 def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> Result:
@@ -178,7 +186,8 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
         raise DxfturnError(f"--snapshot-every {opt.snapshot_every:g} would place "
                            f"{total / settings.snapshot_every:.0f} aircraft snapshots; give a larger spacing")
     warnings = []
-    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings)
+    read = {"centerline": layers}
+    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read)
     warnings = list(drawing.warnings) + settings.warnings + warnings
 
     fmt = DrawingLengths(k, drawing.units)
@@ -191,7 +200,7 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
         results.append(res)
         features.extend(analysis.features_for(res, settings, __version__, fmt))
     return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings, template,
-                  found)
+                  read, found)
 
 
 def write(result: Result, output, report=None, preview=None, progress=None) -> dict:
@@ -250,11 +259,14 @@ def _layers(drawing, given, defaults, keep_missing=True):
     return chosen or (list(defaults) if keep_missing else [])
 
 
-def _pavement_and_obstacles(drawing, template, opt: Options, warnings):
-    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning."""
+def _pavement_and_obstacles(drawing, template, opt: Options, warnings, read: dict):
+    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning;
+    the layers read for each role go into ``read``."""
     pave_layers = _layers(drawing, opt.pavement_layers, template.input["pavement"], keep_missing=False)
+    read["pavement"], read["exclusion"] = pave_layers, []
     if pave_layers:
         holes = _layers(drawing, opt.exclusion_layers, template.input.get("exclusion", []), keep_missing=False)
+        read["exclusion"] = holes
         geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
         warnings += w
         pavement = PavementIndex(geom)
@@ -263,6 +275,7 @@ def _pavement_and_obstacles(drawing, template, opt: Options, warnings):
         warnings.append("no pavement layer found (looked for " + ", ".join(template.input["pavement"])
                         + "): gear margins not checked; name it with --pavement-layer")
     obs_layers = _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)
+    read["obstacles"] = obs_layers
     obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
     if not obstacles:
         warnings.append("no obstacles found (looked on " + ", ".join(opt.obstacle_layers or template.input["obstacles"])

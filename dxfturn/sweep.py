@@ -53,9 +53,10 @@ class CurveInfo:
     ``lambda_max`` is the curve's own deviation (ICAO Doc 9157 lambda): the largest
     distance of the main gear turn centre U from the guideline *towards the curve's
     inner side* (``direction``), from the curve's start to ``influence_end``: the first
-    station after the curve's end where that deviation has decayed below
-    :data:`DECAY`, or the start of the next curve turning the same way (which takes
-    the deviation over on the same side), or the route's end. A curve that follows at
+    station after the curve's end, and after the largest such deviation following it,
+    where that deviation has decayed below :data:`DECAY`; or the start of the next curve
+    turning the same way (which takes the deviation over on the same side), or the
+    route's end. A curve that follows at
     once in the other direction does not cut it off: overlapping curves of opposite
     hand each report their own inner-side maximum.
     """
@@ -264,7 +265,10 @@ class Sweep:
         cap = max(min(next_same, g.length), b)
         after = sample_stations(self.motion, CURVE_SPACING, (b, cap), None)
         tail = lam(after)
-        low = np.flatnonzero((tail < DECAY) & (after > b))
+        # the inner-side swing may build up only after the curve (a reverse curve, whose
+        # first swing-out lasts into this one): decay counts after the swing's peak
+        peak = int(np.argmax(tail))
+        low = np.flatnonzero((tail < DECAY) & (after > b) & (np.arange(len(tail)) >= peak))
         c.influence_end = float(after[low[0]]) if len(low) else cap
         inside, keep = sample_stations(self.motion, CURVE_SPACING, (a, b), None)[:-1], after <= c.influence_end
         grid = np.concatenate([inside, after[keep]])

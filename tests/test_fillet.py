@@ -388,7 +388,7 @@ def test_right_turn_mirrors_left(a380_legs):
 def dense_margin(ctx, proposal, spacing=0.05):
     """Independent check: every leg, both sides, every 5 cm, plain shapely, no refinement."""
     sw, c = ctx["sweep"], ctx["curve"]
-    pav = shapely.union_all([ctx["reference"], *proposal.drawn])
+    pav = shapely.union_all([ctx["reference"], *proposal.proved])
     shapely.prepare(pav)
     st = np.arange(c.station_start, c.influence_end, spacing)
     xs, ys = [], []
