@@ -139,6 +139,8 @@ class Violation:
         ``"violation"`` or ``"warning"``.
     body_x, body_y : float
         Body-frame coordinates of the worst point (for drawing its track).
+    direction : str
+        The direction of travel of the run checked (``"FWD"``, ``"REV"``), when known.
     """
 
     kind: str
@@ -155,6 +157,7 @@ class Violation:
     severity: str = "violation"
     body_x: float = 0.0
     body_y: float = 0.0
+    direction: str = ""
 
     @property
     def label(self) -> str:

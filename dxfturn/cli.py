@@ -102,7 +102,7 @@ def _fail(message: str):
               default="all", show_default=True, help="Fillet proposals for every curve, each on its own layer.")
 @click.option("--taxiway-width", type=float,
               help="Taxiway width X for the fillets (default: measured from the pavement, else the standard's).")
-@click.option("--two-way", is_flag=True, help="Taxiways are used both ways: fillets serve both directions.")
+@click.option("--two-way", is_flag=True, help="Taxiways are used both ways: both directions are swept and checked and the fillets proved for both.")
 @click.option("--m1", type=float,
               help="Reduced margin M1 of the ICAO composite fillet (default 1.5 m).")
 @click.option("--fail-on-violation", is_flag=True,

@@ -60,7 +60,7 @@ from ezdxf.entities.boundary_paths import ArcEdge, EdgePath, EllipseEdge, LineEd
 from ezdxf.math import BSpline, Vec3
 
 from .errors import DrawingError, DxfturnError
-from .geometry import Arc, Curve, Guideline, Line, bulge_arc
+from .geometry import Arc, Curve, Guideline, Line, arc_points, bulge_arc
 from .units import UNITS, parse_units, unit_for_code
 
 #: Chord error allowed when arcs and curves are flattened to polygons (metres).
@@ -888,13 +888,7 @@ def _flatten(segments: list, tol: float = FLATTEN_TOL) -> np.ndarray:
     out = []
     for sg in segments:
         if isinstance(sg, Arc):
-            if tol < sg.radius:
-                step = 2.0 * math.acos(1.0 - tol / sg.radius)
-            else:
-                step = math.pi / 2
-            n = max(1, int(math.ceil(abs(sg.sweep) / step)))
-            ang = sg.start_angle + np.linspace(0.0, sg.sweep, n + 1)
-            pts = np.asarray(sg.center, float) + sg.radius * np.stack([np.cos(ang), np.sin(ang)], axis=1)
+            pts = arc_points(sg.center, sg.radius, sg.start_angle, sg.start_angle + sg.sweep, tol)
         elif isinstance(sg, Curve):
             pts = sg.xy
         else:

@@ -666,7 +666,7 @@ class RouteProof:
         Smallest margin over the route (any gear point), metres.
     at : MarginResult or None
         Where.
-    shortfalls : list of (Shortfall, curve index or None)
+    shortfalls : list of (Violation, curve index or None)
         Every stretch that falls short, with the curve whose fillet serves it (None:
         on no curve's stretch, e.g. a straight narrower than T + 2M or the start pose).
     patches : list of (Polygon, curve index)
@@ -763,7 +763,7 @@ def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof) 
             sw = dict(sweeps)[s.direction]
             run = Run(sw.motion, max(0.0, s.station_start - PATCH_PAD),
                       min(sw.guideline.length, s.station_end + PATCH_PAD), s.direction)
-            fill = _envelope_fill(Tracks([run], aircraft, points=[(s.part, s.side, *s.body)]),
+            fill = _envelope_fill(Tracks([run], aircraft, points=[(s.part, s.side, s.body_x, s.body_y)]),
                                   margin + safety, pavement)
             if not fill.is_empty:
                 patches.append((fill, c))

@@ -495,10 +495,9 @@ def arc_points(center, radius: float, a0: float, a1: float, sagitta: float, outs
     gains it (used for fillet edges, whose pavement lies outside their arc).
     """
     span = abs(a1 - a0)
-    if radius <= sagitta or span == 0:
-        n = 1
-    else:
-        n = max(1, int(math.ceil(span / (2.0 * math.acos(max(-1.0, 1.0 - sagitta / radius))))))
+    # a chord of at most a quarter turn, however coarse the sagitta
+    step = min(math.pi / 2.0, 2.0 * math.acos(max(0.0, 1.0 - sagitta / radius)))
+    n = max(1, int(math.ceil(span / step)))
     ang = np.linspace(a0, a1, n + 1)
     rho = radius / math.cos(min(span / n / 2.0, 1.0)) if outside else radius
     return np.asarray(center, float) + rho * unit(ang)

@@ -23,7 +23,7 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import shapely
@@ -43,7 +43,7 @@ FAST_SPACING = 0.25
 #: Pavement farther than this from every track is left out of a proof (metres).
 LOCAL_WINDOW = 60.0
 
-__all__ = ["TOLERANCE", "DESIGN_SAFETY", "Run", "MarginResult", "Shortfall", "passes", "measure",
+__all__ = ["TOLERANCE", "DESIGN_SAFETY", "Run", "MarginResult", "passes", "measure",
            "shortfalls", "Tracks", "envelope", "window"]
 
 
@@ -94,24 +94,6 @@ class MarginResult:
     direction: str = "FWD"
 
 
-@dataclass
-class Shortfall:
-    """A stretch where a tyre edge comes closer to the pavement edge than the margin.
-
-    ``body`` is the tyre edge's body point (x, y), for its track.
-    """
-
-    direction: str
-    part: str
-    side: str
-    station_start: float
-    station_end: float
-    worst: float
-    station: float
-    point: tuple
-    body: tuple
-
-
 def passes(value: float, required: float) -> bool:
     """A margin meets its requirement: at least ``required - TOLERANCE``."""
     return value >= required - TOLERANCE
@@ -142,9 +124,10 @@ def measure(runs, aircraft, pavement) -> MarginResult:
     return best
 
 
-def shortfalls(runs, aircraft, pavement, margin: float) -> tuple[MarginResult, list[Shortfall]]:
+def shortfalls(runs, aircraft, pavement, margin: float) -> tuple[MarginResult, list]:
     """Every gear point the route check judges (main and nose gear, both sides) over the
-    runs: the smallest margin and each stretch that fails ``margin``.
+    runs: the smallest margin and each stretch that fails ``margin``, as the check's own
+    :class:`dxfturn.checks.Violation` with its run's ``direction``.
 
     This is the route check's pavement test itself, so pavement with no shortfall here
     gives no pavement violation when the drawing is checked.
@@ -158,8 +141,7 @@ def shortfalls(runs, aircraft, pavement, margin: float) -> tuple[MarginResult, l
             if key != "overall" and (best is None or v["value"] < best.min_margin):
                 best = MarginResult(float(v["value"]), float(v["station"]), (float(v["x"]), float(v["y"])),
                                     key, run.direction)
-        out += [Shortfall(run.direction, v.part, v.side, v.station_start, v.station_end, v.worst, v.station,
-                          (v.x, v.y), (v.body_x, v.body_y)) for v in viol]
+        out += [replace(v, direction=run.direction) for v in viol]
     return best, out
 
 

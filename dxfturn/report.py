@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .checks import TOLERANCE
+from .checks import STEERING_WARNING_DEG, TOLERANCE
 from .errors import DxfturnError
 from .units import DrawingLengths
 
@@ -148,7 +148,7 @@ def fillet_entry(cf, scale: Scale) -> dict:
 def route_proof_entry(rp, scale: Scale, curve_ids=None) -> dict:
     """One method's route-level proof (see :class:`dxfturn.fillet.RouteProof`)."""
     def short(s, c):
-        x, y = scale.xy(*s.point)
+        x, y = scale.xy(s.x, s.y)
         return {"direction": s.direction, "part": s.part, "side": s.side,
                 "station_start": scale.length(s.station_start), "station_end": scale.length(s.station_end),
                 "worst": scale.length(s.worst), "station": scale.length(s.station), "x": x, "y": y,
@@ -365,6 +365,30 @@ def _fillet_lines(c, u) -> list[str]:
     return out
 
 
+def _route_proof_lines(proofs, u) -> list[str]:
+    """Each method's fillets proved together over the route (see fillet.RouteProof)."""
+    if not proofs:
+        return []
+    out = ["  fillets proved together over the whole route (every direction, all of a method's fillets paved):"]
+    for m, rp in proofs.items():
+        verdict = "verified" if rp["verified"] else "SHORT"
+        line = f"    {m:<15} {verdict:<9} min margin {_f(rp['min_margin'])} {u}"
+        if rp["route_patches_area"] and rp["verified"]:
+            line += f" (with route patches of {_f(rp['route_patches_area'], 0)} {u}2 where curves interact)"
+        out.append(line)
+        for sh in rp["shortfalls"][:3]:
+            whose = f"curve {sh['curve'] + 1}" if sh["curve"] is not None else "no curve's fillet"
+            out.append(f"      short: {_f(sh['worst'])} {u} ({sh['part']} {sh['side']}, stations "
+                       f"{_f(sh['station_start'], 1)}-{_f(sh['station_end'], 1)}, {sh['direction']}; {whose})")
+        if len(rp["shortfalls"]) > 3:
+            out.append(f"      ... {len(rp['shortfalls']) - 3} more in the report")
+        corr = rp.get("correction")
+        if corr:
+            out.append(f"      route correction: {corr['description']}: "
+                       f"{'verifies' if corr['verified'] else 'still short'} (min margin {_f(corr['min_margin'])} {u})")
+    return out
+
+
 def summary(report: dict) -> str:
     """A terminal summary a designer reads at a glance."""
     u = report["units"]
@@ -399,6 +423,7 @@ def summary(report: dict) -> str:
                 if c["note"]:
                     lines.append(f"        {c['note']}")
                 lines += _fillet_lines(c, u)
+        lines += _route_proof_lines(r.get("fillet_proofs"), u)
         for key, what in (("min_gear_edge_margin", "gear edge margin"), ("min_obstacle_clearance", "obstacle clearance")):
             m = r.get(key)
             if m and m.get("value") is not None:
@@ -414,7 +439,8 @@ def summary(report: dict) -> str:
                 lines.append(f"  {kind:<9} {v['part'][:28]:<28} {v['side']:<5} {stn:>19} "
                              f"{_f(v['worst']):>9} {_f(v['required']):>9}")
             if any(v["severity"] == "warning" for v in viol):
-                lines.append("  * design warning (FAA: nose-wheel steering beyond 50 deg), not a violation")
+                lines.append(f"  * design warning (FAA: nose-wheel steering beyond {STEERING_WARNING_DEG:g} deg), "
+                             "not a violation")
         n = sum(1 for v in viol if v["severity"] == "violation")
         lines.append(f"  result: {'no violations' if not n else str(n) + ' violation' + 's' * (n != 1)}")
         for n in r["notes"]:

@@ -16,13 +16,17 @@ from dxfturn.kinematics import Motion
 from conftest import REPO, make_turn_dxf
 
 
-def run(*args):
-    res = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
-    return res
+def run(*args, fillets=False):
+    """The command line; drawing runs skip the fillet design unless asked (these tests
+    never inspect it: tests/test_fillet_cli.py and tests/test_route_proof.py do)."""
+    args = [str(a) for a in args]
+    if not fillets and args and args[0] not in ("fillet", "aircraft") and "--fillet" not in args:
+        args += ["--fillet", "none"]
+    return CliRunner().invoke(cli, args, catch_exceptions=False)
 
 
 def test_run_writes_output_report_and_summary(turn_dxf):
-    res = run(turn_dxf, "--aircraft", "B744")
+    res = run(turn_dxf, "--aircraft", "B744", fillets=True)
     assert res.exit_code == 0, res.output
     out = turn_dxf.with_name("turn_dxfturn.dxf")
     assert out.is_file() and out.with_suffix(".json").is_file()
