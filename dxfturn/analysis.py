@@ -156,11 +156,14 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
         centerline, guideline = guideline_for(route, settings, direction)
         sw = Sweep(guideline, ac, settings.guide, settings.step, settings.margin,
                    settings.clearance, centerline=centerline)
+        # a network movement's history before its first own edge only sets the state
+        start = getattr(route, "check_from", 0.0) if direction == "FWD" else 0.0
         res = check_route(sw.motion, ac, pavement, obstacles, settings.margin, settings.clearance,
-                          step=settings.step)
+                          station_range=(start, sw.guideline.length) if start > 0 else None, step=settings.step)
         notes = merge_unreached(res.notes)
+        dead = getattr(route, "dead_ends", (True, True))
         ends = [v for v in res.violations if v.kind == "pavement"
-                and (v.station_start <= 0.0 or v.station_end >= sw.guideline.length)]
+                and ((dead[0] and v.station_start <= 0.0) or (dead[1] and v.station_end >= sw.guideline.length))]
         if ends:
             notes.append(f"{len(ends)} pavement violation(s) touch the route's start or end: the aircraft "
                          f"starts with its datum on the first station and its main gear {sw.motion.d:.1f} m "
@@ -346,10 +349,13 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
     h = text_height(settings)
     for dr in result.directions:
         sw = dr.sweep
+        # a network movement draws from where it is checked: its history is another's
+        start = getattr(result.route, "check_from", 0.0) if dr.direction == "FWD" else 0.0
+        keep = sw.stations >= start
         for tr in sw.tracks():
-            feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points), name=tr.name))
+            feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep]), name=tr.name))
         if settings.envelope:
-            feats.append(Feature("envelope", "polygon", code, dr.direction, geometry=sw.envelope(),
+            feats.append(Feature("envelope", "polygon", code, dr.direction, geometry=sw.envelope(start=start),
                                  hatch=True, name="swept envelope"))
         block = symbol_block_name(code)
         for st, u, psi in sw.snapshots(settings.snapshot_every):

@@ -105,6 +105,15 @@ def _fail(message: str):
 @click.option("--two-way", is_flag=True, help="Taxiways are used both ways: both directions are swept and checked and the fillets proved for both.")
 @click.option("--m1", type=float,
               help="Reduced margin M1 of the ICAO composite fillet (default 1.5 m).")
+@click.option("--network", is_flag=True,
+              help="Analyse the centerlines as a network: every centerline both ways and every movement from one "
+                   "onto another, each with its real approach (preview of the coming default).")
+@click.option("--snap", type=float, default=0.5, show_default=True,
+              help="With --network: centerline ends this close to another centerline meet it.")
+@click.option("--max-kink", type=float, default=3.0, show_default=True,
+              help="With --network: largest change of direction (degrees) driven straight through a node.")
+@click.option("--path", "path", help="With --network: one taxi route through the entities with these handles, "
+                                     "in that order (H1,H2,...).")
 @click.option("--fail-on-violation", is_flag=True,
               help="Exit with status 1 when any violation is found (for regression tests of drawings).")
 @click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
@@ -112,7 +121,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
             pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
             reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
             standard, margin, wingtip_clearance, fillet_method, taxiway_width, two_way, m1,
-            fail_on_violation, quiet):
+            network, snap, max_kink, path, fail_on_violation, quiet):
     """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
@@ -138,7 +147,8 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         snapshot_every=snapshot_every, envelope=not no_envelope,
         directions=("FWD", "REV") if both_directions else (("REV",) if reverse else ("FWD",)),
         standard=standard, margin=margin, wingtip_clearance=wingtip_clearance, fillets=fillet_method,
-        taxiway_width=taxiway_width, two_way=two_way, m1=m1)
+        taxiway_width=taxiway_width, two_way=two_way, m1=m1, network=network or bool(path), snap=snap,
+        max_kink=max_kink, path=tuple(h.strip() for h in path.split(",") if h.strip()) if path else ())
     status = _Status(quiet)
     result = pipeline.run(input, aircraft_name, options, progress=status)
     rep = pipeline.write(result, out, report_path, preview, progress=status)

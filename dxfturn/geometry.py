@@ -66,6 +66,14 @@ class Segment:
         """+1 for points left of the segment (seen along it), -1 right, from its nearest point."""
         raise NotImplementedError
 
+    def project(self, pts):
+        """Local station of the nearest point of the segment to each point."""
+        raise NotImplementedError
+
+    def sub(self, a: float, b: float) -> "Segment":
+        """The piece from local station ``a`` to ``b`` (a < b)."""
+        raise NotImplementedError
+
     @property
     def start(self):
         return self.point(np.array([0.0]))[0]
@@ -125,6 +133,14 @@ class Line(Segment):
         rel = pts - p0
         t = np.clip(rel @ u, 0.0, self.length)
         return np.hypot(*(rel - t[:, None] * u).T)
+
+    def project(self, pts):
+        rel = np.atleast_2d(pts) - np.asarray(self.p0, float)
+        return np.clip(rel @ unit(self._phi), 0.0, self.length)
+
+    def sub(self, a, b):
+        p = self.point(np.array([a, b]))
+        return Line(tuple(p[0]), tuple(p[1]))
 
     def side(self, pts):
         rel = np.atleast_2d(pts) - np.asarray(self.p0, float)
@@ -204,6 +220,19 @@ class Arc(Segment):
         radial = np.abs(np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) - self.radius)
         ends = np.minimum(np.hypot(*(pts - self.start).T), np.hypot(*(pts - self.end).T))
         return np.where(self.within(pts), radial, ends)
+
+    def project(self, pts):
+        pts = np.atleast_2d(pts)
+        ang = np.arctan2(pts[:, 1] - self.center[1], pts[:, 0] - self.center[0])
+        rel = np.mod(self.sign * (ang - self.start_angle), TAU)
+        # beyond the span: the nearer end (the gap is split at the far side of the circle)
+        over = rel > abs(self.sweep)
+        back = rel > abs(self.sweep) / 2.0 + math.pi
+        rel = np.where(over, np.where(back, 0.0, abs(self.sweep)), rel)
+        return rel * self.radius
+
+    def sub(self, a, b):
+        return Arc(self.center, self.radius, float(self.polar(a)), self.sign * (b - a) / self.radius)
 
     def side(self, pts):
         pts = np.atleast_2d(pts)
@@ -313,6 +342,24 @@ class Curve(Segment):
             best[k : k + 256] = dist.min(axis=1)
         return best
 
+    def project(self, pts):
+        pts = np.atleast_2d(pts)
+        a, b = self.xy[:-1], self.xy[1:]
+        ab = b - a
+        out = np.empty(len(pts))
+        for k in range(0, len(pts), 256):
+            p = pts[k : k + 256, None, :]
+            t = np.clip(np.sum((p - a) * ab, axis=2) / np.sum(ab * ab, axis=1), 0.0, 1.0)
+            j = np.argmin(np.hypot(*(p - (a + t[..., None] * ab)).transpose(2, 0, 1)), axis=1)
+            tj = t[np.arange(len(j)), j]
+            out[k : k + 256] = self.s[j] + tj * (self.s[j + 1] - self.s[j])
+        return out
+
+    def sub(self, a, b):
+        inner = (self.s > a) & (self.s < b)
+        s = np.concatenate([[a], self.s[inner], [b]])
+        return Curve(s, self.point(s), self.heading(s), self.curvature(s))
+
     def side(self, pts):
         pts = np.atleast_2d(pts)
         a, b = self.xy[:-1], self.xy[1:]
@@ -398,6 +445,22 @@ class Guideline:
         """Stations for drawing at about ``step`` spacing, every segment end included."""
         parts = [st + sg.drawing_stations(step) for st, sg in zip(self.starts, self.segments)]
         return np.unique(np.concatenate(parts))
+
+    def project(self, pt) -> tuple[float, float]:
+        """(station, distance) of the guideline's nearest point to ``pt``."""
+        pt = np.atleast_2d(np.asarray(pt, float))
+        dist = np.array([sg.distance(pt)[0] for sg in self.segments])
+        i = int(np.argmin(dist))
+        return float(self.starts[i] + self.segments[i].project(pt)[0]), float(dist[i])
+
+    def slice(self, a: float, b: float) -> "Guideline":
+        """The part from station ``a`` to ``b``."""
+        out = []
+        for st, sg in zip(self.starts, self.segments):
+            lo, hi = max(a, st), min(b, st + sg.length)
+            if hi - lo > 1e-9:
+                out.append(sg if (lo - st < 1e-12 and st + sg.length - hi < 1e-12) else sg.sub(lo - st, hi - st))
+        return Guideline(out)
 
     def reversed(self) -> "Guideline":
         """The same route travelled the other way."""

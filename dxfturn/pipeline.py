@@ -78,6 +78,10 @@ class Options:
     taxiway_width: float | None = None
     two_way: bool = False
     m1: float | None = None
+    network: bool = False
+    snap: float = 0.5
+    max_kink: float = 3.0
+    path: tuple = ()
 
     def methods(self) -> tuple:
         f = self.fillets
@@ -119,6 +123,7 @@ class Result:
     template: object
     layers: dict = field(default_factory=dict)
     found: list = field(default_factory=list)
+    network: object = None
 
     @property
     def failed(self) -> int:
@@ -132,6 +137,10 @@ class Result:
         rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
                            results=self.routes, warnings=self.warnings, layer_template=self.template.name)
         rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
+        if self.network is not None:
+            from .report import network_entry
+
+            rep["network"] = network_entry(self.network, self.found, rep)
         return rep
 
 
@@ -185,6 +194,9 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
     if total / settings.snapshot_every > 20000:
         raise DxfturnError(f"--snapshot-every {opt.snapshot_every:g} would place "
                            f"{total / settings.snapshot_every:.0f} aircraft snapshots; give a larger spacing")
+    net = None
+    if opt.network or opt.path:
+        found, net = _movements(found, opt, settings, k)
     warnings = []
     read = {"centerline": layers}
     pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read)
@@ -200,7 +212,39 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
         results.append(res)
         features.extend(analysis.features_for(res, settings, __version__, fmt))
     return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings, template,
-                  read, found)
+                  read, found, net)
+
+
+def _movements(found, opt: Options, settings, k: float):
+    """Network movements as routes to analyse (see :mod:`dxfturn.network`)."""
+    from . import network
+    from .dxfread import Route
+
+    net = network.build(found, opt.snap * k, opt.max_kink)
+    d = settings.aircraft.datum_length(settings.guide)
+    if opt.path:
+        states = network.path_states(net, opt.path)
+        mvs = [network.Movement("P1", None, states, 0, len(states) - 1, network._chain(net, states), 0.0, 0.0,
+                                True, True, ["path"])]
+    else:
+        mvs = network.movements(net, d)
+    routes = []
+    for mv in mvs:
+        handles = mv.handles(net)
+        r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
+                  guideline=mv.guideline)
+        r.check_from, r.dead_ends, r.movement = mv.check_from, (mv.start_dead_end, mv.end_dead_end), mv
+        r.movement_info = {
+            "kind": mv.notes[0], "junction_node": mv.node,
+            "edges": [{"edge": e, "centerline": net.edges[e].route, "handles": net.edges[e].handles,
+                       "direction": "as drawn" if fw else "reversed", "role": role}
+                      for i, (e, fw) in enumerate(mv.states)
+                      for role in ["history" if i < mv.into else "in" if i == mv.into else
+                                   "out" if i == mv.out else "on"]],
+            "checked_from_station": mv.check_from, "junction_station": mv.junction_station,
+            "starts_at_dead_end": mv.start_dead_end, "ends_at_dead_end": mv.end_dead_end}
+        routes.append(r)
+    return routes, net
 
 
 def write(result: Result, output, report=None, preview=None, progress=None) -> dict:

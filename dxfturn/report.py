@@ -259,6 +259,10 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
             "notes": list(dr.notes) + list(route.warnings),
         }
+        info = getattr(route, "movement_info", None)
+        if info is not None:
+            entry["movement"] = {**info, "checked_from_station": scale.length(info["checked_from_station"]),
+                                 "junction_station": scale.length(info["junction_station"])}
         if dr is result.directions[0] and result.proofs:
             # every method's fillets proved together over the route, all directions
             entry["fillet_proofs"] = {m: route_proof_entry(rp, scale) for m, rp in result.proofs.items()}
@@ -579,3 +583,35 @@ def calculator_table(result: dict) -> str:
     for n in dict.fromkeys(notes):
         lines.append(f"  note: {n}")
     return "\n".join(lines)
+
+
+# -- the network ---------------------------------------------------------------------------
+
+def network_entry(net, routes, report) -> dict:
+    """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
+
+    Each violation place (kind, part, side, worst point to the metre) is listed once,
+    with every movement that causes it.
+    """
+    places = {}
+    for r in report["routes"]:
+        for v in r["violations"]:
+            if v["severity"] != "violation":
+                continue
+            key = (v["kind"], v["part"], v["side"], round(v["x"]), round(v["y"]))
+            p = places.setdefault(key, {"kind": v["kind"], "part": v["part"], "side": v["side"], "x": v["x"],
+                                        "y": v["y"], "worst": v["worst"], "movements": []})
+            if v["worst"] < p["worst"]:
+                p.update(worst=v["worst"], x=v["x"], y=v["y"])
+            p["movements"].append(r["id"])
+    mv = {r.id: r.movement for r in routes if getattr(r, "movement", None) is not None}
+    return {
+        **net.counts(),
+        "movements": len(mv),
+        "snaps_over_1cm": [{"node": n, "gap_m": round(g, 4), "routes": rs} for n, g, rs in net.snaps if g > 0.01],
+        "near_misses": [{"gap_m": round(g, 4), "route": r, "x": float(p[0]), "y": float(p[1])}
+                        for p, g, r in net.near_misses],
+        "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
+        "dead_ends": [n.id for n in net.nodes.values() if n.kind == "dead end"],
+        "violation_places": list(places.values()),
+    }

@@ -209,7 +209,7 @@ def test_one_tolerance_in_the_report(tmp_path):
 
 # ---------------------------------------------------------------------------- property
 
-hypothesis = pytest.importorskip("hypothesis")
+import hypothesis  # noqa: E402 - a declared test dependency (setup.cfg [test])
 st = hypothesis.strategies
 
 #: CI runs a handful of random routes (seconds); set DXFTURN_HYPOTHESIS_EXAMPLES=200 for

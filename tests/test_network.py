@@ -1,0 +1,144 @@
+"""Centerlines as a network (``--network``): nodes, edges, kinks, movements with history.
+
+Drawings are made here the CAD way: centerlines split where taxiways meet, a lead-in
+curve as its own polyline that leaves one taxiway tangentially and ends on another's
+interior, gaps of a few centimetres. The lead-in's lambda_max is checked against the
+independent oracle of ``tests/oracle.py`` on the chained path (bend, lead-in, main).
+"""
+from __future__ import annotations
+
+import math
+
+import ezdxf
+import numpy as np
+import pytest
+import shapely
+
+import dxfturn
+from dxfturn import network
+from dxfturn.aircraft import find_aircraft
+from dxfturn.dxfread import Route
+from dxfturn.geometry import Guideline, Line, bulge_arc
+
+from oracle import Route as OracleRoute, sweep
+
+AC = find_aircraft("A320")
+D = AC.datum_length("cockpit")
+
+
+def line(p, q):
+    return Line(tuple(map(float, p)), tuple(map(float, q)))
+
+
+def route(rid, segs, handle=None):
+    return Route(id=rid, handle=handle or rid, handles=[handle or rid], layer="TWY_CL", guideline=Guideline(segs))
+
+
+def test_t_junction_with_lead_in_and_gap():
+    """Main taxiway along x; a side taxiway ending 2 cm short of it (perpendicular, a kink)."""
+    main = route("A", [line((0, 0), (400, 0))])
+    side = route("B", [line((200, 150), (200, 0.02))])
+    net = network.build([main, side])
+    c = net.counts()
+    assert c["edges"] == 3 and c["dead_ends"] == 3 and c["junctions"] == 1
+    assert any(abs(g - 0.02) < 1e-9 for _, g, _ in net.snaps)
+    # a 90 degree corner cannot be driven: reported where a curve may have been meant
+    assert net.kinks and all(abs(k[3] - 90.0) < 1e-6 for k in net.kinks)
+    # straight through the node along the main taxiway, both ways; nothing onto B
+    passes = [(a[0], b[0]) for a, b in net.states.edges()]
+    assert len(passes) == 2
+
+
+def test_crossing_and_y():
+    a = route("A", [line((0, 0), (300, 0))])
+    b = route("B", [line((150, -100), (150, 100))])
+    net = network.build([a, b])
+    assert net.counts()["crossings"] == 1 and net.counts()["edges"] == 4
+    # a Y: two branches leave the stem tangentially (one straight, one through an arc)
+    stem = route("S", [line((0, 0), (100, 0))])
+    arc = bulge_arc((100, 0), (100 + 50 * math.sin(math.radians(30)), 50 * (1 - math.cos(math.radians(30)))),
+                    math.tan(math.radians(30) / 4))
+    left = route("L", [arc, line(arc.end, arc.end + 100 * np.array([math.cos(math.radians(30)),
+                                                                      math.sin(math.radians(30))]))])
+    right = route("R", [line((100.3, 0), (300, 0))])          # 30 cm gap at the end-to-end joint
+    net = network.build([stem, left, right])
+    succ = list(net.states.successors((net_edge(net, "S"), True)))
+    assert {net.edges[s[0]].route for s in succ} == {"L", "R"}
+
+
+def net_edge(net, rid):
+    return next(e.id for e in net.edges.values() if e.route == rid)
+
+
+def test_gap_beyond_snap_is_a_dead_end_near_miss():
+    a = route("A", [line((0, 0), (100, 0))])
+    b = route("B", [line((100.8, 0), (200, 0))])
+    net = network.build([a, b])
+    assert net.counts()["dead_ends"] == 4
+    assert net.near_misses and abs(net.near_misses[0][1] - 0.8) < 1e-9
+    joined = network.build([a, b], snap=1.0)
+    assert joined.counts()["dead_ends"] == 2
+
+
+def draw_junction(path):
+    """A side taxiway with a 30 deg bend, then a 90 deg lead-in curve (its own polyline)
+    ending on the interior of the main taxiway, which is drawn against the direction of
+    travel; all on TWY_CL, a wide apron as pavement."""
+    doc = ezdxf.new("R2013")
+    doc.header["$INSUNITS"] = 6
+    msp = doc.modelspace()
+    # side taxiway: from (0, 300) heading -y, a 30 deg left bend (R 60), straight to the lead-in
+    side = OracleRoute([("line", 100.0), ("arc", 60.0, math.radians(30)), ("line", 60.0)],
+                       start=(0.0, 300.0), heading=-math.pi / 2)
+    lead = OracleRoute([("arc", 50.0, math.radians(60))], start=tuple(side.end), heading=float(side.heading(
+        np.array([side.length]))[0]))
+    msp.add_lwpolyline(side.lwpolyline_vertices(), format="xyb", dxfattribs={"layer": "TWY_CL"})
+    msp.add_lwpolyline(lead.lwpolyline_vertices(), format="xyb", dxfattribs={"layer": "TWY_CL"})
+    # the main taxiway through the lead-in's end, tangent to it, drawn the other way
+    end, h = np.asarray(lead.end), float(lead.heading(np.array([lead.length]))[0])
+    u = np.array([math.cos(h), math.sin(h)])
+    msp.add_lwpolyline([tuple(end + 300 * u), tuple(end - 300 * u)], dxfattribs={"layer": "TWY_CL"})
+    msp.add_lwpolyline([(-800, -800), (800, -800), (800, 800), (-800, 800)], close=True,
+                       dxfattribs={"layer": "PAVEMENT"})
+    doc.saveas(path)
+    chained = OracleRoute([("line", 100.0), ("arc", 60.0, math.radians(30)), ("line", 60.0),
+                           ("arc", 50.0, math.radians(60)), ("line", 300.0)], start=(0.0, 300.0),
+                          heading=-math.pi / 2)
+    return chained
+
+
+def test_lead_in_movement_has_its_real_history(tmp_path):
+    chained = draw_junction(tmp_path / "j.dxf")
+    res = dxfturn.run(tmp_path / "j.dxf", AC, network=True, fillets="none", envelope=False,
+                      snapshot_every=1000.0)
+    rep = res.report()
+    assert rep["network"]["junctions"] >= 2 and rep["network"]["movements"] > 0
+    # the movements through the side taxiway's bend and the lead-in onto the main taxiway,
+    # in the direction of travel (the main taxiway travelled against its drawn direction)
+    found = [r for r in res.routes
+             if [(e["centerline"], e["direction"]) for e in r.route.movement_info["edges"]]
+             == [("R1", "as drawn"), ("R2", "as drawn"), ("R3", "reversed")]]
+    assert found and {k for r in found for k in r.route.movement.notes} >= {"junction"}
+    sw = found[0].directions[0].sweep
+    lead_in = max(sw.curves, key=lambda c: c.deflection_deg)
+    # oracle on the chained path: deviation of U to the lead-in's inner side (left)
+    sr = sweep(chained, D)
+    pts = shapely.LineString(chained.polyline(0.05))
+    offset = sw.guideline.length - chained.length      # the movement may start earlier or later
+    s = sr.s + offset
+    m = (s >= lead_in.station_start) & (s <= lead_in.influence_end)
+    near = chained.point(np.clip(sr.s - D, 0.0, chained.length))
+    side = np.sign(np.einsum("ij,ij->i", sr.u - near, chained.normal(np.clip(sr.s - D, 0.0, chained.length))))
+    lam = side * shapely.distance(pts, shapely.points(sr.u))
+    assert np.max(lam[m]) == pytest.approx(lead_in.lambda_max, abs=5e-3)
+
+
+def test_network_run_on_the_command_line(tmp_path):
+    from click.testing import CliRunner
+
+    from dxfturn.cli import cli
+
+    draw_junction(tmp_path / "j.dxf")
+    res = CliRunner().invoke(cli, [str(tmp_path / "j.dxf"), "-a", "A320", "--network", "--fillet", "none",
+                                   "--no-envelope"])
+    assert res.exit_code == 0, res.output
