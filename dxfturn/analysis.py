@@ -351,7 +351,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         sw = dr.sweep
         # a network movement draws from where it is checked: its history is another's
         start = getattr(result.route, "check_from", 0.0) if dr.direction == "FWD" else 0.0
-        keep = sw.stations >= start
+        keep = (sw.stations >= start) & (sw.stations <= getattr(result.route, "draw_to", math.inf))
         for tr in sw.tracks():
             feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep]), name=tr.name))
         if settings.envelope:

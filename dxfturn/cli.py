@@ -10,6 +10,7 @@ input errors (with a message that says what to do), 3 an internal error (a bug).
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import traceback
@@ -105,15 +106,19 @@ def _fail(message: str):
 @click.option("--two-way", is_flag=True, help="Taxiways are used both ways: both directions are swept and checked and the fillets proved for both.")
 @click.option("--m1", type=float,
               help="Reduced margin M1 of the ICAO composite fillet (default 1.5 m).")
-@click.option("--network", is_flag=True,
-              help="Analyse the centerlines as a network: every centerline both ways and every movement from one "
-                   "onto another, each with its real approach (preview of the coming default).")
+@click.option("--network/--pieces", "network", default=None,
+              help="Analyse the centerlines as a network (the default when they meet one another): every "
+                   "centerline both ways and every movement from one onto another, each with its real approach. "
+                   "--pieces: every polyline is a route of its own.")
 @click.option("--snap", type=float, default=0.5, show_default=True,
-              help="With --network: centerline ends this close to another centerline meet it.")
+              help="Network: centerline ends this close to another centerline meet it.")
 @click.option("--max-kink", type=float, default=3.0, show_default=True,
-              help="With --network: largest change of direction (degrees) driven straight through a node.")
-@click.option("--path", "path", help="With --network: one taxi route through the entities with these handles, "
-                                     "in that order (H1,H2,...).")
+              help="Network: largest change of direction (degrees) driven straight through a node.")
+@click.option("--path", "path", metavar="H1,H2,...",
+              help="Only the taxi route through the entities with these handles, in that order.")
+@click.option("--from", "from_point", metavar="X,Y", help="With --to: only the shortest drivable path between "
+              "two points of the network (drawing coordinates), e.g. from a stand to a holding point.")
+@click.option("--to", "to_point", metavar="X,Y", help="See --from.")
 @click.option("--fail-on-violation", is_flag=True,
               help="Exit with status 1 when any violation is found (for regression tests of drawings).")
 @click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
@@ -121,7 +126,7 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
             pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
             reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
             standard, margin, wingtip_clearance, fillet_method, taxiway_width, two_way, m1,
-            network, snap, max_kink, path, fail_on_violation, quiet):
+            network, snap, max_kink, path, from_point, to_point, fail_on_violation, quiet):
     """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
@@ -147,8 +152,9 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         snapshot_every=snapshot_every, envelope=not no_envelope,
         directions=("FWD", "REV") if both_directions else (("REV",) if reverse else ("FWD",)),
         standard=standard, margin=margin, wingtip_clearance=wingtip_clearance, fillets=fillet_method,
-        taxiway_width=taxiway_width, two_way=two_way, m1=m1, network=network or bool(path), snap=snap,
-        max_kink=max_kink, path=tuple(h.strip() for h in path.split(",") if h.strip()) if path else ())
+        taxiway_width=taxiway_width, two_way=two_way, m1=m1, network=network, snap=snap, max_kink=max_kink,
+        path=tuple(h.strip() for h in path.split(",") if h.strip()) if path else (),
+        from_point=_point("--from", from_point), to_point=_point("--to", to_point))
     status = _Status(quiet)
     result = pipeline.run(input, aircraft_name, options, progress=status)
     rep = pipeline.write(result, out, report_path, preview, progress=status)
@@ -161,6 +167,19 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         if not quiet:
             click.echo(f"{failed} violation{'s' * (failed != 1)}: exit status {EXIT_VIOLATIONS}", err=True)
         click.get_current_context().exit(EXIT_VIOLATIONS)
+
+
+def _point(name, text):
+    """An X,Y option as a pair of finite numbers."""
+    if text is None:
+        return None
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        _fail(f"{name} {text!r}: give a point as X,Y in drawing coordinates, e.g. {name} 1250.5,830")
+    if not (math.isfinite(x) and math.isfinite(y)):
+        _fail(f"{name} {text!r}: the coordinates must be finite numbers")
+    return (x, y)
 
 
 def _output_paths(input, output, in_place, report, preview):

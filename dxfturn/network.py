@@ -111,6 +111,14 @@ class Network:
     near_misses: list = field(default_factory=list)  # (xy, gap m, route, other route)
     crossings: int = 0
 
+    def meets(self) -> bool:
+        """Some node joins two different centerlines (the drawing is a network)."""
+        ends = {}
+        for e in self.edges.values():
+            for n in (e.start, e.end):
+                ends.setdefault(n, set()).add(e.route)
+        return any(len(r) > 1 for r in ends.values())
+
     def counts(self) -> dict:
         dead = sum(1 for n in self.nodes.values() if n.kind == "dead end")
         return {"nodes": len(self.nodes), "edges": len(self.edges),
@@ -306,6 +314,10 @@ class Movement:
         Station of the node on the path.
     start_dead_end, end_dead_end : bool
     notes : list of str
+        The kinds of movement (``centerline``, ``junction``, ``path``) and remarks.
+    draw_to : float
+        Station up to which its tracks are drawn: the end of its own edges (what follows
+        is the next movement's), so that every edge's tracks are drawn once a direction.
     """
 
     id: str
@@ -319,6 +331,7 @@ class Movement:
     start_dead_end: bool
     end_dead_end: bool
     notes: list = field(default_factory=list)
+    draw_to: float = math.inf
 
     def handles(self, net: Network) -> list:
         out = []
@@ -412,7 +425,8 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
     out, seen = [], {}
 
     def add(kind, node, body, into, out_i):
-        for hist, dead in _histories(net, body[0], d):
+        found_h = _histories(net, body[0], d)
+        for hist, dead in found_h:
             after = _downstream(net, body[-1], reach - sum(net.states.nodes[s]["length"] for s in body[out_i:]))
             states = hist + body + after
             lengths = [net.states.nodes[s]["length"] for s in states]
@@ -424,7 +438,12 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
                 seen[key].notes.append(kind)
                 continue
             mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, _chain(net, states),
-                          check, sum(lengths[:len(hist) + out_i]), dead and not hist, end_dead, [kind])
+                          check, sum(lengths[:len(hist) + out_i]), dead and not hist, end_dead, [kind],
+                          draw_to=sum(lengths[:len(hist) + len(body)]))
+            if len(found_h) > 1:
+                mv.notes.append("one of several upstream paths that change the state at the junction by more "
+                                f"than {HISTORY_TOL * 100:g} cm" if hist is not found_h[0][0] else
+                                "the straightest of several upstream paths")
             seen[key] = mv
             out.append(mv)
 
@@ -458,6 +477,18 @@ def _histories(net: Network, state, d: float):
             if d * abs(math.sin(_start_state(h2, net, d) - base)) > HISTORY_TOL:
                 found.append((h2, dead2))
     return found
+
+
+def path_movement(net: Network, states, d: float, name: str = "P1") -> Movement:
+    """One movement along given states (a ``--path`` or ``--from``/``--to`` route), with
+    the history of its first state."""
+    hist, dead = _history(net, states[0], d)
+    lengths = [net.states.nodes[s]["length"] for s in hist + states]
+    la = sum(lengths[:len(hist)])
+    end_dead = not list(net.states.successors(states[-1]))
+    return Movement(name, None, hist + list(states), len(hist), len(hist) + len(states) - 1,
+                    _chain(net, hist + list(states)), 0.0 if (dead and not hist) else la, la,
+                    dead and not hist, end_dead, ["path"])
 
 
 def path_states(net: Network, handles) -> list:

@@ -78,10 +78,12 @@ class Options:
     taxiway_width: float | None = None
     two_way: bool = False
     m1: float | None = None
-    network: bool = False
+    network: bool | None = None
     snap: float = 0.5
     max_kink: float = 3.0
     path: tuple = ()
+    from_point: tuple | None = None
+    to_point: tuple | None = None
 
     def methods(self) -> tuple:
         f = self.fillets
@@ -185,8 +187,22 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
         m1=DEFAULT_M1 if opt.m1 is None else opt.m1 * k)
 
     layers = _layers(drawing, opt.centerline_layers, template.input["centerline"])
-    found = dxfread.read_routes(drawing, layers, handles=list(opt.routes) or None,
-                                chain_tolerance=opt.chain_tolerance)
+    net = None
+    routed = bool(opt.path or opt.from_point or opt.to_point)
+    if opt.network is False and routed:
+        raise DxfturnError("--path, --from and --to follow the network; leave out --pieces")
+    if opt.network is not False:
+        from . import network
+
+        every = dxfread.read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
+        net = network.build(every, opt.snap * k, opt.max_kink)
+        if opt.network or routed or net.meets():
+            found = _movements(net, opt, settings, drawing)
+        else:
+            net = None
+    if net is None:
+        found = dxfread.read_routes(drawing, layers, handles=list(opt.routes) or None,
+                                    chain_tolerance=opt.chain_tolerance)
     total = sum(r.guideline.length for r in found) * len(settings.directions)
     if total / settings.step > 2.0e6:
         raise DxfturnError(f"--step {opt.step:g} would draw {total / settings.step:.0f} points per track; give a "
@@ -194,9 +210,6 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
     if total / settings.snapshot_every > 20000:
         raise DxfturnError(f"--snapshot-every {opt.snapshot_every:g} would place "
                            f"{total / settings.snapshot_every:.0f} aircraft snapshots; give a larger spacing")
-    net = None
-    if opt.network or opt.path:
-        found, net = _movements(found, opt, settings, k)
     warnings = []
     read = {"centerline": layers}
     pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read)
@@ -215,36 +228,45 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
                   read, found, net)
 
 
-def _movements(found, opt: Options, settings, k: float):
+def _movements(net, opt: Options, settings, drawing):
     """Network movements as routes to analyse (see :mod:`dxfturn.network`)."""
     from . import network
     from .dxfread import Route
 
-    net = network.build(found, opt.snap * k, opt.max_kink)
     d = settings.aircraft.datum_length(settings.guide)
     if opt.path:
-        states = network.path_states(net, opt.path)
-        mvs = [network.Movement("P1", None, states, 0, len(states) - 1, network._chain(net, states), 0.0, 0.0,
-                                True, True, ["path"])]
+        mvs = [network.path_movement(net, network.path_states(net, opt.path), d)]
+    elif opt.from_point or opt.to_point:
+        if not (opt.from_point and opt.to_point):
+            raise DxfturnError("--from and --to go together: give both points")
+        a, b = drawing.to_local(np.array([opt.from_point, opt.to_point], float))
+        mvs = [network.path_movement(net, network.shortest_states(net, a, b), d)]
     else:
         mvs = network.movements(net, d)
+    if opt.routes:
+        wanted = {str(h).upper() for h in opt.routes}
+        mvs = [mv for mv in mvs if wanted & {h.upper() for h in mv.handles(net)}]
+        if not mvs:
+            raise DxfturnError(f"--route {', '.join(opt.routes)}: no movement of the network passes that entity")
     routes = []
     for mv in mvs:
         handles = mv.handles(net)
         r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
                   guideline=mv.guideline)
         r.check_from, r.dead_ends, r.movement = mv.check_from, (mv.start_dead_end, mv.end_dead_end), mv
+        r.draw_to = mv.draw_to
         r.movement_info = {
-            "kind": mv.notes[0], "junction_node": mv.node,
+            "kind": mv.notes[0], "also": mv.notes[1:], "junction_node": mv.node,
             "edges": [{"edge": e, "centerline": net.edges[e].route, "handles": net.edges[e].handles,
                        "direction": "as drawn" if fw else "reversed", "role": role}
                       for i, (e, fw) in enumerate(mv.states)
                       for role in ["history" if i < mv.into else "in" if i == mv.into else
                                    "out" if i == mv.out else "on"]],
             "checked_from_station": mv.check_from, "junction_station": mv.junction_station,
+            "drawn_to_station": min(mv.draw_to, mv.guideline.length),
             "starts_at_dead_end": mv.start_dead_end, "ends_at_dead_end": mv.end_dead_end}
         routes.append(r)
-    return routes, net
+    return routes
 
 
 def write(result: Result, output, report=None, preview=None, progress=None) -> dict:

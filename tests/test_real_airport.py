@@ -21,7 +21,7 @@ def krakow(tmp_path_factory):
     if not src.is_file():
         pytest.skip(f"{src} not found: the real-airport test needs ../shared")
     out = tmp_path_factory.mktemp("epkk") / "epkk.dxf"
-    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none",
+    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--pieces",
                                    "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "100"])
     return src, out, res
 
@@ -39,6 +39,44 @@ def test_runs_and_reports_every_route(krakow):
     # buildings are obstacles: the apron stands come near them
     assert any(r["min_obstacle_clearance"] and r["min_obstacle_clearance"]["value"] is not None
                for r in rep["routes"])
+
+
+@pytest.fixture(scope="module")
+def krakow_network(tmp_path_factory):
+    from conftest import SHARED
+
+    src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
+    if not src.is_file():
+        pytest.skip(f"{src} not found: the real-airport test needs ../shared")
+    out = tmp_path_factory.mktemp("epkk_net") / "epkk.dxf"
+    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--no-envelope",
+                                   "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "500"])
+    return json.loads(out.with_suffix(".json").read_text()) if res.exit_code == 0 else res
+
+
+def test_network_is_the_default_and_finds_every_junction(krakow_network):
+    rep = krakow_network
+    assert isinstance(rep, dict), rep.output
+    net = rep["network"]
+    # Counted independently (plain shapely on the drawn polylines, see the test's notes):
+    # 22 of the 108 polyline ends touch no other centerline within 0.5 m; the touching
+    # ends and the crossings make 91 places when points within 0.5 m are joined one by
+    # one, and the network keeps 92: at one place two nodes lie 0.51 m apart, just over
+    # the snap, which a chain of 0.5 m joins pulls together.
+    assert net["dead_ends"] and len(net["dead_ends"]) == 22
+    assert net["junctions"] == 92 and net["crossings"] == 17
+    assert net["movements"] == len(rep["routes"]) and net["movements"] > 108
+    kinds = {r["movement"]["kind"] for r in rep["routes"]}
+    assert kinds == {"centerline", "junction"}
+    # nothing is reported at a fake start: notes about start poses only at dead ends
+    for r in rep["routes"]:
+        if not r["movement"]["starts_at_dead_end"] and not r["movement"]["ends_at_dead_end"]:
+            assert not any("touch the route's start or end" in n for n in r["notes"]), r["id"]
+    # every violation place is listed once, with the movements that cause it
+    places = net["violation_places"]
+    assert places and all(p["movements"] for p in places)
+    keys = [(p["kind"], p["part"], p["side"], round(p["x"]), round(p["y"])) for p in places]
+    assert len(keys) == len(set(keys))
 
 
 def test_original_drawing_kept(krakow):
