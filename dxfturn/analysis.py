@@ -6,6 +6,7 @@ or of the command line. Everything here is in metres and local coordinates.
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -97,6 +98,7 @@ class DirectionResult:
     checks: CheckResult
     notes: list = field(default_factory=list)
     fillets: dict = field(default_factory=dict)     # curve index -> CurveFillets
+    fillet_refs: dict = field(default_factory=dict)  # curve index -> route designing its fillets
 
     @property
     def max_nose_steering(self):
@@ -187,6 +189,106 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
             base = geom if geom is not None else taxiway_band(out[0].sweep, settings)
             result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
     return result
+
+
+@dataclass
+class CurveGroup:
+    """One curve of a network and every movement that sweeps it.
+
+    Attributes
+    ----------
+    members : list of (RouteResult, CurveInfo)
+        Each movement over the curve and the curve in its sweep.
+    worst : (RouteResult, CurveInfo)
+        The member with the largest deviation to its inner side (the fillets are
+        designed on its curve and proved for all members).
+    """
+
+    members: list
+    xy: np.ndarray
+
+    @property
+    def worst(self):
+        return max(self.members, key=lambda m: m[1].lambda_max)
+
+
+def curve_groups(results) -> list[CurveGroup]:
+    """The curves of network movements, grouped by place (their middles within 2 m).
+
+    A movement's curves in its history (before the station it is checked from) are
+    left to the movements that check them.
+    """
+    items = []
+    for res in results:
+        sw = res.directions[0].sweep
+        start = getattr(res.route, "check_from", 0.0)
+        for c in sw.curves:
+            if c.radius is None or c.station_start < start - 1e-6:
+                continue
+            items.append((res, c, sw.guideline.point(np.array([(c.station_start + c.station_end) / 2.0]))[0]))
+    groups = []
+    for res, c, xy in items:
+        for g in groups:
+            if np.hypot(*(g.xy - xy)) < 2.0 and all(m[0] is not res for m in g.members):
+                g.members.append((res, c))
+                break
+        else:
+            groups.append(CurveGroup([(res, c)], xy))
+    return groups
+
+
+def analyse_network(routes, settings: Settings, pavement=None, obstacles=(), progress=None) -> tuple:
+    """Network movements: each swept and checked, then the fillets designed once per
+    curve against every movement over it, and each movement's fillets proved together.
+
+    Returns
+    -------
+    (list of RouteResult, list of CurveGroup)
+    """
+    say = progress or (lambda text: None)
+    plain = copy.copy(settings)
+    plain.fillets = ()
+    results = []
+    for n, route in enumerate(routes):
+        say(f"movement {route.id} ({n + 1} of {len(routes)}): sweeping and checking")
+        results.append(analyse_route(route, plain, pavement, obstacles))
+    groups = curve_groups(results)
+    if not settings.fillets:
+        return results, groups
+    geom = getattr(pavement, "geometry", pavement)
+    ac = settings.aircraft
+    views = {id(r): {} for r in results}
+    for n, g in enumerate(groups):
+        say(f"fillets for curve {n + 1} of {len(groups)} (every movement over it)")
+        res, c = g.worst
+        sweeps = [("FWD", res.directions[0].sweep)] + [("FWD", r.directions[0].sweep) for r, _ in g.members
+                                                       if r is not res]
+        width, source = taxiway_width_for(res.directions[0].sweep, c, settings, geom)
+        both = len({m[1].direction for m in g.members}) > 1 or settings.two_way
+        try:
+            props = fillet.propose(sweeps, c, width, settings.margin, settings.fillets, settings.m1,
+                                   pavement=geom, two_way=both)
+            note = ""
+        except DxfturnError as exc:
+            props, note = [], f"no fillet proposed: {exc}"
+        ids = ", ".join(r.route.id for r, _ in g.members)
+        cf = fillet.CurveFillets(width, source, props, note or f"designed once for every movement over this "
+                                                              f"curve ({ids}), on the worst ({res.route.id})")
+        res.directions[0].fillets[c.index] = cf
+        for r, cm in g.members:
+            views[id(r)][cm.index] = cf
+            if r is not res:
+                r.directions[0].fillet_refs[cm.index] = res.route.id
+    for n, r in enumerate(results):
+        if views[id(r)]:
+            say(f"movement {r.route.id} ({n + 1} of {len(results)}): proving its fillets together")
+            base = geom if geom is not None else taxiway_band(r.directions[0].sweep, settings)
+            r.proofs = fillet.design_route([("FWD", r.directions[0].sweep)], views[id(r)], ac, settings.margin,
+                                           base, start=getattr(r.route, "check_from", 0.0), disjoint=False)
+    for m in settings.fillets:
+        fillet.disjoint_pave([p for g in groups for cf in [g.worst[0].directions[0].fillets.get(g.worst[1].index)]
+                              if cf for p in cf.proposals if p.method == m])
+    return results, groups
 
 
 def taxiway_band(sw: Sweep, settings: Settings):

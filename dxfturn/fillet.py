@@ -689,9 +689,12 @@ class RouteProof:
         return float(sum(p.area for p, _ in self.patches))
 
 
-def route_runs(sweeps) -> list[Run]:
-    """Every direction of the route from its first station to its last, both sides."""
-    return [Run(sw.motion, 0.0, sw.guideline.length, direction) for direction, sw in sweeps]
+def route_runs(sweeps, start: float = 0.0) -> list[Run]:
+    """Every direction of the route from its first station (``start`` for the first
+    direction: a network movement's history is checked by other movements) to its last,
+    both sides."""
+    return [Run(sw.motion, start if n == 0 else 0.0, sw.guideline.length, direction)
+            for n, (direction, sw) in enumerate(sweeps)]
 
 
 def serving_curve(sweeps, shortfall):
@@ -724,7 +727,7 @@ def _route_pavement(sweeps, aircraft, base, fills):
     return shapely.union_all([local, *fills]) if fills else local
 
 
-def prove_route(sweeps, aircraft, margin: float, base, fills, method: str = "") -> RouteProof:
+def prove_route(sweeps, aircraft, margin: float, base, fills, method: str = "", start: float = 0.0) -> RouteProof:
     """Prove ``fills`` together on the whole route (see :class:`RouteProof`).
 
     Parameters
@@ -736,12 +739,12 @@ def prove_route(sweeps, aircraft, margin: float, base, fills, method: str = "") 
         Every fill of one method (all curves, both sides).
     """
     pavement = _route_pavement(sweeps, aircraft, base, fills)
-    best, short = proof.shortfalls(route_runs(sweeps), aircraft, pavement, margin)
+    best, short = proof.shortfalls(route_runs(sweeps, start), aircraft, pavement, margin)
     return RouteProof(method, not short, best.min_margin if best else None, best,
                       [(s, serving_curve(sweeps, s)) for s in short])
 
 
-def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof) -> list:
+def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof, start: float = 0.0) -> list:
     """Envelope patches where ``rp`` falls short on a curve's stretch.
 
     Each patch is the envelope of the short tyre edge's track (its stretch and
@@ -753,7 +756,7 @@ def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof) 
     list of (Polygon, curve index)
     """
     pavement = _route_pavement(sweeps, aircraft, base, fills)
-    runs = route_runs(sweeps)
+    runs = route_runs(sweeps, start)
     safety, patches, short = DESIGN_SAFETY, [], rp.shortfalls
     for _ in range(4):
         todo = [(s, c) for s, c in short if c is not None]
@@ -776,7 +779,8 @@ def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof) 
     return patches
 
 
-def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> dict:
+def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base, start: float = 0.0,
+                 disjoint: bool = True) -> dict:
     """Prove every method's fillets together on the route, and make the exact set verify.
 
     Parameters
@@ -789,6 +793,11 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
         falls short on its curve's stretch.
     base : shapely geometry
         Existing pavement, or the plain taxiway without a drawing.
+    start : float
+        First station of the first sweep proved (see :func:`route_runs`).
+    disjoint : bool
+        Make each method's drawn pieces disjoint (:func:`disjoint_pave`) here; a
+        caller proving several routes with shared proposals does it once at the end.
 
     Returns
     -------
@@ -799,10 +808,10 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
     out = {}
     for m in methods:
         fills = [g for cf in curve_fillets.values() for p in cf.proposals if p.method == m for g in p.proved]
-        rp = prove_route(sweeps, aircraft, margin, base, fills, m)
-        patches = [] if rp.verified else route_patches(sweeps, aircraft, margin, base, fills, rp)
+        rp = prove_route(sweeps, aircraft, margin, base, fills, m, start)
+        patches = [] if rp.verified else route_patches(sweeps, aircraft, margin, base, fills, rp, start)
         if patches:
-            after = prove_route(sweeps, aircraft, margin, base, fills + [g for g, _ in patches], m)
+            after = prove_route(sweeps, aircraft, margin, base, fills + [g for g, _ in patches], m, start)
             after.patches = patches
             if m == "exact":
                 # the patches are part of the exact set: they join their curve's proposal
@@ -818,7 +827,8 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
                 rp = after
             else:
                 rp.patches, rp.corrected = patches, after
-        _disjoint_pave([p for cf in curve_fillets.values() for p in cf.proposals if p.method == m])
+        if disjoint:
+            disjoint_pave([p for cf in curve_fillets.values() for p in cf.proposals if p.method == m])
         for s, c in rp.shortfalls:
             for p in getattr(curve_fillets.get(c), "proposals", ()):
                 if p.method == m and p.verified:
@@ -830,7 +840,7 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base) -> 
     return out
 
 
-def _disjoint_pave(props):
+def disjoint_pave(props):
     """Make the pieces drawn for one method's proposals disjoint: a piece drawn over
     another on the same layer would be nested in it, and nesting makes holes."""
     seen = Polygon()

@@ -126,6 +126,7 @@ class Result:
     layers: dict = field(default_factory=dict)
     found: list = field(default_factory=list)
     network: object = None
+    curve_groups: list = field(default_factory=list)
 
     @property
     def failed(self) -> int:
@@ -142,7 +143,7 @@ class Result:
         if self.network is not None:
             from .report import network_entry
 
-            rep["network"] = network_entry(self.network, self.found, rep)
+            rep["network"] = network_entry(self.network, self.found, rep, self.curve_groups, self.drawing)
         return rep
 
 
@@ -216,16 +217,23 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
     warnings = list(drawing.warnings) + settings.warnings + warnings
 
     fmt = DrawingLengths(k, drawing.units)
-    results, features = [], []
-    for n, route in enumerate(found):
-        where = f"route {route.id} ({n + 1} of {len(found)})"
-        say(f"{where}: sweeping and checking")
-        res = analysis.analyse_route(route, settings, pavement, obstacles,
-                                     progress=lambda msg, where=where: say(f"{where}: {msg}"))
-        results.append(res)
+    results, features, groups = [], [], []
+    if net is not None:
+        if len(settings.directions) > 1 or settings.directions[0] != "FWD":
+            warnings.append("network movements cover both directions of travel: --reverse and "
+                            "--both-directions do not apply (--pieces analyses polylines that way)")
+        settings.directions = ("FWD",)
+        results, groups = analysis.analyse_network(found, settings, pavement, obstacles, progress=say)
+    else:
+        for n, route in enumerate(found):
+            where = f"route {route.id} ({n + 1} of {len(found)})"
+            say(f"{where}: sweeping and checking")
+            results.append(analysis.analyse_route(route, settings, pavement, obstacles,
+                                                  progress=lambda msg, where=where: say(f"{where}: {msg}")))
+    for res in results:
         features.extend(analysis.features_for(res, settings, __version__, fmt))
     return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings, template,
-                  read, found, net)
+                  read, found, net, groups)
 
 
 def _movements(net, opt: Options, settings, drawing):

@@ -254,6 +254,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
                 {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded
             ],
             "curves": [curve_entry(c, scale, dr.fillets.get(c.index)) for c in sw.curves],
+            **({"fillets_designed_in": {str(k): v for k, v in dr.fillet_refs.items()}} if dr.fillet_refs else {}),
             "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
             "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
@@ -588,7 +589,7 @@ def calculator_table(result: dict) -> str:
 
 # -- the network ---------------------------------------------------------------------------
 
-def network_entry(net, routes, report) -> dict:
+def network_entry(net, routes, report, groups=(), drawing=None) -> dict:
     """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
 
     Each violation place (kind, part, side, worst point to the metre) is listed once,
@@ -615,4 +616,22 @@ def network_entry(net, routes, report) -> dict:
         "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
         "dead_ends": [n.id for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": list(places.values()),
+        "curves": [curve_group_entry(g, Scale(drawing)) for g in groups],
     }
+
+
+def curve_group_entry(g, scale: Scale) -> dict:
+    """A curve of the network: the movements over it and the worst one per side."""
+    x, y = scale.xy(*g.xy)
+    sides = {}
+    for r, c in g.members:
+        best = sides.get(c.direction)
+        if best is None or c.lambda_max > best[1].lambda_max:
+            sides[c.direction] = (r, c)
+    return {"x": x, "y": y, "radius": scale.length(g.worst[1].radius),
+            "deflection_deg": _deg(g.worst[1].deflection_deg),
+            "movements": [r.route.id for r, _ in g.members],
+            "worst": {side: {"movement": r.route.id, "lambda_max": scale.length(c.lambda_max),
+                             "lambda_max_station": scale.length(c.lambda_max_station)}
+                      for side, (r, c) in sides.items()},
+            "fillets_in": g.worst[0].route.id}
