@@ -452,17 +452,20 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
     for dr in result.directions:
         sw = dr.sweep
         # a network movement draws from where it is checked: its history is another's
-        start = getattr(result.route, "check_from", 0.0) if dr.direction == "FWD" else 0.0
-        keep = (sw.stations >= start) & (sw.stations <= getattr(result.route, "draw_to", math.inf))
-        for tr in sw.tracks():
-            feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep]), name=tr.name))
-        if settings.envelope:
-            feats.append(Feature("envelope", "polygon", code, dr.direction, geometry=sw.envelope(start=start),
-                                 hatch=True, name="swept envelope"))
+        start, end = drawn_stretch(result.route, sw) if dr.direction == "FWD" else (0.0, math.inf)
+        keep = (sw.stations >= start) & (sw.stations <= end)
+        if keep.sum() >= 2:
+            for tr in sw.tracks():
+                feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep]),
+                                     name=tr.name))
+            if settings.envelope:
+                feats.append(Feature("envelope", "polygon", code, dr.direction,
+                                     geometry=sw.envelope(start=start, end=end), hatch=True, name="swept envelope"))
         block = symbol_block_name(code)
         for st, u, psi in sw.snapshots(settings.snapshot_every):
-            feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]),
-                                 rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
+            if start <= st <= end:
+                feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]),
+                                     rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
         for a, b in dr.steering_exceeded:
             st = np.linspace(a, b, max(2, int(math.ceil((b - a) / 0.5)) + 1))
             feats.append(Feature("steering", "polyline", code, dr.direction,
@@ -494,6 +497,26 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
                              height=1.5 * h, rotation=rot, color=RED if n_fail else (ORANGE if n_warn else GREEN),
                              text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))
     return feats
+
+
+def drawn_stretch(route, sw: Sweep) -> tuple[float, float]:
+    """Stations over which a route's tracks are drawn.
+
+    A whole route as drawn; a network movement from where it is checked to the end of
+    its own edges (what comes before and after is another movement's). A junction
+    movement, onto another centerline, only over the stretch its curves influence:
+    a datum length before the first curve to where the last one's deviation has
+    decayed (nothing when it has no curve: the centerline movements draw it).
+    """
+    start, end = getattr(route, "check_from", 0.0), getattr(route, "draw_to", math.inf)
+    mv = getattr(route, "movement", None)
+    if mv is not None and mv.notes[0] == "junction":
+        curves = [c for c in sw.curves if c.station_start >= start - 1e-6 and c.station_start <= end]
+        if not curves:
+            return 0.0, -1.0
+        start = max(start, min(c.station_start for c in curves) - sw.motion.d)
+        end = min(end, max(c.influence_end for c in curves))
+    return start, end
 
 
 def upright(angle: float) -> float:

@@ -320,14 +320,14 @@ class Sweep:
         return out
 
     # -- envelope and snapshots -------------------------------------------------------
-    def envelope(self, spacing=0.5, start=0.0):
+    def envelope(self, spacing=0.5, start=0.0, end=math.inf):
         """The area swept by the whole plan outline, as a shapely Polygon.
 
         Outlines placed at most ``spacing`` metres (and 1 degree) apart overlap, so their
         union is the swept area up to scallops of the order of spacing^2 / tip chord.
         """
         st = self.dense_stations(spacing)
-        st = st[st >= start]
+        st = st[(st >= start) & (st <= end)]
         ol = np.asarray(self.aircraft.outline, dtype=float)
         pts = self.motion.body_points(st, ol[:, 0], ol[:, 1])
         polys = shapely.make_valid(shapely.polygons(pts))

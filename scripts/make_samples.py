@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Generate the sample drawings in ``samples/``.
 
-Four DXF files (R2013) on dxfturn's default input layers:
+Five DXF files (R2013) on dxfturn's default input layers:
 
 ``santorini.dxf``
     The real taxi route alignment at Santorini (LGSR) from the NTUA study, in its
@@ -14,6 +14,10 @@ Four DXF files (R2013) on dxfturn's default input layers:
 ``junction.dxf``
     Two routes from LINE/ARC/LINE (with a 3 mm gap) and a SPLINE, pavement as
     LWPOLYLINE and HATCH, a building as a block INSERT.
+``network.dxf``
+    A T junction drawn the CAD way: a side taxiway with a bend stopping 2 cm short of
+    two lead-in curves that end on the interior of the main taxiway, drawn against the
+    direction of travel.
 
 The output is deterministic: no randomness, and ezdxf's fixed metadata mode replaces
 the creation timestamps and GUIDs, so two runs give byte-identical files.
@@ -712,6 +716,91 @@ def junction(out: Path) -> dict:
     return {"path": path, "sbend_vertices": len(sbend.exterior.coords) - 1}
 
 
+NETWORK_R = 50.0            # lead-in curve radius
+NETWORK_HALF_WIDTH = 11.5   # 23 m taxiways
+NETWORK_GAP = 0.02          # the side taxiway stops 2 cm short of the lead-ins
+
+
+def _chain(start, heading: float, pieces) -> tuple[list, np.ndarray, float]:
+    """``(x, y, bulge)`` vertices of tangent ``("line", L)`` / ``("arc", R, sweep)``
+    pieces from ``start`` at ``heading``, and the end point and heading."""
+    p, h, out = np.asarray(start, float), heading, []
+    for piece in pieces:
+        if piece[0] == "line":
+            out.append((float(p[0]), float(p[1]), 0.0))
+            p = p + piece[1] * np.array([math.cos(h), math.sin(h)])
+        else:
+            r, sweep = piece[1], piece[2]
+            out.append((float(p[0]), float(p[1]), math.tan(sweep / 4.0)))
+            chord = 2.0 * r * math.sin(abs(sweep) / 2.0)
+            p = p + chord * np.array([math.cos(h + sweep / 2.0), math.sin(h + sweep / 2.0)])
+            h += sweep
+    out.append((float(p[0]), float(p[1]), 0.0))
+    return out, p, h
+
+
+def network(out: Path) -> dict:
+    """Write ``network.dxf``: a T junction drawn the CAD way.
+
+    The main taxiway is one polyline along x, drawn from east to west. A side taxiway
+    comes from the north with a 25 degree bend and stops 2 cm short of the point where
+    two lead-in curves (R 50 m, each its own polyline) leave it, turning east and west,
+    and end tangentially on the main taxiway's interior. 23 m pavement, no fillets,
+    running on 60 m beyond the dead ends.
+    """
+    doc = new_doc(6)
+    msp = doc.modelspace()
+    r, w = NETWORK_R, NETWORK_HALF_WIDTH
+    south = -math.pi / 2
+    # the side taxiway, built backwards from its end (0, R + gap) heading south
+    rev, _, _ = _chain((0.0, r + NETWORK_GAP), math.pi / 2, [("line", 120.0), ("arc", 80.0, math.radians(-25)),
+                                                                ("line", 150.0)])
+    side = [(x, y, 0.0) for x, y, _ in rev[::-1]]
+    side[1] = (side[1][0], side[1][1], -rev[1][2])      # the bend, travelled the other way
+    east, _, _ = _chain((0.0, r), south, [("arc", r, math.pi / 2)])
+    west, _, _ = _chain((0.0, r), south, [("arc", r, -math.pi / 2)])
+    main = [(400.0, 0.0, 0.0), (-400.0, 0.0, 0.0)]
+    lines = [_flat(verts) for verts in (side, east, west, main)]
+    # the pavement runs on 60 m beyond the dead ends: an aircraft starting or stopping
+    # there has its main gear a datum length behind the cockpit
+    for k in (0, 3):
+        a, b = lines[k][0], lines[k][-1]
+        ua = (lines[k][0] - lines[k][1]) / np.hypot(*(lines[k][0] - lines[k][1]))
+        ub = (lines[k][-1] - lines[k][-2]) / np.hypot(*(lines[k][-1] - lines[k][-2]))
+        lines[k] = np.vstack([a + 60.0 * ua, lines[k], b + 60.0 * ub] if k == 3 else [a + 60.0 * ua, lines[k]])
+    pave = shapely.union_all([LineString(p).buffer(w, cap_style="flat", quad_segs=32) for p in lines])
+    pave = orient(pave.simplify(0.002), 1.0)
+    for ring in [pave.exterior, *pave.interiors]:
+        msp.add_lwpolyline([tuple(map(float, q)) for q in ring.coords[:-1]], close=True,
+                           dxfattribs={"layer": "PAVEMENT"})
+    for verts in (side, east, west, main):
+        msp.add_lwpolyline(verts, format="xyb", dxfattribs={"layer": "TWY_CL"})
+    path = out / "network.dxf"
+    finish(doc, path)
+    return {"path": path}
+
+
+def _flat(verts) -> np.ndarray:
+    """A bulge polyline flattened to 1 mm."""
+    from ezdxf.math import bulge_to_arc
+
+    pts = []
+    for (x0, y0, b), (x1, y1, _) in zip(verts[:-1], verts[1:]):
+        if b == 0:
+            pts.append((x0, y0))
+            continue
+        centre, a0, a1, radius = bulge_to_arc((x0, y0), (x1, y1), b)
+        sweep = (a1 - a0) % (2 * math.pi)
+        n = max(2, int(math.ceil(sweep / (2 * math.acos(1 - 0.001 / radius)))))
+        ang = np.linspace(a0, a0 + sweep, n + 1)
+        arc = np.stack([centre[0] + radius * np.cos(ang), centre[1] + radius * np.sin(ang)], axis=1)
+        if b < 0:
+            arc = arc[::-1]
+        pts += [tuple(q) for q in arc[:-1]]
+    pts.append(verts[-1][:2])
+    return np.array(pts)
+
+
 # --------------------------------------------------------------------------------------
 # Previews and command line
 # --------------------------------------------------------------------------------------
@@ -722,6 +811,7 @@ SAMPLES = {
     "turn90_metric": lambda out: turn90(out, feet=False),
     "turn90_feet": lambda out: turn90(out, feet=True),
     "junction": junction,
+    "network": network,
 }
 
 

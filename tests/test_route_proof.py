@@ -252,7 +252,8 @@ def test_random_routes_exact_set_verifies(tmp_path_factory, pieces):
 
 # ---------------------------------------------------------------------------- samples
 
-SAMPLES = [("turn90_metric", "B744"), ("turn90_feet", "B744"), ("junction", "A320"), ("santorini", "A320")]
+SAMPLES = [("turn90_metric", "B744"), ("turn90_feet", "B744"), ("junction", "A320"), ("santorini", "A320"),
+           ("network", "B744")]
 
 
 @pytest.mark.parametrize("name,aircraft", SAMPLES)

@@ -28,7 +28,7 @@ SCRIPT = ROOT / "scripts" / "make_samples.py"
 SAMPLES_DIR = ROOT / "samples"
 SANTORINI_CSV = ROOT.parent / "shared" / "data" / "santorini_route.csv"
 HAVE_SHARED = SANTORINI_CSV.is_file()
-NAMES = ["turn90_metric", "turn90_feet", "junction"] + (["santorini"] if HAVE_SHARED else [])
+NAMES = ["turn90_metric", "turn90_feet", "junction", "network"] + (["santorini"] if HAVE_SHARED else [])
 needs_shared = pytest.mark.skipif(not HAVE_SHARED, reason="../shared (Santorini CSV) absent")
 
 FOOT = 0.3048
@@ -59,7 +59,8 @@ EXPECTED = {
     },
 }
 EXPECTED["turn90_feet"] = EXPECTED["turn90_metric"]
-UNITS = {"santorini": 6, "turn90_metric": 6, "turn90_feet": 2, "junction": 6}
+EXPECTED["network"] = {("TWY_CL", "LWPOLYLINE"): 4, ("PAVEMENT", "LWPOLYLINE"): 3}
+UNITS = {"santorini": 6, "turn90_metric": 6, "turn90_feet": 2, "junction": 6, "network": 6}
 
 
 def _generate(out: Path, hash_seed: str) -> Path:
@@ -436,3 +437,24 @@ def test_junction_pavement_and_insert(docs):
     bld = Polygon([(v.x, v.y) for v in ezdxf.path.make_path(footprint).flattening(0.01)])
     assert bld.area == pytest.approx(24 * 14)
     assert 15.0 < paved.distance(bld) < 40.0
+
+
+# ------------------------------------------------------------------ network
+
+
+def test_network_sample_is_a_t_junction_drawn_the_cad_way(docs):
+    """Four centerlines: the main taxiway (drawn east to west), the side taxiway stopping
+    2 cm short of the two lead-in curves, which end tangentially on the main one's
+    interior; the island between the lead-ins is a ring inside the pavement outline."""
+    from dxfturn import network
+    from dxfturn.dxfread import open_drawing, read_routes
+
+    drawing = open_drawing(SAMPLES_DIR / "network.dxf")
+    routes = read_routes(drawing, ["TWY_CL"])
+    net = network.build(routes)
+    c = net.counts()
+    assert len(routes) == 4 and c["junctions"] == 3 and c["dead_ends"] == 3 and c["kinks"] == 0
+    assert [round(g, 3) for _, g, _ in net.snaps if g > 0.01] == [0.02]
+    main = max(routes, key=lambda r: r.guideline.length)
+    h = float(main.guideline.heading(np.array([0.0]))[0])
+    assert abs(abs(h) - math.pi) < 1e-9          # drawn from east to west
