@@ -1,6 +1,6 @@
 """dxfturn: aircraft ground-manoeuvre analysis on DXF drawings.
 
-``dxfturn.run(path, aircraft, ...)`` analyses a drawing and ``dxfturn.write(result,
+``dxfturn.run(drawing, aircraft, ...)`` analyses a drawing and ``dxfturn.write(result,
 out)`` writes the result (see :mod:`dxfturn.pipeline`); both are loaded on first use,
 so that importing the core does not import the DXF adapters.
 """

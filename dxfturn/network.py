@@ -25,9 +25,12 @@ Movements (:func:`movements`)
     end). Where the upstream paths differ by more than 1 cm in their effect, each is a
     movement of its own.
 
-The graph itself is networkx's (paths, shortest paths); the splitting uses the exact
-geometry of :mod:`dxfturn.geometry` (projection of ends on segments, shapely for the
-crossings). Metres and local coordinates; core: no DXF, no click.
+The graphs are networkx's (the clusters of touching points, the drivable states, paths
+and shortest paths) and the searches shapely's (which centerlines come near an end,
+which cross). The splitting itself is exact: stations come from projecting onto the
+guidelines' own lines and arcs, and edges are cut from them, because shapely's noding
+works on polylines and would lose the arcs the closed-form engine runs on. Metres and
+local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
@@ -189,27 +192,18 @@ def build(routes, snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
     if not (snap >= 0 and math.isfinite(snap)) or not (0 < max_kink < 90):
         raise DxfturnError("--snap must be a length >= 0 and --max-kink an angle between 0 and 90 degrees")
     points = _touching(routes, snap)
-    # cluster split points into nodes (union-find on points within snap)
+    # cluster split points into nodes: connected components of "within snap"
     xy = np.array([p[2] for p in points]) if points else np.zeros((0, 2))
-    parent = list(range(len(points)))
-
-    def find(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
+    near = nx.Graph()
+    near.add_nodes_from(k for k, p in enumerate(points) if p[3] != "near")
     if len(points):
         tree = shapely.STRtree(shapely.points(xy))
         for a, b in zip(*tree.query(shapely.points(xy), predicate="dwithin", distance=max(snap, 1e-6))):
-            if points[a][3] != "near" and points[b][3] != "near":
-                parent[find(a)] = find(b)
-    groups = {}
-    for k, p in enumerate(points):
-        if p[3] != "near":
-            groups.setdefault(find(k), []).append(k)
+            if a in near and b in near:
+                near.add_edge(int(a), int(b))
+    groups = {min(c): sorted(c) for c in nx.connected_components(near)}
     nodes, where = {}, {}
-    snaps, near = [], []
+    snaps, misses = [], []
     crossings = 0
     for n, members in enumerate(groups.values()):
         kinds = {points[k][3] for k in members}
@@ -222,7 +216,7 @@ def build(routes, snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
             where.setdefault(points[k][0], []).append((points[k][1], n))
     for k, p in enumerate(points):
         if p[3] == "near":
-            near.append((p[2], p[4], routes[p[0]].id))
+            misses.append((p[2], p[4], routes[p[0]].id))
     # edges: each centerline split at its node stations
     edges = {}
     for i, r in enumerate(routes):
@@ -253,7 +247,7 @@ def build(routes, snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
     for nd in nodes.values():
         if nd.degree == 1 and nd.kind != "crossing":
             nd.kind = "dead end"
-    net = Network(nodes, edges, nx.DiGraph(), snaps, [], near, crossings)
+    net = Network(nodes, edges, nx.DiGraph(), snaps, [], misses, crossings)
     _link(net, math.radians(max_kink))
     return net
 
@@ -342,50 +336,44 @@ class Movement:
         return out
 
 
-def _chain(net: Network, states) -> Guideline:
+def chain(net: Network, states) -> Guideline:
+    """The guideline of a path of states, their segments end to end."""
     segs = []
     for s in states:
         segs += net.guideline(s).segments
     return Guideline(segs)
 
 
-def _upstream(net: Network, state, length: float):
-    """States before ``state`` along the straightest drivable path, about ``length`` long
-    (fewer at a dead end), nearest first."""
+def _walk(net: Network, state, length: float, back: bool):
+    """States along the straightest drivable path from ``state``, about ``length`` long
+    (fewer at a dead end), nearest first: before it (``back``) or after it."""
     out, cur, total = [], state, 0.0
     seen = {state}
     while total < length:
-        preds = [p for p in net.states.predecessors(cur) if p not in seen]
-        if not preds:
+        nxt = [p for p in (net.states.predecessors(cur) if back else net.states.successors(cur)) if p not in seen]
+        if not nxt:
             break
         here = cur
-        cur = min(preds, key=lambda p: net.states.edges[p, here]["turn"])
+        cur = min(nxt, key=lambda p: net.states.edges[(p, here) if back else (here, p)]["turn"])
         out.append(cur)
         seen.add(cur)
         total += net.states.nodes[cur]["length"]
     return out
+
+
+def _upstream(net: Network, state, length: float):
+    return _walk(net, state, length, back=True)
 
 
 def _downstream(net: Network, state, length: float):
-    out, cur, total = [], state, 0.0
-    seen = {state}
-    while total < length:
-        succ = [s for s in net.states.successors(cur) if s not in seen]
-        if not succ:
-            break
-        here = cur
-        cur = min(succ, key=lambda s: net.states.edges[here, s]["turn"])
-        out.append(cur)
-        seen.add(cur)
-        total += net.states.nodes[cur]["length"]
-    return out
+    return _walk(net, state, length, back=False)
 
 
 def _start_state(states_before, net, d):
     """Steering angle at the end of an upstream path started aligned at its start."""
     if not states_before:
         return 0.0
-    g = _chain(net, states_before)
+    g = chain(net, states_before)
     return float(Motion(g, d).beta(np.array([g.length]))[0])
 
 
@@ -437,7 +425,7 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
             if key in seen:             # the same path checked from the same station
                 seen[key].notes.append(kind)
                 continue
-            mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, _chain(net, states),
+            mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, chain(net, states),
                           check, sum(lengths[:len(hist) + out_i]), dead and not hist, end_dead, [kind],
                           draw_to=sum(lengths[:len(hist) + len(body)]))
             if len(found_h) > 1:
@@ -487,7 +475,7 @@ def path_movement(net: Network, states, d: float, name: str = "P1") -> Movement:
     la = sum(lengths[:len(hist)])
     end_dead = not list(net.states.successors(states[-1]))
     return Movement(name, None, hist + list(states), len(hist), len(hist) + len(states) - 1,
-                    _chain(net, hist + list(states)), 0.0 if (dead and not hist) else la, la,
+                    chain(net, hist + list(states)), 0.0 if (dead and not hist) else la, la,
                     dead and not hist, end_dead, ["path"])
 
 

@@ -147,12 +147,12 @@ class Result:
         return rep
 
 
-def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> Result:
+def run(source, aircraft, options: Options | None = None, progress=None, **kw) -> Result:
     """Analyse a drawing: read it, sweep every route, check, propose and prove fillets.
 
     Parameters
     ----------
-    path : str or Path
+    source : str or Path
         The DXF drawing.
     aircraft : str or Aircraft
         An aircraft (or its code, designator, name or TOML file).
@@ -174,7 +174,7 @@ def run(path, aircraft, options: Options | None = None, progress=None, **kw) -> 
     say = progress or (lambda text: None)
     template = load_template(opt.layers)
     ac = find_aircraft(aircraft) if isinstance(aircraft, (str, Path)) else aircraft
-    drawing = dxfread.open_drawing(Path(path), units=opt.units)
+    drawing = dxfread.open_drawing(Path(source), units=opt.units)
     k = drawing.metres_per_unit
 
     def metres(v):

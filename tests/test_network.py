@@ -60,7 +60,7 @@ def test_crossing_and_y():
                     math.tan(math.radians(30) / 4))
     left = route("L", [arc, line(arc.end, arc.end + 100 * np.array([math.cos(math.radians(30)),
                                                                       math.sin(math.radians(30))]))])
-    right = route("R", [line((100.3, 0), (300, 0))])          # 30 cm gap at the end-to-end joint
+    right = route("R", [line((100.4, 0), (300, 0))])          # 40 cm gap at the end-to-end joint
     net = network.build([stem, left, right])
     succ = list(net.states.successors((net_edge(net, "S"), True)))
     assert {net.edges[s[0]].route for s in succ} == {"L", "R"}
@@ -142,3 +142,23 @@ def test_network_run_on_the_command_line(tmp_path):
     res = CliRunner().invoke(cli, [str(tmp_path / "j.dxf"), "-a", "A320", "--network", "--fillet", "none",
                                    "--no-envelope"])
     assert res.exit_code == 0, res.output
+
+
+def test_path_and_from_to_on_the_network_sample():
+    from pathlib import Path
+
+    src = Path(__file__).parents[1] / "samples" / "network.dxf"
+    import ezdxf
+
+    doc = ezdxf.readfile(src)
+    cl = [e for e in doc.modelspace().query('LWPOLYLINE[layer=="TWY_CL"]')]
+    side, east = cl[0].dxf.handle, cl[1].dxf.handle
+    res = dxfturn.run(src, AC, path=(side, east), fillets="none", envelope=False, snapshot_every=1000.0)
+    (r,) = res.routes
+    names = [e["centerline"] for e in r.route.movement_info["edges"]]
+    assert names[0] == "R1" and "R2" in names
+    # from the side taxiway's far end to the main taxiway's west end: through the west lead-in
+    res = dxfturn.run(src, AC, from_point=(-90.0, 420.0), to_point=(-390.0, 0.0), fillets="none",
+                      envelope=False, snapshot_every=1000.0)
+    (r,) = res.routes
+    assert [e["centerline"] for e in r.route.movement_info["edges"]][:2] == ["R1", "R3"]
