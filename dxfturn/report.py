@@ -414,6 +414,18 @@ def summary(report: dict) -> str:
     if ac["estimated"]:
         lines.append(f"aircraft data estimated, not sourced: {', '.join(ac['estimated'])} "
                      f"(see `dxfturn aircraft show {ac['code']}`)")
+    net = report.get("network")
+    if net:
+        lines.append(f"network: {net['nodes']} nodes ({net['junctions']} junctions, {net['crossings']} crossings, "
+                     f"{len(net['dead_ends'])} dead ends), {net['edges']} edges, {net['movements']} movements "
+                     f"analysed; {len(net['snaps_over_1cm'])} snaps over 1 cm, {len(net['kinks'])} kinks, "
+                     f"{len(net['near_misses'])} near misses; {len(net['violation_places'])} places with violations")
+        for k in net["kinks"][:10]:
+            lines.append(f"  kink at node {k['node']}: {k['from_edge']} -> {k['to_edge']} turns {k['turn_deg']:.1f} deg "
+                         "and cannot be driven; draw a curve if one is meant")
+        for m in net["near_misses"][:10]:
+            lines.append(f"  near miss: an end of {m['route']} is {m['gap_m']:.2f} m from another centerline and "
+                         "not joined (--snap)")
     for r in report["routes"]:
         lines.append("")
         lines.append(f"route {r['id']} (handle {r['handle']}, layer {r['layer']}): length {_f(r['length'], 1)} {u}, "

@@ -162,3 +162,16 @@ def test_path_and_from_to_on_the_network_sample():
                       envelope=False, snapshot_every=1000.0)
     (r,) = res.routes
     assert [e["centerline"] for e in r.route.movement_info["edges"]][:2] == ["R1", "R3"]
+
+
+def test_pieces_keeps_one_route_per_polyline(tmp_path):
+    from pathlib import Path
+
+    src = Path(__file__).parents[1] / "samples" / "network.dxf"
+    res = dxfturn.run(src, AC, network=False, fillets="none", envelope=False, snapshot_every=1000.0)
+    assert [r.route.id for r in res.routes] == ["R1", "R2", "R3", "R4"]
+    assert res.network is None and "network" not in res.report()
+    from dxfturn.errors import DxfturnError
+
+    with pytest.raises(DxfturnError):
+        dxfturn.run(src, AC, network=False, path=("36",))
