@@ -1100,11 +1100,23 @@ def _even_odd(polys: list, labels: list, warnings: list):
     return shapely.union_all(pieces)
 
 
+def _dxfturn_layer(drawing: Drawing, name: str) -> bool:
+    """True for a layer dxfturn made (its description carries dxfturn's mark)."""
+    from .templates import MARK
+
+    try:
+        return drawing.doc.layers.get(name).description.startswith(MARK)
+    except Exception:  # noqa: BLE001 - a layer without a table entry or description is the designer's
+        return False
+
+
 def _rings_of_layers(drawing: Drawing, layers, strict: bool, warnings: list):
     """Closed rings on the layers as polygons (open outlines chained and closed), with labels."""
     outlines = _collect_outlines(drawing, layers, warnings)
     closed = [o for o in outlines if o.closed]
-    open_ = [o for o in outlines if not o.closed and len(o.points) > 1]
+    # open lines on dxfturn's own layers are drawn edges (a fillet's new edge beside the
+    # piece to pave), never parts of an outline: chaining them would make false rings
+    open_ = [o for o in outlines if not o.closed and len(o.points) > 1 and not _dxfturn_layer(drawing, o.layer)]
     rings = [(o.points, f"{o.dxftype} {o.handle} on layer {o.layer}", o.dxftype) for o in closed]
     if open_:
         starts = np.array([o.points[0] for o in open_])

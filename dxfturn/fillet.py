@@ -841,17 +841,22 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base, sta
 
 
 def disjoint_pave(props):
-    """Make the pieces drawn for one method's proposals disjoint: a piece drawn over
-    another on the same layer would be nested in it, and nesting makes holes."""
-    seen = Polygon()
-    for p in props:
-        pieces = []
-        for g in p.pave:
-            rest = g.difference(seen) if not seen.is_empty else g
-            pieces += [q for q in shapely.get_parts(rest) if q.geom_type == "Polygon" and q.area >= 1e-4]
-        p.pave = pieces
-        if pieces:
-            seen = shapely.union_all([seen, *pieces])
+    """Make the pieces drawn for one method's proposals disjoint and un-nested.
+
+    A piece drawn over or inside another on the same layer would be nested in it, and
+    nesting makes holes: the pieces become the connected parts of their union, each
+    given to the proposal that brought most of it. What remains as holes in a part is
+    unpaved in every proposal.
+    """
+    own = [(p, shapely.union_all(p.pave)) for p in props if p.pave]
+    if not own:
+        return
+    parts = [g for g in shapely.get_parts(shapely.union_all([u for _, u in own])) if g.geom_type == "Polygon"]
+    for p, _ in own:
+        p.pave = []
+    for g in parts:
+        owner = max(own, key=lambda pu: g.intersection(pu[1]).area)[0]
+        owner.pave.append(g)
 
 
 def _exact_inner(cf):

@@ -199,6 +199,18 @@ def test_two_way_with_guide_offset(tmp_path):
     assert rev.distance(dirs[0].sweep.guideline.point(np.array([10.0]))) == pytest.approx(4.0, abs=1e-6)
 
 
+@pytest.mark.parametrize("pieces,kw", [
+    # two-way widening on one curve inside the next curve's fill: drawn as one piece,
+    # never as a ring around an island a reader takes for a hole (review finding)
+    (REVERSE, {"two_way": True, "guide_offset": 1.5}),
+    # fillet edges of tight reverse curves, end to end: never chained into false rings
+    ([("arc", 0.7 * D, math.radians(80)), ("arc", 3 * D, math.radians(-40)), ("arc", 0.9 * D, math.radians(70))],
+     {"two_way": True}),
+])
+def test_two_way_sets_pass_when_paved(tmp_path, pieces, kw):
+    sceptic(tmp_path, pieces, methods=("exact",), **kw)
+
+
 def test_one_tolerance_in_the_report(tmp_path):
     src = tmp_path / "t.dxf"
     draw(src, [("arc", 45.6, math.radians(90))])
