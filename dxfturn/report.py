@@ -623,10 +623,12 @@ def network_entry(net, routes, report, groups=(), drawing=None) -> dict:
         **net.counts(),
         "movements": len(mv),
         "snaps_over_1cm": [{"node": n, "gap_m": round(g, 4), "routes": rs} for n, g, rs in net.snaps if g > 0.01],
-        "near_misses": [{"gap_m": round(g, 4), "route": r, "x": float(p[0]), "y": float(p[1])}
+        "near_misses": [{"gap_m": round(g, 4), "route": r,
+                         **dict(zip(("x", "y"), Scale(drawing).xy(*p) if drawing is not None else p))}
                         for p, g, r in net.near_misses],
         "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
-        "dead_ends": [n.id for n in net.nodes.values() if n.kind == "dead end"],
+        "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *Scale(drawing).xy(*n.xy)))) if drawing is not None
+                      else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": list(places.values()),
         "curves": [curve_group_entry(g, Scale(drawing)) for g in groups],
     }
