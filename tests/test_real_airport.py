@@ -13,13 +13,18 @@ from click.testing import CliRunner
 from dxfturn.cli import cli
 
 
-@pytest.fixture(scope="module")
-def krakow(tmp_path_factory):
+def krakow_dxf():
     from conftest import SHARED
 
     src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
     if not src.is_file():
         pytest.skip(f"{src} not found: the real-airport test needs ../shared")
+    return src
+
+
+@pytest.fixture(scope="module")
+def krakow(tmp_path_factory):
+    src = krakow_dxf()
     out = tmp_path_factory.mktemp("epkk") / "epkk.dxf"
     res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--pieces",
                                    "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "100"])
@@ -43,11 +48,7 @@ def test_runs_and_reports_every_route(krakow):
 
 @pytest.fixture(scope="module")
 def krakow_network(tmp_path_factory):
-    from conftest import SHARED
-
-    src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
-    if not src.is_file():
-        pytest.skip(f"{src} not found: the real-airport test needs ../shared")
+    src = krakow_dxf()
     out = tmp_path_factory.mktemp("epkk_net") / "epkk.dxf"
     res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--no-envelope",
                                    "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "500"])
