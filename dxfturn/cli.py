@@ -138,13 +138,6 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         _fail("--reverse and --both-directions exclude each other: pick one")
     if in_place and output:
         _fail("--in-place and --output exclude each other: pick one")
-    if step <= 0 or snapshot_every <= 0:
-        _fail("--step and --snapshot-every must be positive")
-    for name, value in (("--margin", margin), ("--wingtip-clearance", wingtip_clearance),
-                        ("--taxiway-width", taxiway_width), ("--m1", m1)):
-        if value is not None and value <= 0:
-            _fail(f"{name} must be positive")
-    out, report_path = _output_paths(input, output, in_place, report, preview)
     options = pipeline.Options(
         layers=layer_template, centerline_layers=centerline_layer, pavement_layers=pavement_layer,
         exclusion_layers=exclusion_layer, obstacle_layers=obstacle_layer, routes=routes, units=units,
@@ -155,6 +148,8 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
         taxiway_width=taxiway_width, two_way=two_way, m1=m1, network=network, snap=snap, max_kink=max_kink,
         path=tuple(h.strip() for h in path.split(",") if h.strip()) if path else (),
         from_point=_point("--from", from_point), to_point=_point("--to", to_point))
+    options.validate()       # before any file is looked at
+    out, report_path = _output_paths(input, output, in_place, report, preview)
     status = _Status(quiet)
     result = pipeline.run(input, aircraft_name, options, progress=status)
     rep = pipeline.write(result, out, report_path, preview, progress=status)
@@ -193,9 +188,13 @@ def _output_paths(input, output, in_place, report, preview):
     if not out.name or (report is not None and not report.name) or (preview is not None and not preview.name):
         _fail("an output path is empty: give a file name")
     report_path = report or out.with_suffix(".json")
+    from .files import check_target
+
     for p in (out, report_path, preview):
         if p is not None and not _writable_place(p):
             _fail(f"cannot write {p}: its folder {p.parent} does not exist or is not a folder")
+        if p is not None:
+            check_target(p)
     targets = [("--report", report_path), ("--preview", preview)]
     for name, p in targets:
         if p is not None and p.resolve() in (input.resolve(), out.resolve()):

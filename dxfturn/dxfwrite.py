@@ -12,8 +12,6 @@ Rules it keeps (the designer's work is never lost):
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +19,7 @@ import shapely
 from ezdxf import bbox
 from ezdxf.lldxf.const import DXF12, DXFValueError
 
-from .errors import DxfturnError
+from .files import replace_atomically
 from .features import BlockDef, Feature
 from .geometry import Arc, Line
 from .templates import BUILTIN, MARK, LayerTemplate, load_template, symbol_block_name
@@ -189,7 +187,8 @@ class Writer:
             if f.hatch and not self.r12:
                 hatch_attribs = dict(attribs)
                 hatch_attribs["color"] = style.hatch_color if style.hatch_color is not None else style.color
-                hatch = self.msp.add_hatch(dxfattribs=hatch_attribs)
+                # add_hatch's own colour argument would override the attribs' colour
+                hatch = self.msp.add_hatch(color=hatch_attribs["color"], dxfattribs=hatch_attribs)
                 if style.hatch_pattern:
                     # ANSI31 lines are 3.175 units apart at scale 1: about 1 m here
                     hatch.set_pattern_fill(style.hatch_pattern, color=hatch_attribs["color"],
@@ -236,32 +235,8 @@ def set_extents(doc):
 
 
 def save_atomic(doc, path: Path):
-    """Write ``doc`` to ``path`` through a temporary file and an atomic rename."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".dxf.tmp", dir=path.parent)
-    except OSError as exc:
-        raise DxfturnError(f"cannot write {path}: {exc.strerror or exc}") from None
-    os.close(fd)
-    try:
-        doc.saveas(tmp)
-        # mkstemp makes the file private (0600): give it the mode the target had, or the
-        # one a new file gets under the user's umask
-        if path.exists():
-            mode = path.stat().st_mode & 0o777
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            mode = 0o666 & ~umask
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise DxfturnError(f"cannot write {path}: {exc.strerror or exc}") from None
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write ``doc`` to ``path`` safely (:func:`dxfturn.files.replace_atomically`)."""
+    replace_atomically(path, doc.saveas)
 
 
 def write_output(drawing, features, blocks, template: LayerTemplate, path: Path, aircraft: str) -> list[str]:

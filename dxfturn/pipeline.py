@@ -85,6 +85,19 @@ class Options:
     from_point: tuple | None = None
     to_point: tuple | None = None
 
+    def validate(self):
+        """Every number is finite and in its range; raises DxfturnError naming the option."""
+        checks = [("--step", self.step, 0.0, False), ("--snapshot-every", self.snapshot_every, 0.0, False),
+                  ("--margin", self.margin, 0.0, False), ("--wingtip-clearance", self.wingtip_clearance, 0.0, False),
+                  ("--taxiway-width", self.taxiway_width, 0.0, False), ("--m1", self.m1, 0.0, False),
+                  ("--chain-tolerance", self.chain_tolerance, 0.0, True), ("--snap", self.snap, 0.0, True),
+                  ("--guide-offset", self.guide_offset, None, True)]
+        for name, value, low, inclusive in checks:
+            finite_number(name, value, low, inclusive)
+        finite_number("--max-kink", self.max_kink, 0.0, False)
+        if not self.max_kink < 90.0:
+            raise DxfturnError(f"--max-kink {self.max_kink:g}: give an angle below 90 degrees")
+
     def methods(self) -> tuple:
         f = self.fillets
         if f in (None, "none", ()):
@@ -92,6 +105,23 @@ class Options:
         if f == "all":
             return METHODS
         return (f,) if isinstance(f, str) else tuple(f)
+
+
+def finite_number(name: str, value, low=None, inclusive: bool = True, high=None):
+    """Check one option value: a finite number, above ``low`` (or equal when
+    ``inclusive``) and below ``high``; None passes (not given)."""
+    if value is None:
+        return
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise DxfturnError(f"{name} {value!r}: give a number") from None
+    if not np.isfinite(v):
+        raise DxfturnError(f"{name} {value}: give a finite number")
+    if low is not None and (v < low or (v == low and not inclusive)):
+        raise DxfturnError(f"{name} {v:g}: must be {'at least' if inclusive else 'more than'} {low:g}")
+    if high is not None and v > high:
+        raise DxfturnError(f"{name} {v:g}: must be at most {high:g}")
 
 
 @dataclass
@@ -171,6 +201,7 @@ def run(source, aircraft, options: Options | None = None, progress=None, **kw) -
     if bad:
         raise TypeError(f"unknown option(s) {', '.join(bad)}")
     opt = Options(**{**(vars(options) if options else {}), **kw})
+    opt.validate()
     say = progress or (lambda text: None)
     template = load_template(opt.layers)
     ac = find_aircraft(aircraft) if isinstance(aircraft, (str, Path)) else aircraft

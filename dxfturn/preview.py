@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .errors import DxfturnError
+from .files import replace_atomically
 
 
 def render_png(doc, path: Path, extents=None, dpi: int = 150, size=(12.0, 9.0)):
@@ -41,7 +42,9 @@ def render_png(doc, path: Path, extents=None, dpi: int = 150, size=(12.0, 9.0)):
             ax.set_aspect("equal", adjustable="box")
             ax.set_xlim(cx - w / 2, cx + w / 2)
             ax.set_ylim(cy - h / 2, cy + h / 2)
-        fig.savefig(path, dpi=dpi)
+        # the format follows the target's suffix, not the temporary file's
+        fmt = Path(path).suffix.lstrip(".").lower() or "png"
+        replace_atomically(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
     except OSError as exc:
         raise DxfturnError(f"cannot write the preview {path}: {exc.strerror or exc}") from None
     finally:

@@ -325,15 +325,14 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
 
 
 def write_report(report: dict, path: Path):
-    """Write the report as indented JSON (atomically)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
+    """Write the report as indented JSON (:func:`dxfturn.files.replace_atomically`)."""
+    from .files import replace_atomically
+
+    text = json.dumps(report, indent=2, allow_nan=False) + "\n"
     try:
-        tmp.write_text(json.dumps(report, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise DxfturnError(f"cannot write the report {path}: {exc.strerror or exc}") from None
+        replace_atomically(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    except DxfturnError as exc:
+        raise DxfturnError(f"cannot write the report: {exc}") from None
 
 
 def _f(x, nd=2):

@@ -1,6 +1,7 @@
 """The command line, through click's CliRunner, and the output drawing it writes."""
 import json
 import math
+import os
 import shutil
 import subprocess
 
@@ -281,3 +282,36 @@ def test_calculator_rejects_bad_numbers(args):
     base.update(dict(zip(args[::2], args[1::2])))
     res = run("fillet", "-a", "B744", *[x for kv in base.items() for x in kv])
     assert res.exit_code == 2 and "Traceback" not in res.output
+
+
+def test_output_onto_a_device_node_is_refused(turn_dxf, tmp_path):
+    """-o onto a device node must never replace it with a regular file."""
+    res = run(turn_dxf, "-a", "B744", "-o", "/dev/null")
+    assert res.exit_code == 2 and "not a regular file" in res.output
+    assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
+
+
+def test_report_write_follows_no_planted_link(turn_dxf, tmp_path):
+    """The report goes through an unpredictable temporary name, never a fixed one."""
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me")
+    out = tmp_path / "o.dxf"
+    (tmp_path / ".o.json.tmp").symlink_to(victim)
+    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    assert victim.read_text() == "keep me"
+
+
+def test_envelope_hatch_in_its_template_colour(turn_dxf, tmp_path):
+    out = tmp_path / "o.dxf"
+    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    doc = ezdxf.readfile(out)
+    (h,) = doc.modelspace().query('HATCH[layer=="DXFTURN-B744-FWD-ENVELOPE"]')
+    assert h.dxf.color == 9
+
+
+@pytest.mark.parametrize("option,value", [("--step", "nan"), ("--margin", "inf"), ("--snap", "nan"),
+                                          ("--guide-offset", "nan"), ("--m1", "-1"), ("--chain-tolerance", "nan"),
+                                          ("--max-kink", "95"), ("--taxiway-width", "0")])
+def test_bad_numbers_are_refused_with_a_message(turn_dxf, option, value):
+    res = run(turn_dxf, "-a", "B744", option, value)
+    assert res.exit_code == 2 and option in res.output, res.output
