@@ -121,7 +121,7 @@ def _fail(message: str):
 @click.option("--to", "to_point", metavar="X,Y", help="See --from.")
 @click.option("--fail-on-violation", is_flag=True,
               help="Exit with status 1 when any violation is found (for regression tests of drawings).")
-@click.option("--quiet", "-q", is_flag=True, help="No summary, no progress.")
+@click.option("--quiet", "-q", is_flag=True, help="No summary, no progress (warnings are still printed).")
 def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, centerline_layer,
             pavement_layer, exclusion_layer, obstacle_layer, layer_template, guide, guide_offset,
             reverse, both_directions, step, snapshot_every, no_envelope, units, chain_tolerance,
@@ -157,6 +157,10 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     if not quiet:
         click.echo(summary(rep))
         click.echo(f"\nwrote {out} and {report_path}" + (f" and {preview}" if preview else ""))
+    else:
+        # quiet hides the summary, never a warning: one may change what was checked
+        for w in rep["warnings"]:
+            click.echo(f"warning: {w}", err=True)
     failed = result.failed
     if fail_on_violation and failed:
         if not quiet:

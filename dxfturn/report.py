@@ -7,6 +7,8 @@ degrees; coordinates are drawing coordinates. The aircraft block keeps metres
 """
 from __future__ import annotations
 
+import datetime
+import hashlib
 import json
 import math
 from pathlib import Path
@@ -258,6 +260,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
             "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
+            "verdict": "fail" if dr.violations else "pass",
             "notes": list(dr.notes) + list(route.warnings),
         }
         info = getattr(route, "movement_info", None)
@@ -282,9 +285,15 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
     """The whole JSON report of a run."""
     scale = Scale(drawing)
     ac = settings.aircraft
+    routes = [e for r in results for e in route_entry(r, settings, scale)]
+    failing = [e["id"] for e in routes if e["verdict"] == "fail"]
     return {
         "dxfturn_version": version,
+        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "verdict": "fail" if failing else "pass",
+        "failing_routes": failing,
         "input": str(drawing.path),
+        "input_sha256": _sha256(drawing.path),
         "output": str(output) if output else None,
         "units": drawing.units,
         "metres_per_unit": drawing.metres_per_unit,
@@ -319,9 +328,21 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
             "tolerance_rule": "a margin or clearance meets its requirement when at least the required value "
                               "less this tolerance; the same for the checks and the fillet proofs",
         },
-        "routes": [e for r in results for e in route_entry(r, settings, scale)],
+        "routes": routes,
         "warnings": list(warnings),
     }
+
+
+def _sha256(path) -> str | None:
+    """The input drawing's checksum, so that a report names the exact file it judged."""
+    try:
+        h = hashlib.sha256()
+        with open(path, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+        return h.hexdigest()
+    except OSError:
+        return None
 
 
 def write_report(report: dict, path: Path):

@@ -315,3 +315,13 @@ def test_envelope_hatch_in_its_template_colour(turn_dxf, tmp_path):
 def test_bad_numbers_are_refused_with_a_message(turn_dxf, option, value):
     res = run(turn_dxf, "-a", "B744", option, value)
     assert res.exit_code == 2 and option in res.output, res.output
+
+
+def test_quiet_still_prints_warnings_and_the_report_has_a_verdict(turn_dxf, tmp_path):
+    out = tmp_path / "o.dxf"
+    res = run(turn_dxf, "-a", "B744", "-o", out, "-q", "--obstacle-layer", "OBSTACLE_MISSPELT")
+    assert res.exit_code == 0
+    assert "wingtip clearance not checked" in res.output       # stderr is mixed in by CliRunner
+    rep = json.loads(out.with_suffix(".json").read_text())
+    assert rep["verdict"] in ("pass", "fail") and all(r["verdict"] in ("pass", "fail") for r in rep["routes"])
+    assert len(rep["input_sha256"]) == 64 and rep["created"].endswith("+00:00")
