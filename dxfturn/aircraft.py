@@ -350,6 +350,10 @@ def _where(path: str | None) -> str:
     return f"aircraft file {path}" if path else "aircraft definition"
 
 
+#: Magnitudes an aircraft dimension (metres) or angle (degrees) can have at all.
+SANE = (1e-3, 1e4)
+
+
 def _number(data: dict, key: str, where: str, *, required: bool = False, positive: bool = True,
             allow_zero: bool = False, label: str | None = None) -> float | None:
     label = label or key
@@ -363,12 +367,16 @@ def _number(data: dict, key: str, where: str, *, required: bool = False, positiv
     value = float(value)
     if positive and (value < 0 or (value == 0 and not allow_zero)):
         raise DxfturnError(f"{where}: '{label}' must be {'>= 0' if allow_zero else 'positive'}, got {value:g}")
+    if value != 0 and not SANE[0] <= abs(value) <= SANE[1]:
+        raise DxfturnError(f"{where}: '{label}' = {value:g} cannot be meant (aircraft dimensions lie between "
+                           f"{SANE[0]:g} and {SANE[1]:g} m, or degrees); check the file")
     return value
 
 
 def _point(value: Any, where: str, label: str) -> tuple[float, float]:
     if (not isinstance(value, (list, tuple)) or len(value) != 2
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)):
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                       and abs(v) <= SANE[1] for v in value)):
         raise DxfturnError(f"{where}: '{label}' must be a point [x, y] in metres, got {value!r}")
     return float(value[0]), float(value[1])
 
@@ -622,6 +630,8 @@ def load_aircraft_file(path: str | Path) -> Aircraft:
         raise DxfturnError(f"aircraft file {p} not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise DxfturnError(f"aircraft file {p} is not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise DxfturnError(f"aircraft file {p} is not UTF-8 text (byte {exc.start}): save it as UTF-8") from None
     except OSError as exc:
         raise DxfturnError(f"aircraft file {p} cannot be read: {exc}") from None
     return aircraft_from_dict(data, str(p))

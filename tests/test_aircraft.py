@@ -311,3 +311,15 @@ def test_tdg_classifier_agrees_with_the_faa():
     )
     # Measured 385 / 387 (99.5 %): C414 and the PC-12 (which carries the 13A group "2").
     assert agree / len(rows) >= 0.99, agree
+
+
+@pytest.mark.parametrize("content,words", [
+    (b'name = "X\xff"\ncockpit_to_main_gear = 22.0\nmain_gear_width = 8.0\n', "UTF-8"),
+    (b'name = "X"\ncockpit_to_main_gear = 1e-300\nmain_gear_width = 8.0\n', "cannot be meant"),
+    (b'name = "X"\ncockpit_to_main_gear = 22.0\nmain_gear_width = 8e9\n', "cannot be meant"),
+])
+def test_absurd_or_unreadable_files_are_refused(tmp_path, content, words):
+    f = tmp_path / "bad.toml"
+    f.write_bytes(content)
+    with pytest.raises(DxfturnError, match=words):
+        ac.load_aircraft_file(f)
