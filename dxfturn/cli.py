@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import sys
 import traceback
 from pathlib import Path
@@ -152,6 +153,13 @@ def run_cmd(input, aircraft_name, output, in_place, report, preview, routes, cen
     out, report_path = _output_paths(input, output, in_place, report, preview)
     status = _Status(quiet)
     result = pipeline.run(input, aircraft_name, options, progress=status)
+    if in_place:
+        # the designer's drawing is replaced: keep the previous version beside it
+        backup = input.with_name(input.name + ".dxfturn-backup")
+        try:
+            shutil.copy2(input, backup)
+        except OSError as exc:
+            _fail(f"cannot keep a backup of {input} as {backup} ({exc.strerror or exc}); nothing was written")
     rep = pipeline.write(result, out, report_path, preview, progress=status)
     status.done()
     if not quiet:
@@ -187,6 +195,8 @@ def _output_paths(input, output, in_place, report, preview):
     if not input.is_file():
         _fail(f"input drawing {input} not found")
     out = input if in_place else (output or input.with_name(f"{input.stem}_dxfturn.dxf"))
+    if in_place and not input.stat().st_mode & 0o222:
+        _fail(f"{input} is read-only: dxfturn does not overwrite it; give -o for a new drawing")
     if not in_place and out.resolve() == input.resolve():
         _fail(f"the output {out} is the input drawing: give another --output, or --in-place to overwrite it")
     if not out.name or (report is not None and not report.name) or (preview is not None and not preview.name):

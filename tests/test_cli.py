@@ -325,3 +325,14 @@ def test_quiet_still_prints_warnings_and_the_report_has_a_verdict(turn_dxf, tmp_
     rep = json.loads(out.with_suffix(".json").read_text())
     assert rep["verdict"] in ("pass", "fail") and all(r["verdict"] in ("pass", "fail") for r in rep["routes"])
     assert len(rep["input_sha256"]) == 64 and rep["created"].endswith("+00:00")
+
+
+def test_in_place_keeps_a_backup_and_respects_read_only(turn_dxf):
+    data = turn_dxf.read_bytes()
+    assert run(turn_dxf, "-a", "B744", "--in-place").exit_code == 0
+    backup = turn_dxf.with_name(turn_dxf.name + ".dxfturn-backup")
+    assert backup.read_bytes() == data and turn_dxf.read_bytes() != data
+    turn_dxf.chmod(0o444)
+    now = turn_dxf.read_bytes()
+    res = run(turn_dxf, "-a", "B744", "--in-place")
+    assert res.exit_code == 2 and "read-only" in res.output and turn_dxf.read_bytes() == now
