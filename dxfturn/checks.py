@@ -79,7 +79,7 @@ from shapely import STRtree
 
 from .errors import DxfturnError
 from .geometry import Arc, Curve, Line, unit
-from .kinematics import MAX_TURN, clip_range as _range, sample_stations  # noqa: F401 (re-exported)
+from .kinematics import sample_stations
 
 #: Minima are found to this tolerance (metres for distances).
 TOL_VALUE = 1e-3

@@ -55,7 +55,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from . import handbook, proof
+from . import checks, handbook, proof
 from .errors import DxfturnError
 from .geometry import turn, wrap_angle
 from .handbook import DEFAULT_M1
@@ -211,7 +211,7 @@ class _Design:
 
     @property
     def legs_y(self) -> float:
-        return max(abs(p[3]) for p in proof.checks.tyre_edges(self.aircraft))
+        return max(abs(p[3]) for p in checks.tyre_edges(self.aircraft))
 
     def build(self, r, l_entry, l_exit, mids_entry=(), mids_exit=()):
         """(edge segments, fill polygon, notes) of an arc-and-tangent edge."""
@@ -721,7 +721,7 @@ def serving_curve(sweeps, shortfall):
 
 def _route_pavement(sweeps, aircraft, base, fills):
     """The base near the route (see :func:`dxfturn.proof.window`) united with fills."""
-    reach = max(abs(p[3]) for p in proof.checks.gear_points(aircraft))
+    reach = max(abs(p[3]) for p in checks.gear_points(aircraft))
     pts = np.concatenate([sw.guideline.point(sw.stations) for _, sw in sweeps])
     local = proof.window(base, pts, proof.LOCAL_WINDOW + sweeps[0][1].motion.d + reach)
     return shapely.union_all([local, *fills]) if fills else local
@@ -961,7 +961,7 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
                      "nose_gear_to_main_gear": aircraft.nose_gear_to_main_gear,
                      "max_steering_angle": getattr(aircraft, "max_steering_angle", None),
                      "gear_legs": [{"name": p, "x": x, "y_outer": y}
-                                   for p, side, x, y in proof.checks.tyre_edges(aircraft, "left")]},
+                                   for p, side, x, y in checks.tyre_edges(aircraft, "left")]},
         "margin_source": margin_source,
         "methods": methods,
         "quantities": q,

@@ -480,24 +480,37 @@ def path_movement(net: Network, states, d: float, name: str = "P1") -> Movement:
 
 
 def path_states(net: Network, handles) -> list:
-    """The drivable states through the entities with these handles, in that order."""
+    """The shortest drivable states through the entities with these handles, in that
+    order (each leg the shortest drivable path on to the next entity's edges)."""
     wanted = [str(h).upper() for h in handles]
-    cand = [[(e.id, fw) for e in net.edges.values() if h in [x.upper() for x in e.handles] for fw in (True, False)]
+    cand = [{(e.id, fw) for e in net.edges.values() if h in [x.upper() for x in e.handles] for fw in (True, False)}
             for h in wanted]
-    if any(not c for c in cand):
-        missing = [h for h, c in zip(wanted, cand) if not c]
+    missing = [h for h, c in zip(wanted, cand) if not c]
+    if missing:
         raise DxfturnError(f"--path: no centerline entity with handle {', '.join(missing)}")
+
+    def length(states):
+        return sum(net.states.nodes[s]["length"] for s in states)
+
     best = None
-    for s0 in cand[0]:
-        for s1 in cand[-1]:
-            try:
-                p = nx.shortest_path(net.states, s0, s1, weight=lambda u, v, a: net.states.nodes[v]["length"])
-            except nx.NetworkXNoPath:
+    for start in cand[0]:
+        states = [start]
+        for nxt in cand[1:]:
+            if states[-1] in nxt:
                 continue
-            edges_on = {net.edges[s[0]].handles[0].upper() for s in p} | {h for s in p for h in
-                                                                          (x.upper() for x in net.edges[s[0]].handles)}
-            if all(h in edges_on for h in wanted) and (best is None or len(p) < len(best)):
-                best = p
+            legs = []
+            for goal in nxt:
+                try:
+                    legs.append(nx.shortest_path(net.states, states[-1], goal,
+                                                 weight=lambda u, v, a: net.states.nodes[v]["length"]))
+                except nx.NetworkXNoPath:
+                    pass
+            if not legs:
+                states = None
+                break
+            states += min(legs, key=length)[1:]
+        if states is not None and (best is None or length(states) < length(best)):
+            best = states
     if best is None:
         raise DxfturnError(f"--path {','.join(handles)}: no drivable path through those entities in that order "
                            "(check the kinks and gaps the network report lists)")

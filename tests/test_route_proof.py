@@ -119,19 +119,17 @@ REVERSE = [("arc", 35.0, math.radians(50)), ("arc", 70.0, math.radians(-80)), ("
 
 def test_reverse_curve_lambda_max_by_side():
     """The issue's reverse curve: each curve reports its own inner-side deviation."""
-    from dxfturn.geometry import Arc, Guideline, Line
+    from dxfturn.geometry import Guideline, Line, bulge_arc
+    from dxfturn.sweep import Sweep
 
     route = Route([("line", LEAD), *REVERSE, ("line", TAIL)])
     verts = route.lwpolyline_vertices()
     segs = []
     for (x0, y0, b), (x1, y1, _) in zip(verts[:-1], verts[1:]):
         if b:
-            from dxfturn.geometry import bulge_arc
             segs.append(bulge_arc((x0, y0), (x1, y1), b))
         else:
             segs.append(Line((x0, y0), (x1, y1)))
-    from dxfturn.sweep import Sweep
-
     sw = Sweep(Guideline(segs), AC)
     (c0, c1, c2) = sw.curves
     # the issue's figures (independent ODE re-sweep there): curve 1's own maximum 5.057 m at
