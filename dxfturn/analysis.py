@@ -159,11 +159,11 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
         sw = Sweep(guideline, ac, settings.guide, settings.step, settings.margin,
                    settings.clearance, centerline=centerline)
         # a network movement's history before its first own edge only sets the state
-        start = getattr(route, "check_from", 0.0) if direction == "FWD" else 0.0
+        start = route.check_from if direction == "FWD" else 0.0
         res = check_route(sw.motion, ac, pavement, obstacles, settings.margin, settings.clearance,
                           station_range=(start, sw.guideline.length) if start > 0 else None, step=settings.step)
         notes = merge_unreached(res.notes)
-        dead = getattr(route, "dead_ends", (True, True))
+        dead = route.dead_ends
         ends = [v for v in res.violations if v.kind == "pavement"
                 and ((dead[0] and v.station_start <= 0.0) or (dead[1] and v.station_end >= sw.guideline.length))]
         if ends:
@@ -221,7 +221,7 @@ def curve_groups(results) -> list[CurveGroup]:
     items = []
     for res in results:
         sw = res.directions[0].sweep
-        start = getattr(res.route, "check_from", 0.0)
+        start = res.route.check_from
         for c in sw.curves:
             if c.radius is None or c.station_start < start - 1e-6:
                 continue
@@ -284,7 +284,7 @@ def analyse_network(routes, settings: Settings, pavement=None, obstacles=(), pro
             say(f"movement {r.route.id} ({n + 1} of {len(results)}): proving its fillets together")
             base = geom if geom is not None else taxiway_band(r.directions[0].sweep, settings)
             r.proofs = fillet.design_route([("FWD", r.directions[0].sweep)], views[id(r)], ac, settings.margin,
-                                           base, start=getattr(r.route, "check_from", 0.0), disjoint=False)
+                                           base, start=r.route.check_from, disjoint=False)
     for m in settings.fillets:
         fillet.disjoint_pave([p for g in groups for cf in [g.worst[0].directions[0].fillets.get(g.worst[1].index)]
                               if cf for p in cf.proposals if p.method == m])
@@ -508,8 +508,8 @@ def drawn_stretch(route, sw: Sweep) -> tuple[float, float]:
     a datum length before the first curve to where the last one's deviation has
     decayed (nothing when it has no curve: the centerline movements draw it).
     """
-    start, end = getattr(route, "check_from", 0.0), getattr(route, "draw_to", math.inf)
-    mv = getattr(route, "movement", None)
+    start, end = route.check_from, route.draw_to
+    mv = route.movement
     if mv is not None and mv.notes[0] == "junction":
         curves = [c for c in sw.curves if c.station_start >= start - 1e-6 and c.station_start <= end]
         if not curves:

@@ -745,6 +745,8 @@ class Route:
     gaps : list of float
         Joint gaps closed when chaining, drawing units.
     warnings : list of str
+    movement : network.Movement, optional
+        When the route is a movement through a taxiway network.
     """
 
     id: str
@@ -755,6 +757,24 @@ class Route:
     gaps: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
     closed: bool = False
+    movement: object = None         # the network.Movement this route is, if any
+    movement_info: dict | None = None   # its edges and stations, for the report
+
+    @property
+    def check_from(self) -> float:
+        """Station from which the route is checked (a movement's history only sets the state)."""
+        return self.movement.check_from if self.movement is not None else 0.0
+
+    @property
+    def draw_to(self) -> float:
+        """Station up to which its tracks are drawn."""
+        return self.movement.draw_to if self.movement is not None else math.inf
+
+    @property
+    def dead_ends(self) -> tuple[bool, bool]:
+        """Whether the route starts and ends where the network ends (start and end poses count)."""
+        mv = self.movement
+        return (True, True) if mv is None else (mv.start_dead_end, mv.end_dead_end)
 
 
 def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float | None = None) -> list[Route]:

@@ -139,9 +139,6 @@ class Network:
         g = self.guideline(state)
         return g.segments[0].start_heading, g.segments[-1].end_heading
 
-    def node_at(self, state, end: bool = True) -> int:
-        e = self.edges[state[0]]
-        return (e.end if state[1] else e.start) if end else (e.start if state[1] else e.end)
 
 
 def _touching(routes, snap: float):

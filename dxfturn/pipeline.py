@@ -291,9 +291,7 @@ def _movements(net, opt: Options, settings, drawing):
     for mv in mvs:
         handles = mv.handles(net)
         r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
-                  guideline=mv.guideline)
-        r.check_from, r.dead_ends, r.movement = mv.check_from, (mv.start_dead_end, mv.end_dead_end), mv
-        r.draw_to = mv.draw_to
+                  guideline=mv.guideline, movement=mv)
         r.movement_info = {
             "kind": mv.notes[0], "also": mv.notes[1:], "junction_node": mv.node,
             "edges": [{"edge": e, "centerline": net.edges[e].route, "handles": net.edges[e].handles,

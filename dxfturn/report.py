@@ -263,7 +263,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "verdict": "fail" if dr.violations else "pass",
             "notes": list(dr.notes) + list(route.warnings),
         }
-        info = getattr(route, "movement_info", None)
+        info = route.movement_info
         if info is not None:
             entry["movement"] = {**info, "checked_from_station": scale.length(info["checked_from_station"]),
                                  "junction_station": scale.length(info["junction_station"]),
@@ -638,7 +638,7 @@ def network_entry(net, routes, report, groups=(), drawing=None) -> dict:
             if v["worst"] < p["worst"]:
                 p.update(worst=v["worst"], x=v["x"], y=v["y"])
             p["movements"].append(r["id"])
-    mv = {r.id: r.movement for r in routes if getattr(r, "movement", None) is not None}
+    mv = {r.id: r.movement for r in routes if r.movement is not None}
     return {
         **net.counts(),
         "movements": len(mv),

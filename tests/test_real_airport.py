@@ -13,22 +13,22 @@ from click.testing import CliRunner
 from dxfturn.cli import cli
 
 
-def krakow_dxf():
+def run_krakow(folder, *extra):
+    """The command line on the Krakow drawing (B738, no fillets): (source, output, result)."""
     from conftest import SHARED
 
     src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
     if not src.is_file():
         pytest.skip(f"{src} not found: the real-airport test needs ../shared")
-    return src
+    out = folder / "epkk.dxf"
+    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none",
+                                   "--exclusion-layer", "PAVEMENT_HOLES", *extra])
+    return src, out, res
 
 
 @pytest.fixture(scope="module")
 def krakow(tmp_path_factory):
-    src = krakow_dxf()
-    out = tmp_path_factory.mktemp("epkk") / "epkk.dxf"
-    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--pieces",
-                                   "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "100"])
-    return src, out, res
+    return run_krakow(tmp_path_factory.mktemp("epkk"), "--pieces", "--snapshot-every", "100")
 
 
 def test_runs_and_reports_every_route(krakow):
@@ -48,10 +48,7 @@ def test_runs_and_reports_every_route(krakow):
 
 @pytest.fixture(scope="module")
 def krakow_network(tmp_path_factory):
-    src = krakow_dxf()
-    out = tmp_path_factory.mktemp("epkk_net") / "epkk.dxf"
-    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none", "--no-envelope",
-                                   "--exclusion-layer", "PAVEMENT_HOLES", "--snapshot-every", "500"])
+    _, out, res = run_krakow(tmp_path_factory.mktemp("epkk_net"), "--no-envelope", "--snapshot-every", "500")
     return json.loads(out.with_suffix(".json").read_text()) if res.exit_code == 0 else res
 
 
