@@ -49,6 +49,7 @@ Metres, local coordinates and radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -208,6 +209,15 @@ class _Design:
         # the proofs only need the pavement near the tyre edges (see dxfturn.proof)
         self.base = proof.window(existing if existing is not None else self.reference, self.tracks.points)
         self.existing = None if existing is None else self.base
+
+    def sibling(self, runs) -> "_Design":
+        """The same turn, pavement and reference proved over other runs (the outer side).
+
+        The pavement window is kept: it reaches 60 m beyond the inner tracks, which
+        the outer ones, a taxiway width away, lie well within."""
+        other = copy.copy(self)
+        other.runs, other.tracks = runs, Tracks(runs, self.aircraft)
+        return other
 
     @property
     def legs_y(self) -> float:
@@ -511,8 +521,7 @@ def _outer_proposal(design: _Design, outer_runs) -> FilletProposal:
     if straight < design.margin:
         return _empty("exact", {"straight_margin": straight}, [
             "outer side: no widening proposed, the taxiway is too narrow on the straight"], side="outer")
-    outer = _Design(design.frame, outer_runs, design.aircraft, design.margin, design.existing, 0.0)
-    outer.base, outer.reference = design.base, design.reference
+    outer = design.sibling(outer_runs)
     low = outer.tracks.min_margin(outer.base)
     q = {"outer_min_margin_without_widening": low}
     if passes(low, design.margin):
