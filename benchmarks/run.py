@@ -15,11 +15,13 @@ analysis ratio
     (dxfturn's run and write - ezdxf's load of the input - ezdxf's save of the output
     dxfturn wrote) / (ezdxf's load + save of the input), all in CPU seconds of the one
     process (every stage is single-threaded; CPU time does not count the waits of a
-    shared machine, wall time does and is printed beside it). A fleet is run as one
-    ``dxfturn.run`` + ``dxfturn.write`` per aircraft, each output saved on its own, so
-    each of its runs pays (and is credited) one load and one save.
+    shared machine, wall time does and is printed beside it). A fleet is one
+    ``dxfturn.run`` of all its aircraft (the drawing read once) and one
+    ``dxfturn.write`` of the drawing holding every aircraft's layers, so it is credited
+    one load and one save. With ``--jobs`` the workers' CPU time is added, and the
+    wall-time ratio is printed beside it (the fleet on every core).
 output / input
-    Size of the drawing dxfturn writes against the input (one aircraft's output).
+    Size of the drawing dxfturn writes against the input's.
 states/s/core
     Aircraft states (stations at which the motion was evaluated) per CPU second of
     the whole run (the run is single-threaded).
@@ -86,14 +88,17 @@ def _child(job: dict) -> dict:
     kinematics.Motion.beta = counted
     src, out_dir = Path(job["input"]), Path(job["out"])
     options = job.get("options", {})
-    outputs = []
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall, cpu = time.perf_counter(), time.process_time()
-    for ac in fleet:
-        res = dxfturn.run(src, ac, **options)
-        out = out_dir / f"{src.stem}_{ac.code}.dxf"
-        dxfturn.write(res, out)
-        outputs.append(out)
+    # a fleet is one run (the drawing read once, one layer set per aircraft) and one write
+    res = dxfturn.run(src, fleet if len(fleet) > 1 else fleet[0], **options)
+    out = out_dir / f"{src.stem}_{len(fleet)}.dxf"
+    dxfturn.write(res, out)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # --jobs workers are forked and joined within the run: their CPU time counts too
+    workers = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    cpu += workers
     kinematics.Motion.beta = beta
 
     def timed(fn):
@@ -104,16 +109,15 @@ def _child(job: dict) -> dict:
     doc, load = timed(lambda: ezdxf.readfile(src))
     _, save = timed(lambda: doc.saveas(out_dir / "ezdxf_copy.dxf"))
     del doc
-    saves = []
-    for out in outputs:
-        written = ezdxf.readfile(out)
-        saves.append(timed(lambda: written.saveas(out_dir / "ezdxf_out_copy.dxf"))[1])
-        del written
+    written = ezdxf.readfile(out)
+    _, out_save = timed(lambda: written.saveas(out_dir / "ezdxf_out_copy.dxf"))
+    del written
     floor = load + save
-    io = len(fleet) * load + sum(saves)
-    return {"wall": wall, "cpu": cpu, "load": load, "save": save, "output_saves": saves, "floor": floor,
-            "ratio": (cpu - io) / floor, "states": states[0], "states_per_cpu_s": states[0] / cpu,
-            "input_bytes": src.stat().st_size, "output_bytes": outputs[0].stat().st_size,
+    io = load + out_save
+    return {"wall": wall, "cpu": cpu, "worker_cpu": workers, "load": load, "save": save, "output_save": out_save,
+            "floor": floor, "ratio": (cpu - io) / floor, "wall_ratio": (wall - io) / floor, "states": states[0],
+            "states_per_cpu_s": states[0] / cpu if not workers else None,
+            "input_bytes": src.stat().st_size, "output_bytes": out.stat().st_size,
             "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
 
 
@@ -301,7 +305,7 @@ def main(argv=None):
     print(f"machine: {_machine()}\nwork folder: {work}\n")
     results = {"machine": _machine(), "scale": scale, "fleet": fleet, "cases": []}
     header = (f"{'case':<44} {'aircraft':>8} {'load+save s':>11} {'dxfturn s':>10} {'ratio':>7} {'out/in':>7} "
-              f"{'states/s/core':>14} {'peak MB':>8} {'wall s':>7}")
+              f"{'states/s/core':>14} {'peak MB':>8} {'wall s':>7} {'wall ratio':>10}")
     print(header)
     print("-" * len(header))
 
@@ -309,9 +313,10 @@ def main(argv=None):
         m = measure(path, aircraft, work, options)
         m.update(case=name, aircraft=len(aircraft))
         results["cases"].append(m)
+        states = "-" if m["states_per_cpu_s"] is None else f"{m['states_per_cpu_s']:.3g}"
         print(f"{name:<44} {len(aircraft):>8} {m['floor']:>11.2f} {m['cpu']:>10.2f} {m['ratio']:>7.2f} "
-              f"{m['output_bytes'] / m['input_bytes']:>7.2f} {m['states_per_cpu_s']:>14.3g} {m['peak_mb']:>8.0f} "
-              f"{m['wall']:>7.1f}",
+              f"{m['output_bytes'] / m['input_bytes']:>7.2f} {states:>14} {m['peak_mb']:>8.0f} "
+              f"{m['wall']:>7.1f} {m['wall_ratio']:>10.2f}",
               flush=True)
 
     cases = set(args.cases.split(","))
@@ -327,8 +332,8 @@ def main(argv=None):
         label += f" ({info['route_km']:.0f} km, {info['polygons']} pv, {info['obstacles']} ob)"
         row(label, path, fleet[:1])
         if routes == 200 and not args.quick:
-            continue      # an airport's fleet takes hours today (README); --quick runs a small one
-        row(label, path, fleet)
+            continue      # an airport's fleet takes hours (README); --quick runs a small one
+        row(label + " --jobs 0", path, fleet, {"jobs": 0})    # the fleet on every core
     if "krakow" in cases and KRAKOW.is_file():
         opts = {"exclusion_layers": ("PAVEMENT_HOLES",)}
         row("Krakow EPKK network", KRAKOW, ["A320"], opts)
@@ -338,8 +343,8 @@ def main(argv=None):
     if not args.no_jobs:
         jobs_speedup(work, results)
 
-    print("\nCPU seconds; ratio = (dxfturn - ezdxf load of input - ezdxf save of output) / (ezdxf load + save "
-          "of input)")
+    print("\nCPU seconds (a fleet's workers included); ratio = (dxfturn - ezdxf load of input - ezdxf save of "
+          "output) / (ezdxf load + save of input); wall ratio the same in wall seconds")
     print("\nengine against the DOP853 oracle (90 deg turn, R 35 m, d 15.3 m): U position")
     print(f"{'method':<46} {'time ms':>9} {'max error m':>12}")
     results["accuracy"] = accuracy()

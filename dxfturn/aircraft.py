@@ -429,30 +429,31 @@ def outline_crossing(poly: np.ndarray) -> tuple[int, int] | None:
     """
     p = np.asarray(poly, dtype=float)
     n = len(p)
-    scale = float(np.max(np.abs(p))) if n else 1.0
+    if n < 4:
+        return None
+    scale = float(np.max(np.abs(p)))
     eps = 1e-12 * max(scale, 1.0) ** 2
+    # every pair of edges at once (an outline has tens of vertices): edge i = a->b,
+    # edge j = c->d, for j >= i + 2 and not the closing pair (0, n - 1)
+    i, j = np.triu_indices(n, k=2)
+    keep = ~((i == 0) & (j == n - 1))
+    i, j = i[keep], j[keep]
+    a, b, c, d = p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]
 
-    def orient(a, b, c):
-        v = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-        return 0 if abs(v) <= eps else (1 if v > 0 else -1)
+    def orient(u, v, w):
+        val = (v[:, 0] - u[:, 0]) * (w[:, 1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (w[:, 0] - u[:, 0])
+        return np.where(np.abs(val) <= eps, 0, np.sign(val)).astype(int)
 
-    def on_segment(a, b, c):
-        return (min(a[0], b[0]) - 1e-12 <= c[0] <= max(a[0], b[0]) + 1e-12
-                and min(a[1], b[1]) - 1e-12 <= c[1] <= max(a[1], b[1]) + 1e-12)
+    def on_segment(u, v, w):
+        return np.all((np.minimum(u, v) - 1e-12 <= w) & (w <= np.maximum(u, v) + 1e-12), axis=1)
 
-    for i in range(n):
-        a, b = p[i], p[(i + 1) % n]
-        for j in range(i + 2, n):
-            if i == 0 and j == n - 1:
-                continue
-            c, d = p[j], p[(j + 1) % n]
-            o1, o2, o3, o4 = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)
-            if o1 != o2 and o3 != o4 and 0 not in (o1, o2, o3, o4):
-                return i, j
-            if ((o1 == 0 and on_segment(a, b, c)) or (o2 == 0 and on_segment(a, b, d))
-                    or (o3 == 0 and on_segment(c, d, a)) or (o4 == 0 and on_segment(c, d, b))):
-                return i, j
-    return None
+    o1, o2, o3, o4 = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)
+    proper = (o1 != o2) & (o3 != o4) & (o1 != 0) & (o2 != 0) & (o3 != 0) & (o4 != 0)
+    touch = (((o1 == 0) & on_segment(a, b, c)) | ((o2 == 0) & on_segment(a, b, d))
+             | ((o3 == 0) & on_segment(c, d, a)) | ((o4 == 0) & on_segment(c, d, b)))
+    hit = np.flatnonzero(proper | touch)
+    # triu_indices runs row by row: the first hit is the loop's first pair
+    return (int(i[hit[0]]), int(j[hit[0]])) if len(hit) else None
 
 
 def _signed_area(poly: np.ndarray) -> float:

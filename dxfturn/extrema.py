@@ -16,6 +16,10 @@ _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 def golden_max(f, a: float, b: float, tol: float = 1e-4):
     """Maximise a scalar function on [a, b] by golden-section search.
 
+    The reference search, one station per evaluation; :func:`grid_max` finds the same
+    maximum with a few vectorised evaluations (``tests/test_fast_paths.py`` compares
+    them).
+
     Parameters
     ----------
     f : callable
@@ -47,6 +51,33 @@ def golden_max(f, a: float, b: float, tol: float = 1e-4):
     return x, g(x)
 
 
+#: Intervals of each :func:`grid_max` pass: the bracket shrinks GRID / 2 times a pass.
+GRID = 48
+
+
+def grid_max(f, a: float, b: float, tol: float = 1e-4):
+    """Maximise a function on [a, b] by passes of a vectorised grid.
+
+    Each pass evaluates ``f`` at :data:`GRID` + 1 stations across the bracket in one
+    call and keeps the two intervals either side of the best: the bracket shrinks 24
+    times a pass, so a 1 m bracket reaches 1e-4 m in three calls where golden-section
+    search makes about twenty (the cost of a call is mostly its overhead).
+
+    Parameters and returns as :func:`golden_max`; the station is within ``tol`` of
+    the bracket's maximum and the value is ``f`` there, never more than the maximum.
+    """
+    best_x, best_v = a, -np.inf
+    while True:
+        xs = np.linspace(a, b, GRID + 1)
+        v = np.asarray(f(xs), dtype=float)
+        i = int(np.argmax(v))
+        if v[i] >= best_v:
+            best_x, best_v = float(xs[i]), float(v[i])
+        if b - a <= tol:
+            return best_x, best_v
+        a, b = xs[max(i - 1, 0)], xs[min(i + 1, GRID)]
+
+
 def refine_max(f, stations, values=None, tol: float = 1e-4):
     """Global maximum of ``f`` over a sampled range, refined around the best sample.
 
@@ -69,7 +100,7 @@ def refine_max(f, stations, values=None, tol: float = 1e-4):
     lo, hi = stations[max(i - 1, 0)], stations[min(i + 1, len(stations) - 1)]
     if hi <= lo:
         return float(stations[i]), float(values[i])
-    s, v = golden_max(f, lo, hi, tol)
+    s, v = grid_max(f, lo, hi, tol)
     if v < values[i]:  # bracket held no interior maximum (edge of range)
         return float(stations[i]), float(values[i])
     return s, v

@@ -419,6 +419,7 @@ class Guideline:
         self.length = float(lengths.sum())
         self._lines = _Lines(self.segments)
         self._nearest = None
+        self._brute = None
         self.kinks = []
         for i in range(1, len(self.segments)):
             jump = float(wrap_angle(self.segments[i].start_heading - self.segments[i - 1].end_heading))
@@ -548,6 +549,40 @@ class Guideline:
             sides[m] = pieces[k].side(pts[m])
         return sides * dist
 
+    def signed_distance_within(self, pts, first, last, extend: bool = False):
+        """:meth:`signed_distance` of each point to its own segments ``first[i]`` to
+        ``last[i]``: one call for points whose windows differ, the same numbers as
+        one :meth:`signed_distance` call per window (the same pieces in the same order)."""
+        pts = np.atleast_2d(np.asarray(pts, float))
+        first, last = np.asarray(first, int), np.asarray(last, int)
+        n = len(self.segments)
+        # pieces 0..n-1 are the segments, n and n + 1 the straight extensions
+        allowed = lambda i, j: ((j >= first[i]) & (j <= last[i])          # noqa: E731
+                                | ((j == n) & extend & (first[i] == 0))
+                                | ((j == n + 1) & extend & (last[i] == n - 1)))
+        if n <= NEAREST_BRUTE:
+            if self._brute is None:
+                pieces = self._pieces(0, n - 1, True)
+                self._brute = pieces, _Lines(pieces)
+            pieces, lines = self._brute
+            dist = lines.distances(pts)
+            for k in np.flatnonzero(lines.row < 0):
+                dist[k] = pieces[k].distance(pts)
+            rows = np.arange(len(pieces))[:, None]
+            dist = np.where(allowed(np.arange(len(pts))[None, :], rows), dist, np.inf)
+            j = np.argmin(dist, axis=0)
+            d = dist[j, np.arange(len(pts))]
+        else:
+            if self._nearest is None:
+                self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
+            pieces = self._nearest.pieces
+            j, d = self._nearest.nearest(pts, allowed)
+        sides = np.empty(len(pts))
+        for k in np.unique(j):
+            m = j == k
+            sides[m] = pieces[k].side(pts[m])
+        return sides * d
+
     def _nearest_piece(self, pts, first, last, extend):
         """(pieces, index of the nearest piece, its distance) for each point.
 
@@ -597,6 +632,18 @@ class _Lines:
             return self.phi[rows]
         return np.zeros(len(rows))
 
+    def distances(self, pts):
+        """(pieces, points) array: ``Line.distance`` of every point to every straight
+        piece (rows of other pieces are left undefined)."""
+        out = np.empty((len(self.row), len(pts)))
+        straight = self.row >= 0
+        rows = self.row[straight]
+        rel = pts[None, :, :] - self.p0[rows][:, None, :]
+        ux, uy = self.u[rows, 0][:, None], self.u[rows, 1][:, None]
+        t = np.clip(rel[..., 0] * ux + rel[..., 1] * uy, 0.0, self.length[rows][:, None])
+        out[straight] = np.hypot(rel[..., 0] - t * ux, rel[..., 1] - t * uy)
+        return out
+
     def distance(self, rows, pts):
         """``Line.distance`` of each point to the line of the same position in ``rows``."""
         rel = pts - self.p0[rows]
@@ -645,6 +692,9 @@ class _PieceIndex:
     def nearest(self, pts, allowed):
         """(index of the nearest allowed piece, its distance) for each point.
 
+        ``allowed`` is a mask of pieces, or a function of (point indices, piece
+        indices) giving which pairs are allowed (each point's own window).
+
         Every piece nearer than r has its box within r: once the nearest candidate
         within r is at most r away, no other piece can be nearer.
         """
@@ -662,7 +712,7 @@ class _PieceIndex:
         while todo.size:
             i, j = self.tree.query(points[todo], predicate="dwithin", distance=radius[todo])
             i = todo[i]
-            keep = allowed[j]
+            keep = allowed(i, j) if callable(allowed) else allowed[j]
             i, j = i[keep], j[keep]
             d = self._exact(i, j, pts)
             order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index

@@ -248,13 +248,14 @@ class Sweep:
 
         def lam(s):
             s = np.atleast_1d(np.asarray(s, dtype=float))
-            out = np.empty(len(s))
-            for k in range(0, len(s), 64):
-                ss = s[k:k + 64]
-                idx, _ = g.locate(np.array([ss.min() - 3.0 * d, ss.max()]))
-                u, _ = self.motion.pose(ss)
-                out[k:k + 64] = sigma * g.signed_distance(u, int(idx[0]), int(idx[1]), extend=True)
-            return out
+            # batches of 64 stations, each with its window, measured in one call
+            lo = np.minimum.reduceat(s, np.arange(0, len(s), 64)) if len(s) else s
+            hi = np.maximum.reduceat(s, np.arange(0, len(s), 64)) if len(s) else s
+            first, _ = g.locate(lo - 3.0 * d)
+            last, _ = g.locate(hi)
+            batch = np.arange(len(s)) // 64
+            u, _ = self.motion.pose(s)
+            return sigma * g.signed_distance_within(u, first[batch], last[batch], extend=True)
         return lam
 
     def _measure_curve(self, c: CurveInfo, next_same: float):

@@ -15,6 +15,13 @@ order in which a minimum is taken):
   own numbers.
 - :func:`dxfturn.proof.window` clips a many-part pavement from the parts near the
   window only: the same clip as the whole pavement's.
+- :func:`dxfturn.extrema.grid_max` finds lambda_max and the largest steering angle in
+  a few vectorised passes; the reference is golden-section search, one station per
+  evaluation. Both stop at a 1e-4 m bracket, so their stations may differ by that
+  (:data:`STATION_TOLERANCE`) and their values by what the function changes over it,
+  far below a millimetre (:data:`VALUE_TOLERANCE`).
+- :func:`dxfturn.aircraft.outline_crossing` tests every pair of outline edges in one
+  numpy expression; the reference is the plain double loop.
 """
 from pathlib import Path
 
@@ -23,11 +30,15 @@ import pytest
 import shapely
 
 import dxfturn
-from dxfturn import checks, fillet, proof
+from dxfturn import aircraft, checks, extrema, fillet, proof
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 #: Largest difference allowed between a fast path and its reference (metres).
 TOLERANCE = 1e-9
+#: Stations of two maximum searches that stop at a 1e-4 m bracket (metres).
+STATION_TOLERANCE = 2e-4
+#: Their values: lambda_max (m) and steering (degrees) change by less over 2e-4 m.
+VALUE_TOLERANCE = 1e-6
 
 
 @pytest.fixture(scope="module", params=[("turn90_metric", "B744"), ("turn90_feet", "B744")])
@@ -117,3 +128,90 @@ def test_window_of_a_many_part_pavement_is_the_plain_clip():
         fast = proof.window(pavement, pts)
         assert fast.equals(plain) or (fast.is_empty and plain.is_empty)
         assert fast.area == pytest.approx(plain.area, abs=1e-9)
+
+
+@pytest.mark.parametrize("name, aircraft_code", [("turn90_metric", "B744"), ("santorini", "A320"),
+                                                 ("network", "A388")])
+def test_grid_search_finds_the_golden_section_maxima(name, aircraft_code, monkeypatch):
+    def curves():
+        res = dxfturn.run(SAMPLES / f"{name}.dxf", aircraft_code, fillets=(), envelope=False,
+                          snapshot_every=1000.0)
+        return [c for r in res.routes for d in r.directions for c in d.sweep.curves]
+
+    fast = curves()
+    monkeypatch.setattr(extrema, "grid_max", extrema.golden_max)
+    reference = curves()
+    assert len(fast) == len(reference) > 0
+    for a, b in zip(fast, reference):
+        assert a.lambda_max == pytest.approx(b.lambda_max, abs=VALUE_TOLERANCE)
+        assert a.lambda_max_station == pytest.approx(b.lambda_max_station, abs=STATION_TOLERANCE)
+        assert a.max_nose_steering_deg == pytest.approx(b.max_nose_steering_deg, abs=VALUE_TOLERANCE)
+
+
+def test_grid_max_on_known_functions():
+    for peak in (0.0, 0.123456, 0.5, 0.999, 1.0):
+        x, v = extrema.grid_max(lambda s: -(s - peak) ** 2, 0.0, 1.0, tol=1e-4)
+        assert x == pytest.approx(peak, abs=1e-4) and v <= 0.0
+    x, v = extrema.grid_max(lambda s: np.full(len(s), 3.0), 2.0, 2.0)
+    assert (x, v) == (2.0, 3.0)
+
+
+def _crossing_loop(p):
+    """The reference: every pair of non-neighbouring edges, one at a time."""
+    n = len(p)
+    eps = 1e-12 * max(float(np.max(np.abs(p))) if n else 1.0, 1.0) ** 2
+
+    def orient(a, b, c):
+        v = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        return 0 if abs(v) <= eps else (1 if v > 0 else -1)
+
+    def on(a, b, c):
+        return (min(a[0], b[0]) - 1e-12 <= c[0] <= max(a[0], b[0]) + 1e-12
+                and min(a[1], b[1]) - 1e-12 <= c[1] <= max(a[1], b[1]) + 1e-12)
+
+    for i in range(n):
+        a, b = p[i], p[(i + 1) % n]
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue
+            c, d = p[j], p[(j + 1) % n]
+            o = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)
+            if o[0] != o[1] and o[2] != o[3] and 0 not in o:
+                return i, j
+            if ((o[0] == 0 and on(a, b, c)) or (o[1] == 0 and on(a, b, d))
+                    or (o[2] == 0 and on(c, d, a)) or (o[3] == 0 and on(c, d, b))):
+                return i, j
+    return None
+
+
+def test_outline_crossing_is_the_loop():
+    rng = np.random.default_rng(7)
+    for k in range(3000):
+        n = int(rng.integers(3, 12))
+        # integer grids make touching and collinear edges common
+        p = rng.integers(-3, 4, (n, 2)).astype(float) if k % 2 else rng.normal(size=(n, 2))
+        assert aircraft.outline_crossing(p) == _crossing_loop(p)
+    for ac in aircraft.library():
+        assert aircraft.outline_crossing(np.asarray(ac.outline)) is None
+
+
+@pytest.mark.parametrize("vertices", [6, 200])
+def test_windowed_distance_is_one_call_per_window(vertices):
+    """``signed_distance_within`` (brute force up to NEAREST_BRUTE pieces, the tree
+    beyond) against one ``signed_distance`` call per window (numpy may round the last
+    bit of a one-point array differently, hence TOLERANCE)."""
+    from dxfturn.geometry import Guideline, Line
+
+    t = np.linspace(0.0, np.pi, vertices + 1)
+    xy = np.stack([60.0 * np.cos(t), 60.0 * np.sin(t)], axis=1)      # a U-turn drawn as chords
+    g = Guideline([Line(tuple(a), tuple(b)) for a, b in zip(xy[:-1], xy[1:])])
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-80.0, 80.0, (300, 2))
+    n = len(g.segments)
+    first = rng.integers(0, n, 300)
+    last = np.minimum(n - 1, first + rng.integers(0, n, 300))
+    for extend in (False, True):
+        fast = g.signed_distance_within(pts, first, last, extend=extend)
+        reference = [g.signed_distance(p[None, :], int(a), int(b), extend=extend)[0]
+                     for p, a, b in zip(pts, first, last)]
+        assert np.allclose(fast, np.array(reference), rtol=0.0, atol=TOLERANCE)
