@@ -563,10 +563,11 @@ class Guideline:
         if n <= NEAREST_BRUTE:
             if self._brute is None:
                 pieces = self._pieces(0, n - 1, True)
-                self._brute = pieces, _Lines(pieces)
-            pieces, lines = self._brute
+                self._brute = pieces, _Lines(pieces), _Arcs(pieces)
+            pieces, lines, arcs = self._brute
             dist = lines.distances(pts)
-            for k in np.flatnonzero(lines.row < 0):
+            arcs.distances(pts, dist)
+            for k in np.flatnonzero((lines.row < 0) & (arcs.row < 0)):
                 dist[k] = pieces[k].distance(pts)
             rows = np.arange(len(pieces))[:, None]
             dist = np.where(allowed(np.arange(len(pts))[None, :], rows), dist, np.inf)
@@ -650,6 +651,37 @@ class _Lines:
         u = self.u[rows]
         t = np.clip(rel[:, 0] * u[:, 0] + rel[:, 1] * u[:, 1], 0.0, self.length[rows])
         return np.hypot(rel[:, 0] - t * u[:, 0], rel[:, 1] - t * u[:, 1])
+
+
+class _Arcs:
+    """The arcs of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
+
+    def __init__(self, pieces):
+        self.row = np.full(len(pieces), -1, dtype=int)
+        arcs = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, Arc)]
+        for r, (k, _) in enumerate(arcs):
+            self.row[k] = r
+        self.center = np.array([sg.center for _, sg in arcs], float).reshape(-1, 2)
+        self.radius = np.array([sg.radius for _, sg in arcs], float)
+        self.start_angle = np.array([sg.start_angle for _, sg in arcs], float)
+        self.sign = np.array([sg.sign for _, sg in arcs], float)
+        self.span = np.array([abs(sg.sweep) for _, sg in arcs], float)
+        self.start = np.array([sg.start for _, sg in arcs], float).reshape(-1, 2)
+        self.end = np.array([sg.end for _, sg in arcs], float).reshape(-1, 2)
+
+    def distances(self, pts, out):
+        """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
+        if not len(self.radius):
+            return out
+        col = lambda a: a[:, None]            # noqa: E731  (arcs down, points across)
+        dx = pts[None, :, 0] - col(self.center[:, 0])
+        dy = pts[None, :, 1] - col(self.center[:, 1])
+        radial = np.abs(np.hypot(dx, dy) - col(self.radius))
+        ends = np.minimum(np.hypot(pts[None, :, 0] - col(self.start[:, 0]), pts[None, :, 1] - col(self.start[:, 1])),
+                          np.hypot(pts[None, :, 0] - col(self.end[:, 0]), pts[None, :, 1] - col(self.end[:, 1])))
+        rel = np.mod(col(self.sign) * (np.arctan2(dy, dx) - col(self.start_angle)), TAU)
+        out[self.row >= 0] = np.where(rel <= col(self.span), radial, ends)
+        return out
 
 
 class _PieceIndex:

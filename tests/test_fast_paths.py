@@ -195,18 +195,38 @@ def test_outline_crossing_is_the_loop():
         assert aircraft.outline_crossing(np.asarray(ac.outline)) is None
 
 
-@pytest.mark.parametrize("vertices", [6, 200])
-def test_windowed_distance_is_one_call_per_window(vertices):
+def _serpentine(bends):
+    """Left and right quarter circles of R 30 m joined by 10 m straights."""
+    from dxfturn.geometry import Arc, Line
+
+    out, x, y = [], 0.0, 0.0
+    for k in range(bends):
+        out.append(Arc((x, y + 30.0), 30.0, -np.pi / 2, np.pi / 2))          # east to north
+        out.append(Line((x + 30.0, y + 30.0), (x + 30.0, y + 40.0)))
+        out.append(Arc((x + 60.0, y + 40.0), 30.0, np.pi, -np.pi / 2))       # north to east
+        out.append(Line((x + 60.0, y + 70.0), (x + 70.0, y + 70.0)))
+        x, y = x + 70.0, y + 70.0
+    return out
+
+
+@pytest.mark.parametrize("shape", ["chords 6", "chords 200", "arcs 4", "arcs 30"])
+def test_windowed_distance_is_one_call_per_window(shape):
     """``signed_distance_within`` (brute force up to NEAREST_BRUTE pieces, the tree
     beyond) against one ``signed_distance`` call per window (numpy may round the last
     bit of a one-point array differently, hence TOLERANCE)."""
     from dxfturn.geometry import Guideline, Line
 
-    t = np.linspace(0.0, np.pi, vertices + 1)
-    xy = np.stack([60.0 * np.cos(t), 60.0 * np.sin(t)], axis=1)      # a U-turn drawn as chords
-    g = Guideline([Line(tuple(a), tuple(b)) for a, b in zip(xy[:-1], xy[1:])])
+    kind, count = shape.split()
+    if kind == "chords":
+        t = np.linspace(0.0, np.pi, int(count) + 1)
+        xy = np.stack([60.0 * np.cos(t), 60.0 * np.sin(t)], axis=1)      # a U-turn drawn as chords
+        g = Guideline([Line(tuple(a), tuple(b)) for a, b in zip(xy[:-1], xy[1:])])
+    else:
+        g = Guideline(_serpentine(int(count)))
     rng = np.random.default_rng(3)
-    pts = rng.uniform(-80.0, 80.0, (300, 2))
+    lo, hi = np.array(g.point(np.linspace(0.0, g.length, 50))).min(axis=0) - 20.0, \
+        np.array(g.point(np.linspace(0.0, g.length, 50))).max(axis=0) + 20.0
+    pts = rng.uniform(lo, hi, (300, 2))
     n = len(g.segments)
     first = rng.integers(0, n, 300)
     last = np.minimum(n - 1, first + rng.integers(0, n, 300))
