@@ -542,12 +542,7 @@ class Guideline:
         """:meth:`distance`, positive left of the guideline and negative right of it
         (the side of the nearest segment)."""
         pts = np.atleast_2d(pts)
-        pieces, j, dist = self._nearest_piece(pts, first, last, extend)
-        sides = np.empty(len(pts))
-        for k in np.unique(j):
-            m = j == k
-            sides[m] = pieces[k].side(pts[m])
-        return sides * dist
+        return _signed(pts, *self._nearest_piece(pts, first, last, extend))
 
     def signed_distance_within(self, pts, first, last, extend: bool = False):
         """:meth:`signed_distance` of each point to its own segments ``first[i]`` to
@@ -578,11 +573,7 @@ class Guideline:
                 self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
             pieces = self._nearest.pieces
             j, d = self._nearest.nearest(pts, allowed)
-        sides = np.empty(len(pts))
-        for k in np.unique(j):
-            m = j == k
-            sides[m] = pieces[k].side(pts[m])
-        return sides * d
+        return _signed(pts, pieces, j, d)
 
     def _nearest_piece(self, pts, first, last, extend):
         """(pieces, index of the nearest piece, its distance) for each point.
@@ -608,18 +599,33 @@ class Guideline:
         return self._nearest.pieces, *self._nearest.nearest(pts, allowed)
 
 
+def _signed(pts, pieces, j, dist):
+    """``dist`` signed by the side of each point's nearest piece ``pieces[j]``."""
+    sides = np.empty(len(pts))
+    for k in np.unique(j):
+        m = j == k
+        sides[m] = pieces[k].side(pts[m])
+    return sides * dist
+
+
 #: Up to this many pieces, a distance query measures every piece.
 NEAREST_BRUTE = 48
+
+
+def _rows_of(pieces, kind):
+    """(row of each piece among those of ``kind``, or -1; the [(index, piece)] of that kind)."""
+    row = np.full(len(pieces), -1, dtype=int)
+    chosen = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, kind)]
+    for r, (k, _) in enumerate(chosen):
+        row[k] = r
+    return row, chosen
 
 
 class _Lines:
     """The straight segments of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
 
     def __init__(self, pieces):
-        self.row = np.full(len(pieces), -1, dtype=int)
-        lines = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, Line)]
-        for r, (k, _) in enumerate(lines):
-            self.row[k] = r
+        self.row, lines = _rows_of(pieces, Line)
         self.p0 = np.array([sg.p0 for _, sg in lines], float).reshape(-1, 2)
         self.phi = np.array([sg._phi for _, sg in lines], float)
         self.u = unit(self.phi).reshape(-1, 2)
@@ -657,10 +663,7 @@ class _Arcs:
     """The arcs of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
 
     def __init__(self, pieces):
-        self.row = np.full(len(pieces), -1, dtype=int)
-        arcs = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, Arc)]
-        for r, (k, _) in enumerate(arcs):
-            self.row[k] = r
+        self.row, arcs = _rows_of(pieces, Arc)
         self.center = np.array([sg.center for _, sg in arcs], float).reshape(-1, 2)
         self.radius = np.array([sg.radius for _, sg in arcs], float)
         self.start_angle = np.array([sg.start_angle for _, sg in arcs], float)

@@ -248,11 +248,12 @@ class Sweep:
 
         def lam(s):
             s = np.atleast_1d(np.asarray(s, dtype=float))
+            if not len(s):
+                return np.zeros(0)
             # batches of 64 stations, each with its window, measured in one call
-            lo = np.minimum.reduceat(s, np.arange(0, len(s), 64)) if len(s) else s
-            hi = np.maximum.reduceat(s, np.arange(0, len(s), 64)) if len(s) else s
-            first, _ = g.locate(lo - 3.0 * d)
-            last, _ = g.locate(hi)
+            starts = np.arange(0, len(s), 64)
+            first, _ = g.locate(np.minimum.reduceat(s, starts) - 3.0 * d)
+            last, _ = g.locate(np.maximum.reduceat(s, starts))
             batch = np.arange(len(s)) // 64
             u, _ = self.motion.pose(s)
             return sigma * g.signed_distance_within(u, first[batch], last[batch], extend=True)
