@@ -528,30 +528,35 @@ class Guideline:
                 pieces.append(Line(tuple(p1), tuple(p1 + far * unit(h1))))
         return pieces
 
-    def distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
+    def distance(self, pts, first=0, last=None, extend: bool = False):
         """Distance from points to the guideline (segments ``first`` to ``last`` only).
 
-        With ``extend``, the route continues straight beyond its two ends (the aircraft
-        comes from and goes on to a straight taxiway), so that a main gear still behind
-        the first station measures its deviation from the line it is on, not from the
-        route's end point.
+        ``first`` and ``last`` are segment indices, or arrays of one per point (each
+        point's own window: one call where there would be one per window, the same
+        pieces in the same order). With ``extend``, the route continues straight
+        beyond its two ends (the aircraft comes from and goes on to a straight
+        taxiway), so that a main gear still behind the first station measures its
+        deviation from the line it is on, not from the route's end point.
         """
         return self._nearest_piece(np.atleast_2d(pts), first, last, extend)[2]
 
-    def signed_distance(self, pts, first: int = 0, last: int | None = None, extend: bool = False):
+    def signed_distance(self, pts, first=0, last=None, extend: bool = False):
         """:meth:`distance`, positive left of the guideline and negative right of it
         (the side of the nearest segment)."""
-        pts = np.atleast_2d(pts)
+        pts = np.atleast_2d(np.asarray(pts, float))
         return _signed(pts, *self._nearest_piece(pts, first, last, extend))
 
-    def signed_distance_within(self, pts, first, last, extend: bool = False):
-        """:meth:`signed_distance` of each point to its own segments ``first[i]`` to
-        ``last[i]``: one call for points whose windows differ, the same numbers as
-        one :meth:`signed_distance` call per window (the same pieces in the same order)."""
-        pts = np.atleast_2d(np.asarray(pts, float))
-        first, last = np.asarray(first, int), np.asarray(last, int)
+    def _nearest_piece(self, pts, first, last, extend):
+        """(pieces, index of the nearest piece, its distance) for each point.
+
+        The pieces are the segments (0 to n - 1) and the two straight extensions (n and
+        n + 1). Up to NEAREST_BRUTE pieces every piece is measured; beyond, a tree of the
+        pieces' boxes leaves only those that can be nearest (near-linear in the vertex
+        count of a densely drawn centerline); both give the same exact distances.
+        """
         n = len(self.segments)
-        # pieces 0..n-1 are the segments, n and n + 1 the straight extensions
+        first = np.broadcast_to(np.asarray(first, int), (len(pts),))
+        last = np.broadcast_to(np.asarray(n - 1 if last is None else last, int), (len(pts),))
         allowed = lambda i, j: ((j >= first[i]) & (j <= last[i])          # noqa: E731
                                 | ((j == n) & extend & (first[i] == 0))
                                 | ((j == n + 1) & extend & (last[i] == n - 1)))
@@ -564,38 +569,11 @@ class Guideline:
             arcs.distances(pts, dist)
             for k in np.flatnonzero((lines.row < 0) & (arcs.row < 0)):
                 dist[k] = pieces[k].distance(pts)
-            rows = np.arange(len(pieces))[:, None]
-            dist = np.where(allowed(np.arange(len(pts))[None, :], rows), dist, np.inf)
-            j = np.argmin(dist, axis=0)
-            d = dist[j, np.arange(len(pts))]
-        else:
-            if self._nearest is None:
-                self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
-            pieces = self._nearest.pieces
-            j, d = self._nearest.nearest(pts, allowed)
-        return _signed(pts, pieces, j, d)
-
-    def _nearest_piece(self, pts, first, last, extend):
-        """(pieces, index of the nearest piece, its distance) for each point.
-
-        Up to NEAREST_BRUTE pieces every piece is measured; beyond, a tree of the pieces'
-        boxes leaves only those that can be nearest (near-linear in the vertex count of a
-        densely drawn centerline); both give the same exact distances.
-        """
-        n = len(self.segments)
-        last = n - 1 if last is None else last
-        if n <= NEAREST_BRUTE:
-            pieces = self._pieces(first, last, extend)
-            dist = np.array([sg.distance(pts) for sg in pieces])
+            dist = np.where(allowed(np.arange(len(pts))[None, :], np.arange(len(pieces))[:, None]), dist, np.inf)
             j = np.argmin(dist, axis=0)
             return pieces, j, dist[j, np.arange(len(pts))]
         if self._nearest is None:
-            # every segment and the two straight extensions (pieces n and n + 1)
             self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
-        allowed = np.zeros(n + 2, dtype=bool)
-        allowed[first:last + 1] = True
-        allowed[n] = extend and first == 0
-        allowed[n + 1] = extend and last == n - 1
         return self._nearest.pieces, *self._nearest.nearest(pts, allowed)
 
 
@@ -645,10 +623,8 @@ class _Lines:
         out = np.empty((len(self.row), len(pts)))
         straight = self.row >= 0
         rows = self.row[straight]
-        rel = pts[None, :, :] - self.p0[rows][:, None, :]
-        ux, uy = self.u[rows, 0][:, None], self.u[rows, 1][:, None]
-        t = np.clip(rel[..., 0] * ux + rel[..., 1] * uy, 0.0, self.length[rows][:, None])
-        out[straight] = np.hypot(rel[..., 0] - t * ux, rel[..., 1] - t * uy)
+        pairs = self.distance(np.repeat(rows, len(pts)), np.tile(pts, (len(rows), 1)))
+        out[straight] = pairs.reshape(len(rows), len(pts))
         return out
 
     def distance(self, rows, pts):
@@ -727,8 +703,8 @@ class _PieceIndex:
     def nearest(self, pts, allowed):
         """(index of the nearest allowed piece, its distance) for each point.
 
-        ``allowed`` is a mask of pieces, or a function of (point indices, piece
-        indices) giving which pairs are allowed (each point's own window).
+        ``allowed`` is a function of (point indices, piece indices) giving which pairs
+        are allowed (each point's own window).
 
         Every piece nearer than r has its box within r: once the nearest candidate
         within r is at most r away, no other piece can be nearer.
@@ -747,7 +723,7 @@ class _PieceIndex:
         while todo.size:
             i, j = self.tree.query(points[todo], predicate="dwithin", distance=radius[todo])
             i = todo[i]
-            keep = allowed(i, j) if callable(allowed) else allowed[j]
+            keep = allowed(i, j)
             i, j = i[keep], j[keep]
             d = self._exact(i, j, pts)
             order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index

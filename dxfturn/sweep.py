@@ -256,7 +256,7 @@ class Sweep:
             last, _ = g.locate(np.maximum.reduceat(s, starts))
             batch = np.arange(len(s)) // 64
             u, _ = self.motion.pose(s)
-            return sigma * g.signed_distance_within(u, first[batch], last[batch], extend=True)
+            return sigma * g.signed_distance(u, first[batch], last[batch], extend=True)
         return lam
 
     def _measure_curve(self, c: CurveInfo, next_same: float):

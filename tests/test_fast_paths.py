@@ -211,9 +211,9 @@ def _serpentine(bends):
 
 @pytest.mark.parametrize("shape", ["chords 6", "chords 200", "arcs 4", "arcs 30"])
 def test_windowed_distance_is_one_call_per_window(shape):
-    """``signed_distance_within`` (brute force up to NEAREST_BRUTE pieces, the tree
-    beyond) against one ``signed_distance`` call per window (numpy may round the last
-    bit of a one-point array differently, hence TOLERANCE)."""
+    """``signed_distance`` with a window per point (brute force up to NEAREST_BRUTE
+    pieces, the tree beyond) against each window's pieces measured one at a time (numpy
+    may round the last bit of a one-point array differently, hence TOLERANCE)."""
     from dxfturn.geometry import Guideline, Line
 
     kind, count = shape.split()
@@ -231,7 +231,17 @@ def test_windowed_distance_is_one_call_per_window(shape):
     first = rng.integers(0, n, 300)
     last = np.minimum(n - 1, first + rng.integers(0, n, 300))
     for extend in (False, True):
-        fast = g.signed_distance_within(pts, first, last, extend=extend)
-        reference = [g.signed_distance(p[None, :], int(a), int(b), extend=extend)[0]
-                     for p, a, b in zip(pts, first, last)]
-        assert np.allclose(fast, np.array(reference), rtol=0.0, atol=TOLERANCE)
+        fast = g.signed_distance(pts, first, last, extend=extend)
+        assert np.allclose(fast, [_nearest_in_window(g, p, a, b, extend) for p, a, b in zip(pts, first, last)],
+                           rtol=0.0, atol=TOLERANCE)
+        # a single window for all points is the same as that window given per point
+        one = g.signed_distance(pts, 2, n - 1, extend=extend)
+        assert np.array_equal(one, g.signed_distance(pts, np.full(300, 2), np.full(300, n - 1), extend=extend))
+
+
+def _nearest_in_window(g, p, first, last, extend):
+    """The reference: every piece of the window measured on its own, the nearest's side."""
+    pieces = g._pieces(int(first), int(last), extend)
+    dist = [sg.distance(p[None, :])[0] for sg in pieces]
+    k = int(np.argmin(dist))
+    return pieces[k].side(p[None, :])[0] * dist[k]
