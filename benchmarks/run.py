@@ -73,8 +73,8 @@ def _child(job: dict) -> dict:
 
     sys.path.insert(0, str(REPO))
     import dxfturn
-    from dxfturn import kinematics
-    from dxfturn.aircraft import find_aircraft
+    from dxfturn.motion import kinematics
+    from dxfturn.rules.aircraft import find_aircraft
 
     fleet = [find_aircraft(code) for code in job["aircraft"]]
     states = [0]
@@ -158,8 +158,8 @@ def accuracy(repeat: int = 5) -> list:
     sys.path.insert(0, str(REPO / "tests"))
     from oracle import Route, sweep
 
-    from dxfturn.geometry import turn
-    from dxfturn.kinematics import Motion
+    from dxfturn.geom.guideline import turn
+    from dxfturn.motion.kinematics import Motion
 
     d = 15.3
     route = Route([("line", 200.0), ("arc", 35.0, math.pi / 2), ("line", 300.0)], start=(-200.0, 0.0))

@@ -11,7 +11,7 @@ __all__ = ["run", "write", "Options", "__version__"]
 
 def __getattr__(name):
     if name in ("run", "write", "Options", "Result"):
-        from . import pipeline
+        from dxfturn import pipeline
 
         return getattr(pipeline, name)
     raise AttributeError(f"module 'dxfturn' has no attribute {name!r}")

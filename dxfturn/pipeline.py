@@ -21,17 +21,19 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from . import __version__, analysis, dxfread
-from .aircraft import aircraft_for_run, find_aircraft
-from .checks import PavementIndex
-from .errors import DxfturnError
-from .fillet import METHODS
-from .handbook import DEFAULT_M1
-from .annotation import PlotScale, parse_plot_scale, place_labels
-from .templates import load_template
-from .units import DrawingLengths
-from .standards import default_standard
-from .values import finite_number
+from dxfturn import __version__
+from dxfturn.analysis import analysis
+from dxfturn.io.read import dxfread
+from dxfturn.rules.aircraft import aircraft_for_run, find_aircraft
+from dxfturn.geom.pavement import PavementIndex
+from dxfturn.errors import DxfturnError
+from dxfturn.fillets.fillet import METHODS
+from dxfturn.fillets.handbook import DEFAULT_M1
+from dxfturn.present.annotation import PlotScale, parse_plot_scale, place_labels
+from dxfturn.io.templates import load_template
+from dxfturn.units import DrawingLengths
+from dxfturn.rules.standards import default_standard
+from dxfturn.values import finite_number
 
 
 @dataclass
@@ -197,7 +199,7 @@ class Result:
 
     def report(self, output=None) -> dict:
         """The JSON report (:func:`dxfturn.report.build_report`)."""
-        from .report import build_report
+        from dxfturn.present.report import build_report
 
         rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
                            results=self.routes, warnings=self.warnings, layer_template=self.template.name,
@@ -205,7 +207,7 @@ class Result:
         rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
         _reading_entries(self, rep)
         if self.network is not None:
-            from .report import network_entry
+            from dxfturn.present.report import network_entry
 
             rep["network"] = network_entry(self.network, self.found, rep, self.curve_groups, self.drawing)
         return rep
@@ -243,7 +245,7 @@ class FleetResult:
         return list(dict.fromkeys(w for r in self.results for w in r.warnings))
 
     def report(self, output=None) -> dict:
-        from .report import fleet_report
+        from dxfturn.present.report import fleet_report
 
         return fleet_report([r.report(output) for r in self.results])
 
@@ -291,7 +293,7 @@ def run(source, aircraft, options: Options | None = None, progress=None, **kw) -
     if opt.network is False and routed:
         raise DxfturnError("--path, --from and --to follow the network; leave out --pieces")
     if opt.network is not False:
-        from . import network
+        from dxfturn.motion import network
 
         every = dxfread.read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
         net = network.build(every, metres_or(opt.snap, k, DEFAULT_SNAP), opt.max_kink)
@@ -317,7 +319,7 @@ def run(source, aircraft, options: Options | None = None, progress=None, **kw) -
     if opt.jobs == 1:
         return FleetResult([one(n, ac, notes) for n, (ac, notes) in enumerate(fleet)])
     # a fleet with --jobs: one aircraft per process; the drawing stays in this one
-    from .parallel import map_jobs
+    from dxfturn.parallel import map_jobs
 
     serial = replace(opt, jobs=1)
     light = map_jobs(lambda item: replace(one(item[0], *item[1], o=serial), drawing=None, template=None,
@@ -357,7 +359,7 @@ def fleet_aircraft(aircraft) -> list:
     """The aircraft of a run: one (an Aircraft, a code, a name or a TOML file), several
     (a list, or codes separated by commas: ``"A320,B744,A388"``), or a fleet file
     (``fleet.toml`` with ``aircraft = ["A320", "B744", ...]``)."""
-    from .aircraft import Aircraft
+    from dxfturn.rules.aircraft import Aircraft
 
     if not isinstance(aircraft, (str, Path, list, tuple)):
         return [aircraft]
@@ -454,7 +456,7 @@ def _analyse(ac, aircraft_notes, opt, drawing, template, standard, standard_why,
             results.append(analysis.analyse_route(route, settings, pavement, obstacles,
                                                   progress=lambda msg, where=where: say(f"{where}: {msg}")))
     else:
-        from .parallel import map_jobs
+        from dxfturn.parallel import map_jobs
 
         results = map_jobs(lambda route: analysis.analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
@@ -532,8 +534,8 @@ def _reading_entries(result: Result, rep: dict):
 
 def _movements(net, opt: Options, settings, drawing):
     """Network movements as routes to analyse (see :mod:`dxfturn.network`)."""
-    from . import network
-    from .dxfread import Route
+    from dxfturn.motion import network
+    from dxfturn.io.read.dxfread import Route
 
     d = settings.aircraft.datum_length(settings.guide)
     if opt.path:
@@ -581,10 +583,10 @@ def write(result: Result, output, report=None, preview=None, progress=None, prev
     report : str or Path, optional
         The JSON report; default beside the output with ``.json``.
     preview : str or Path, optional
-        A PNG, SVG or PDF preview of the analysed routes (:func:`dxfturn.preview.render`).
+        A PNG, SVG or PDF preview of the analysed routes (:func:`dxfturn.io.preview.render`).
     preview_pages : int, optional
         Inset pages of the preview, one per worst place (default
-        :data:`dxfturn.preview.DEFAULT_PAGES`); the report's ``preview`` lists the files
+        :data:`dxfturn.io.preview.DEFAULT_PAGES`); the report's ``preview`` lists the files
         and the numbered places.
 
     Returns
@@ -592,8 +594,8 @@ def write(result: Result, output, report=None, preview=None, progress=None, prev
     dict
         The report written.
     """
-    from . import dxfwrite
-    from .report import write_report
+    from dxfturn.io import write as dxfwrite
+    from dxfturn.present.report import write_report
 
     say = progress or (lambda text: None)
     output = Path(output)
@@ -604,7 +606,7 @@ def write(result: Result, output, report=None, preview=None, progress=None, prev
     features = [f for r in runs for f in r.features]
     blocks = [b for r in runs for b in r.blocks]
     codes = [r.settings.aircraft_code for r in runs]
-    from .files import FileSet
+    from dxfturn.io.files import FileSet
 
     # the drawing, the report and the preview are written as one set: all or none
     with FileSet():
@@ -615,7 +617,7 @@ def write(result: Result, output, report=None, preview=None, progress=None, prev
         rep = result.report(output)
         if preview and first.found:
             say("rendering the preview")
-            from . import preview as pv
+            from dxfturn.io import preview as pv
 
             pages = pv.DEFAULT_PAGES if preview_pages is None else preview_pages
             files, places = pv.render(result, Path(preview), pages)
@@ -634,7 +636,7 @@ def _layers(drawing, given, defaults, keep_missing=True):
 
 
 def _pavement_and_obstacles(drawing, template, opt: Options, warnings, read: dict, incomplete: list, roles: dict):
-    """Existing pavement (as a checks.PavementIndex) and obstacles, or None / [] with a warning;
+    """Existing pavement (as a dxfturn.geom.PavementIndex) and obstacles, or None / [] with a warning;
     the layers read for each role go into ``read``, and a check left without its input
     into ``incomplete``."""
     pave_layers = roles["pavement"]

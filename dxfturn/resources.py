@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import DxfturnError
+from dxfturn.errors import DxfturnError
 
 _PACKAGE = Path(__file__).resolve().parent
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import DxfturnError
+from dxfturn.errors import DxfturnError
 
 
 @dataclass(frozen=True)

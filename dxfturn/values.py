@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .errors import DxfturnError
+from dxfturn.errors import DxfturnError
 
 
 def finite_number(name: str, value, low=None, inclusive: bool = True, high=None, *,

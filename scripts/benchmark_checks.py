@@ -23,8 +23,11 @@ import shapely
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from dxfturn import checks  # noqa: E402
-from dxfturn.geometry import Arc, Guideline, Line  # noqa: E402
-from dxfturn.kinematics import Motion  # noqa: E402
+from dxfturn.geom.segments import Arc, Line  # noqa: E402
+from dxfturn.geom.guideline import Guideline  # noqa: E402
+from dxfturn.motion.kinematics import Motion  # noqa: E402
+from dxfturn.geom.pavement import PavementIndex  # noqa: E402
+from dxfturn.motion.sampling import sample_stations  # noqa: E402
 
 
 def build_route(length, rng):
@@ -116,7 +119,7 @@ def main():
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     try:
-        from dxfturn.aircraft import find_aircraft
+        from dxfturn.rules.aircraft import find_aircraft
 
         ac = find_aircraft("A388")
     except Exception:  # library not available: same proportions by hand
@@ -128,7 +131,7 @@ def main():
     print(f"aircraft {ac.name}; route {g.length:.0f} m in {len(g.segments)} segments; "
           f"{len(pave)} pavement polygons; {len(obstacles)} obstacles; step {args.step} m")
 
-    stations, t_st = timed(checks.sample_stations, motion, args.step)
+    stations, t_st = timed(sample_stations, motion, args.step)
     gear = checks.gear_points(ac)
     outline = np.asarray(ac.outline, float)
     bx = np.concatenate([[p[2] for p in gear], outline[:, 0]])
@@ -137,7 +140,7 @@ def main():
     print(f"samples {len(stations)}; raw tracks of {len(bx)} body points at them: {t_raw:.3f} s "
           f"(+ {t_st:.3f} s to choose the stations)")
 
-    index, t_idx = timed(checks.PavementIndex, pave)
+    index, t_idx = timed(PavementIndex, pave)
     print(f"pavement index (merge {len(pave)} polygons, {len(index.segments)} edge segments): {t_idx:.3f} s")
     (gm, gv, _), t_gear = timed(checks.gear_margins, motion, ac, index, 4.5, stations=stations)
     print(f"gear margins ({len(gear)} tyre edge points): {t_gear:.3f} s, {len(gv)} violations, "

@@ -17,7 +17,7 @@ compared with the FAA row. Rows with a known error that a cited source corrects 
 written corrected (``CORRECTIONS``; the row's own values stay in ``[faa_row]``). Rows
 that cannot describe an aircraft at all (CMG or wheelbase longer than the aircraft)
 are not written, and a generated file left from an earlier run is removed: the loader
-would refuse it (``dxfturn.aircraft.plausibility_problems``). Output is deterministic:
+would refuse it (``dxfturn.rules.aircraft.plausibility_problems``). Output is deterministic:
 same CSV, same files.
 """
 from __future__ import annotations

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dxfturn import aircraft as ac
-from dxfturn import standards as st
+from dxfturn.rules import aircraft as ac
+from dxfturn.rules import standards as st
 from dxfturn.errors import AircraftNotFound, DxfturnError
 from dxfturn.resources import aircraft_dir
 
@@ -522,7 +522,8 @@ def test_non_finite_and_absurd_values_name_field_and_file(tmp_path, line, field)
 
 
 def test_one_validation_helper_for_options_and_files():
-    from dxfturn import pipeline, values
+    from dxfturn import pipeline
+    from dxfturn import values
 
     assert pipeline.finite_number is values.finite_number
     assert values.finite_number("--step", "2.5", 0.0, False) == 2.5
@@ -569,7 +570,7 @@ def test_aircraft_built_in_code_pass_the_same_gate():
 
 
 def _show(capsys, *args):
-    from dxfturn.cli import main
+    from dxfturn.cli.main import main
 
     rc = main(["aircraft", "show", *map(str, args)])
     out = capsys.readouterr()

@@ -1,7 +1,7 @@
 """Clearance checks against cases with exact answers.
 
 The aircraft here is a small stand-in with the attributes ``dxfturn.checks`` reads
-(the same names as :class:`dxfturn.aircraft.Aircraft`), so that these tests pin the
+(the same names as :class:`dxfturn.rules.aircraft.Aircraft`), so that these tests pin the
 checks and not the aircraft library. One smoke test uses the library when present.
 """
 import math
@@ -13,8 +13,11 @@ import shapely
 from scipy.optimize import brentq
 
 from dxfturn import checks
-from dxfturn.geometry import Arc, Guideline, Line
-from dxfturn.kinematics import Motion
+from dxfturn.geom.segments import Arc, Line
+from dxfturn.geom.guideline import Guideline
+from dxfturn.motion.kinematics import Motion
+from dxfturn.checks.engine import MAX_STEP, TOL_VALUE
+from dxfturn.motion.sampling import sample_stations
 
 
 @dataclass(frozen=True)
@@ -120,12 +123,12 @@ def test_notch_between_coarse_samples_is_found(depth, expect):
     ac, w, motion = StandIn(), 23.0, straight()
     a = 7.3 * 20 - 20.0 + 2.5
     pave = _notched(w, depth, a)
-    st = checks.sample_stations(motion, 7.3, max_step=None)
+    st = sample_stations(motion, 7.3, max_step=None)
     tyre = motion.body_points(st, 0.0, -4.0)[:, 0]
     assert not np.any((tyre >= a) & (tyre <= a + 2.0))
     truth = _dense_truth(motion, pave, 0.0, -4.0, a + 20.0 - 1.0, a + 23.0)
     assert truth == pytest.approx(expect, abs=2e-3)
-    for step, cap in ((7.3, None), (1.0, checks.MAX_STEP)):
+    for step, cap in ((7.3, None), (1.0, MAX_STEP)):
         mins, viol, _ = checks.gear_margins(motion, ac, pave, margin=4.5, step=step, max_step=cap)
         got = mins["main gear main leg right"]
         assert got["value"] == pytest.approx(truth, abs=0.01)
@@ -201,7 +204,7 @@ def test_obstacle_minimum_refined_between_coarse_samples():
         polys = shapely.polygons(pts)
         best = min(float(np.min(shapely.distance(polys, o))) for o in obs)
         assert v["value"] == pytest.approx(best, abs=0.01), label
-        assert v["value"] <= best + checks.TOL_VALUE
+        assert v["value"] <= best + TOL_VALUE
 
 
 # ------------------------------------------------------------------ steering
@@ -298,7 +301,7 @@ def test_parts_partition_the_outline():
 
 
 def test_library_aircraft_smoke():
-    aircraft = pytest.importorskip("dxfturn.aircraft")
+    aircraft = pytest.importorskip("dxfturn.rules.aircraft")
     try:
         ac = aircraft.find_aircraft("A388")
     except Exception as exc:  # library not generated in this checkout

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from dxfturn.cli import cli
-from dxfturn.geometry import turn
-from dxfturn.kinematics import Motion
+from dxfturn.cli.main import cli
+from dxfturn.geom.guideline import turn
+from dxfturn.motion.kinematics import Motion
 
 from conftest import REPO, make_turn_dxf
 

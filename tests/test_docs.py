@@ -11,7 +11,7 @@ import tomllib
 import pytest
 
 from conftest import REPO
-from dxfturn.cli import check_cmd, fillet_cmd, run_cmd
+from dxfturn.cli.main import check_cmd, fillet_cmd, run_cmd
 
 GUIDE = REPO / "docs" / "guide.md"
 README = REPO / "README.md"

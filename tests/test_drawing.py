@@ -10,11 +10,11 @@ import shapely
 from ezdxf.colors import aci2rgb
 
 import dxfturn
-from dxfturn.annotation import PlotScale, parse_plot_scale, place_labels, text_box
-from dxfturn.dxfwrite import APPID, is_marked
+from dxfturn.present.annotation import PlotScale, parse_plot_scale, place_labels, text_box
+from dxfturn.io.write import APPID, is_marked
 from dxfturn.errors import DxfturnError
-from dxfturn.features import Feature
-from dxfturn.templates import BUILTIN, load_template
+from dxfturn.present.features import Feature
+from dxfturn.io.templates import BUILTIN, load_template
 
 from conftest import make_turn_dxf
 
@@ -220,7 +220,7 @@ def test_detail_trades_size_for_density_without_changing_a_result(tmp_path):
 def test_plot_scale_and_detail_on_the_command_line(tmp_path):
     from click.testing import CliRunner
 
-    from dxfturn.cli import cli
+    from dxfturn.cli.main import cli
 
     src = make_turn_dxf(tmp_path / "c.dxf", width=16.0, lead=60.0)
     runner = CliRunner()

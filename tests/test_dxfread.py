@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import shapely
 
-from dxfturn.dxfread import open_drawing, read_obstacles, read_pavement, read_routes
+from dxfturn.io.read.dxfread import open_drawing, read_obstacles, read_pavement, read_routes
 from dxfturn.errors import DrawingError, DxfturnError
-from dxfturn.geometry import Curve
+from dxfturn.geom.segments import Curve
 from dxfturn.units import metres_per_unit, parse_units, unit_for_code
 
 B90 = math.tan(math.radians(90) / 4)  # bulge of a quarter circle

@@ -4,23 +4,23 @@ Shortcuts stand in for the plain computation, and each must give the same number
 (they measure the same segments; the stated tolerance, 1e-9 m, only allows for the
 order in which a minimum is taken):
 
-- :class:`dxfturn.proof.FastMargin` measures, for each fill a search tries, only the
+- :class:`dxfturn.fillets.proof.FastMargin` measures, for each fill a search tries, only the
   tyre-edge samples whose distance to the base alone could still be the minimum; the
-  reference is :meth:`dxfturn.proof.Tracks.min_margin` of the base united with the fill.
-- :class:`dxfturn.checks.PavementIndex` measures a small window (up to
+  reference is :meth:`dxfturn.fillets.proof.Tracks.min_margin` of the base united with the fill.
+- :class:`dxfturn.geom.pavement.PavementIndex` measures a small window (up to
   ``DIRECT_EDGES`` edges) against its rings directly; the reference is the STRtree of
   single segments it uses for larger pavement.
-- :meth:`dxfturn.geometry.Guideline.point` and ``heading`` evaluate every straight at
+- :meth:`dxfturn.geom.guideline.Guideline.point` and ``heading`` evaluate every straight at
   once, and stations are grouped by segment in one pass: bit for bit each segment's
   own numbers.
-- :func:`dxfturn.proof.window` clips a many-part pavement from the parts near the
+- :func:`dxfturn.fillets.proof.window` clips a many-part pavement from the parts near the
   window only: the same clip as the whole pavement's.
-- :func:`dxfturn.extrema.grid_max` finds lambda_max and the largest steering angle in
+- :func:`dxfturn.geom.extrema.grid_max` finds lambda_max and the largest steering angle in
   a few vectorised passes; the reference is golden-section search, one station per
   evaluation. Both stop at a 1e-4 m bracket, so their stations may differ by that
   (:data:`STATION_TOLERANCE`) and their values by what the function changes over it,
   far below a millimetre (:data:`VALUE_TOLERANCE`).
-- :func:`dxfturn.aircraft.outline_crossing` tests every pair of outline edges in one
+- :func:`dxfturn.rules.aircraft.outline_crossing` tests every pair of outline edges in one
   numpy expression; the reference is the plain double loop.
 """
 from pathlib import Path
@@ -30,7 +30,12 @@ import pytest
 import shapely
 
 import dxfturn
-from dxfturn import aircraft, checks, extrema, fillet, proof
+from dxfturn.rules import aircraft
+from dxfturn.geom import extrema
+from dxfturn.fillets import fillet
+from dxfturn.fillets import proof
+from dxfturn.geom import pavement as pavement_module
+from dxfturn.geom.pavement import PavementIndex
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 #: Largest difference allowed between a fast path and its reference (metres).
@@ -75,10 +80,10 @@ def test_direct_distance_is_the_tree_distance(searches, monkeypatch):
     for design, fill in searches:
         pavement = design.pavement(fill)
         pts = design.tracks.points
-        direct = checks.PavementIndex(pavement)
+        direct = PavementIndex(pavement)
         with monkeypatch.context() as m:
-            m.setattr(checks, "DIRECT_EDGES", 0)
-            tree = checks.PavementIndex(pavement)
+            m.setattr(pavement_module, "DIRECT_EDGES", 0)
+            tree = PavementIndex(pavement)
         assert direct.tree is None and tree.tree is not None
         np.testing.assert_allclose(direct.signed_distance(pts), tree.signed_distance(pts), rtol=0, atol=TOLERANCE)
         np.testing.assert_allclose(direct.chord_distance(pts[:-1], pts[1:]), tree.chord_distance(pts[:-1], pts[1:]),
@@ -101,8 +106,9 @@ def test_fast_margin_without_fill_and_far_fill():
 def test_stations_in_any_order_give_each_segments_own_numbers():
     """Guideline and Motion evaluate all straights at once and each other segment once:
     the numbers are those of the segment's own methods, bit for bit."""
-    from dxfturn.geometry import turn, wrap_angle
-    from dxfturn.kinematics import Motion
+    from dxfturn.geom.guideline import turn
+    from dxfturn.geom.vectors import wrap_angle
+    from dxfturn.motion.kinematics import Motion
 
     g = turn(35.0, 90.0, 200.0, 300.0)
     s = np.random.default_rng(3).permutation(np.linspace(0.0, g.length, 2001))
@@ -197,7 +203,7 @@ def test_outline_crossing_is_the_loop():
 
 def _serpentine(bends):
     """Left and right quarter circles of R 30 m joined by 10 m straights."""
-    from dxfturn.geometry import Arc, Line
+    from dxfturn.geom.segments import Arc, Line
 
     out, x, y = [], 0.0, 0.0
     for k in range(bends):
@@ -214,7 +220,8 @@ def test_windowed_distance_is_one_call_per_window(shape):
     """``signed_distance`` with a window per point (brute force up to NEAREST_BRUTE
     pieces, the tree beyond) against each window's pieces measured one at a time (numpy
     may round the last bit of a one-point array differently, hence TOLERANCE)."""
-    from dxfturn.geometry import Guideline, Line
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.segments import Line
 
     kind, count = shape.split()
     if kind == "chords":

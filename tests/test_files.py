@@ -9,7 +9,7 @@ import pytest
 
 from dxfturn import pipeline
 from dxfturn.errors import DxfturnError
-from dxfturn.files import FileSet, STALE_AFTER, TEMP_SUFFIX, remove_stale_temporaries, replace_atomically
+from dxfturn.io.files import FileSet, STALE_AFTER, TEMP_SUFFIX, remove_stale_temporaries, replace_atomically
 
 from conftest import make_turn_dxf
 
@@ -30,12 +30,12 @@ def test_a_failing_preview_writes_no_new_drawing(tmp_path, monkeypatch):
     src = make_turn_dxf(tmp_path / "t.dxf")
     res = pipeline.run(src, "B744", fillets="none")
     out = tmp_path / "o.dxf"
-    import dxfturn.preview
+    import dxfturn.io.preview
 
     def broken(*a, **k):
         raise DxfturnError("cannot render")
 
-    monkeypatch.setattr(dxfturn.preview, "render", broken)
+    monkeypatch.setattr(dxfturn.io.preview, "render", broken)
     with pytest.raises(DxfturnError):
         pipeline.write(res, out, preview=tmp_path / "o.png")
     assert not out.exists() and not out.with_suffix(".json").exists()

@@ -14,12 +14,16 @@ import numpy as np
 import pytest
 import shapely
 
-from dxfturn import checks, fillet, handbook, report
-from dxfturn.aircraft import GearLeg, find_aircraft
-from dxfturn.geometry import Arc, turn
-from dxfturn.kinematics import Motion, propagate_line
-from dxfturn.sweep import Sweep
-from dxfturn.turnframe import frame_from_curve
+from dxfturn.fillets import fillet
+from dxfturn.fillets import handbook
+from dxfturn.present import report
+from dxfturn.rules.aircraft import GearLeg, find_aircraft
+from dxfturn.geom.segments import Arc
+from dxfturn.geom.guideline import turn
+from dxfturn.motion.kinematics import Motion, propagate_line
+from dxfturn.motion.sweep import Sweep
+from dxfturn.fillets.turnframe import frame_from_curve
+from dxfturn.rules.criteria import TOLERANCE
 
 solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
 
@@ -409,7 +413,7 @@ def test_deflections_and_verified_fillets_keep_the_margin(a380_legs, delta):
     for p in res["_proposals"]:
         if p.verified:
             dense = dense_margin(ctx, p)
-            assert dense >= 4.5 - checks.TOLERANCE - 1e-3
+            assert dense >= 4.5 - TOLERANCE - 1e-3
             assert abs(dense - p.min_margin) < 0.01      # the proof's minimum to 1 cm
         elif not p.applies:
             # outside the method's validity: no geometry and no claim

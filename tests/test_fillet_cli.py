@@ -6,7 +6,7 @@ import ezdxf
 import pytest
 from click.testing import CliRunner
 
-from dxfturn.cli import cli
+from dxfturn.cli.main import cli
 
 from conftest import make_turn_dxf
 

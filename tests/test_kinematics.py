@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dxfturn.geometry import Arc, Curve, Guideline, Line, turn
-from dxfturn.kinematics import Motion, propagate_arc, propagate_line
+from dxfturn.geom.segments import Arc, Curve, Line
+from dxfturn.geom.guideline import Guideline, turn
+from dxfturn.motion.kinematics import Motion, propagate_arc, propagate_line
 
 POS_TOL = 1e-3      # m
 ANG_TOL = 1e-6      # rad

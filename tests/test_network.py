@@ -15,10 +15,11 @@ import pytest
 import shapely
 
 import dxfturn
-from dxfturn import network
-from dxfturn.aircraft import find_aircraft
-from dxfturn.dxfread import Route
-from dxfturn.geometry import Guideline, Line, bulge_arc
+from dxfturn.motion import network
+from dxfturn.rules.aircraft import find_aircraft
+from dxfturn.io.read.dxfread import Route
+from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.segments import Line, bulge_arc
 
 from oracle import Route as OracleRoute, sweep
 
@@ -136,7 +137,7 @@ def test_lead_in_movement_has_its_real_history(tmp_path):
 def test_network_run_on_the_command_line(tmp_path):
     from click.testing import CliRunner
 
-    from dxfturn.cli import cli
+    from dxfturn.cli.main import cli
 
     draw_junction(tmp_path / "j.dxf")
     res = CliRunner().invoke(cli, [str(tmp_path / "j.dxf"), "-a", "A320", "--network", "--fillet", "none",

@@ -25,8 +25,9 @@ from ezdxf.acis import api as acis
 from ezdxf.render import forms
 from ezdxf.render.mesh import MeshBuilder
 
-from dxfturn import dxfread, pipeline
-from dxfturn.cli import main
+from dxfturn.io.read import dxfread
+from dxfturn import pipeline
+from dxfturn.cli.main import main
 from dxfturn.errors import DxfturnError
 
 
@@ -324,7 +325,7 @@ def test_two_piece_curve_with_a_gap_is_a_near_miss(tmp_path):
     assert m["gap_m"] == pytest.approx(0.02, abs=1e-3)
     rep = res.report()
     assert rep["near_misses"][0]["gap_m"] == pytest.approx(0.02, abs=1e-3)
-    from dxfturn.report import summary
+    from dxfturn.present.report import summary
 
     rep.setdefault("output", None)
     assert "near miss" in summary(rep)
@@ -562,8 +563,9 @@ def test_entity_with_too_many_vertices_is_refused(monkeypatch, tmp_path):
 
 def test_nearest_piece_index_gives_the_brute_force_distances(monkeypatch):
     """The box tree behind a densely drawn centerline's distances changes no value."""
-    from dxfturn import geometry
-    from dxfturn.geometry import Arc, Guideline, Line
+    from dxfturn.geom import guideline as geometry
+    from dxfturn.geom.segments import Arc, Line
+    from dxfturn.geom.guideline import Guideline
 
     x = np.linspace(0.0, 100.0, 801)
     y = 0.5 * np.sin(x / 10.0)

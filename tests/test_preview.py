@@ -13,8 +13,8 @@ import pytest  # noqa: E402
 from click.testing import CliRunner  # noqa: E402
 
 import dxfturn  # noqa: E402
-from dxfturn import preview  # noqa: E402
-from dxfturn.cli import cli  # noqa: E402
+from dxfturn.io import preview  # noqa: E402
+from dxfturn.cli.main import cli  # noqa: E402
 
 from conftest import make_turn_dxf  # noqa: E402
 

@@ -10,7 +10,7 @@ import ezdxf
 import pytest
 from click.testing import CliRunner
 
-from dxfturn.cli import cli
+from dxfturn.cli.main import cli
 
 
 def run_krakow(folder, *extra):

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from dxfturn.dxfread import open_drawing, read_obstacles, read_pavement, read_routes
+from dxfturn.io.read.dxfread import open_drawing, read_obstacles, read_pavement, read_routes
 from dxfturn.errors import DrawingError
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"

@@ -27,9 +27,10 @@ import pytest
 import shapely
 
 import dxfturn
-from dxfturn.aircraft import find_aircraft
-from dxfturn.checks import TOLERANCE, gear_points
-from dxfturn.fillet import curve_runs
+from dxfturn.rules.aircraft import find_aircraft
+from dxfturn.rules.criteria import TOLERANCE
+from dxfturn.checks.gear import gear_points
+from dxfturn.fillets.fillet import curve_runs
 
 from oracle import Route, brute_margin, sweep
 
@@ -119,8 +120,9 @@ REVERSE = [("arc", 35.0, math.radians(50)), ("arc", 70.0, math.radians(-80)), ("
 
 def test_reverse_curve_lambda_max_by_side():
     """The issue's reverse curve: each curve reports its own inner-side deviation."""
-    from dxfturn.geometry import Guideline, Line, bulge_arc
-    from dxfturn.sweep import Sweep
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.segments import Line, bulge_arc
+    from dxfturn.motion.sweep import Sweep
 
     route = Route([("line", LEAD), *REVERSE, ("line", TAIL)])
     verts = route.lwpolyline_vertices()

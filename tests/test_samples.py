@@ -446,8 +446,8 @@ def test_network_sample_is_a_t_junction_drawn_the_cad_way(docs):
     """Four centerlines: the main taxiway (drawn east to west), the side taxiway stopping
     2 cm short of the two lead-in curves, which end tangentially on the main one's
     interior; the island between the lead-ins is a ring inside the pavement outline."""
-    from dxfturn import network
-    from dxfturn.dxfread import open_drawing, read_routes
+    from dxfturn.motion import network
+    from dxfturn.io.read.dxfread import open_drawing, read_routes
 
     drawing = open_drawing(SAMPLES_DIR / "network.dxf")
     routes = read_routes(drawing, ["TWY_CL"])

@@ -18,7 +18,7 @@ import shapely.ops
 from click.testing import CliRunner
 from shapely.geometry import LineString
 
-from dxfturn.cli import cli
+from dxfturn.cli.main import cli
 
 R = 50.0
 TAXIWAY = 15.0
@@ -94,7 +94,7 @@ def test_runway_only_fails_at_every_turn_off(tmp_path):
 
 
 def test_obstacle_on_the_wingtip_path(tmp_path):
-    from dxfturn.aircraft import find_aircraft
+    from dxfturn.rules.aircraft import find_aircraft
 
     tip_y = find_aircraft("A319").wingtip[1]
     res, route = analyse(build(tmp_path / "obs.dxf", obstacle_on_wingtip=True, wingtip_y=tip_y), "A319")

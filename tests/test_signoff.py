@@ -11,9 +11,9 @@ import pytest
 from click.testing import CliRunner
 
 from dxfturn import pipeline
-from dxfturn.aircraft import find_aircraft
-from dxfturn.cli import cli
-from dxfturn.fillet import AREA_MULTIPLE, calculate
+from dxfturn.rules.aircraft import find_aircraft
+from dxfturn.cli.main import cli
+from dxfturn.fillets.fillet import AREA_MULTIPLE, calculate
 
 from conftest import make_turn_dxf
 
@@ -237,7 +237,7 @@ def test_sizes_that_cannot_be_meant_are_refused(tmp_path, option, value):
 
 
 def test_an_outline_of_millions_of_points_is_refused(tmp_path):
-    from dxfturn.aircraft import MAX_OUTLINE_POINTS, load_aircraft_file
+    from dxfturn.rules.aircraft import MAX_OUTLINE_POINTS, load_aircraft_file
     from dxfturn.errors import DxfturnError
 
     n = MAX_OUTLINE_POINTS + 1

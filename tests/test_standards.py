@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from dxfturn import standards as st
-from dxfturn.aircraft import aircraft_from_dict, find_aircraft
+from dxfturn.rules import standards as st
+from dxfturn.rules.aircraft import aircraft_from_dict, find_aircraft
 from dxfturn.errors import DxfturnError
 
 FT = 0.3048

@@ -10,7 +10,7 @@ import ezdxf
 import pytest
 import shapely
 
-from dxfturn.dxfread import open_drawing, read_obstacles, read_pavement
+from dxfturn.io.read.dxfread import open_drawing, read_obstacles, read_pavement
 from test_no_false_pass import NEAR, POINTS, gear_margin, island, min_clearance, obstacle_violations, run, taxiway
 
 OBSTACLE = {"layer": "OBSTACLES"}

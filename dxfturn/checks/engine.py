@@ -1,0 +1,254 @@
+"""Every check is a function of station ``s`` that is evaluated exactly from the motion
+(:meth:`dxfturn.motion.kinematics.Motion.body_points`), never from a drawn track, and every
+minimum and every interval end is *refined between samples*:
+
+- the route is first sampled at ``min(step, max_step)`` (1 m by default) and at no more
+  than 2 degrees of aircraft heading change, every segment end and both sides of every
+  sharp vertex included;
+- each sample interval then gets a rigorous **lower bound** of the checked quantity
+  over the interval (below). Intervals whose bound could still beat the current
+  minimum by more than ``TOL_VALUE`` (1 mm), or hide a dip below the required value,
+  are bisected, as are the intervals where the quantity crosses the required value
+  (until the crossing is bracketed to ``TOL_STATION``, 2 mm, and reported at the
+  bracket middle, i.e. to 1 mm of station). This is branch and bound: the minimum that
+  comes out is an attained value, and no point of the route can be lower by more than
+  the tolerance, whatever the sampling step.
+
+Lower bounds. A body point at distance ``r`` from U moves at most
+``sqrt(1 + r^2/d^2)`` metres per metre of station (from ``dP/ds = cos(beta) e +
+sin(beta)/d (x n - y e)``), so any 1-Lipschitz distance changes at most that fast.
+Tighter, for parabolic minima and long plateaux: between two samples the track stays
+within ``h^2/8 * (|k| + 2 sin(beta)max/d) * sqrt(1 + r^2/d^2)`` of its chord (the bound
+on ``|d2P/ds2|`` from the steering law, ``k`` the guideline curvature), so
+
+- a tyre edge point is at least ``dist(chord, pavement edge) - e`` from the edge when
+  the chord lies inside the pavement;
+- a plan-outline part is at least ``dist(hull, obstacle) - e`` from an obstacle, where
+  ``hull`` is the convex hull of each triangle of the part at the two samples (the
+  part is cut into triangles so that the hull of a concave part does not spill into
+  its concavities).
+
+The bounds are rigorous on lines and arcs (closed-form motion). On numeric curves
+(splines, ellipses: RK4 and Hermite interpolation) the second-derivative bound is
+doubled to cover the numerical motion; there it is a safe estimate rather than a proof.
+
+This module is core: plain numpy and shapely, no DXF, no command line.
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from dxfturn.geom.segments import Arc, Curve, Line
+from dxfturn.geom.vectors import unit
+from dxfturn.rules.criteria import TOLERANCE
+
+#: Minima are found to this tolerance (metres for distances).
+TOL_VALUE = 1e-3
+#: Same for steering angles (degrees).
+TOL_ANGLE = 1e-2
+#: Crossings of the required value are bracketed to this width of station (metres).
+TOL_STATION = 2e-3
+#: Intervals narrower than this are never split further (metres of station).
+H_MIN = 2e-4
+#: Default cap on the sampling step (metres of station).
+MAX_STEP = 1.0
+_MAX_ITER = 80
+
+
+
+# --------------------------------------------------------------------------- sampling
+
+
+def _segment_kmax(guideline) -> np.ndarray:
+    """Largest |curvature| on each segment (for the chord-deviation bound)."""
+    out = []
+    for seg in guideline.segments:
+        if isinstance(seg, Line):
+            out.append(0.0)
+        elif isinstance(seg, Arc):
+            out.append(1.0 / seg.radius)
+        elif isinstance(seg, Curve):
+            out.append(float(np.max(np.abs(seg.kappa))))
+        else:  # unknown segment type: be safe
+            out.append(float(np.max(np.abs(seg.curvature(np.linspace(0, seg.length, 64))))))
+    return np.asarray(out)
+
+
+class _Kinematic:
+    """Pose and the bounds shared by all body-point checks."""
+
+    def __init__(self, motion):
+        self.motion = motion
+        self.d = motion.d
+        self.kmax = _segment_kmax(motion.guideline)
+        # curves are RK4 + Hermite: allow their second derivative some numeric slack
+        self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
+
+    def frames(self, s):
+        u, psi = self.motion.pose(s)
+        return u, unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
+
+    def speed(self, r):
+        """Largest speed (m per m of station) of a body point at distance r from U."""
+        return np.sqrt(1.0 + (np.asarray(r, float) / self.d) ** 2)
+
+    def deviation(self, sa, sb, r):
+        """Upper bound of the distance of a body point's track from its chord on [sa, sb]."""
+        h = sb - sa
+        seg, _ = self.motion.guideline.locate(0.5 * (sa + sb))
+        k = self.kmax[seg]
+        growth = k + 1.0 / self.d                      # |d beta/ds| <= |k| + 1/d
+        ba = np.abs(self.motion.beta(sa))
+        bb = np.abs(self.motion.beta(sb))
+        smax = np.minimum(1.0, 0.5 * (ba + bb + growth * h))
+        return self.slack[seg] * h * h / 8.0 * (k + 2.0 * smax / self.d) * self.speed(r)
+
+
+# --------------------------------------------------------------------------- engine
+
+
+def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True):
+    """Branch and bound on sampled channels (see the module docstring).
+
+    Parameters
+    ----------
+    problem : object
+        ``values(ch, s)``, ``cheap_bound(ch, sa, sb, fa, fb)`` and optionally
+        ``fine_bound(ch, sa, sb, fa, fb)``: vectorised over pairs.
+    ch, s, f : arrays
+        Samples sorted by channel then station.
+    gap : bool array
+        True where the interval from this sample to the next is known to be clear
+        (nothing to refine there).
+    required : array (n_channels,)
+        Threshold per channel (-inf when none).
+    group : int array (n_channels,)
+        Channels whose minimum is refined together (their common minimum only).
+    tol_value : float
+    refine_min : bool
+        Refine the group minima (always refines violations).
+
+    Returns
+    -------
+    ch, s, f : arrays, refined and sorted.
+    """
+    ch, s, f, gap = np.asarray(ch), np.asarray(s, float), np.asarray(f, float), np.asarray(gap, bool)
+    lb = np.full(len(s), np.nan)
+    n_groups = int(group.max()) + 1 if len(group) else 0
+    fine = getattr(problem, "fine_bound", None)
+    for _ in range(_MAX_ITER):
+        n = len(s)
+        if n < 2:
+            break
+        req = required[ch]
+        below = f < req
+        valid = (ch[:-1] == ch[1:]) & ~gap[:-1]
+        width = s[1:] - s[:-1]
+        # group minima and violation runs (maximal runs of samples below the threshold)
+        gbest = np.full(n_groups, np.inf)
+        np.minimum.at(gbest, group[ch], f)
+        link = np.concatenate([[False], valid & below[:-1] & below[1:]])
+        run = np.cumsum(below & ~link) - 1
+        n_runs = int(run[-1]) + 1 if n else 0
+        rbest = np.full(max(n_runs, 1), np.inf)
+        if n_runs:
+            np.minimum.at(rbest, run[below], f[below])
+        in_run = below[:-1] | below[1:]
+        rid = np.where(below[:-1], run[:-1], run[1:])
+        out_thr = req[:-1] - tol_value
+        if refine_min:
+            out_thr = np.maximum(out_thr, gbest[group[ch[:-1]]] - tol_value)
+        thr = np.where(in_run, rbest[np.clip(rid, 0, len(rbest) - 1)] - tol_value, out_thr)
+        # lower bounds of new intervals: cheap first, the expensive one only if needed
+        new = valid & np.isnan(lb[:-1]) & (width > H_MIN)
+        idx = np.flatnonzero(new)
+        if len(idx):
+            cb = problem.cheap_bound(ch[idx], s[idx], s[idx + 1], f[idx], f[idx + 1])
+            lb[idx] = cb
+            if fine is not None:
+                weak = cb < thr[idx]
+                j = idx[weak]
+                if len(j):
+                    lb[j] = np.maximum(cb[weak], fine(ch[j], s[j], s[j + 1], f[j], f[j + 1]))
+        crossing = below[:-1] != below[1:]
+        flag = valid & (
+            (crossing & (width > TOL_STATION)) | ((lb[:-1] < thr) & (width > H_MIN))
+        )
+        idx = np.flatnonzero(flag)
+        if not len(idx):
+            break
+        mid = 0.5 * (s[idx] + s[idx + 1])
+        fm = problem.values(ch[idx], mid)
+        lb[idx] = np.nan
+        ch = np.insert(ch, idx + 1, ch[idx])
+        s = np.insert(s, idx + 1, mid)
+        f = np.insert(f, idx + 1, fm)
+        gap = np.insert(gap, idx + 1, False)
+        lb = np.insert(lb, idx + 1, np.nan)
+    return ch, s, f, gap
+
+
+def _summaries(ch, s, f, gap, required, n_channels):
+    """Per channel minimum and violation runs of refined samples.
+
+    Returns
+    -------
+    minima : list of (value, station) or None, per channel
+    runs : list of (channel, start, end, worst, station)
+    """
+    minima = [None] * n_channels
+    runs = []
+    if not len(s):
+        return minima, runs
+    bounds = np.flatnonzero(np.diff(ch)) + 1
+    starts = np.concatenate([[0], bounds])
+    ends = np.concatenate([bounds, [len(ch)]])
+    for a, b in zip(starts, ends):
+        c = int(ch[a])
+        fc, sc, gc = f[a:b], s[a:b], gap[a:b]
+        i = int(np.argmin(fc))
+        minima[c] = (float(fc[i]), float(sc[i]))
+        below = fc < required[c]
+        if not below.any():
+            continue
+        edges = np.diff(np.concatenate([[0], below.astype(int), [0]]))
+        for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1):
+            # a run that never goes deeper than the tolerance meets the requirement
+            if fc[r0 : r1 + 1].min() >= required[c] - TOLERANCE:
+                continue
+            # each end is the middle of its crossing bracket (or the range end)
+            st = sc[r0] if r0 == 0 or gc[r0 - 1] else 0.5 * (sc[r0 - 1] + sc[r0])
+            en = sc[r1] if r1 == len(sc) - 1 or gc[r1] else 0.5 * (sc[r1] + sc[r1 + 1])
+            w = r0 + int(np.argmin(fc[r0 : r1 + 1]))
+            runs.append((c, float(st), float(en), float(fc[w]), float(sc[w])))
+    return minima, runs
+
+
+def _initial(problem, n_channels, stations):
+    ch = np.repeat(np.arange(n_channels), len(stations))
+    s = np.tile(stations, n_channels)
+    return ch, s, problem.values(ch, s), np.zeros(len(s), bool)
+
+
+def _required(value, parts, default=-np.inf):
+    """Threshold per channel from a number, a {part: value} mapping, or None."""
+    out = []
+    for part in parts:
+        if value is None:
+            v = None
+        elif isinstance(value, Mapping):
+            v = value.get(part, value.get("default"))
+        else:
+            v = value
+        out.append(default if v is None else float(v))
+    return np.asarray(out, float)
+
+
+def _add_overall(d):
+    vals = [(v["value"], k) for k, v in d.items() if v.get("value") is not None]
+    if vals:
+        _, k = min(vals)
+        d["overall"] = dict(d[k], label=k)
+

@@ -1,0 +1,154 @@
+"""Gear margins: the signed distance of every gear tyre edge to the pavement edge along a route."""
+from __future__ import annotations
+
+
+import numpy as np
+
+from dxfturn.motion.sampling import sample_stations
+
+from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _refine, _required, _summaries)
+from dxfturn.geom.pavement import PavementIndex
+from dxfturn.model import Violation
+
+
+# --------------------------------------------------------------------------- gear
+
+
+def _leg_part(name: str) -> str:
+    name = str(name).strip()
+    return name if "gear" in name.lower() else f"main gear {name} leg"
+
+
+def tyre_edges(aircraft, side=None):
+    """The outer tyre edge points of the main gear: every leg, both sides.
+
+    Parameters
+    ----------
+    side : {"left", "right"}, optional
+        Only that side.
+
+    Returns
+    -------
+    list of (part, side, x, y)
+        Body frame, metres; one leg at U of half the main gear width when the aircraft
+        gives no legs.
+    """
+    pts = []
+    legs = tuple(getattr(aircraft, "gear_legs", ()) or ())
+    if not legs:
+        half = float(aircraft.main_gear_width) / 2.0
+        pts += [("main gear", "left", 0.0, half), ("main gear", "right", 0.0, -half)]
+    for leg in legs:
+        part = _leg_part(leg.name)
+        y = abs(float(leg.y_outer))
+        pts += [(part, "left", float(leg.x), y), (part, "right", float(leg.x), -y)]
+    return [p for p in pts if side is None or p[1] == side]
+
+
+def gear_points(aircraft):
+    """The tyre edge points checked against the pavement edge.
+
+    Returns
+    -------
+    list of (part, side, x, y)
+        Body frame, metres. :func:`tyre_edges` of the main gear, then the nose gear on
+        the axis, or at +-nose_gear_width/2 when the aircraft has it.
+    """
+    pts = tyre_edges(aircraft)
+    w = float(aircraft.nose_gear_to_main_gear)
+    nw = getattr(aircraft, "nose_gear_width", None)
+    if nw:
+        pts += [("nose gear", "left", w, float(nw) / 2.0), ("nose gear", "right", w, -float(nw) / 2.0)]
+    else:
+        pts.append(("nose gear", "", w, 0.0))
+    return pts
+
+
+class _GearProblem:
+    def __init__(self, kin: _Kinematic, pts, index: PavementIndex):
+        self.kin = kin
+        self.pts = np.asarray(pts, float).reshape(-1, 2)
+        self.r = np.hypot(self.pts[:, 0], self.pts[:, 1])
+        self.index = index
+
+    def positions(self, ch, s):
+        u, e, n = self.kin.frames(s)
+        p = self.pts[ch]
+        return u + p[:, :1] * e + p[:, 1:] * n
+
+    def values(self, ch, s):
+        return self.index.signed_distance(self.positions(ch, s))
+
+    def cheap_bound(self, ch, sa, sb, fa, fb):
+        return 0.5 * (fa + fb - (sb - sa) * self.kin.speed(self.r[ch]))
+
+    def fine_bound(self, ch, sa, sb, fa, fb):
+        pa, pb = self.positions(ch, sa), self.positions(ch, sb)
+        e = self.kin.deviation(sa, sb, self.r[ch])
+        lb = 0.5 * (fa + fb - np.hypot(*(pb - pa).T)) - e
+        inside = (fa > 0) & (fb > 0)
+        dc = self.index.chord_distance(pa[inside], pb[inside])
+        # a chord that does not touch the edge and starts inside lies inside
+        lb[inside] = np.where(dc > 0, np.maximum(lb[inside], dc - e[inside]), lb[inside])
+        return lb
+
+
+
+
+def gear_margins(motion, aircraft, pavement, margin=None, station_range=None, step=1.0, max_step=MAX_STEP,
+                 stations=None, points=None):
+    """Pavement-edge margin of every gear tyre edge point along the route.
+
+    Parameters
+    ----------
+    motion : Motion
+    aircraft : Aircraft
+    pavement : shapely geometry, sequence of polygons, or PavementIndex
+    margin : float or mapping, optional
+        Required margin M (m); a mapping gives it by part name (``"nose gear"``,
+        ``"main gear wing leg"``, ``"default"``). None: measure only.
+    station_range, step, max_step :
+        See :func:`sample_stations`.
+    stations : array, optional
+        Precomputed sample stations (overrides step).
+    points : list of (part, side, x, y), optional
+        The tyre edges to measure; default :func:`gear_points` (main and nose gear).
+
+    Returns
+    -------
+    minima : dict
+        See :attr:`CheckResult.min_gear_edge_margin`.
+    violations : list of Violation
+    notes : list of str
+    """
+    index = pavement if isinstance(pavement, PavementIndex) else PavementIndex(pavement)
+    pts = gear_points(aircraft) if points is None else list(points)
+    notes = []
+    if pts[-1][0] == "nose gear" and pts[-1][1] == "":
+        notes.append("nose gear tyre width unknown: the nose gear is checked as a point on the axis")
+    kin = _Kinematic(motion)
+    problem = _GearProblem(kin, [(p[2], p[3]) for p in pts], index)
+    st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
+    required = _required(margin, [p[0] for p in pts])
+    ch, s, f, gap = _initial(problem, len(pts), st)
+    ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.arange(len(pts)), TOL_VALUE)
+    minima, runs = _summaries(ch, s, f, gap, required, len(pts))
+    out = {}
+    for c, (part, side, bx, by) in enumerate(pts):
+        if minima[c] is None:
+            continue
+        value, sta = minima[c]
+        x, y = problem.positions(np.array([c]), np.array([sta]))[0]
+        req = None if not np.isfinite(required[c]) else float(required[c])
+        out[f"{part} {side}".strip()] = dict(part=part, side=side, value=value, station=sta, x=float(x),
+                                             y=float(y), required=req, body_x=bx, body_y=by)
+    _add_overall(out)
+    violations = []
+    for c, st0, st1, worst, sta in runs:
+        part, side, bx, by = pts[c]
+        x, y = problem.positions(np.array([c]), np.array([sta]))[0]
+        violations.append(Violation("pavement", part, side, st0, st1, worst, sta, float(x), float(y),
+                                    float(required[c]), None, "violation", bx, by))
+    return out, violations, notes
+
+

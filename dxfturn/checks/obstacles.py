@@ -1,0 +1,190 @@
+"""Obstacle clearance: the distance from each part of the moving plan outline to each obstacle."""
+from __future__ import annotations
+
+
+import numpy as np
+import shapely
+from shapely import STRtree
+
+from dxfturn.motion.sampling import sample_stations
+
+from dxfturn.checks.engine import MAX_STEP, TOL_VALUE, _add_overall, _Kinematic, _refine, _required, _summaries
+from dxfturn.checks.parts import aircraft_parts
+from dxfturn.model import Violation
+
+#: Obstacles within clearance + this distance of a part are measured for it (metres).
+SEARCH_EXTRA = 10.0
+
+
+
+def _place(u, e, n, pts):
+    """World coordinates (n, k, 2) of body points pts (k, 2) at poses (u, e, n) (n, 2)."""
+    return u[:, None, :] + pts[None, :, :1] * e[:, None, :] + pts[None, :, 1:] * n[:, None, :]
+
+
+class _ObstacleProblem:
+    def __init__(self, kin: _Kinematic, parts, geoms, pair_part, pair_obs):
+        self.kin, self.parts, self.geoms = kin, parts, geoms
+        self.pair_part, self.pair_obs = pair_part, pair_obs
+        self.speed = np.array([kin.speed(p.r_max) for p in parts])
+
+    def _by_part(self, ch):
+        pp = self.pair_part[ch]
+        for p in np.unique(pp):
+            yield p, np.flatnonzero(pp == p)
+
+    def values(self, ch, s):
+        out = np.full(len(ch), np.inf)
+        u, e, n = self.kin.frames(s)
+        for p, m in self._by_part(ch):
+            obs = self.geoms[self.pair_obs[ch[m]]]
+            for piece in self.parts[p].pieces:
+                polys = shapely.polygons(_place(u[m], e[m], n[m], piece))
+                out[m] = np.minimum(out[m], shapely.distance(polys, obs))
+        return out
+
+    def cheap_bound(self, ch, sa, sb, fa, fb):
+        return 0.5 * (fa + fb - (sb - sa) * self.speed[self.pair_part[ch]])
+
+    def fine_bound(self, ch, sa, sb, fa, fb):
+        out = np.full(len(ch), -np.inf)
+        ua, ea, na = self.kin.frames(sa)
+        ub, eb, nb = self.kin.frames(sb)
+        for p, m in self._by_part(ch):
+            part = self.parts[p]
+            tri = part.triangles.reshape(-1, 2)
+            nt = len(part.triangles)
+            pa = _place(ua[m], ea[m], na[m], tri).reshape(len(m), nt, 3, 2)
+            pb = _place(ub[m], eb[m], nb[m], tri).reshape(len(m), nt, 3, 2)
+            hull = shapely.convex_hull(shapely.multipoints(np.concatenate([pa, pb], axis=2).reshape(-1, 6, 2)))
+            obs = np.repeat(self.geoms[self.pair_obs[ch[m]]], nt)
+            dist = shapely.distance(hull, obs).reshape(len(m), nt).min(axis=1)
+            out[m] = dist - self.kin.deviation(sa[m], sb[m], part.r_max)
+        return out
+
+    def closest(self, c, s):
+        """World and body coordinates of the point of the part nearest the obstacle."""
+        p = self.pair_part[c]
+        u, e, n = self.kin.frames(np.array([s]))
+        obs = self.geoms[self.pair_obs[c]]
+        best = None
+        for piece in self.parts[p].pieces:
+            poly = shapely.Polygon(_place(u, e, n, piece)[0])
+            d = shapely.distance(poly, obs)
+            if best is None or d < best[0]:
+                best = (d, np.asarray(shapely.shortest_line(poly, obs).coords)[0])
+        xy = best[1]
+        rel = xy - u[0]
+        return xy, (float(rel @ e[0]), float(rel @ n[0]))
+
+
+def _obstacle_items(obstacles):
+    geoms, handles = [], []
+    for i, ob in enumerate(obstacles):
+        g = getattr(ob, "geometry", ob)
+        if g is None or g.is_empty:
+            continue
+        geoms.append(g)
+        h = getattr(ob, "handle", None)
+        handles.append(str(h) if h is not None else f"#{i}")
+    return np.asarray(geoms, dtype=object), handles
+
+
+def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
+                        max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None):
+    """Clearance from each part of the moving plan outline to the obstacles.
+
+    Parameters
+    ----------
+    motion : Motion
+    aircraft : Aircraft
+    obstacles : iterable
+        ``Obstacle`` objects (``.handle``, ``.geometry``) or bare shapely geometries,
+        local metres.
+    clearance : float or mapping, optional
+        Required clearance C (m), or by part name (``"wingtip"``, ``"horizontal
+        stabiliser"``, ``"fuselage"``, ``"default"``). None: measure only.
+    station_range, step, max_step, stations :
+        See :func:`gear_margins`.
+    search_extra : float
+        Obstacles farther than C + search_extra from a part at every station are not
+        measured for that part.
+    parts : list of Part, optional
+        Default :func:`aircraft_parts`.
+
+    Returns
+    -------
+    minima : dict
+        See :attr:`CheckResult.min_obstacle_clearance`.
+    violations : list of Violation
+    notes : list of str
+    """
+    parts = aircraft_parts(aircraft) if parts is None else parts
+    geoms, handles = _obstacle_items(obstacles)
+    kin = _Kinematic(motion)
+    st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
+    req_part = _required(clearance, [p.name for p in parts])
+    notes = []
+    out = {p.label: dict(part=p.name, side=p.side, value=None, station=None, x=None, y=None, obstacle=None,
+                         required=None if not np.isfinite(req_part[i]) else float(req_part[i]))
+           for i, p in enumerate(parts)}
+    if not len(geoms) or len(st) == 0:
+        return out, [], notes
+    tree = STRtree(geoms)
+    u, e, n = kin.frames(st)
+    hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
+    pair_part, pair_obs, key_station = [], [], []
+    for i, p in enumerate(parts):
+        centre = u + p.centre[0] * e + p.centre[1] * n
+        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
+        # out of reach at two neighbouring samples means clear by > c + search_extra between them
+        reach = p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max)
+        si, oi = tree.query(shapely.points(centre), predicate="dwithin", distance=reach)
+        if not len(si):
+            continue
+        # pad each block of in-reach stations by one sample on each side
+        si = np.concatenate([si - 1, si, si + 1])
+        oi = np.concatenate([oi, oi, oi])
+        ok = (si >= 0) & (si < len(st))
+        pair_part.append(np.full(ok.sum(), i))
+        pair_obs.append(oi[ok])
+        key_station.append(si[ok])
+    if not pair_part:
+        for lab in out:
+            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {lab}")
+        return out, [], notes
+    pp, po, ps = (np.concatenate(a) for a in (pair_part, pair_obs, key_station))
+    chan_key = pp * len(geoms) + po
+    keys, chan = np.unique(chan_key, return_inverse=True)
+    ch_part, ch_obs = keys // len(geoms), keys % len(geoms)
+    order = np.unique(chan * len(st) + ps)
+    ch, si = order // len(st), order % len(st)
+    gap = np.zeros(len(ch), bool)
+    gap[:-1] = (ch[:-1] == ch[1:]) & (si[1:] - si[:-1] > 1)
+    problem = _ObstacleProblem(kin, parts, geoms, ch_part, ch_obs)
+    s = st[si]
+    f = problem.values(ch, s)
+    required = req_part[ch_part]
+    ch, s, f, gap = _refine(problem, ch, s, f, gap, required, ch_part, TOL_VALUE)
+    minima, runs = _summaries(ch, s, f, gap, required, len(keys))
+    for c, m in enumerate(minima):
+        if m is None:
+            continue
+        lab = parts[ch_part[c]].label
+        if out[lab]["value"] is None or m[0] < out[lab]["value"]:
+            xy, body = problem.closest(c, m[1])
+            out[lab].update(value=m[0], station=m[1], x=float(xy[0]), y=float(xy[1]),
+                            obstacle=handles[ch_obs[c]], body_x=body[0], body_y=body[1])
+    for lab, v in out.items():
+        if v["value"] is None:
+            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {lab}")
+    _add_overall(out)
+    violations = []
+    for c, st0, st1, worst, sta in runs:
+        part = parts[ch_part[c]]
+        xy, body = problem.closest(c, sta)
+        violations.append(Violation("obstacle", part.name, part.side, st0, st1, worst, sta, float(xy[0]),
+                                    float(xy[1]), float(required[c]), handles[ch_obs[c]], "violation",
+                                    body[0], body[1]))
+    return out, violations, notes
+

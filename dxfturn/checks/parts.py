@@ -1,0 +1,127 @@
+"""The aircraft's plan outline cut into the parts whose obstacle clearance is reported."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+
+#: Outer fraction of the wing semi-span that is "wingtip".
+WINGTIP_FRACTION = 0.2
+#: Outer fraction of the stabiliser semi-span that is "horizontal stabiliser".
+STABILISER_FRACTION = 0.5
+
+
+# --------------------------------------------------------------------------- obstacles
+
+
+@dataclass
+class Part:
+    """A region of the plan outline, in the body frame.
+
+    Attributes
+    ----------
+    name, side : str
+    pieces : list of (k, 2) arrays
+        Simple polygons (exterior rings, not closed) that make up the part.
+    triangles : (m, 3, 2) array
+        The part cut into triangles (for the swept-hull lower bound).
+    centre : (2,) array
+        Centre of the part's bounding circle.
+    radius : float
+        Its radius.
+    r_max : float
+        Largest distance of a vertex from U.
+    """
+
+    name: str
+    side: str
+    pieces: list
+    triangles: np.ndarray
+    centre: np.ndarray
+    radius: float
+    r_max: float
+
+    @property
+    def label(self) -> str:
+        return f"{self.name} {self.side}".strip()
+
+
+def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fraction=STABILISER_FRACTION):
+    """Cut the aircraft's plan outline into the parts whose clearance is reported.
+
+    Parameters
+    ----------
+    aircraft : Aircraft
+        Needs ``outline`` (n, 2), ``wingtip`` (x, y left) and, optionally,
+        ``stabiliser_tip`` (x, y left).
+    wingtip_fraction, stabiliser_fraction : float
+        Outer fraction of the wing / stabiliser semi-span assigned to the tip part.
+
+    Returns
+    -------
+    list of Part
+        Wingtip left/right, horizontal stabiliser left/right (when the stabiliser tip is
+        known and lies aft of the wingtip), wing left/right (outboard of the fuselage
+        side, the outline's smallest non-zero half-width, and ahead of the tail),
+        fuselage (everything else: fuselage, nose, tail, stabiliser roots).
+    """
+    outline = np.asarray(aircraft.outline, float)
+    poly = shapely.Polygon(outline)
+    if not poly.is_valid:
+        poly = shapely.make_valid(poly)
+        poly = max(shapely.get_parts(poly), key=lambda g: g.area if g.geom_type == "Polygon" else 0)
+    minx, miny, maxx, maxy = poly.bounds
+    big = 10.0 * max(maxx - minx, maxy - miny, 1.0)
+    regions = []
+    wx, wy = (float(v) for v in aircraft.wingtip)
+    wy = abs(wy)
+    cut = wy * (1.0 - wingtip_fraction)
+    regions.append(("wingtip", "left", shapely.box(minx - big, cut, maxx + big, maxy + big)))
+    regions.append(("wingtip", "right", shapely.box(minx - big, miny - big, maxx + big, -cut)))
+    st = getattr(aircraft, "stabiliser_tip", None)
+    if st is not None:
+        sx, sy = float(st[0]), abs(float(st[1]))
+        if sx < wx and sy < cut:
+            xs = 0.5 * (sx + wx)     # between the wing and the tail: no wing behind it
+            c2 = sy * (1.0 - stabiliser_fraction)
+            regions.append(("horizontal stabiliser", "left", shapely.box(minx - big, c2, xs, maxy + big)))
+            regions.append(("horizontal stabiliser", "right", shapely.box(minx - big, miny - big, xs, -c2)))
+    # the rest of the wing (outboard of the fuselage side, ahead of the tail) is a part
+    # of its own: a wing root passing an obstacle is not "the fuselage"
+    ys = np.abs(outline[:, 1])
+    ys = ys[ys > 1e-9]
+    body = float(ys.min()) if len(ys) else 0.0
+    xs_tail = regions[2][2].bounds[2] if len(regions) > 2 else minx - big
+    if 0.0 < body < cut:
+        regions.append(("wing", "left", shapely.box(xs_tail, body, maxx + big, cut)))
+        regions.append(("wing", "right", shapely.box(xs_tail, -cut, maxx + big, -body)))
+    parts = []
+    used = []
+    for name, side, box in regions:
+        g = shapely.intersection(poly, box)
+        used.append(box)
+        parts.append(_make_part(name, side, g))
+    rest = shapely.difference(poly, shapely.union_all(used))
+    parts.append(_make_part("fuselage", "", rest))
+    return [p for p in parts if p is not None]
+
+
+def _make_part(name, side, geom):
+    polys = [p for p in shapely.get_parts(geom) if p.geom_type == "Polygon" and p.area > 1e-9]
+    polys = [q for p in polys for q in shapely.get_parts(shapely.make_valid(shapely.Polygon(p.exterior)))
+             if q.geom_type == "Polygon"]
+    if not polys:
+        return None
+    pieces = [np.asarray(p.exterior.coords)[:-1] for p in polys]
+    tris = []
+    for p in polys:
+        for t in shapely.get_parts(shapely.constrained_delaunay_triangles(p)):
+            tris.append(np.asarray(t.exterior.coords)[:3])
+    xy = np.concatenate(pieces)
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    return Part(name, side, pieces, np.asarray(tris), centre, float(np.max(np.hypot(*(xy - centre).T))),
+                float(np.max(np.hypot(xy[:, 0], xy[:, 1]))))
+

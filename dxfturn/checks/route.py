@@ -1,0 +1,127 @@
+"""All checks of one route, and the tracks that show where each violation is."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dxfturn.motion.sampling import sample_stations
+
+from dxfturn.checks.engine import MAX_STEP
+from dxfturn.checks.gear import gear_margins
+from dxfturn.checks.obstacles import SEARCH_EXTRA, obstacle_clearances
+from dxfturn.checks.steering import steering_checks
+
+
+
+@dataclass
+class CheckResult:
+    """Everything :func:`check_route` measured.
+
+    Attributes
+    ----------
+    min_gear_edge_margin : dict
+        ``label -> {part, side, value, station, x, y, required}`` for every gear point
+        (label e.g. ``"main gear wing leg left"``, ``"nose gear"``), plus
+        ``"overall"`` (the smallest, with its ``label``). Empty without pavement.
+    min_obstacle_clearance : dict
+        ``label -> {part, side, value, station, x, y, obstacle, required}`` per part
+        (``value`` None when no obstacle is within reach), plus ``"overall"``.
+    max_steering : dict
+        ``{value, station, x, y, limit}``: largest nose-wheel steering angle (degrees).
+    violations : list of Violation
+        Sorted by start station.
+    notes : list of str
+        What was assumed or not checked.
+    """
+
+    min_gear_edge_margin: dict = field(default_factory=dict)
+    min_obstacle_clearance: dict = field(default_factory=dict)
+    max_steering: dict = field(default_factory=dict)
+    violations: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+
+
+
+# --------------------------------------------------------------------------- the route
+
+
+def check_route(motion, aircraft, pavement=None, obstacles=(), margin=None, clearance=None,
+                station_range=None, step=1.0, max_step=MAX_STEP, search_extra=SEARCH_EXTRA) -> CheckResult:
+    """All checks of one route: gear margins, obstacle clearance, steering.
+
+    Parameters
+    ----------
+    motion : Motion
+        The aircraft's motion on the route's guideline.
+    aircraft : Aircraft
+    pavement : shapely Polygon / MultiPolygon, sequence of polygons, or PavementIndex, optional
+        Local metres. None: gear margins are not checked.
+    obstacles : iterable of Obstacle or shapely geometries
+    margin : float or mapping, optional
+        Required gear-to-edge margin M (m). None: margins measured, not judged.
+    clearance : float or mapping, optional
+        Required obstacle clearance C (m). None: measured, not judged.
+    station_range : (float, float), optional
+        Stations to check, default the whole route (start and end poses included).
+    step : float
+        Sampling step (m); results do not depend on it (see the module docstring).
+    max_step : float or None
+        Cap on the sampling step.
+    search_extra : float
+        See :func:`obstacle_clearances`.
+
+    Returns
+    -------
+    CheckResult
+    """
+    stations = sample_stations(motion, step, station_range, max_step)
+    res = CheckResult()
+    if pavement is not None:
+        res.min_gear_edge_margin, v, n = gear_margins(motion, aircraft, pavement, margin, stations=stations)
+        res.violations += v
+        res.notes += n
+    else:
+        res.notes.append("no pavement given: gear margins not checked")
+    obstacles = list(obstacles or ())
+    if obstacles:
+        res.min_obstacle_clearance, v, n = obstacle_clearances(motion, aircraft, obstacles, clearance,
+                                                               stations=stations, search_extra=search_extra)
+        res.violations += v
+        res.notes += n
+    else:
+        res.notes.append("no obstacles given: obstacle clearance not checked")
+    res.max_steering, v, n = steering_checks(motion, aircraft, stations=stations)
+    res.violations += v
+    res.notes += n
+    res.violations.sort(key=lambda v: (v.station_start, v.kind, v.part, v.side))
+    return res
+
+
+def violation_tracks(motion, violations, step=0.5):
+    """The track of each violation's offending point over its stretch, for highlighting.
+
+    Parameters
+    ----------
+    motion : Motion
+    violations : iterable of Violation
+    step : float
+        Spacing of the polyline vertices (m of station); arcs get at least one vertex
+        per 2 degrees of heading change.
+
+    Returns
+    -------
+    list of (n, 2) arrays
+        Local metres, one per violation, in order: the track of the body point
+        (``body_x``, ``body_y``): the tyre edge, the nose gear, or the point of the part
+        that came closest to the obstacle.
+    """
+    out = []
+    for v in violations:
+        a, b = v.station_start, v.station_end
+        if b > a:
+            s = sample_stations(motion, step, (a, b), None)
+        else:
+            s = np.array([a, a])
+        out.append(motion.body_points(s, v.body_x, v.body_y))
+    return out

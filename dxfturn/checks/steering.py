@@ -1,0 +1,93 @@
+"""Nose-wheel steering against the aircraft's limit and the FAA 50 degree warning."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dxfturn.motion.sampling import sample_stations
+
+from dxfturn.checks.engine import MAX_STEP, TOL_ANGLE, _initial, _Kinematic, _refine, _summaries
+from dxfturn.model import Violation
+
+#: FAA design practice flags nose-wheel steering angles above this (degrees).
+STEERING_WARNING_DEG = 50.0
+
+
+# --------------------------------------------------------------------------- steering
+
+
+class _SteeringProblem:
+    """f = -|B| in degrees, so that 'too much steering' is 'f below -limit'."""
+
+    def __init__(self, kin: _Kinematic, wheelbase):
+        self.kin, self.w = kin, float(wheelbase)
+        d = kin.d
+        # |dB/dbeta| <= max(w/d, d/w) and |dbeta/ds| <= |k| + 1/d
+        self.gain = max(self.w / d, d / self.w) * 180.0 / math.pi
+
+    def values(self, ch, s):
+        return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w)))
+
+    def cheap_bound(self, ch, sa, sb, fa, fb):
+        seg, _ = self.kin.motion.guideline.locate(0.5 * (sa + sb))
+        rate = self.gain * (self.kin.kmax[seg] + 1.0 / self.kin.d) * self.kin.slack[seg]
+        return 0.5 * (fa + fb - (sb - sa) * rate)
+
+
+def steering_checks(motion, aircraft, station_range=None, step=1.0, max_step=MAX_STEP, stations=None,
+                    warning_deg=STEERING_WARNING_DEG):
+    """Nose-wheel steering angle against the aircraft limit and the 50 degree warning.
+
+    Parameters
+    ----------
+    motion : Motion
+    aircraft : Aircraft
+        ``nose_gear_to_main_gear`` (wheelbase) and ``max_steering_angle`` (degrees or
+        None).
+    station_range, step, max_step, stations :
+        See :func:`gear_margins`.
+    warning_deg : float
+        FAA design warning level.
+
+    Returns
+    -------
+    summary : dict
+        ``{value, station, x, y, limit}``, largest steering angle magnitude (degrees).
+    violations : list of Violation
+        ``kind="steering"``, ``part="nose gear"``; ``severity`` "violation" above the
+        limit, "warning" above ``warning_deg``.
+    notes : list of str
+    """
+    kin = _Kinematic(motion)
+    w = float(aircraft.nose_gear_to_main_gear)
+    problem = _SteeringProblem(kin, w)
+    st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
+    limit = getattr(aircraft, "max_steering_angle", None)
+    notes = []
+    levels = [(float(warning_deg), "warning")]
+    if limit is None:
+        notes.append("maximum nose-wheel steering angle unknown: steering limit not checked")
+    else:
+        levels.insert(0, (float(limit), "violation"))
+    required = -np.array([lv for lv, _ in levels])
+    ch, s, f, gap = _initial(problem, len(levels), st)
+    ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.zeros(len(levels), int), TOL_ANGLE)
+    minima, runs = _summaries(ch, s, f, gap, required, len(levels))
+
+    def nose(sta):
+        return motion.body_points(np.array([sta]), w, 0.0)[0]
+
+    summary = {}
+    if minima[0] is not None:
+        v, sta = minima[0]
+        x, y = nose(sta)
+        summary = dict(value=-v, station=sta, x=float(x), y=float(y),
+                       limit=None if limit is None else float(limit), warning=float(warning_deg))
+    violations = []
+    for c, st0, st1, worst, sta in runs:
+        x, y = nose(sta)
+        violations.append(Violation("steering", "nose gear", "", st0, st1, -worst, sta, float(x), float(y),
+                                    levels[c][0], None, levels[c][1], w, 0.0))
+    return summary, violations, notes
+

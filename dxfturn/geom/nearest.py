@@ -1,0 +1,177 @@
+"""The nearest piece of a chain of segments to many points, exactly and fast.
+
+Straight pieces and arcs are measured as arrays; beyond :data:`NEAREST_BRUTE` pieces a
+tree of the pieces' boxes leaves only those that can be nearest. Used by
+:meth:`dxfturn.geom.guideline.Guideline.distance`.
+"""
+from __future__ import annotations
+
+
+import numpy as np
+
+
+from dxfturn.geom.segments import Arc, Line, arc_points
+from dxfturn.geom.vectors import TAU, unit
+
+
+def _signed(pts, pieces, j, dist):
+    """``dist`` signed by the side of each point's nearest piece ``pieces[j]``."""
+    sides = np.empty(len(pts))
+    for k in np.unique(j):
+        m = j == k
+        sides[m] = pieces[k].side(pts[m])
+    return sides * dist
+
+
+#: Up to this many pieces, a distance query measures every piece.
+NEAREST_BRUTE = 48
+
+
+def _rows_of(pieces, kind):
+    """(row of each piece among those of ``kind``, or -1; the [(index, piece)] of that kind)."""
+    row = np.full(len(pieces), -1, dtype=int)
+    chosen = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, kind)]
+    for r, (k, _) in enumerate(chosen):
+        row[k] = r
+    return row, chosen
+
+
+class _Lines:
+    """The straight segments of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
+
+    def __init__(self, pieces):
+        self.row, lines = _rows_of(pieces, Line)
+        self.p0 = np.array([sg.p0 for _, sg in lines], float).reshape(-1, 2)
+        self.phi = np.array([sg._phi for _, sg in lines], float)
+        self.u = unit(self.phi).reshape(-1, 2)
+        self.length = np.array([sg.length for _, sg in lines], float)
+
+    def evaluate(self, method, rows, local):
+        """``Line.point``, ``heading`` or ``curvature`` of rows ``rows`` at local stations."""
+        if method == "point":
+            return self.p0[rows] + local[:, None] * self.u[rows]
+        if method == "heading":
+            return self.phi[rows]
+        return np.zeros(len(rows))
+
+    def distances(self, pts):
+        """(pieces, points) array: ``Line.distance`` of every point to every straight
+        piece (rows of other pieces are left undefined)."""
+        out = np.empty((len(self.row), len(pts)))
+        straight = self.row >= 0
+        rows = self.row[straight]
+        pairs = self.distance(np.repeat(rows, len(pts)), np.tile(pts, (len(rows), 1)))
+        out[straight] = pairs.reshape(len(rows), len(pts))
+        return out
+
+    def distance(self, rows, pts):
+        """``Line.distance`` of each point to the line of the same position in ``rows``."""
+        rel = pts - self.p0[rows]
+        u = self.u[rows]
+        t = np.clip(rel[:, 0] * u[:, 0] + rel[:, 1] * u[:, 1], 0.0, self.length[rows])
+        return np.hypot(rel[:, 0] - t * u[:, 0], rel[:, 1] - t * u[:, 1])
+
+
+class _Arcs:
+    """The arcs of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
+
+    def __init__(self, pieces):
+        self.row, arcs = _rows_of(pieces, Arc)
+        self.center = np.array([sg.center for _, sg in arcs], float).reshape(-1, 2)
+        self.radius = np.array([sg.radius for _, sg in arcs], float)
+        self.start_angle = np.array([sg.start_angle for _, sg in arcs], float)
+        self.sign = np.array([sg.sign for _, sg in arcs], float)
+        self.span = np.array([abs(sg.sweep) for _, sg in arcs], float)
+        self.start = np.array([sg.start for _, sg in arcs], float).reshape(-1, 2)
+        self.end = np.array([sg.end for _, sg in arcs], float).reshape(-1, 2)
+
+    def distances(self, pts, out):
+        """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
+        if not len(self.radius):
+            return out
+        col = lambda a: a[:, None]            # noqa: E731  (arcs down, points across)
+        dx = pts[None, :, 0] - col(self.center[:, 0])
+        dy = pts[None, :, 1] - col(self.center[:, 1])
+        radial = np.abs(np.hypot(dx, dy) - col(self.radius))
+        ends = np.minimum(np.hypot(pts[None, :, 0] - col(self.start[:, 0]), pts[None, :, 1] - col(self.start[:, 1])),
+                          np.hypot(pts[None, :, 0] - col(self.end[:, 0]), pts[None, :, 1] - col(self.end[:, 1])))
+        rel = np.mod(col(self.sign) * (np.arctan2(dy, dx) - col(self.start_angle)), TAU)
+        out[self.row >= 0] = np.where(rel <= col(self.span), radial, ends)
+        return out
+
+
+class _PieceIndex:
+    """Nearest piece of a guideline to points (see :meth:`Guideline._nearest_piece`)."""
+
+    #: Search radius around a point without a nearest box (metres); widened until the
+    #: nearest allowed piece is certain.
+    RADIUS = 20.0
+
+    def __init__(self, pieces):
+        import shapely
+
+        self.pieces = pieces
+        self.lines = _Lines(pieces)
+        lo, hi = np.empty((len(pieces), 2)), np.empty((len(pieces), 2))
+        straight = self.lines.row >= 0
+        ends = self.lines.p0 + self.lines.u * self.lines.length[:, None]
+        lo[straight] = np.minimum(self.lines.p0, ends)
+        hi[straight] = np.maximum(self.lines.p0, ends)
+        for k in np.flatnonzero(~straight):
+            sg = pieces[k]
+            if isinstance(sg, Arc):
+                xy = arc_points(sg.center, sg.radius, sg.start_angle, sg.start_angle + sg.sweep, 1e-3, outside=True)
+            else:
+                xy = sg.xy
+            lo[k], hi[k] = xy.min(axis=0), xy.max(axis=0)
+        self.tree = shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
+
+    def _exact(self, i, j, pts):
+        """Distances of points ``pts[i]`` to pieces ``j`` (pairwise)."""
+        out = np.empty(len(i))
+        rows = self.lines.row[j]
+        straight = rows >= 0
+        out[straight] = self.lines.distance(rows[straight], pts[i[straight]])
+        for k in np.unique(j[~straight]):
+            m = j == k
+            out[m] = self.pieces[k].distance(pts[i[m]])
+        return out
+
+    def nearest(self, pts, allowed):
+        """(index of the nearest allowed piece, its distance) for each point.
+
+        ``allowed`` is a function of (point indices, piece indices) giving which pairs
+        are allowed (each point's own window).
+
+        Every piece nearer than r has its box within r: once the nearest candidate
+        within r is at most r away, no other piece can be nearer.
+        """
+        import shapely
+
+        n = len(pts)
+        points = shapely.points(pts)
+        best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
+        # the piece of the nearest box bounds the search (the distance to it): on a densely
+        # drawn line few boxes lie within it
+        i0, j0 = self.tree.query_nearest(points, all_matches=False)
+        radius = np.full(n, self.RADIUS)
+        radius[i0] = self._exact(i0, j0, pts) * (1 + 1e-9) + 1e-9
+        todo = np.arange(n)
+        while todo.size:
+            i, j = self.tree.query(points[todo], predicate="dwithin", distance=radius[todo])
+            i = todo[i]
+            keep = allowed(i, j)
+            i, j = i[keep], j[keep]
+            d = self._exact(i, j, pts)
+            order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
+            i, j, d = i[order], j[order], d[order]
+            first = np.unique(i, return_index=True)[1]
+            best_j[i[first]], best_d[i[first]] = j[first], d[first]
+            unsure = todo[~(best_d[todo] <= radius[todo])]
+            radius[unsure] = np.where(np.isfinite(best_d[unsure]), best_d[unsure] * (1 + 1e-9) + 1e-9,
+                                      radius[unsure] * 8.0)
+            todo = unsure
+            if todo.size and radius[todo].min() > 1e9:
+                raise ValueError("no piece of the guideline is within reach of a point")
+        return best_j, best_d
+

@@ -1,0 +1,49 @@
+"""Angles and plane vectors: wrapping, unit vectors, normals, line intersection.
+
+Radians, metres; vectorised with numpy.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+TAU = 2.0 * math.pi
+
+
+def wrap_angle(a):
+    """Wrap angles to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), TAU)
+
+
+def unit(angle):
+    """Unit vectors (n, 2) for heading angles."""
+    # filled in place rather than np.stack: the same numbers, without stack's overhead
+    # on the millions of small arrays a run's refinements make
+    angle = np.asarray(angle, dtype=float)
+    out = np.empty(angle.shape + (2,))
+    np.cos(angle, out=out[..., 0])
+    np.sin(angle, out=out[..., 1])
+    return out
+
+
+def left_normal(angle):
+    """Left-pointing unit normals (n, 2) for heading angles."""
+    angle = np.asarray(angle, dtype=float)
+    out = np.empty(angle.shape + (2,))
+    np.negative(np.sin(angle), out=out[..., 0])
+    np.cos(angle, out=out[..., 1])
+    return out
+
+
+
+def line_intersection(p, u, q, v):
+    """Intersection of the lines ``p + s u`` and ``q + t v``; None when parallel."""
+    p, u, q, v = (np.asarray(a, float) for a in (p, u, q, v))
+    den = u[0] * v[1] - u[1] * v[0]
+    if abs(den) < 1e-12:
+        return None
+    s = ((q[0] - p[0]) * v[1] - (q[1] - p[1]) * v[0]) / den
+    return p + s * u
+

@@ -1,0 +1,2 @@
+"""The adapters to files: the DXF reader and writer (ezdxf), the preview (matplotlib),
+the layer templates, and safe writes."""

@@ -1,0 +1,1 @@
+"""Reading a DXF drawing: the document, the entity walk, routes, areas and obstacles."""

@@ -1,0 +1,87 @@
+"""Layer templates and the aircraft symbol definition, from ``templates/``.
+
+A layer template (TOML) names the input layers dxfturn reads by default and the
+output layers it writes, with colours and linetypes; ``--layers default|ncs|PATH``
+selects one. This module only reads and formats them; :mod:`dxfturn.dxfwrite` applies
+them to a drawing.
+"""
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from dxfturn.errors import DxfturnError
+from dxfturn.resources import templates_dir
+
+BUILTIN = {"default": "layers-default.toml", "ncs": "layers-ncs.toml"}
+
+#: Every layer dxfturn creates has a description starting with this (and XDATA of the
+#: application DXFTURN, see :mod:`dxfturn.dxfwrite`); the reader skips such layers.
+MARK = "dxfturn:"
+
+
+@dataclass(frozen=True)
+class LayerStyle:
+    key: str
+    name: str          # pattern with {prefix}, {aircraft}, {dir}
+    color: int = 7
+    linetype: str = "CONTINUOUS"
+    lineweight: int = -1
+    hatch_color: int | None = None
+    hatch_pattern: str | None = None
+    hatch_angle: float = 0.0
+    transparency: float | None = None
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class LayerTemplate:
+    name: str
+    prefix: str
+    input: dict
+    layers: dict
+    path: Path
+
+    def layer(self, key: str, aircraft: str, direction: str = "FWD") -> tuple[str, LayerStyle]:
+        """Layer name and style for output ``key``, aircraft short name and direction."""
+        style = self.layers[key]
+        name = style.name.format(prefix=self.prefix, aircraft=safe_name(aircraft), dir=direction)
+        return name, style
+
+
+def safe_name(text: str) -> str:
+    """Upper-case text usable in a DXF layer or block name."""
+    return re.sub(r"[^A-Z0-9_\-]+", "_", text.upper()).strip("_") or "AIRCRAFT"
+
+
+def load_template(name_or_path: str = "default") -> LayerTemplate:
+    """Load a built-in layer template (``default``, ``ncs``) or a TOML file."""
+    path = Path(name_or_path)
+    if name_or_path in BUILTIN:
+        path = templates_dir() / BUILTIN[name_or_path]
+    elif not path.is_file():
+        raise DxfturnError(
+            f"layer template {name_or_path!r} not found: use one of {', '.join(BUILTIN)} "
+            "or the path of a TOML file shaped like templates/layers-default.toml"
+        )
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise DxfturnError(f"cannot read layer template {path}: {exc}") from None
+    try:
+        layers = {k: LayerStyle(key=k, **v) for k, v in data["layers"].items()}
+        return LayerTemplate(data["name"], data["prefix"], data["input"], layers, path)
+    except (KeyError, TypeError) as exc:
+        raise DxfturnError(f"layer template {path} is incomplete or has an unknown key: {exc}") from None
+
+
+def load_symbol() -> dict:
+    """The aircraft symbol definition (templates/symbol.toml)."""
+    return tomllib.loads((templates_dir() / "symbol.toml").read_text(encoding="utf-8"))
+
+
+def symbol_block_name(aircraft: str) -> str:
+    """Name of the aircraft symbol block (templates/symbol.toml)."""
+    return load_symbol()["block_name"].format(aircraft=safe_name(aircraft))

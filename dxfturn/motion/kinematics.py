@@ -1,0 +1,228 @@
+"""The exact steering-angle law of a rigid aircraft on a guideline.
+
+The datum point S moves along the guideline at unit speed; the main gear turn centre
+U, a datum length ``d`` behind it, moves only along the aircraft axis. With ``beta``
+the angle from the aircraft axis to the path tangent at S::
+
+    d beta / ds = k(s) - sin(beta) / d
+
+(``../shared/reference/kinematics.md``). On lines and arcs this has closed forms,
+used here for every R/d; ``beta`` is therefore exact at any station and no output step
+changes a result. Curves that are neither (splines, ellipses) are integrated with RK4
+on their node grid, and the error estimate is kept in :attr:`Motion.numeric_error`.
+
+The closed forms are written for ``t = tan(beta/2)`` as a Möbius map of the starting
+value, carried as the homogeneous pair ``(sin(beta/2), cos(beta/2))`` so that no
+overflow or division by zero happens anywhere, including R = d and R < d.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dxfturn.geom.guideline import Guideline, by_segment
+from dxfturn.geom.segments import Arc, Curve, Line
+from dxfturn.geom.vectors import unit, wrap_angle
+
+
+def propagate_line(beta0, s, d):
+    """Steering angle after travelling ``s`` along a straight (the tractrix).
+
+    ``tan(beta/2) = tan(beta0/2) * exp(-s/d)``.
+    """
+    s = np.asarray(s, dtype=float)
+    half = np.asarray(beta0, dtype=float) / 2.0
+    return 2.0 * np.arctan2(np.sin(half) * np.exp(-s / d), np.cos(half))
+
+
+def _sinc_like(x, hyperbolic):
+    """tanh(x)/x (hyperbolic) or sin(x)/x, accurate near x = 0."""
+    x = np.asarray(x, dtype=float)
+    small = np.abs(x) < 1e-6
+    safe = np.where(small, 1.0, x)
+    f = np.tanh(safe) / safe if hyperbolic else np.sin(safe) / safe
+    series = 1.0 - x**2 / 3.0 if hyperbolic else 1.0 - x**2 / 6.0
+    return np.where(small, series, f)
+
+
+def propagate_arc(beta0, s, radius, sign, d):
+    """Steering angle after travelling ``s`` along an arc.
+
+    Parameters
+    ----------
+    beta0 : float or array
+        Steering angle at the start of the arc (radians, + means the path turns left
+        of the aircraft axis).
+    s : array
+        Distance travelled along the arc.
+    radius : float
+    sign : {+1, -1}
+        +1 for a left turn, -1 for a right turn (the mirror image).
+    d : float
+        Datum length.
+
+    Notes
+    -----
+    With ``theta = s/R`` and ``X = R/d``, ``t' = (t^2 - 2 X t + 1) / 2``: a Riccati
+    equation whose flow is the matrix exponential of ``M = [[-X/2, 1/2], [-1/2, X/2]]``
+    acting on ``(p, q)`` with ``t = p/q``. ``M^2 = (X^2 - 1)/4 I``, so
+    ``exp(M theta) = c I + sigma M`` with (c, sigma) = (cosh, 2 sinh/K), (cos, 2 sin/q)
+    or (1, theta) for X > 1, X < 1 and X = 1. For X > 1 both are divided by cosh,
+    which leaves ``t`` unchanged and avoids overflow on long arcs. This reproduces the
+    three closed forms of kinematics.md exactly.
+    """
+    s = np.asarray(s, dtype=float)
+    theta = s / radius
+    x = radius / d
+    g = x * x - 1.0
+    b0 = sign * np.asarray(beta0, dtype=float)   # mirror a right turn into a left one
+    p0, q0 = np.sin(b0 / 2.0), np.cos(b0 / 2.0)
+    if g >= 0:
+        k = math.sqrt(g)
+        c = np.ones_like(theta)
+        sigma = theta * _sinc_like(k * theta / 2.0, hyperbolic=True)
+    else:
+        k = math.sqrt(-g)
+        c = np.cos(k * theta / 2.0)
+        sigma = theta * _sinc_like(k * theta / 2.0, hyperbolic=False)
+    p = c * p0 + sigma * (-x / 2.0 * p0 + 0.5 * q0)
+    q = c * q0 + sigma * (-0.5 * p0 + x / 2.0 * q0)
+    return sign * 2.0 * np.arctan2(p, q)
+
+
+def _rate(beta, kappa, d):
+    return kappa - np.sin(beta) / d
+
+
+def _rk4_step(curve: Curve, s0, beta0, h, d):
+    """One classical RK4 step of length ``h`` (vectorised) from station ``s0``."""
+    k_mid = curve.curvature(s0 + h / 2.0)
+    k1 = _rate(beta0, curve.curvature(s0), d)
+    k2 = _rate(beta0 + h / 2.0 * k1, k_mid, d)
+    k3 = _rate(beta0 + h / 2.0 * k2, k_mid, d)
+    k4 = _rate(beta0 + h * k3, curve.curvature(s0 + h), d)
+    return beta0 + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def integrate_curve(curve: Curve, beta0: float, d: float, stride: int = 1):
+    """Steering angle at the curve's nodes (every ``stride``-th), by RK4."""
+    nodes = curve.s[::stride]
+    if nodes[-1] != curve.length:
+        nodes = np.append(nodes, curve.length)
+    beta = np.empty(len(nodes))
+    beta[0] = beta0
+    for i in range(len(nodes) - 1):
+        beta[i + 1] = _rk4_step(curve, nodes[i], beta[i], nodes[i + 1] - nodes[i], d)
+    return nodes, beta
+
+
+class Motion:
+    """The aircraft's motion along a guideline, evaluable at any station.
+
+    Parameters
+    ----------
+    guideline : Guideline
+        The path of the datum point S.
+    datum_length : float
+        |SU|: cockpit to main gear (guide "cockpit") or nose gear to main gear ("nose").
+    beta0 : float, optional
+        Steering angle at the start, radians. 0 means the aircraft starts aligned with
+        the first segment.
+
+    Attributes
+    ----------
+    numeric_error : float
+        Largest difference in beta (radians) between RK4 at the curve node spacing and
+        at twice that spacing, over all numeric curves (0 when there are none): an upper
+        estimate of the integration error.
+    """
+
+    def __init__(self, guideline: Guideline, datum_length: float, beta0: float = 0.0):
+        if datum_length <= 0:
+            raise ValueError("datum length must be positive")
+        self.guideline = guideline
+        self.d = float(datum_length)
+        self.numeric_error = 0.0
+        self._curve_nodes = {}
+        kinks = {k.index: k.angle for k in guideline.kinks}
+        self.segment_beta = []
+        beta = float(beta0)
+        for i, seg in enumerate(guideline.segments):
+            # at a sharp vertex the path direction jumps while the aircraft's heading
+            # cannot: the steering angle takes the whole jump
+            beta = float(wrap_angle(beta + kinks.get(i, 0.0)))
+            self.segment_beta.append(beta)
+            beta = float(self._segment_beta(i, np.array([seg.length]))[0])
+
+    def _segment_beta(self, i, local):
+        seg, b0 = self.guideline.segments[i], self.segment_beta[i]
+        if isinstance(seg, Line):
+            return propagate_line(b0, local, self.d)
+        if isinstance(seg, Arc):
+            return propagate_arc(b0, local, seg.radius, seg.sign, self.d)
+        if isinstance(seg, Curve):
+            if i not in self._curve_nodes:
+                nodes, beta = integrate_curve(seg, b0, self.d)
+                coarse_nodes, coarse = integrate_curve(seg, b0, self.d, stride=2)
+                fine_at_coarse = np.interp(coarse_nodes, nodes, beta)
+                self.numeric_error = max(self.numeric_error, float(np.max(np.abs(fine_at_coarse - coarse))))
+                self._curve_nodes[i] = (nodes, beta)
+            nodes, beta = self._curve_nodes[i]
+            j = np.clip(np.searchsorted(nodes, local, side="right") - 1, 0, len(nodes) - 1)
+            return _rk4_step(seg, nodes[j], beta[j], local - nodes[j], self.d)
+        raise TypeError(f"unknown segment {seg!r}")
+
+    def beta(self, s):
+        """Steering angle (radians, in (-pi, pi]) at stations ``s``."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        idx, local = self.guideline.locate(s)
+        out = np.empty(len(s))
+        # straights at once: a densely drawn centerline has tens of thousands of them
+        straight = self.guideline._lines.row[idx] >= 0
+        if straight.any():
+            out[straight] = propagate_line(np.asarray(self.segment_beta)[idx[straight]], local[straight], self.d)
+        rest = np.flatnonzero(~straight)
+        for i, m in by_segment(idx[rest]):
+            out[rest[m]] = self._segment_beta(i, local[rest[m]])
+        return wrap_angle(out)
+
+    def heading(self, s):
+        """Aircraft heading psi (direction U -> S), radians."""
+        return self.guideline.heading(s) - self.beta(s)
+
+    def pose(self, s):
+        """Main gear turn centre U (n, 2) and heading psi (n,) at stations ``s``."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        psi = self.heading(s)
+        u = self.guideline.point(s) - self.d * unit(psi)
+        return u, psi
+
+    def body_points(self, s, x, y):
+        """Drawing positions of body point(s) (x, y) at stations ``s``.
+
+        Parameters
+        ----------
+        s : array (n,)
+        x, y : float or array (m,)
+            Body frame: origin at U, x forward, y left.
+
+        Returns
+        -------
+        array (n, 2) for a single point, (n, m, 2) for several.
+        """
+        u, psi = self.pose(s)
+        e, n = unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.ndim == 0:
+            return u + x * e + y * n
+        return u[:, None, :] + x[None, :, None] * e[:, None, :] + y[None, :, None] * n[:, None, :]
+
+    def nose_steering(self, s, wheelbase):
+        """Nose-wheel steering angle B (radians, signed) at stations ``s``.
+
+        ``B = atan((w/d) tan beta)``, taken continuously through 90 degrees so that a
+        guideline the aircraft cannot hold shows angles beyond 90 rather than wrapping.
+        """
+        beta = self.beta(s)
+        return np.arctan2(wheelbase * np.sin(beta), self.d * np.cos(beta))

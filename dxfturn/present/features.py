@@ -1,0 +1,71 @@
+"""What dxfturn draws, as plain data: the bridge from the core to the DXF writer.
+
+The analysis turns tracks, envelopes, violations and fillets into :class:`Feature`
+objects in local metres; :mod:`dxfturn.dxfwrite` converts them to drawing units and
+entities. Keeping this layer free of ezdxf makes what is drawn testable without a
+drawing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Feature:
+    """One thing to draw.
+
+    Attributes
+    ----------
+    key : str
+        Layer template key (e.g. ``"wingtip"``).
+    kind : str
+        ``polyline`` (points), ``polygon`` (shapely geometry, drawn as closed
+        polylines and optionally hatched; ``outline=False`` leaves the hatch alone,
+        its boundary being the outline), ``edge`` (``geometry`` is a list of
+        :class:`~dxfturn.geom.segments.Line` / :class:`~dxfturn.geom.segments.Arc` segments or
+        (n, 2) polylines, see :attr:`dxfturn.fillet.FilletProposal.edge`),
+        ``text``, ``insert`` (block reference), ``circle``, ``point``.
+    points : array (n, 2), optional
+        Local metres; for ``text``/``insert``/``circle``/``point`` the first point is
+        the position.
+    geometry : shapely geometry, optional
+        For ``polygon``.
+    anchor : array (2,), optional
+        For a ``text``: the spot it labels. Such labels are placed by
+        :func:`dxfturn.annotation.place_labels` (``points`` then holds the top-left
+        corner of the text block) and get a leader to their spot.
+    """
+
+    key: str
+    kind: str
+    aircraft: str
+    direction: str = "FWD"
+    points: np.ndarray | None = None
+    geometry: object = None
+    closed: bool = False
+    hatch: bool = False
+    text: str = ""
+    height: float = 1.0          # metres
+    rotation: float = 0.0        # radians
+    radius: float = 0.0          # metres
+    block: str = ""
+    color: int | None = None     # override of the layer colour (ACI)
+    name: str = ""               # what it is, for the designer (stored as XDATA-free comment)
+    anchor: np.ndarray | None = None
+    outline: bool = True         # a hatched polygon also gets its rings as closed polylines
+
+    @property
+    def layer_id(self) -> tuple:
+        """What picks the output layer: template key, aircraft, direction."""
+        return self.key, self.aircraft, self.direction
+
+
+@dataclass
+class BlockDef:
+    """A block to define: named primitives in metres, base point at the origin."""
+
+    name: str
+    polylines: list = field(default_factory=list)   # (points (n,2), closed, color)
+    circles: list = field(default_factory=list)     # (centre, radius, color)

@@ -1,0 +1,1 @@
+"""Regression checks of drawings: what a designer signed off on, and what moved since."""
