@@ -580,7 +580,7 @@ class Sheet:
 
         for a in self.scalebar:
             a.remove()
-        (x0, x1), _ = self.ax.get_xlim(), self.ax.get_ylim()
+        (x0, x1), (y0, _) = self.ax.get_xlim(), self.ax.get_ylim()
         length = scale_length(x1 - x0)
         # 3 mm high at A4, 6 mm from the corner
         pos = self.ax.get_position(original=True)
