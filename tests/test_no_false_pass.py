@@ -25,7 +25,7 @@ from ezdxf.acis import api as acis
 from ezdxf.render import forms
 from ezdxf.render.mesh import MeshBuilder
 
-from dxfturn.io.read import dxfread
+from dxfturn.io.read import curves, dxfread
 from dxfturn import pipeline
 from dxfturn.cli.main import main
 from dxfturn.errors import DxfturnError
@@ -554,7 +554,7 @@ def test_fuzz_reader_on_mutated_real_files(shared, tmp_path):
 
 
 def test_entity_with_too_many_vertices_is_refused(monkeypatch, tmp_path):
-    monkeypatch.setattr(dxfread, "MAX_VERTICES", 10)
+    monkeypatch.setattr(curves, "MAX_VERTICES", 10)
     doc, msp = taxiway()
     big = msp.add_lwpolyline([(-60 + k * 0.1, 19) for k in range(20)], dxfattribs={"layer": "OBSTACLES"})
     res = run(doc, tmp_path)

@@ -1,1 +1,12 @@
-"""Reading a DXF drawing: the document, the entity walk, routes, areas and obstacles."""
+"""Reading a DXF drawing: the document, the entity walk, routes, areas and obstacles.
+
+One module per job: :mod:`~dxfturn.io.read.document` (opening, units, origin),
+:mod:`~dxfturn.io.read.accounting` (what became of each entity),
+:mod:`~dxfturn.io.read.walk` (modelspace and block references),
+:mod:`~dxfturn.io.read.curves` (entities to segments),
+:mod:`~dxfturn.io.read.routes` (centerlines to routes),
+:mod:`~dxfturn.io.read.outlines` (entities to outlines), :mod:`~dxfturn.io.read.rings`
+(rings to polygons), :mod:`~dxfturn.io.read.areas` (the paved area) and
+:mod:`~dxfturn.io.read.obstacles`; :mod:`~dxfturn.io.read.dxfread` gathers their
+public names.
+"""

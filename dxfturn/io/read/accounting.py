@@ -1,0 +1,108 @@
+"""What became of every entity on a role's layers: used, counted or refused, and why.
+
+Every entity on a role's layers is used, counted as an annotation or refused with the
+reason (:class:`Accounting`, ``drawing.accounting``); nothing on a role layer is
+skipped without a word. The entity-type vocabulary of the reader lives here too: which
+types are lines, areas, annotations (counted, never refused) and 3D solids (refused).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from dxfturn.errors import DrawingError
+
+LINEAR_TYPES = {"LINE", "ARC", "LWPOLYLINE", "POLYLINE", "SPLINE", "ELLIPSE"}
+
+AREA_TYPES = {"LWPOLYLINE", "POLYLINE", "HATCH", "MPOLYGON", "CIRCLE", "SOLID", "TRACE",
+              "3DFACE", "ELLIPSE", "SPLINE", "LINE", "ARC", "REGION", "MLINE", "WIPEOUT", "MESH"}
+
+GEOMETRIC_TYPES = LINEAR_TYPES | AREA_TYPES | {"INSERT", "POINT"}
+
+#: Entities that carry no geometry to check: they are counted, never refused.
+ANNOTATION_TYPES = {"TEXT", "MTEXT", "DIMENSION", "ARC_DIMENSION", "LARGE_RADIAL_DIMENSION", "ATTDEF",
+                    "ATTRIB", "LEADER", "MULTILEADER", "MLEADER", "TOLERANCE", "VIEWPORT", "ACAD_TABLE"}
+
+#: True 3D bodies: their plan outline needs a modeller dxfturn does not have.
+SOLID_TYPES = {"3DSOLID", "BODY", "SURFACE", "EXTRUDEDSURFACE", "LOFTEDSURFACE", "REVOLVEDSURFACE",
+               "SWEPTSURFACE", "PLANESURFACE", "NURBSURFACE"}
+
+#: The roles an input layer plays.
+ROLES = ("centerline", "pavement", "exclusion", "obstacle")
+
+
+class Refused(DrawingError):
+    """One entity cannot be read; the message says why (and what to do)."""
+
+
+@dataclass
+class Accounting:
+    """What became of every entity found on the layers of each role.
+
+    Every entity on a role's layers (inside block references too) is either used,
+    counted as an annotation (text, dimensions: nothing to check), or refused with
+    the reason. A refused entity leaves its check incomplete, which the verdict
+    reports unless the designer names its type in ``--ignore-type``.
+
+    Attributes
+    ----------
+    used : dict
+        ``role -> number of entities used``.
+    refused : list of dict
+        ``{"role", "layer", "handle", "type", "why"}`` per refused entity.
+    annotations : dict
+        ``role -> {type: count}`` of annotation entities.
+    notes : list of (str, str)
+        ``(role, text)``: things done to entities that the designer should know
+        (block content claimed for the role of its INSERT's layer).
+    """
+
+    _state: dict = field(default_factory=dict, repr=False)
+    annotations: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+
+    def use(self, role: str, handle: str):
+        """Count an entity as used (a refusal of it stands)."""
+        self._state.setdefault((role, handle), None)
+
+    def refuse(self, role: str, handle: str, layer: str, dxftype: str, why: str):
+        """Refuse an entity (this overrides its use)."""
+        self._state[(role, handle)] = {"role": role, "layer": layer, "handle": handle, "type": dxftype,
+                                       "why": why}
+
+    def annotate(self, role: str, dxftype: str):
+        kinds = self.annotations.setdefault(role, {})
+        kinds[dxftype] = kinds.get(dxftype, 0) + 1
+
+    @property
+    def used(self) -> dict:
+        out = {role: 0 for role in ROLES}
+        for (role, _), entry in self._state.items():
+            out[role] += entry is None
+        return out
+
+    @property
+    def refused(self) -> list:
+        return [entry for entry in self._state.values() if entry is not None]
+
+    def incomplete(self, ignore_types=()) -> list:
+        """One reason per refused entity whose type is not in ``ignore_types``."""
+        ignored = {str(t).upper() for t in ignore_types}
+        return [f"{r['role']} {r['type']} {r['handle']} on layer {r['layer']} was not read: {r['why']}"
+                for r in self.refused if r["type"].upper() not in ignored]
+
+    def entry(self, ignore_types=()) -> dict:
+        """The report's ``entities`` object: per role, used, refused, annotations and notes."""
+        ignored = {str(t).upper() for t in ignore_types}
+        used = self.used
+        out = {}
+        for role in ROLES:
+            refused = [{**r, "ignored": r["type"].upper() in ignored} for r in self.refused if r["role"] == role]
+            out[role] = {"used": used[role], "refused": refused,
+                         "annotations": dict(self.annotations.get(role, {})),
+                         "notes": [text for r, text in self.notes if r == role]}
+        return out
+
+
+def describe(exc: BaseException) -> str:
+    text = str(exc).strip() or type(exc).__name__
+    return text if len(text) < 200 else text[:197] + "..."

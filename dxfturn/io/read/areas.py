@@ -1,0 +1,179 @@
+"""The paved area: pavement outlines nested per layer, united, exclusions subtracted.
+
+* **Pavement nesting.** The closed boundaries of each pavement layer are nested
+  together (:func:`dxfturn.io.read.rings.even_odd`). The layers then unite: pavement
+  on another layer (a fillet drawn over an apron, say) adds pavement, it never cuts a
+  hole. Holes drawn on a layer of their own belong on an exclusion layer, which is
+  subtracted.
+* **Open outlines.** Open outlines chain into rings; a pavement ring open by less than
+  CLOSE_GAP is closed with a warning, an island (exclusion) must close within the
+  chaining tolerance.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+
+from dxfturn.errors import DrawingError
+from dxfturn.io.read.accounting import AREA_TYPES
+from dxfturn.io.read.chain import CHAIN_TOL, JOIN_EPS, chain_pieces
+from dxfturn.io.read.document import Drawing, layer_summary
+from dxfturn.io.read.outlines import collect_outlines
+from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+
+#: An open pavement outline whose ends are closer than this is closed (metres).
+CLOSE_GAP = 1.0
+
+
+def _dxfturn_layer(drawing: Drawing, name: str) -> bool:
+    """True for a layer dxfturn made (its description carries dxfturn's mark)."""
+    from dxfturn.io.templates import MARK
+
+    try:
+        return drawing.doc.layers.get(name).description.startswith(MARK)
+    except Exception:  # noqa: BLE001 - a layer without a table entry or description is the designer's
+        return False
+
+
+def _refuse_all(drawing: Drawing, role: str, sources, why: str):
+    for o in sources:
+        drawing.accounting.refuse(role, o.handle, o.layer, o.dxftype, why)
+
+
+def _rings_of_layers(drawing: Drawing, layers, strict: bool, warnings: list, role: str):
+    """Closed rings on the layers as polygons (open outlines chained and closed), with labels.
+
+    An outline that gives no area is refused (see :class:`Accounting`): on a pavement
+    layer an open outline whose ends are over CLOSE_GAP apart, on an exclusion layer
+    (an island) any open outline whose ends do not meet within the chaining tolerance,
+    since closing an island across a gap would be a guess at its shape.
+    """
+    outlines = collect_outlines(drawing, layers, warnings, role)
+    closed = [o for o in outlines if o.closed and o.area is None]
+    # open lines on dxfturn's own layers are drawn edges (a fillet's new edge beside the
+    # piece to pave), never parts of an outline: chaining them would make false rings
+    open_ = [o for o in outlines if not o.closed and len(o.points) > 1 and not _dxfturn_layer(drawing, o.layer)]
+    for o in outlines:
+        if not o.closed and len(o.points) == 1:
+            _refuse_all(drawing, role, [o], f"it has no length, so no area to read as {role}")
+    rings = [(o.points, f"{o.dxftype} {o.handle} on layer {o.layer}", o.dxftype, [o]) for o in closed]
+    if open_:
+        starts = np.array([o.points[0] for o in open_])
+        ends = np.array([o.points[-1] for o in open_])
+        for seq, is_closed, _ in chain_pieces(starts, ends, CHAIN_TOL):
+            pts = np.vstack([open_[q].points[::-1] if rev else open_[q].points for q, rev in seq])
+            sources = [open_[q] for q, _ in seq]
+            names = "-".join(o.handle for o in sources)
+            label = f"{sources[0].dxftype if len(seq) == 1 else 'chain'} {names} on layer {sources[0].layer}"
+            gap = float(math.hypot(*(pts[0] - pts[-1])))
+            if is_closed or gap <= JOIN_EPS:
+                rings.append((pts, label, "chain", sources))
+            elif gap < CLOSE_GAP and role != "exclusion":
+                warnings.append(f"the open outline {label} was closed across its {gap:.3g} m gap")
+                rings.append((pts, label, "chain", sources))
+            else:
+                what = "island" if role == "exclusion" else "outline"
+                _refuse_all(drawing, role, sources, f"the open {what} {label} has its ends {gap:.3g} m apart; "
+                            "close it in CAD (PEDIT, Close)")
+    polys, labels = [], []
+    for pts, label, kind, sources in rings:
+        # a SOLID or 3DFACE drawn in ring order shows as a bow-tie in CAD too: take
+        # the two triangles CAD fills rather than refuse the drawing
+        poly = ring_polygon(pts, label, strict and kind not in ("SOLID", "TRACE", "3DFACE"), warnings)
+        if poly is None:
+            _refuse_all(drawing, role, sources, f"the outline {label} encloses no area")
+            continue
+        for part in shapely.get_parts(poly):
+            polys.append(part)
+            labels.append(label)
+    for o in outlines:
+        if o.area is None:
+            continue
+        label = f"{o.dxftype} {o.handle} on layer {o.layer}"
+        parts = [g for g in shapely.get_parts(o.area) if isinstance(g, shapely.Polygon) and g.area > 0]
+        if not parts:
+            _refuse_all(drawing, role, [o], "it has no area in plan (its faces are seen edge-on)")
+        for part in parts:
+            polys.append(part)
+            labels.append(label)
+    return polys, labels
+
+
+def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
+    """The paved area of some layers, in local metres.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+        Pavement layers (closed polylines, hatches, circles, solids, 3D faces, and
+        LINE/ARC outlines that chain into closed loops).
+    exclusion_layers : list of str
+        Layers whose areas are not paved (subtracted from the result).
+
+    Returns
+    -------
+    (shapely.Polygon or shapely.MultiPolygon, list of str)
+        The area and the warnings of the reading.
+
+    Raises
+    ------
+    DrawingError
+        When an outline crosses itself beyond repair (naming its handle), or nothing
+        paved is found.
+    """
+    warnings: list = []
+    # each layer's outlines nest among themselves; layers unite (pavement drawn on
+    # another layer, e.g. a fillet, never cuts a hole)
+    areas = [even_odd(*_rings_of_layers(drawing, [layer], True, warnings, "pavement"), warnings)
+             for layer in layers]
+    areas = [a for a in areas if a is not None and not a.is_empty]
+    area = shapely.union_all(areas) if areas else None
+    if area is None or area.is_empty:
+        raise DrawingError(
+            f"no closed pavement outline found on layer(s) {', '.join(layers) or '(none given)'}; "
+            f"the drawing's layers with most outlines are: {layer_summary(drawing, AREA_TYPES)}; "
+            "give the right one with --pavement-layer"
+            + (f" ({'; '.join(warnings[:3])})" if warnings else "")
+        )
+    exclusion_layers = list(exclusion_layers)
+    if exclusion_layers:
+        holes, hole_labels = _rings_of_layers(drawing, exclusion_layers, True, warnings, "exclusion")
+        cut = even_odd(holes, hole_labels, warnings)
+        if cut is None or cut.is_empty:
+            warnings.append(f"no closed outline on the exclusion layer(s) {', '.join(exclusion_layers)}")
+        else:
+            area = area.difference(cut)
+            if area.is_empty:
+                raise DrawingError(
+                    f"the exclusion layer(s) {', '.join(exclusion_layers)} cover all the pavement of "
+                    f"{', '.join(layers)}; check the layer names"
+                )
+    area = _close_slivers(polygonal(area), warnings)
+    return area, warnings
+
+
+#: Gaps narrower than this between pavement pieces (and holes that thin) are closed:
+#: pieces drawn edge to edge in CAD rarely meet exactly, and a 1 cm sliver between two
+#: pieces of pavement is not a pavement edge a tyre must keep clear of.
+SLIVER = 0.04
+
+
+def _close_slivers(area, warnings):
+    """Morphological closing by SLIVER/2 (mitred, so corners stay where they are)."""
+    closed = polygonal(area.buffer(SLIVER / 2, join_style="mitre", mitre_limit=10.0)
+                        .buffer(-SLIVER / 2, join_style="mitre", mitre_limit=10.0))
+    if closed.is_empty:
+        return area
+
+    def count(g):
+        parts = list(getattr(g, "geoms", [g]))
+        return len(parts), sum(len(p.interiors) for p in parts)
+
+    before, after = count(area), count(closed)
+    if after != before:
+        warnings.append(f"closed gaps narrower than {SLIVER * 100:g} cm between pavement pieces "
+                        f"({before[0]} pieces with {before[1]} holes became {after[0]} with {after[1]})")
+    return closed

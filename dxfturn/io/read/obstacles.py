@@ -1,0 +1,110 @@
+"""Obstacles: one shapely geometry per entity on the obstacle layers, in local metres."""
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from dxfturn.io.read.document import Drawing
+from dxfturn.io.read.outlines import Outline, collect_outlines
+from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+
+@dataclass
+class Obstacle:
+    """An object the aircraft must keep clear of.
+
+    Parameters
+    ----------
+    handle : str
+    layer : str
+    kind : str
+        ``"building"`` for outlines with area (closed outlines, circles, hatches,
+        solids, meshes, regions, multilines, wipeouts, polylines drawn with a
+        width; a Polygon or MultiPolygon),
+        ``"line"`` for open ones (a LineString), ``"point"`` for entities without
+        extent (POINT, a zero-length LINE, a one-vertex polyline: a mast, a light).
+    geometry : shapely.Geometry
+        In local metres.
+    dxftype : str
+        The entity type it came from.
+    heights : numpy.ndarray, optional
+        Vertex heights (metres) of 3D entities (3D polylines, meshes), for height
+        checks; the plan check uses their projection.
+    """
+
+    handle: str
+    layer: str
+    kind: str
+    geometry: object
+    dxftype: str = ""
+    heights: object = None
+
+
+def _obstacle_of(o: Outline, warnings: list) -> Obstacle:
+    """One obstacle from one outline; an outline without area is kept as its line or point."""
+    label = f"{o.dxftype} {o.handle} on layer {o.layer}"
+    if o.area is not None:
+        geom = o.area
+    elif len(o.points) == 1:
+        geom = shapely.Point(o.points[0])
+    elif o.closed:
+        geom = ring_polygon(o.points, label, False, [])
+        if geom is None:
+            # a flat or degenerate outline still stands there: keep its line
+            geom = shapely.LineString(np.vstack([o.points, o.points[:1]]))
+    else:
+        geom = shapely.LineString(o.points)
+    if geom.length == 0 and geom.area == 0 and geom.geom_type != "Point":
+        geom = shapely.Point(o.points[0]) if len(o.points) else geom
+    kind = "point" if geom.geom_type == "Point" else ("building" if geom.area > 0 else "line")
+    return Obstacle(o.handle, o.layer, kind, geom, o.dxftype, o.heights)
+
+
+def read_obstacles(drawing: Drawing, layers) -> list[Obstacle]:
+    """Obstacles on some layers, in local metres.
+
+    A layer missing from the drawing is not an error (the result is empty and the
+    caller says so). Warnings of the reading are appended to ``drawing.warnings``;
+    what became of each entity is in ``drawing.accounting`` (role ``"obstacle"``).
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+
+    Returns
+    -------
+    list of Obstacle
+        One per entity (per placed entity for block contents), in drawing order.
+    """
+    warnings: list = []
+    outlines = collect_outlines(drawing, layers, warnings, "obstacle")
+    out, hatches = [], defaultdict(list)
+    for o in outlines:
+        if o.group >= 0:
+            hatches[o.group].append(o)
+            if len(hatches[o.group]) == 1:
+                out.append(o.group)  # placeholder, filled below in drawing order
+            continue
+        out.append(_obstacle_of(o, warnings))
+    for k, ob in enumerate(out):
+        if isinstance(ob, Obstacle):
+            continue
+        group = hatches[ob]
+        polys, labels = [], []
+        for o in group:
+            label = f"{o.dxftype} {o.handle} on layer {o.layer}"
+            poly = ring_polygon(o.points, label, False, warnings)
+            if poly is not None:
+                polys.append(poly)
+                labels.append(label)
+        area = even_odd(polys, labels, warnings)
+        if area is None or area.is_empty:
+            out[k] = _obstacle_of(Outline(group[0].points, False, group[0].handle, group[0].layer,
+                                           group[0].dxftype), warnings)
+        else:
+            out[k] = Obstacle(group[0].handle, group[0].layer, "building", polygonal(area), group[0].dxftype)
+    drawing.warnings += warnings
+    return out

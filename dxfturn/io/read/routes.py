@@ -1,0 +1,275 @@
+"""Centerlines to routes: one guideline per polyline or per chain of single curves.
+
+* **Chaining.** Only single-curve entities (LINE, ARC, open SPLINE, open ELLIPSE) are
+  joined (:mod:`dxfturn.io.read.chain`); a polyline is already a chain the designer
+  drew and is one route, so two polylines meeting end to end stay two routes.
+* **Near misses.** Route ends that come close to another route, or to their own other
+  end, without being joined are listed (:func:`near_misses`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+
+from dxfturn.errors import DrawingError, DxfturnError
+from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.segments import Curve
+from dxfturn.io.read.accounting import ANNOTATION_TYPES, LINEAR_TYPES, Accounting, Refused, describe
+from dxfturn.io.read.chain import CHAIN_TOL, chain_pieces, join_parts
+from dxfturn.io.read.curves import entity_segments
+from dxfturn.io.read.document import Drawing, check_coordinates, layer_summary
+from dxfturn.io.read.walk import Walker
+
+#: Ends of two centerlines closer than this that are not joined are listed (metres).
+NEAR_MISS = 1.0
+
+
+@dataclass
+class _Piece:
+    segments: list
+    handle: str
+    layer: str
+    order: int
+    dxftype: str
+    chainable: bool
+    closed: bool
+
+    @property
+    def start(self):
+        return np.asarray(self.segments[0].start, float)
+
+    @property
+    def end(self):
+        return np.asarray(self.segments[-1].end, float)
+
+
+@dataclass
+class Route:
+    """One centerline to analyse.
+
+    Parameters
+    ----------
+    id : str
+        ``"R1"``, ``"R2"``, ... in drawing order.
+    handle : str
+        Handle (or block handle path) of the route's first source entity.
+    handles : list of str
+        All source entities, in travel order.
+    layer : str
+    guideline : Guideline
+        In local metres.
+    gaps : list of float
+        Joint gaps closed when chaining, drawing units.
+    warnings : list of str
+    movement : network.Movement, optional
+        When the route is a movement through a taxiway network.
+    """
+
+    id: str
+    handle: str
+    handles: list
+    layer: str
+    guideline: Guideline
+    gaps: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    closed: bool = False
+    movement: object = None         # the network.Movement this route is, if any
+    movement_info: dict | None = None   # its edges and stations, for the report
+
+    @property
+    def check_from(self) -> float:
+        """Station from which the route is checked (a movement's history only sets the state)."""
+        return self.movement.check_from if self.movement is not None else 0.0
+
+    @property
+    def draw_to(self) -> float:
+        """Station up to which its tracks are drawn."""
+        return self.movement.draw_to if self.movement is not None else math.inf
+
+    @property
+    def dead_ends(self) -> tuple[bool, bool]:
+        """Whether the route starts and ends where the network ends (start and end poses count)."""
+        mv = self.movement
+        return (True, True) if mv is None else (mv.start_dead_end, mv.end_dead_end)
+
+
+def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float | None = None) -> list[Route]:
+    """Read the centerlines on some layers as guidelines.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    layers : list of str
+        Centerline layers, matched without regard to case.
+    handles : list of str, optional
+        Keep only the routes containing one of these entity handles (or block
+        handle paths; an INSERT's handle selects everything it places).
+    chain_tolerance : float, optional
+        Largest gap (drawing units) closed when joining LINE/ARC/SPLINE/ELLIPSE
+        pieces; default 0.01 m expressed in drawing units.
+
+    Returns
+    -------
+    list of Route
+        In drawing order of their first-drawn piece, with ids R1, R2, ... given
+        before the ``handles`` selection so that ids do not depend on it.
+
+    Raises
+    ------
+    DrawingError
+        When no centerline is on the layers, or a handle matches no route.
+    """
+    layers = list(layers)
+    mpu = drawing.metres_per_unit
+    tol_m = (CHAIN_TOL if chain_tolerance is None else float(chain_tolerance) * mpu)
+    warnings: list = []
+    pieces = _route_pieces(drawing, layers, warnings)
+    routes = _build_routes(pieces, tol_m, mpu, drawing.accounting)
+    if not routes:
+        raise DrawingError(
+            f"no centerline found on layer(s) {', '.join(layers) or '(none given)'}; "
+            f"the drawing's layers with most lines are: {layer_summary(drawing, LINEAR_TYPES)}; "
+            "give the right one with --centerline-layer"
+            + (f" ({'; '.join(warnings[:3])})" if warnings else "")
+        )
+    for i, route in enumerate(routes):
+        route.id = f"R{i + 1}"
+    if warnings:
+        # problems not tied to one route go with the first, so the report shows them
+        routes[0].warnings[:0] = warnings
+    return _select(routes, handles, layers) if handles else routes
+
+
+def _select(routes: list[Route], handles, layers: list) -> list[Route]:
+    """The routes containing one of ``handles`` (see :func:`read_routes`)."""
+    wanted = [str(h).upper() for h in handles]
+
+    def matches(route, h):
+        return any(x.upper() == h or x.upper().startswith(h + ":") or x.upper().startswith(h + "#")
+                   for x in route.handles)
+
+    unknown = [h for h in wanted if not any(matches(r, h) for r in routes)]
+    if unknown:
+        listing = ", ".join(f"{r.handle} ({r.id})" for r in routes[:40])
+        more = f" and {len(routes) - 40} more" if len(routes) > 40 else ""
+        raise DrawingError(
+            f"no route on layer(s) {', '.join(layers)} has handle {', '.join(unknown)}; "
+            f"the routes' handles are: {listing}{more}"
+        )
+    return [r for r in routes if any(matches(r, h) for h in wanted)]
+
+
+def _route_pieces(drawing: Drawing, layers: list, warnings: list) -> list[_Piece]:
+    """The linear entities on the centerline layers as pieces; each used, counted or refused."""
+    pieces: list[_Piece] = []
+    acc = drawing.accounting
+    for item in Walker(drawing, layers, warnings, "centerline"):
+        kind = item.entity.dxftype()
+        if kind in ANNOTATION_TYPES:
+            acc.annotate("centerline", kind)
+            continue
+        if kind not in LINEAR_TYPES:
+            why = ("a closed circle is not a route; draw the loop as a closed polyline" if kind == "CIRCLE" else
+                   f"a {kind} is not a centerline; draw routes as polylines, lines, arcs or splines")
+            acc.refuse("centerline", item.handle, item.layer, kind, why)
+            continue
+        try:
+            segments, closed, chainable = entity_segments(item.entity, drawing)
+            segments = [sg for sg in segments if sg.length > 0]
+            if not segments:
+                raise Refused("it has no length")
+            _check_segments(segments)
+        except Exception as exc:  # noqa: BLE001 - one bad entity must not stop the reading
+            acc.refuse("centerline", item.handle, item.layer, kind, describe(exc))
+            continue
+        acc.use("centerline", item.handle)
+        pieces.append(_Piece(segments, item.handle, item.layer, item.order, kind, chainable, closed))
+    return pieces
+
+
+def _check_segments(segments: list):
+    """Raise :class:`Refused` unless every segment has finite, earthly geometry."""
+    for sg in segments:
+        pts = sg.xy if isinstance(sg, Curve) else np.array([sg.start, sg.end])
+        check_coordinates(pts)
+        if not math.isfinite(sg.length):
+            raise Refused("its length is not a finite number")
+
+
+def near_misses(routes, joined: float = 0.0, limit: float = NEAR_MISS) -> list[dict]:
+    """Route ends closer than ``limit`` to another route, or to their own other end,
+    that are not joined (further than ``joined``); local metres.
+
+    Returns
+    -------
+    list of dict
+        ``{"route", "other", "gap_m", "x", "y"}`` (``x, y``: the end, local metres),
+        nearest first per end.
+    """
+    live = [r for r in routes if not r.closed]
+    if not live:
+        return []
+    lines = [shapely.LineString(r.guideline.point(r.guideline.drawing_stations(1.0))) for r in routes]
+    tree = shapely.STRtree(lines)
+    out = []
+    for r in live:
+        g = r.guideline
+        ends = g.point(np.array([0.0, g.length]))
+        for k, p in enumerate(ends):
+            best = None
+            for j in tree.query(shapely.Point(p).buffer(limit)):
+                other = routes[int(j)]
+                if other is r:
+                    dist = float(math.hypot(*(p - ends[1 - k])))
+                else:
+                    dist = other.guideline.project(p)[1]
+                if joined < dist < limit or (joined == 0.0 and dist < limit and other is not r):
+                    if best is None or dist < best[0]:
+                        best = (dist, other.id)
+            if best is not None:
+                out.append({"route": r.id, "other": best[1], "gap_m": round(best[0], 4),
+                            "x": float(p[0]), "y": float(p[1])})
+    return out
+
+
+def _build_routes(pieces: list, tol_m: float, mpu: float, acc: Accounting | None = None) -> list[Route]:
+    """Routes from pieces: polylines as they are, chainable pieces joined."""
+    groups = []  # (first order, [(piece, reversed)], closed, branch)
+    chainable = [p for p in pieces if p.chainable]
+    for p in pieces:
+        if not p.chainable:
+            groups.append((p.order, [(p, False)], p.closed, False))
+    if chainable:
+        starts = np.array([p.start for p in chainable])
+        ends = np.array([p.end for p in chainable])
+        for seq, closed, branch in chain_pieces(starts, ends, tol_m):
+            groups.append((chainable[seq[0][0]].order, [(chainable[q], rev) for q, rev in seq], closed, bool(branch)))
+    groups.sort(key=lambda g: g[0])
+
+    routes = []
+    for _, seq, closed, branch in groups:
+        parts = [[sg.reversed() for sg in reversed(p.segments)] if rev else list(p.segments) for p, rev in seq]
+        multi = len(seq) > 1
+        segments, gaps = join_parts(parts, closed and multi)
+        warnings = []
+        names = [p.handle for p, _ in seq]
+        for g in gaps:
+            warnings.append(f"closed a gap of {g / mpu:.4g} drawing units ({g * 1000:.3g} mm) between the "
+                            f"entities of the route {'-'.join(names)}")
+        if branch:
+            warnings.append(f"the route {'-'.join(names)} ends at a branch point where three or more "
+                            "entities meet; chains are not continued through junctions")
+        try:
+            guideline = Guideline(segments, [g for g in gaps])
+        except DxfturnError as exc:
+            for p, _ in seq:
+                if acc is not None:
+                    acc.refuse("centerline", p.handle, p.layer, p.dxftype, f"it makes no route ({exc})")
+            continue
+        routes.append(Route(id="", handle=names[0], handles=names, layer=seq[0][0].layer,
+                            guideline=guideline, gaps=[g / mpu for g in gaps], warnings=warnings,
+                            closed=closed))
+    return routes
