@@ -8,5 +8,6 @@ One module per job: :mod:`~dxfturn.io.read.document` (opening, units, origin),
 :mod:`~dxfturn.io.read.outlines` (entities to outlines), :mod:`~dxfturn.io.read.rings`
 (rings to polygons), :mod:`~dxfturn.io.read.areas` (the paved area) and
 :mod:`~dxfturn.io.read.obstacles`; :mod:`~dxfturn.io.read.dxfread` gathers their
-public names.
+public names. The chaining of pieces end to end is plane geometry:
+:mod:`dxfturn.geom.chain`.
 """

@@ -21,14 +21,14 @@ names, so that callers keep writing ``dxfread.open_drawing`` and ``dxfread.Route
 The entity walk through block references is :mod:`~dxfturn.io.read.walk`, entities to
 segments :mod:`~dxfturn.io.read.curves`, entities to outlines
 :mod:`~dxfturn.io.read.outlines`, rings to polygons :mod:`~dxfturn.io.read.rings`, and
-the chaining of pieces end to end :mod:`~dxfturn.io.read.chain`.
+the chaining of pieces end to end :mod:`~dxfturn.geom.chain`.
 """
 from __future__ import annotations
 
 from dxfturn.io.read.accounting import (ANNOTATION_TYPES, AREA_TYPES, LINEAR_TYPES, ROLES, SOLID_TYPES,
                                         Accounting, Refused)
 from dxfturn.io.read.areas import CLOSE_GAP, SLIVER, read_pavement
-from dxfturn.io.read.chain import CHAIN_TOL, JOIN_EPS
+from dxfturn.geom.chain import CHAIN_TOL, JOIN_EPS
 from dxfturn.io.read.curves import (CURVE_FRACTION, CURVE_STEP, FLATTEN_TOL, MAX_BULGE, MAX_VERTICES,
                                     STRAIGHT_RADIUS)
 from dxfturn.io.read.document import ABSURD_COORDINATE, LARGE_FILE, Drawing, check_coordinates, open_drawing

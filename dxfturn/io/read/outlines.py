@@ -19,6 +19,7 @@ import shapely
 from ezdxf.entities.boundary_paths import ArcEdge, EdgePath, EllipseEdge, LineEdge, PolylinePath, SplineEdge
 from ezdxf.math import BSpline, Vec3
 
+from dxfturn.geom.chain import orient_sequence
 from dxfturn.geom.segments import Curve, Line
 from dxfturn.io.read.accounting import ANNOTATION_TYPES, AREA_TYPES, SOLID_TYPES, Refused, describe
 from dxfturn.io.read.curves import Plane, check_size, entity_segments, flatten, sample_curve
@@ -28,30 +29,6 @@ from dxfturn.io.read.walk import WIDTH_ROLES, Item, Walker
 
 _FLATTEN = ("flatten it to 2D outlines in your CAD program (AutoCAD: FLATSHOT, or EXPLODE down to "
             "polylines) on the same layer")
-
-
-def _orient_sequence(parts: list) -> list:
-    """Orient consecutive boundary edges (hatch edge paths) so each starts where the last ended."""
-    if len(parts) < 2:
-        return parts
-
-    def rev(part):
-        return [sg.reversed() for sg in reversed(part)]
-
-    out = []
-    first = parts[0]
-    nxt = parts[1]
-    ends = [np.asarray(nxt[0].start), np.asarray(nxt[-1].end)]
-    if min(math.hypot(*(np.asarray(first[0].start) - e)) for e in ends) < \
-            min(math.hypot(*(np.asarray(first[-1].end) - e)) for e in ends):
-        first = rev(first)
-    out.append(first)
-    for part in parts[1:]:
-        last = np.asarray(out[-1][-1].end)
-        if math.hypot(*(np.asarray(part[-1].end) - last)) < math.hypot(*(np.asarray(part[0].start) - last)):
-            part = rev(part)
-        out.append(part)
-    return out
 
 
 def _hatch_boundaries(hatch, d: Drawing) -> list:
@@ -88,7 +65,7 @@ def _hatch_boundaries(hatch, d: Drawing) -> list:
             if part:
                 parts.append(part)
         if parts:
-            out.append([sg for part in _orient_sequence(parts) for sg in part])
+            out.append([sg for part in orient_sequence(parts) for sg in part])
     return out
 
 

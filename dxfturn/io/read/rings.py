@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 from dxfturn.errors import DrawingError
-from dxfturn.io.read.chain import JOIN_EPS
+from dxfturn.geom.chain import JOIN_EPS
 
 def ring_polygon(points: np.ndarray, label: str, strict: bool, warnings: list):
     """A valid polygon from a closed ring; repairs slips, rejects real self-crossings."""

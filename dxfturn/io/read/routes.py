@@ -1,7 +1,7 @@
 """Centerlines to routes: one guideline per polyline or per chain of single curves.
 
 * **Chaining.** Only single-curve entities (LINE, ARC, open SPLINE, open ELLIPSE) are
-  joined (:mod:`dxfturn.io.read.chain`); a polyline is already a chain the designer
+  joined (:mod:`dxfturn.geom.chain`); a polyline is already a chain the designer
   drew and is one route, so two polylines meeting end to end stay two routes.
 * **Near misses.** Route ends that come close to another route, or to their own other
   end, without being joined are listed (:func:`near_misses`).
@@ -18,7 +18,7 @@ from dxfturn.errors import DrawingError, DxfturnError
 from dxfturn.geom.guideline import Guideline
 from dxfturn.geom.segments import Curve
 from dxfturn.io.read.accounting import ANNOTATION_TYPES, LINEAR_TYPES, Accounting, Refused, describe
-from dxfturn.io.read.chain import CHAIN_TOL, chain_pieces, join_parts
+from dxfturn.geom.chain import CHAIN_TOL, chain_pieces, join_parts
 from dxfturn.io.read.curves import entity_segments
 from dxfturn.io.read.document import Drawing, check_coordinates, layer_summary
 from dxfturn.io.read.walk import Walker

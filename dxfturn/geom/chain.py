@@ -1,8 +1,15 @@
 """Chaining pieces end to end: clustering end points, chains, joints and their gaps.
 
-* **Chaining.** At a branch point (three or more piece ends within the tolerance)
-  every chain ends; a route is never continued through a junction by guessing which
-  branch was meant. A chain runs in the direction of its earliest-drawn piece.
+Pure plane geometry in local metres (numpy and :mod:`dxfturn.geom.segments`, no DXF):
+
+* :func:`cluster_points` numbers the points that lie within a tolerance of each other;
+* :func:`chain_pieces` joins pieces given by their end points into chains. At a
+  branch point (three or more piece ends within the tolerance) every chain ends; a
+  route is never continued through a junction by guessing which branch was meant. A
+  chain runs in the direction of its earliest-drawn piece;
+* :func:`join_parts` concatenates oriented segment lists, closing the small gaps at
+  their joints (:func:`close_gap`), and :func:`orient_sequence` orients consecutive
+  boundary edges so that each starts where the one before ended.
 """
 from __future__ import annotations
 
@@ -44,7 +51,7 @@ def cluster_points(points: np.ndarray, tol: float) -> np.ndarray:
     return node
 
 
-def chain_pieces(starts: np.ndarray, ends: np.ndarray, tol: float):
+def chain_pieces(starts: np.ndarray, ends: np.ndarray, tol: float) -> list[tuple[list, bool, list]]:
     """Join pieces end to end.
 
     Parameters
@@ -103,7 +110,7 @@ def chain_pieces(starts: np.ndarray, ends: np.ndarray, tol: float):
     return chains
 
 
-def join_parts(parts: list, closed: bool):
+def join_parts(parts: list, closed: bool) -> tuple[list, list]:
     """Concatenate oriented segment lists, closing small gaps; (segments, gaps in metres)."""
     segments = list(parts[0])
     gaps = []
@@ -124,7 +131,7 @@ def join_parts(parts: list, closed: bool):
     return segments, gaps
 
 
-def close_gap(segments: list, part: list):
+def close_gap(segments: list, part: list) -> float | None:
     """Make ``part`` continue ``segments`` (either may be changed); the gap closed, or None."""
     a, b = np.asarray(segments[-1].end, float), np.asarray(part[0].start, float)
     gap = float(math.hypot(*(b - a)))
@@ -138,3 +145,27 @@ def close_gap(segments: list, part: list):
     else:
         part.insert(0, Line(tuple(a), tuple(b)))
     return gap
+
+
+def orient_sequence(parts: list) -> list:
+    """Orient consecutive boundary edges (hatch edge paths) so each starts where the last ended."""
+    if len(parts) < 2:
+        return parts
+
+    def rev(part):
+        return [sg.reversed() for sg in reversed(part)]
+
+    out = []
+    first = parts[0]
+    nxt = parts[1]
+    ends = [np.asarray(nxt[0].start), np.asarray(nxt[-1].end)]
+    if min(math.hypot(*(np.asarray(first[0].start) - e)) for e in ends) < \
+            min(math.hypot(*(np.asarray(first[-1].end) - e)) for e in ends):
+        first = rev(first)
+    out.append(first)
+    for part in parts[1:]:
+        last = np.asarray(out[-1][-1].end)
+        if math.hypot(*(np.asarray(part[-1].end) - last)) < math.hypot(*(np.asarray(part[0].start) - last)):
+            part = rev(part)
+        out.append(part)
+    return out
