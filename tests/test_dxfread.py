@@ -10,7 +10,9 @@ import shapely
 
 from dxfturn.io.read.dxfread import open_drawing, read_obstacles, read_pavement, read_routes
 from dxfturn.errors import DrawingError, DxfturnError
-from dxfturn.geom.segments import Curve
+from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.nearmiss import NEAR_MISS, end_neighbours, nearest_misses
+from dxfturn.geom.segments import Curve, Line
 from dxfturn.units import metres_per_unit, parse_units, unit_for_code
 
 B90 = math.tan(math.radians(90) / 4)  # bulge of a quarter circle
@@ -497,3 +499,23 @@ def test_obstacles(tmp_path):
     assert obs[6].handle.startswith(ins.dxf.handle + ":")
     assert obs[6].geometry.bounds == pytest.approx((195, 0, 200, 5))
     assert read_obstacles(d, ["NO_SUCH_LAYER"]) == []
+
+
+def test_one_near_miss_search_read_with_each_users_rules():
+    """The reader's nearest miss per end and the network's neighbours come from one search."""
+    main = Guideline([Line((0.0, 0.0), (20.0, 0.0))], [])
+    side = Guideline([Line((5.0, 0.5), (5.0, 10.0))], [])       # starts 0.5 m off the main line
+    loop = Guideline([Line((30.0, 0.0), (40.0, 0.0)), Line((40.0, 0.0), (40.0, 10.0)),
+                      Line((40.0, 10.0), (30.0, 0.3))], [])      # a loop left 0.3 m open
+    lines, closed = [main, side, loop], [False, False, False]
+    ends = end_neighbours(lines, closed, NEAR_MISS)
+    assert [(e.line, e.station) for e in ends] == [(0, 0.0), (0, 20.0), (1, 0.0), (1, side.length),
+                                                  (2, 0.0), (2, loop.length)]
+    # the network's rules: never the line itself, every other line within reach
+    assert [(nb.other, round(nb.station, 6), round(nb.gap, 6)) for nb in ends[2].neighbours] == [(0, 5.0, 0.5)]
+    assert all(nb.other != e.line for e in ends for nb in e.neighbours)
+    # the reader's rules: its own other end counts (the loop), the nearest per end
+    found = nearest_misses(lines, closed)
+    assert [(i, j, round(g, 6)) for i, _, j, g in found] == [(1, 0, 0.5), (2, 2, 0.3), (2, 2, 0.3)]
+    assert nearest_misses(lines, [True, True, True]) == []
+

@@ -43,6 +43,7 @@ import shapely
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.nearmiss import NEAR_MISS, end_neighbours, sampled_lines
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
 
@@ -52,8 +53,6 @@ SNAP = 0.5
 MAX_KINK = 3.0
 #: Snaps longer than this are reported (metres).
 REPORT_SNAP = 0.01
-#: Dangling ends closer than this to another centerline are reported (metres).
-NEAR_MISS = 1.0
 #: The upstream state has converged when a longer history moves U by less than this (m).
 STATE_TOL = 1e-3
 #: Upstream histories that change the junction state by more than this are each analysed.
@@ -144,24 +143,21 @@ class Network:
 
 def _touching(routes, snap: float):
     """Split points of every centerline: (route index, station, point, kind, gap)."""
-    lines = [shapely.LineString(r.guideline.point(r.guideline.drawing_stations(1.0))) for r in routes]
+    guidelines = [r.guideline for r in routes]
+    lines = sampled_lines(guidelines)
     tree = shapely.STRtree(lines)
     out = []
-    for i, r in enumerate(routes):
-        g = r.guideline
-        ends = g.point(np.array([0.0, g.length]))
-        if getattr(r, "closed", False):
-            continue
-        for which, p in zip((0.0, g.length), ends):
-            out.append((i, which, p, "end", 0.0))
-            for j in tree.query(shapely.Point(p).buffer(max(snap, NEAR_MISS))):
-                if j == i:
-                    continue
-                st, dist = routes[j].guideline.project(p)
-                if dist <= snap:
-                    out.append((int(j), st, routes[j].guideline.point(np.array([st]))[0], "touch", dist))
-                elif dist <= NEAR_MISS:
-                    out.append((int(j), st, p, "near", dist))
+    # the one search of the centerlines near an end (dxfturn.geom.nearmiss), read with the
+    # network's rules: every centerline within reach counts, a touch within snap, a near
+    # miss up to NEAR_MISS inclusive, and a line's own other end is no junction
+    closed = [getattr(r, "closed", False) for r in routes]
+    for end in end_neighbours(guidelines, closed, max(snap, NEAR_MISS), tree=tree):
+        out.append((end.line, end.station, end.point, "end", 0.0))
+        for j, st, dist in end.neighbours:
+            if dist <= snap:
+                out.append((j, st, routes[j].guideline.point(np.array([st]))[0], "touch", dist))
+            elif dist <= NEAR_MISS:
+                out.append((j, st, end.point, "near", dist))
     # crossings of two centerlines (not at ends)
     for i, j in zip(*tree.query(lines, predicate="crosses")):
         if i >= j:

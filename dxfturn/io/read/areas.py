@@ -17,8 +17,8 @@ import numpy as np
 import shapely
 
 from dxfturn.errors import DrawingError
-from dxfturn.io.read.accounting import AREA_TYPES
 from dxfturn.geom.chain import CHAIN_TOL, JOIN_EPS, chain_pieces
+from dxfturn.io.read.accounting import AREA_TYPES
 from dxfturn.io.read.document import Drawing, layer_summary
 from dxfturn.io.read.outlines import collect_outlines
 from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon

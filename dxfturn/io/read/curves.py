@@ -17,9 +17,9 @@ import numpy as np
 from ezdxf.math import Vec3
 
 from dxfturn.errors import DxfturnError
+from dxfturn.geom.chain import JOIN_EPS
 from dxfturn.geom.segments import Arc, Curve, Line, arc_points, bulge_arc
 from dxfturn.io.read.accounting import Refused
-from dxfturn.geom.chain import JOIN_EPS
 from dxfturn.io.read.document import Drawing
 
 #: Chord error allowed when arcs and curves are flattened to polygons (metres).

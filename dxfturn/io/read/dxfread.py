@@ -25,15 +25,16 @@ the chaining of pieces end to end :mod:`~dxfturn.geom.chain`.
 """
 from __future__ import annotations
 
+from dxfturn.geom.chain import CHAIN_TOL, JOIN_EPS
+from dxfturn.geom.nearmiss import NEAR_MISS
 from dxfturn.io.read.accounting import (ANNOTATION_TYPES, AREA_TYPES, LINEAR_TYPES, ROLES, SOLID_TYPES,
                                         Accounting, Refused)
 from dxfturn.io.read.areas import CLOSE_GAP, SLIVER, read_pavement
-from dxfturn.geom.chain import CHAIN_TOL, JOIN_EPS
 from dxfturn.io.read.curves import (CURVE_FRACTION, CURVE_STEP, FLATTEN_TOL, MAX_BULGE, MAX_VERTICES,
                                     STRAIGHT_RADIUS)
 from dxfturn.io.read.document import ABSURD_COORDINATE, LARGE_FILE, Drawing, check_coordinates, open_drawing
 from dxfturn.io.read.obstacles import Obstacle, read_obstacles
-from dxfturn.io.read.routes import NEAR_MISS, Route, near_misses, read_routes
+from dxfturn.io.read.routes import Route, near_misses, read_routes
 from dxfturn.io.read.walk import FAR_AWAY, MAX_BLOCK_DEPTH, focus
 
 __all__ = ["ANNOTATION_TYPES", "AREA_TYPES", "LINEAR_TYPES", "ROLES", "SOLID_TYPES", "Accounting", "Refused",

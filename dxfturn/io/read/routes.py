@@ -4,7 +4,8 @@
   joined (:mod:`dxfturn.geom.chain`); a polyline is already a chain the designer
   drew and is one route, so two polylines meeting end to end stay two routes.
 * **Near misses.** Route ends that come close to another route, or to their own other
-  end, without being joined are listed (:func:`near_misses`).
+  end, without being joined are listed (:func:`near_misses`, the search
+  :mod:`dxfturn.geom.nearmiss` that the network uses too).
 """
 from __future__ import annotations
 
@@ -12,19 +13,16 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import shapely
 
 from dxfturn.errors import DrawingError, DxfturnError
+from dxfturn.geom.chain import CHAIN_TOL, chain_pieces, join_parts
 from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.nearmiss import NEAR_MISS, nearest_misses
 from dxfturn.geom.segments import Curve
 from dxfturn.io.read.accounting import ANNOTATION_TYPES, LINEAR_TYPES, Accounting, Refused, describe
-from dxfturn.geom.chain import CHAIN_TOL, chain_pieces, join_parts
 from dxfturn.io.read.curves import entity_segments
 from dxfturn.io.read.document import Drawing, check_coordinates, layer_summary
 from dxfturn.io.read.walk import Walker
-
-#: Ends of two centerlines closer than this that are not joined are listed (metres).
-NEAR_MISS = 1.0
 
 
 @dataclass
@@ -199,9 +197,11 @@ def _check_segments(segments: list):
             raise Refused("its length is not a finite number")
 
 
-def near_misses(routes, joined: float = 0.0, limit: float = NEAR_MISS) -> list[dict]:
+def near_misses(routes: list[Route], joined: float = 0.0, limit: float = NEAR_MISS) -> list[dict]:
     """Route ends closer than ``limit`` to another route, or to their own other end,
     that are not joined (further than ``joined``); local metres.
+
+    The search and its rules are :func:`dxfturn.geom.nearmiss.nearest_misses`.
 
     Returns
     -------
@@ -209,30 +209,12 @@ def near_misses(routes, joined: float = 0.0, limit: float = NEAR_MISS) -> list[d
         ``{"route", "other", "gap_m", "x", "y"}`` (``x, y``: the end, local metres),
         nearest first per end.
     """
-    live = [r for r in routes if not r.closed]
-    if not live:
+    closed = [r.closed for r in routes]
+    if all(closed):
         return []
-    lines = [shapely.LineString(r.guideline.point(r.guideline.drawing_stations(1.0))) for r in routes]
-    tree = shapely.STRtree(lines)
-    out = []
-    for r in live:
-        g = r.guideline
-        ends = g.point(np.array([0.0, g.length]))
-        for k, p in enumerate(ends):
-            best = None
-            for j in tree.query(shapely.Point(p).buffer(limit)):
-                other = routes[int(j)]
-                if other is r:
-                    dist = float(math.hypot(*(p - ends[1 - k])))
-                else:
-                    dist = other.guideline.project(p)[1]
-                if joined < dist < limit or (joined == 0.0 and dist < limit and other is not r):
-                    if best is None or dist < best[0]:
-                        best = (dist, other.id)
-            if best is not None:
-                out.append({"route": r.id, "other": best[1], "gap_m": round(best[0], 4),
-                            "x": float(p[0]), "y": float(p[1])})
-    return out
+    found = nearest_misses([r.guideline for r in routes], closed, joined, limit)
+    return [{"route": routes[i].id, "other": routes[j].id, "gap_m": round(gap, 4), "x": float(p[0]), "y": float(p[1])}
+            for i, p, j, gap in found]
 
 
 def _build_routes(pieces: list, tol_m: float, mpu: float, acc: Accounting | None = None) -> list[Route]:
