@@ -78,7 +78,7 @@ class Plane:
             return v * np.array([self.sign, 1.0]) * self.d.metres_per_unit
         return (v @ self.A.T) * self.d.metres_per_unit
 
-    def arc(self, centre, radius: float, start: float, sweep: float):
+    def arc(self, centre, radius: float, start: float, sweep: float) -> Arc | Curve:
         """An OCS circular arc (radians, ``sweep`` signed, + counter-clockwise in the OCS)."""
         if self.flat:
             c = self.points([centre])[0]
@@ -122,7 +122,7 @@ class Plane:
         return segments
 
 
-def _polyline_segments(entity, d: Drawing):
+def _polyline_segments(entity, d: Drawing) -> tuple[list, bool]:
     """Segments (local metres) and closed flag of a LWPOLYLINE or 2D POLYLINE."""
     if entity.dxftype() == "LWPOLYLINE":
         raw = list(entity.get_points("xyb"))
@@ -160,13 +160,13 @@ def _polyline_segments(entity, d: Drawing):
     return plane.polyline(xy, bulges, closed), closed
 
 
-def check_size(n: int):
+def check_size(n: int) -> None:
     if n > MAX_VERTICES:
         raise Refused(f"it has {n} vertices, more than the {MAX_VERTICES} dxfturn reads in one entity; "
                       "simplify it in CAD (AutoCAD: PEDIT, Decurve, or OVERKILL)")
 
 
-def _arc_segment(entity, d: Drawing, full: bool = False):
+def _arc_segment(entity, d: Drawing, full: bool = False) -> Arc | Curve:
     """An ARC (or, with ``full``, a CIRCLE) as an exact Arc in local metres."""
     plane = Plane.of(entity, d)
     c = Vec3(entity.dxf.center)
@@ -249,7 +249,7 @@ def _ellipse_curve(entity, d: Drawing) -> tuple[Curve, bool]:
     return sample_curve(evaluate, t0, t1), closed
 
 
-def entity_segments(entity, d: Drawing):
+def entity_segments(entity, d: Drawing) -> tuple[list, bool, bool] | None:
     """Segments (local metres), closed flag and chainable flag of one linear entity.
 
     Returns ``None`` for entity types that are not linear.

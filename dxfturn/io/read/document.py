@@ -27,6 +27,7 @@ import warnings as pywarnings
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterator
 
 import numpy as np
 
@@ -123,7 +124,7 @@ def layer_of(entity) -> str:
         return "0"
 
 
-def check_coordinates(xy, metres_per_unit: float = 1.0):
+def check_coordinates(xy, metres_per_unit: float = 1.0) -> None:
     """Raise :class:`Refused` unless every coordinate is finite and on the Earth."""
     xy = np.asarray(xy, dtype=float)
     if xy.size == 0:
@@ -293,7 +294,7 @@ def _where(path: Path, exc: BaseException) -> str:
     return f" in the {section} section, near line {target}" if section else f" near line {target}"
 
 
-def entity_centres(entities, metres_per_unit: float):
+def entity_centres(entities, metres_per_unit: float) -> Iterator[tuple[object, np.ndarray]]:
     """(entity, centre) of the entities with a finite, earthly bounding box."""
     for e in entities:
         try:

@@ -16,7 +16,7 @@ import shapely
 from dxfturn.errors import DrawingError
 from dxfturn.geom.chain import JOIN_EPS
 
-def ring_polygon(points: np.ndarray, label: str, strict: bool, warnings: list):
+def ring_polygon(points: np.ndarray, label: str, strict: bool, warnings: list) -> shapely.Geometry | None:
     """A valid polygon from a closed ring; repairs slips, rejects real self-crossings."""
     pts = np.asarray(points, float)
     # joints of chained pieces repeat a vertex up to round-off: such near-twins make
@@ -56,7 +56,7 @@ def ring_polygon(points: np.ndarray, label: str, strict: bool, warnings: list):
     return shapely.union_all(parts) if parts else None
 
 
-def even_odd(polys: list, labels: list, warnings: list):
+def even_odd(polys: list, labels: list, warnings: list) -> shapely.Geometry | None:
     """Union of polygons with holes by nesting depth (see module docstring)."""
     if not polys:
         return None
@@ -84,7 +84,7 @@ def even_odd(polys: list, labels: list, warnings: list):
     return shapely.union_all(pieces)
 
 
-def polygonal(geom):
+def polygonal(geom: shapely.Geometry) -> shapely.Polygon | shapely.MultiPolygon:
     """Only the polygonal parts of a geometry, as Polygon or MultiPolygon."""
     parts = [g for g in shapely.get_parts(geom) if isinstance(g, shapely.Polygon) and not g.is_empty]
     if len(parts) == 1:

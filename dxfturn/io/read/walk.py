@@ -31,6 +31,8 @@ FAR_AWAY = 50_000.0
 
 @dataclass
 class Item:
+    """One entity the walk found on a wanted layer (or claimed for its role)."""
+
     entity: object      # an ezdxf entity in WCS position (virtual when from a block)
     layer: str          # effective layer (layer 0 in a block takes the INSERT's)
     handle: str         # handle, or handle path for block contents
