@@ -104,7 +104,7 @@ CORRECTIONS = {
 
 # 13A TDGs that 13B splits in two by the cockpit-to-main-gear distance: the CMG
 # boundary (ft) of the split and the two 13B groups, from the chart boxes of
-# dxfturn/standards.toml [faa.tdg] (inferred from this database, unverified). A row
+# dxfturn/rules/standards.toml [faa.tdg] (inferred from this database, unverified). A row
 # that still carries such a 13A group (the PC-12's "2") gets the 13B group its CMG
 # falls in, and keeps the row's group as classification.faa_tdg_13a.
 TDG_13A_SPLITS = {"1": (20.0, "1A", "1B"), "2": (40.0, "2A", "2B")}

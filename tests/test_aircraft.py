@@ -69,7 +69,7 @@ def test_estimated_outline_is_closed_ccw_and_consistent(tmp_path):
     o = a.outline
     assert o.ndim == 2 and o.shape[1] == 2
     assert not np.allclose(o[0], o[-1])
-    assert ac._signed_area(o) > 0
+    assert ac.signed_area(o) > 0
     assert _polygon_is_simple(o)
     assert o[:, 0].max() == pytest.approx(a.nose_x) and o[:, 0].min() == pytest.approx(a.tail_x)
     assert a.nose_x - a.tail_x == pytest.approx(a.length)
@@ -292,7 +292,7 @@ def test_every_library_file_loads_and_passes_the_gate():
             assert how in ("source", "estimated", "default", "absent", "uncited"), (p.name, f)
             assert how == "absent" or a.sources.get(f) or f in ("gear", "wingtip", "stabiliser_tip"), (p.name, f)
         assert a.cockpit_to_main_gear > 0 and a.main_gear_width > 0
-        assert len(a.outline) >= 3 and ac._signed_area(a.outline) > 0
+        assert len(a.outline) >= 3 and ac.signed_area(a.outline) > 0
         assert a.classification.get("faa_tdg") and a.classification.get("faa_adg")
         assert any("FAA Aircraft Characteristics Database" in s for s in a.sources.values()), p.name
 
