@@ -1,0 +1,54 @@
+"""ICAO and FAA design tables and the rule look-ups built on them.
+
+The package by job: :mod:`~dxfturn.rules.standards.provenance` (what a look-up
+returns), :mod:`~dxfturn.rules.standards.tables` (``standards.toml`` and its bands),
+:mod:`~dxfturn.rules.standards.names` (standards, groups and contexts by name,
+:func:`default_standard`), :mod:`~dxfturn.rules.standards.classify` (code letter,
+ADG, TDG), :mod:`~dxfturn.rules.standards.lookup` (the steps the aircraft look-ups
+share), :mod:`~dxfturn.rules.standards.margins` (M / TESM and taxiway width),
+:mod:`~dxfturn.rules.standards.wingtip` (the wingtip clearance) and
+:mod:`~dxfturn.rules.standards.fillet_tables` (FAA fillet tables). Every public name
+is importable from ``dxfturn.rules.standards``.
+
+The numbers live in ``dxfturn/rules/standards.toml``, each table with a ``status``
+(``seed``, ``book`` or ``unverified``) and a ``citation``. Every look-up returns a
+:class:`StandardValue`: the value *and* where it came from (rule, edition, table row,
+status), so that a report can say which row of which edition supplied each number and
+how sure it is.
+
+Standards understood by the look-ups:
+
+``"icao"`` (alias ``"icao-2018"``)
+    ICAO Annex 14, 8th edition (2018) onward: code letter by wingspan only, width and
+    wheel-to-edge clearance by outer main gear wheel span (OMGWS). The default.
+``"icao-2013"`` (alias ``"icao-older"``)
+    Annex 14 editions up to 2016: code letter by the more demanding of wingspan and
+    OMGWS, width and clearance by letter with wheelbase and OMGWS conditions.
+``"faa"``
+    FAA AC 150/5300-13A/13B: ADG by wingspan and tail height, TDG by main gear width
+    and cockpit-to-main-gear distance.
+
+All inputs and outputs are metres unless a name ends in ``_ft``. The aircraft argument
+of the look-ups is a :class:`dxfturn.rules.aircraft.Aircraft`, named in annotations
+only: the aircraft package imports these tables to classify, so the standards do not
+import it at run time.
+"""
+from dxfturn.rules.standards.classify import faa_adg, faa_tdg, icao_code_letter
+from dxfturn.rules.standards.fillet_tables import horonjeff_fillet, tdg_fillet_row
+from dxfturn.rules.standards.margins import gear_margin, taxiway_width
+from dxfturn.rules.standards.names import (
+    ADG_GROUPS, CODE_LETTERS, CONTEXTS, IMPERIAL_UNITS, TDG_GROUPS, default_standard, normalise_context,
+    normalise_standard,
+)
+from dxfturn.rules.standards.provenance import FilletRow, Provenance, StandardValue
+from dxfturn.rules.standards.tables import tables
+from dxfturn.rules.standards.wingtip import wingtip_clearance
+
+__all__ = [
+    "FilletRow", "Provenance", "StandardValue", "tables",
+    "ADG_GROUPS", "CODE_LETTERS", "CONTEXTS", "IMPERIAL_UNITS", "TDG_GROUPS",
+    "default_standard", "normalise_context", "normalise_standard",
+    "faa_adg", "faa_tdg", "icao_code_letter",
+    "gear_margin", "taxiway_width", "wingtip_clearance",
+    "horonjeff_fillet", "tdg_fillet_row",
+]
