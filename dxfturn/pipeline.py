@@ -376,7 +376,7 @@ def fleet_aircraft(aircraft) -> list:
     if not items:
         raise DxfturnError("no aircraft given: name one (--aircraft B744) or several (--aircraft A320,B744)")
     out = [a if isinstance(a, Aircraft) else find_aircraft(a) for a in items]
-    codes = [getattr(a, "code", str(a)) for a in out]
+    codes = [a.code for a in out]
     dup = sorted({c for c in codes if codes.count(c) > 1})
     if dup:
         raise DxfturnError(f"aircraft {', '.join(dup)} given twice: name each aircraft of a fleet once")

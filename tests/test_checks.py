@@ -52,6 +52,7 @@ class StandIn:
     wingspan: float = 40.0
     length: float = 29.0
     max_steering_angle: float | None = 70.0
+    nose_gear_width: float | None = None
 
     def datum_length(self, guide="cockpit"):
         return self.cockpit_to_main_gear if guide == "cockpit" else self.nose_gear_to_main_gear

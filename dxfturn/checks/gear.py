@@ -34,7 +34,7 @@ def tyre_edges(aircraft, side=None):
         gives no legs.
     """
     pts = []
-    legs = tuple(getattr(aircraft, "gear_legs", ()) or ())
+    legs = tuple(aircraft.gear_legs)
     if not legs:
         half = float(aircraft.main_gear_width) / 2.0
         pts += [("main gear", "left", 0.0, half), ("main gear", "right", 0.0, -half)]
@@ -56,7 +56,7 @@ def gear_points(aircraft):
     """
     pts = tyre_edges(aircraft)
     w = float(aircraft.nose_gear_to_main_gear)
-    nw = getattr(aircraft, "nose_gear_width", None)
+    nw = aircraft.nose_gear_width
     if nw:
         pts += [("nose gear", "left", w, float(nw) / 2.0), ("nose gear", "right", w, -float(nw) / 2.0)]
     else:

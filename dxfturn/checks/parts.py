@@ -80,7 +80,7 @@ def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fract
     cut = wy * (1.0 - wingtip_fraction)
     regions.append(("wingtip", "left", shapely.box(minx - big, cut, maxx + big, maxy + big)))
     regions.append(("wingtip", "right", shapely.box(minx - big, miny - big, maxx + big, -cut)))
-    st = getattr(aircraft, "stabiliser_tip", None)
+    st = aircraft.stabiliser_tip
     if st is not None:
         sx, sy = float(st[0]), abs(float(st[1]))
         if sx < wx and sy < cut:

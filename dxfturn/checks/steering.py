@@ -63,7 +63,7 @@ def steering_checks(motion, aircraft, station_range=None, step=1.0, max_step=MAX
     w = float(aircraft.nose_gear_to_main_gear)
     problem = _SteeringProblem(kin, w)
     st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
-    limit = getattr(aircraft, "max_steering_angle", None)
+    limit = aircraft.max_steering_angle
     notes = []
     levels = [(float(warning_deg), "warning")]
     if limit is None:

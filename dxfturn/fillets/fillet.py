@@ -1059,10 +1059,10 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
         "inputs": {"angle_deg": angle_deg, "radius": radius, "width": width, "margin": margin, "m1": m1,
                    "guide": guide, "standard": standard, "direction": "left" if left else "right",
                    "both_directions": both_directions, "units": units},
-        "aircraft": {"name": getattr(aircraft, "name", "?"), "datum_length": d,
+        "aircraft": {"name": aircraft.name, "datum_length": d,
                      "main_gear_width": aircraft.main_gear_width,
                      "nose_gear_to_main_gear": aircraft.nose_gear_to_main_gear,
-                     "max_steering_angle": getattr(aircraft, "max_steering_angle", None),
+                     "max_steering_angle": aircraft.max_steering_angle,
                      "gear_legs": [{"name": p, "x": x, "y_outer": y}
                                    for p, side, x, y in checks.tyre_edges(aircraft, "left")]},
         "margin_source": margin_source,

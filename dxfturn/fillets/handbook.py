@@ -182,7 +182,7 @@ def tdg_row(aircraft, deflection_deg: float) -> dict | None:
     """The 13A TDG fillet row for the aircraft's TDG, as plain data (or None)."""
     from dxfturn.rules import standards
 
-    cls = getattr(aircraft, "classification", None) or {}
+    cls = aircraft.classification
     tdg = cls.get("faa_tdg")
     how = "FAA-assigned TDG"
     if not tdg:
@@ -215,7 +215,7 @@ def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float
     wheelbase = float(ac.nose_gear_to_main_gear)
     radius = curve.radius
     notes = []
-    limit = getattr(ac, "max_steering_angle", None)
+    limit = ac.max_steering_angle
     motion = {
         "datum_length": d, "radius": radius, "deflection_deg": curve.deflection_deg,
         "direction": curve.direction,

@@ -343,7 +343,7 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
             "max_steering_angle": ac.max_steering_angle,
             "classification": dict(ac.classification),
             "estimated": list(ac.estimated),
-            "provenance": dict(getattr(ac, "provenance", {})),
+            "provenance": dict(ac.provenance),
             "warnings": list(ac.warnings),
             "source_file": ac.path,
         },

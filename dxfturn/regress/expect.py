@@ -59,6 +59,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from dxfturn.errors import DxfturnError
+from dxfturn.rules.aircraft import Aircraft
 
 SCHEMA = 1
 #: Tolerances in metres (areas in m2, angles in degrees); see the module docstring.
@@ -279,7 +280,7 @@ def _aircraft_file(aircraft) -> str | None:
 
     if isinstance(aircraft, (list, tuple)):
         aircraft = aircraft[0] if len(aircraft) == 1 else None
-    path = getattr(aircraft, "path", None)
+    path = aircraft.path if isinstance(aircraft, Aircraft) else None
     if path is None and isinstance(aircraft, (str, Path)):
         p = Path(str(aircraft))
         path = p if (str(aircraft).lower().endswith(".toml") or p.is_file()) else None

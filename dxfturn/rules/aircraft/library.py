@@ -13,7 +13,6 @@ import difflib
 import functools
 import re
 from pathlib import Path
-from typing import Any
 
 from dxfturn.errors import AircraftNotFound, DxfturnError
 from dxfturn.resources import aircraft_dir
@@ -160,7 +159,7 @@ def list_aircraft(
     return sorted(out, key=lambda a: a.code)
 
 
-def aircraft_for_run(aircraft: Any) -> tuple[Any, list[str]]:
+def aircraft_for_run(aircraft: str | Path | Aircraft) -> tuple[Aircraft, list[str]]:
     """The aircraft a run uses, through the plausibility gate, and the run's notes.
 
     Refused (:class:`~dxfturn.errors.DxfturnError` naming the file and how to fix it):

@@ -79,6 +79,9 @@ class Aircraft:
     main_gear_track : float or None
         Distance between the left and right main gear leg centrelines, when a file
         gives it; the outer-to-outer width T must exceed it by a tyre at least.
+    nose_gear_width : float or None
+        Outer tyre edge to outer tyre edge of the nose gear. ``None`` (files do not
+        give it): the gear checks place the nose gear on the axis.
     icao_code, faa_designator, manufacturer : str or None
     aliases : tuple of str
     classification : dict
@@ -128,6 +131,7 @@ class Aircraft:
     main_gear_track: float | None = None
     provenance: dict = field(default_factory=dict)
     corrections: tuple[str, ...] = ()
+    nose_gear_width: float | None = None
 
     def datum_length(self, guide: str = "cockpit") -> float:
         """Distance from the guided point to U.

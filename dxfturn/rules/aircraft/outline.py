@@ -54,11 +54,11 @@ def outline_crossing(poly: np.ndarray) -> tuple[int, int] | None:
     i, j = i[keep], j[keep]
     a, b, c, d = p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]
 
-    def orient(u, v, w):
+    def orient(u: np.ndarray, v: np.ndarray, w: np.ndarray) -> np.ndarray:
         val = (v[:, 0] - u[:, 0]) * (w[:, 1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (w[:, 0] - u[:, 0])
         return np.where(np.abs(val) <= eps, 0, np.sign(val)).astype(int)
 
-    def on_segment(u, v, w):
+    def on_segment(u: np.ndarray, v: np.ndarray, w: np.ndarray) -> np.ndarray:
         return np.all((np.minimum(u, v) - 1e-12 <= w) & (w <= np.maximum(u, v) + 1e-12), axis=1)
 
     o1, o2, o3, o4 = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)

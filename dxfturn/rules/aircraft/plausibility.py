@@ -99,7 +99,7 @@ def plausibility_problems(aircraft: Aircraft, vertex_labels: list[str] | None = 
         labels = vertex_labels or [f"{'estimated ' if 'outline' in a.estimated else ''}outline vertex {k}"
                                    for k in range(n)]
 
-        def edge(k):
+        def edge(k: int) -> str:
             k2 = (k + 1) % n
             return (f"{labels[k]} ({a.outline[k][0]:g}, {a.outline[k][1]:g}) to {labels[k2]} "
                     f"({a.outline[k2][0]:g}, {a.outline[k2][1]:g})")

@@ -17,12 +17,12 @@ if TYPE_CHECKING:  # annotations only: the aircraft package imports the standard
 
 
 def estimated_notes(aircraft: Aircraft, fields: tuple[str, ...]) -> list[str]:
-    est = set(getattr(aircraft, "estimated", ()) or ())
+    est = set(aircraft.estimated)
     return [f"{f} is estimated, not sourced" for f in fields if f in est]
 
 
 def letter_for(aircraft: Aircraft, standard: str) -> StandardValue:
-    if getattr(aircraft, "wingspan", None) is None and standard == "icao":
+    if aircraft.wingspan is None and standard == "icao":
         raise DxfturnError(
             f"aircraft {aircraft.name!r} has no wingspan: the ICAO code letter cannot be found; "
             "add `wingspan` to its file"
@@ -40,11 +40,11 @@ def letter_for(aircraft: Aircraft, standard: str) -> StandardValue:
 
 def adg_for(aircraft: Aircraft) -> tuple[str, str]:
     """ADG of an aircraft: the FAA-assigned one when present, else computed."""
-    cls = getattr(aircraft, "classification", None) or {}
+    cls = aircraft.classification
     assigned = cls.get("faa_adg")
     if assigned and cls.get("faa_adg_source", "faa") != "computed":
         return str(assigned), "FAA-assigned ADG"
-    sv = faa_adg(aircraft.wingspan, getattr(aircraft, "tail_height", None))
+    sv = faa_adg(aircraft.wingspan, aircraft.tail_height)
     if sv.value is None:
         raise DxfturnError(f"aircraft {aircraft.name!r}: ADG cannot be determined ({sv.provenance.row})")
     return sv.value, f"ADG computed from dimensions ({sv.provenance.row}) [unverified]"
@@ -52,7 +52,7 @@ def adg_for(aircraft: Aircraft) -> tuple[str, str]:
 
 def tdg_for(aircraft: Aircraft) -> tuple[str, str]:
     """TDG of an aircraft: the FAA-assigned one when present, else computed."""
-    cls = getattr(aircraft, "classification", None) or {}
+    cls = aircraft.classification
     assigned = cls.get("faa_tdg")
     if assigned and cls.get("faa_tdg_source", "faa") != "computed":
         return str(assigned), "FAA-assigned TDG"
@@ -79,7 +79,7 @@ def icao_lookup(aircraft: Aircraft, standard: str, table: str, rule: str, on_cur
     key = "icao_2013" if standard == "icao-2013" else "icao_2018"
     data = tables()[key]
     omgws = aircraft.main_gear_width
-    wheelbase = getattr(aircraft, "nose_gear_to_main_gear", None)
+    wheelbase = aircraft.nose_gear_to_main_gear
     notes = estimated_notes(aircraft, ("nose_gear_to_main_gear", "wingspan", "main_gear_width"))
     letter_sv = None
     letter = None
