@@ -23,7 +23,7 @@ from dxfturn.geom.guideline import turn
 from dxfturn.motion.kinematics import Motion, propagate_line
 from dxfturn.motion.sweep import Sweep
 from dxfturn.fillets.turnframe import frame_from_curve
-from dxfturn.rules.criteria import TOLERANCE
+from dxfturn.rules.criteria import TOLERANCE, raise_target, short_by
 
 solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
 
@@ -484,3 +484,24 @@ def test_propose_on_a_drawn_route(a380_legs):
         assert p.verified
         assert p.missing_area == pytest.approx(p.added_area, rel=1e-3)
         assert p.edge and any(isinstance(sg, Arc) for sg in p.edge)
+
+
+def test_raise_target_raises_by_the_shortfall_until_the_proof_passes():
+    """The one design-prove-raise loop: each round aims higher by what the last proof
+    missed plus the step, stops at the first passing design, and gives up after its
+    rounds with the last design."""
+    tried = []
+
+    def design(target):
+        tried.append(target)
+        return target - 0.01          # the proof finds 1 cm less than designed for
+
+    def shortfall(found):
+        missed = short_by(found, 1.0)
+        return missed if missed > 0 else None
+
+    assert raise_target(design, shortfall, 1.0, 0.002) == pytest.approx(1.0 + TOLERANCE + 0.002 - 0.01)
+    assert tried == [1.0, 1.0 + (short_by(0.99, 1.0) + 0.002)]
+    tried.clear()
+    assert raise_target(lambda t: tried.append(t) or t, lambda found: 1.0, 0.0, 0.5, rounds=3) == 3.0
+    assert tried == [0.0, 1.5, 3.0]

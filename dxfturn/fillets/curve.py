@@ -65,7 +65,7 @@ from dxfturn.fillets.proposal import METHODS, FilletProposal, empty_proposal, in
 from dxfturn.fillets.turnframe import TurnFrame, frame_from_curve
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.sweep import Sweep
-from dxfturn.rules.criteria import TOLERANCE, passes
+from dxfturn.rules.criteria import passes, raise_target, short_by
 
 #: A handbook proposal adding more than this many times the exact fillet's area (or
 #: than this many times :data:`AREA_FLOOR`, when the exact fillet adds less) is outside
@@ -141,15 +141,12 @@ def _exact_proposal(design: CurveDesign, two_way: bool):
             f"no fillet possible: on the straight the outer tyre edges are {straight:.3f} m from the "
             f"edge, less than M {design.margin:g} m; required width "
             f"{2 * (design.legs_y + design.margin):.2f} m"])
-    prop = None
-    safety = DESIGN_SAFETY
-    for _ in range(4):
-        prop = _exact_design(design, two_way, design.margin + safety)
-        if prop.verified is not False:
-            return prop
-        # the fast check sampled past a sharper minimum: design to the shortfall more
-        safety += (design.margin - TOLERANCE - prop.min_margin) + 0.002
-    return prop
+    def shortfall(prop: FilletProposal) -> float | None:
+        # short: the fast check sampled past a sharper minimum; design to the shortfall more
+        return None if prop.verified is not False else short_by(prop.min_margin, design.margin)
+
+    return raise_target(lambda safety: _exact_design(design, two_way, design.margin + safety), shortfall,
+                        DESIGN_SAFETY, 0.002)
 
 
 def _exact_design(design: CurveDesign, two_way: bool, m: float):

@@ -23,7 +23,7 @@ from dxfturn.fillets import proof
 from dxfturn.fillets.proof import MarginResult, Tracks
 from dxfturn.fillets.proposal import Correction, FilletProposal, paving
 from dxfturn.fillets.turnframe import TurnFrame
-from dxfturn.rules.criteria import TOLERANCE, passes
+from dxfturn.rules.criteria import TOLERANCE, passes, raise_target, short_by
 
 
 class CurveDesign:
@@ -149,14 +149,11 @@ class CurveDesign:
         """
         # aim at what the proof accepts, less 2 mm for the sampling of the fast check: a
         # handbook arc gives exactly M at its deepest point, so M itself may be out of reach
-        target = self.margin - TOLERANCE + 0.002
-        out = None
-        for _ in range(4):
-            out = self._correction(r, l_entry, l_exit, mids_entry, mids_exit, target)
-            if out is None or out.verified:
-                return out
-            target += (self.margin - TOLERANCE - out.min_margin) + 0.001
-        return out
+        def shortfall(out: Correction | None) -> float | None:
+            return None if out is None or out.verified else short_by(out.min_margin, self.margin)
+
+        return raise_target(lambda target: self._correction(r, l_entry, l_exit, mids_entry, mids_exit, target),
+                            shortfall, self.margin - TOLERANCE + 0.002, 0.001)
 
     def _correction(self, r, l_entry, l_exit, mids_entry, mids_exit, target):
         f = self.frame

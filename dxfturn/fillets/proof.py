@@ -31,7 +31,7 @@ from shapely import STRtree
 from shapely.geometry import LineString, Polygon
 
 from dxfturn import checks
-from dxfturn.rules.criteria import TOLERANCE
+from dxfturn.rules.criteria import TOLERANCE, passes
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.sampling import sample_stations
@@ -95,11 +95,6 @@ class MarginResult:
     point: tuple
     leg: str
     direction: str = "FWD"
-
-
-def passes(value: float, required: float) -> bool:
-    """A margin meets its requirement: at least ``required - TOLERANCE``."""
-    return value >= required - TOLERANCE
 
 
 def _index(pavement):

@@ -21,6 +21,7 @@ from dxfturn.fillets import proof
 from dxfturn.fillets.curve import envelope_fill, matching_curve
 from dxfturn.fillets.proof import DESIGN_SAFETY, MarginResult, Run, Tracks
 from dxfturn.fillets.proposal import paving
+from dxfturn.rules.criteria import raise_target
 
 #: Route-level patches cover a shortfall's stretch and this much either side (metres).
 PATCH_PAD = 5.0
@@ -126,33 +127,40 @@ def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof, 
 
     Each patch is the envelope of the short tyre edge's track (its stretch and
     :data:`PATCH_PAD` either side) grown to M + a safety, less the pavement. Up to
-    four rounds, each aiming further above M by what the last one missed.
+    four rounds (:func:`dxfturn.rules.criteria.raise_target`), each patching what the
+    last one left short and aiming further above M by what it missed.
 
     Returns
     -------
     list of (Polygon, curve index)
     """
-    pavement = _route_pavement(sweeps, aircraft, base, fills)
     runs = route_runs(sweeps, start)
-    safety, patches, short = DESIGN_SAFETY, [], rp.shortfalls
-    for _ in range(4):
+    pavement, patches, short = _route_pavement(sweeps, aircraft, base, fills), [], rp.shortfalls
+
+    def patch(safety: float) -> list:
+        """Patch the shortfalls served by a curve at M + ``safety``; what still falls short."""
+        nonlocal pavement, short
         todo = [(s, c) for s, c in short if c is not None]
         if not todo:
-            break
+            return []
         for s, c in todo:
             sw = dict(sweeps)[s.direction]
             run = Run(sw.motion, max(0.0, s.station_start - PATCH_PAD),
                       min(sw.guideline.length, s.station_end + PATCH_PAD), s.direction)
             fill = envelope_fill(Tracks([run], aircraft, points=[(s.part, s.side, s.body_x, s.body_y)]),
-                                  margin + safety, pavement)
+                                 margin + safety, pavement)
             if not fill.is_empty:
                 patches.append((fill, c))
                 pavement = shapely.union_all([pavement, fill])
         _, found = proof.shortfalls(runs, aircraft, pavement, margin)
-        if not found:
-            break
-        safety += max(margin - s.worst for s in found) + 0.002
         short = [(s, serving_curve(sweeps, s)) for s in found]
+        return found
+
+    def shortfall(found: list) -> float | None:
+        # how far below M itself (not M less the tolerance) the worst stretch came
+        return max(margin - s.worst for s in found) if found else None
+
+    raise_target(patch, shortfall, DESIGN_SAFETY, 0.002)
     return patches
 
 
