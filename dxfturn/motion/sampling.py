@@ -1,8 +1,11 @@
 """The one sampler of every measurement: the stations a motion is measured at.
 
 Checks, proofs, per-curve maxima, the swept envelope and the drawn violation
-stretches all sample a :class:`~dxfturn.motion.kinematics.Motion` here; what comes out
-is refined between samples where it matters, so no spacing changes a result.
+stretches all sample a :class:`~dxfturn.motion.kinematics.Motion` here
+(:func:`sample_stations`); what comes out is refined between samples where it
+matters, so no spacing changes a result. Its two parts serve on their own too:
+:func:`even_stations` (a stretch at a spacing, both ends included) and
+:func:`split_turns` (more stations where the heading turns fast).
 """
 from __future__ import annotations
 
@@ -46,19 +49,48 @@ def sample_stations(motion, step: float = 1.0, station_range=None, max_step: flo
     h = float(step) if max_step is None else min(float(step), float(max_step))
     if not h > 0:
         raise DxfturnError(f"the sampling step must be positive (got {step})")
-    n = max(1, int(math.ceil((s1 - s0) / h)))
-    parts = [np.linspace(s0, s1, n + 1), g.starts, [g.length]]
+    parts = [even_stations(s0, s1, h), g.starts, [g.length]]
     # the approach side of a sharp vertex: beta (and the steering angle) jumps there
     parts.append([k.station - _KINK_EPS for k in g.kinks])
     s = np.unique(np.concatenate([np.asarray(p, float) for p in parts]))
     s = s[(s >= s0) & (s <= s1)]
     # heading changes by at most ~1/d per metre; split where it turned more than 2 deg
-    psi = np.unwrap(motion.heading(s))
-    k = np.ceil(np.abs(np.diff(psi)) / MAX_TURN).astype(int)
-    if np.any(k > 1):
-        extra = [np.linspace(a, b, m + 1)[1:-1] for a, b, m in zip(s[:-1], s[1:], k) if m > 1]
-        s = np.unique(np.concatenate([s] + extra))
-    return s
+    return split_turns(s, np.unwrap(motion.heading(s)), MAX_TURN)
+
+
+def even_stations(start: float, end: float, spacing: float, nearest: bool = False) -> np.ndarray:
+    """Evenly spaced stations from ``start`` to ``end``, both ends included.
+
+    Parameters
+    ----------
+    start, end : float
+        The stretch's first and last station.
+    spacing : float
+        The spacing asked for (positive).
+    nearest : bool
+        False: at most ``spacing`` apart (the fewest intervals that are); True: as near
+        ``spacing`` as a whole number of intervals comes (at least one interval).
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    ratio = (end - start) / spacing
+    n = max(1, int(round(ratio) if nearest else math.ceil(ratio)))
+    return np.linspace(start, end, n + 1)
+
+
+def split_turns(stations: np.ndarray, heading: np.ndarray, max_turn: float) -> np.ndarray:
+    """``stations`` with more between any two whose ``heading`` differs by more than
+    ``max_turn`` (radians), evenly, so that no interval turns more than ``max_turn``.
+
+    ``heading`` is taken as given (unwrap it first if it may jump by a turn).
+    """
+    k = np.ceil(np.abs(np.diff(heading)) / max_turn).astype(int)
+    if not np.any(k > 1):
+        return stations
+    extra = [np.linspace(a, b, m + 1)[1:-1] for a, b, m in zip(stations[:-1], stations[1:], k) if m > 1]
+    return np.unique(np.concatenate([stations] + extra))
 
 
 def clip_range(motion, station_range):

@@ -16,7 +16,7 @@ from dxfturn.geom.extrema import refine_max
 from dxfturn.geom.segments import Arc, Curve
 from dxfturn.geom.guideline import Guideline
 from dxfturn.motion.kinematics import Motion
-from dxfturn.motion.sampling import sample_stations
+from dxfturn.motion.sampling import even_stations, sample_stations, split_turns
 
 #: Heading change between drawn samples, at most (radians); keeps tracks smooth.
 MAX_HEADING_STEP = math.radians(1.0)
@@ -224,13 +224,7 @@ class Sweep:
     def _drawing_stations(self):
         base = self.guideline.drawing_stations(self.step)
         # add stations where the heading changes fast (tight turns at a coarse step)
-        psi = self.motion.heading(base)
-        dpsi = np.abs(np.diff(psi))
-        extra = []
-        for i in np.nonzero(dpsi > MAX_HEADING_STEP)[0]:
-            n = int(math.ceil(dpsi[i] / MAX_HEADING_STEP))
-            extra.append(np.linspace(base[i], base[i + 1], n + 1)[1:-1])
-        return np.unique(np.concatenate([base, *extra])) if extra else base
+        return split_turns(base, self.motion.heading(base), MAX_HEADING_STEP)
 
     def dense_stations(self, spacing=0.5):
         """Stations at most ``spacing`` apart (and 2 degrees of heading), for measuring."""
@@ -327,8 +321,9 @@ class Sweep:
     def envelope(self, spacing=0.5, start=0.0, end=math.inf):
         """The area swept by the whole plan outline, as a shapely Polygon.
 
-        Outlines placed at most ``spacing`` metres (and 1 degree) apart overlap, so their
-        union is the swept area up to scallops of the order of spacing^2 / tip chord.
+        Outlines placed at most ``spacing`` metres (and 2 degrees of heading,
+        :data:`dxfturn.motion.sampling.MAX_TURN`) apart overlap, so their union is the
+        swept area up to scallops of the order of spacing^2 / tip chord.
         """
         st = self.dense_stations(spacing)
         st = st[(st >= start) & (st <= end)]
@@ -341,8 +336,7 @@ class Sweep:
 
     def snapshots(self, every: float):
         """(station, U, heading) every ``every`` metres, ends included."""
-        n = max(1, int(round(self.guideline.length / every)))
-        st = np.linspace(0.0, self.guideline.length, n + 1)
+        st = even_stations(0.0, self.guideline.length, every, nearest=True)
         u, psi = self.motion.pose(st)
         return [(float(s), p, float(h)) for s, p, h in zip(st, u, psi)]
 
