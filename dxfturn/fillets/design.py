@@ -147,8 +147,9 @@ class CurveDesign:
         proof finds it short the target is raised by the shortfall and the search redone
         (sampling can only overestimate a minimum).
         """
-        # aim at what the proof accepts, less 2 mm for the sampling of the fast check: a
-        # handbook arc gives exactly M at its deepest point, so M itself may be out of reach
+        # aim 2 mm above what the proof accepts (M - TOLERANCE), for the sampling of the
+        # fast check, and not at M: a handbook arc gives exactly M at its deepest point,
+        # so M itself may be out of reach
         def shortfall(out: Correction | None) -> float | None:
             return None if out is None or out.verified else short_by(out.min_margin, self.margin)
 
