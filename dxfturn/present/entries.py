@@ -1,0 +1,247 @@
+"""The JSON report's entries for one route: curves, fillets, proofs, minima, violations.
+
+Typed results in (RouteResult, DirectionResult, Curve, CurveFillets, Proposal,
+RouteProof, Violation), plain data out, in the drawing's units and coordinates
+(:class:`dxfturn.present.scale.Scale`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dxfturn.geom.segments import Arc, Line
+from dxfturn.present.scale import Scale, deg, quantities
+
+
+def edge_entry(edge, scale: Scale):
+    """An edge as plain data: lines, counter-clockwise arcs (degrees) and polylines."""
+    if not edge:
+        return None
+    out = []
+    for sg in edge:
+        if isinstance(sg, Line):
+            out.append({"type": "line", "start": list(scale.xy(*sg.p0)), "end": list(scale.xy(*sg.p1))})
+        elif isinstance(sg, Arc):
+            a0, a1 = sorted((sg.start_angle, sg.start_angle + sg.sweep))
+            out.append({"type": "arc", "center": list(scale.xy(*sg.center)), "radius": scale.length(sg.radius),
+                        "start_angle_deg": deg(math.degrees(a0) % 360.0),
+                        "end_angle_deg": deg(math.degrees(a1) % 360.0)})
+        else:
+            out.append({"type": "polyline", "points": scale.coords(sg)})
+    return out
+
+
+def correction_text(corr, scale: Scale) -> str:
+    """What a designer reads of a correction."""
+    p = corr.params
+    if corr.kind == "longer tangents":
+        text = (f"tangent lengths x{p['scale']:.3f} (l_entry {scale.text(p['l_entry'])}, "
+                f"l_exit {scale.text(p['l_exit'])}), r kept {scale.text(p['r'])}")
+    else:
+        text = f"fillet arc radius {scale.text(p['r'])} (was {scale.text(p['was_r'])}), tangents kept"
+    return text + f"; added area {scale.area_text(corr.added_area, 1)}"
+
+
+def correction_entry(corr, scale: Scale) -> dict:
+    """The smallest change that verifies, in drawing units, with its description."""
+    out = {"kind": corr.kind, **quantities(corr.params, scale),
+           "min_margin": scale.length(corr.min_margin), "verified": corr.verified,
+           "added_area": scale.area(corr.added_area), "edge": edge_entry(corr.edge, scale),
+           "alternatives": [quantities(a, scale) for a in corr.alternatives]}
+    out["description"] = correction_text(corr, scale)
+    return out
+
+
+def margin_at_entry(m, scale: Scale):
+    if m is None:
+        return None
+    x, y = scale.xy(*m.point)
+    return {"station": scale.length(m.station), "x": x, "y": y, "leg": m.leg, "direction": m.direction}
+
+
+def proposal_entry(p, scale: Scale) -> dict:
+    """One fillet proposal: its quantities (flat) and its proof, in drawing units."""
+    d = quantities({k: v for k, v in p.quantities.items() if k != "tdg_table"}, scale)
+    d.update({
+        "method": p.method,
+        "side": p.side,
+        "applies": p.applies,
+        "not_applicable": p.not_applicable,
+        "verified": p.verified,
+        "min_margin": scale.length(p.min_margin),
+        "min_margin_at": margin_at_entry(p.margin_at, scale),
+        "where_short": None if p.verified is not False else margin_at_entry(p.margin_at, scale),
+        "added_area": scale.area(p.added_area) if p.applies else None,
+        "missing_area": scale.area(p.missing_area),
+        "route_patches": len(p.patches),
+        "correction": None if not p.correction else correction_entry(p.correction, scale),
+        "notes": list(p.notes),
+        "edge": edge_entry(p.edge, scale),
+    })
+    return d
+
+
+def fillet_entry(cf, scale: Scale) -> dict:
+    """A curve's ``fillet`` object: width used, then per method its quantities and proof."""
+    out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source,
+           "design_radius": next((scale.length(p.quantities["design_radius"]) for p in cf.proposals
+                                  if "design_radius" in p.quantities), None)}
+    if cf.note:
+        out["note"] = cf.note
+    for p in cf.proposals:
+        out[p.method if p.side == "inner" else f"{p.method}_{p.side}"] = proposal_entry(p, scale)
+    faa = next((p for p in cf.proposals if p.method == "faa"), None)
+    if faa is not None and faa.quantities.get("tdg_table"):
+        out["faa_tdg_table"] = faa.quantities["tdg_table"]
+    return out
+
+
+def route_proof_entry(rp, scale: Scale, curve_ids=None, drawn=None) -> dict:
+    """One method's route-level proof (see :class:`dxfturn.fillet.RouteProof`).
+
+    ``drawn``: the curves where the method drew a fillet; a shortfall on another
+    curve's stretch (the method not applicable there, or nothing needed) is not
+    ``served_by_a_fillet``. None: every curve named counts.
+    """
+    def short(s, c):
+        x, y = scale.xy(s.x, s.y)
+        return {"direction": s.direction, "part": s.part, "side": s.side,
+                "station_start": scale.length(s.station_start), "station_end": scale.length(s.station_end),
+                "worst": scale.length(s.worst), "station": scale.length(s.station), "x": x, "y": y,
+                "curve": c, "served_by_a_fillet": c is not None and (drawn is None or c in drawn)}
+
+    out = {"verified": rp.verified, "min_margin": scale.length(rp.min_margin),
+           "min_margin_at": margin_at_entry(rp.at, scale),
+           "shortfalls": [short(s, c) for s, c in rp.shortfalls],
+           "route_patches_area": scale.area(rp.patch_area) if rp.patches else 0.0}
+    if rp.corrected is not None:
+        out["correction"] = {"description": f"add {len(rp.patches)} envelope patch(es) of "
+                                            f"{scale.area_text(rp.patch_area, 1)} in all",
+                             "verified": rp.corrected.verified, "min_margin": scale.length(rp.corrected.min_margin),
+                             "patches": [scale.coords(np.asarray(g.exterior.coords)) for g, _ in rp.patches
+                                         if g.geom_type == "Polygon"]}
+    return out
+
+
+def curve_entry(c, scale: Scale, fillets=None) -> dict:
+    """One curve of a route: the figures of issue 2 (lambda_max as ICAO defines it)."""
+    return {
+        "fillet": None if fillets is None else fillet_entry(fillets, scale),
+        "index": c.index,
+        "station_start": scale.length(c.station_start),
+        "station_end": scale.length(c.station_end),
+        "radius": scale.length(c.radius) if c.radius is not None else None,
+        "deflection_deg": deg(c.deflection_deg),
+        "direction": c.direction,
+        "compound": c.compound,
+        "lambda_max": scale.length(c.lambda_max),
+        "lambda_max_station": scale.length(c.lambda_max_station),
+        "lambda_max_side": c.direction,
+        "influence_end": scale.length(c.influence_end),
+        "beta_end_deg": deg(c.beta_end_deg),
+        "max_nose_steering_deg": deg(c.max_nose_steering_deg),
+        "note": c.note,
+    }
+
+
+def minima_entry(minima: dict, scale: Scale) -> dict | None:
+    """Smallest margin or clearance overall and per part, in drawing units and coordinates.
+
+    ``value`` is the overall minimum (None when nothing was measured); ``parts`` maps
+    each part (e.g. "main gear wing leg left") to its own minimum.
+    """
+    if not minima:
+        return None
+
+    def one(m):
+        x, y = scale.xy(m["x"], m["y"]) if m.get("x") is not None else (None, None)
+        out = {"value": scale.length(m.get("value")), "station": scale.length(m.get("station")),
+               "x": x, "y": y, "required": scale.length(m.get("required"))}
+        for key in ("part", "side", "label", "obstacle"):
+            if key in m:
+                out[key] = m[key]
+        return out
+
+    overall = one(minima["overall"]) if "overall" in minima else {"value": None}
+    overall["parts"] = {k: one(v) for k, v in minima.items() if k != "overall"}
+    return overall
+
+
+def violation_entry(v, scale: Scale) -> dict:
+    """One violation: the keys other tools read (kind, part, side, stations, worst, x, y)."""
+    x, y = scale.xy(v.x, v.y)
+    steering = v.kind == "steering"
+    return {
+        "kind": v.kind,
+        "severity": v.severity,
+        "part": v.part,
+        "side": v.side,
+        "station_start": scale.length(v.station_start),
+        "station_end": scale.length(v.station_end),
+        "worst": deg(v.worst) if steering else scale.length(v.worst),
+        "worst_unit": "deg" if steering else scale.drawing.units,
+        "station": scale.length(v.station),
+        "required": deg(v.required) if steering else scale.length(v.required),
+        "x": x,
+        "y": y,
+        "obstacle": v.obstacle,
+    }
+
+
+def route_entry(result, settings, scale: Scale) -> list[dict]:
+    """Report entries for one route, one per direction swept."""
+    out = []
+    route = result.route
+    here = result.settings or settings     # with the route's context and clearance
+    for dr in result.directions:
+        sw = dr.sweep
+        st, ang = dr.max_nose_steering
+        entry = {
+            "id": route.id if dr.direction == "FWD" else f"{route.id}-REV",
+            "handle": route.handle,
+            "handles": list(route.handles),
+            "layer": route.layer,
+            "direction": "as drawn" if dr.direction == "FWD" else "reversed",
+            "length": scale.length(sw.guideline.length),
+            "chain_gaps": [round(g, 6) for g in route.gaps],
+            "max_nose_steering_deg": deg(ang),
+            "max_nose_steering_station": scale.length(st),
+            "context": here.context,
+            "context_from": here.context_reason,
+            "wingtip_clearance": scale.length(here.clearance),
+            "steering_limit_deg": settings.aircraft.max_steering_angle,
+            "steering_limit_exceeded": [
+                {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded
+            ],
+            "curves": [curve_entry(c, scale, dr.fillets.get(c.index)) for c in sw.curves],
+            **({"fillets_designed_in": {str(k): v for k, v in dr.fillet_refs.items()}} if dr.fillet_refs else {}),
+            "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
+            "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
+            "violations": [violation_entry(v, scale) for v in dr.checks.violations],
+            "verdict": "fail" if dr.violations else "pass",
+            "notes": list(dr.notes) + list(route.warnings),
+        }
+        info = route.movement_info
+        if info is not None:
+            entry["movement"] = {**info, "checked_from_station": scale.length(info["checked_from_station"]),
+                                 "junction_station": scale.length(info["junction_station"]),
+                                 "drawn_to_station": scale.length(info["drawn_to_station"])}
+        if dr is result.directions[0] and result.proofs:
+            # every method's fillets proved together over the route, all directions
+            entry["fillet_proofs"] = {m: route_proof_entry(rp, scale, drawn=_drawn_curves(dr, m))
+                                      for m, rp in result.proofs.items()}
+        if dr is not result.directions[0] and result.directions[0].fillets:
+            # fillets are designed once, for both directions, with the first direction's curves
+            for c in entry["curves"]:
+                if c["fillet"] is None and c["radius"] is not None:
+                    c["fillet"] = {"note": f"see route {out[0]['id']}: fillets are proposed once per curve "
+                                           "and proved for both directions"}
+        out.append(entry)
+    return out
+
+
+def _drawn_curves(dr, method) -> set:
+    """The curves of a direction where ``method`` drew a fillet (it applies and adds pavement)."""
+    return {i for i, cf in dr.fillets.items()
+            for p in cf.proposals if p.method == method and p.applies and p.drawn}

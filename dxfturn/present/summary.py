@@ -1,0 +1,77 @@
+"""The terminal summary of a run, ending with the verdict.
+
+Report dict in, text out; a fleet report is summarised by
+:func:`dxfturn.present.fleet.fleet_summary`.
+"""
+from __future__ import annotations
+
+from dxfturn.present.fleet import fleet_summary
+from dxfturn.present.lines import (aircraft_warning_lines, closing_lines, fillet_overview, layers_read_lines,
+                                   reading_lines, route_detail, verdict_table)
+from dxfturn.present.wording import fixed
+
+
+def summary(report: dict, verbose: bool = False) -> str:
+    """A terminal summary a designer reads at a glance, ending with the verdict.
+
+    What was checked and with what comes first (aircraft, standard and context, margins,
+    the layers read for each role), then with ``verbose`` the per-route detail (curves,
+    fillets, violations), then the fillets in a few lines, one verdict row per route or
+    movement, the totals, every warning, and the verdict.
+    """
+    if "fleet" in report:
+        return fleet_summary(report, verbose)
+    u = report["units"]
+    ac = report["aircraft"]
+    s = report["settings"]
+    std = s["standard"] + ("" if s.get("standard_from") in (None, "default", "given", "--standard")
+                           else f" ({s['standard_from']})")
+    lines = [
+        f"dxfturn {report['dxfturn_version']}  {report['input']} -> {report['output']}",
+        f"aircraft {ac['code']} ({ac['name']}): d {ac['cockpit_to_main_gear']:.3f} m, "
+        f"T {ac['main_gear_width']:.3f} m, steering limit "
+        f"{'unknown' if ac['max_steering_angle'] is None else format(ac['max_steering_angle'], 'g') + ' deg'}"
+        f"{' (default)' if ac.get('provenance', {}).get('max_steering_angle') == 'default' else ''}",
+        f"standard {std}; {_contexts(report)}: margin M {fixed(s['margin'])} {u}; "
+        f"tolerance {fixed(s['tolerance'], 3)} {u}; guide {s['guide']}; units {u}",
+    ]
+    lines += layers_read_lines(report)
+    if ac["estimated"]:
+        lines.append(f"aircraft data estimated, not sourced: {', '.join(ac['estimated'])} "
+                     f"(see `dxfturn aircraft show {ac['code']}`)")
+    lines += aircraft_warning_lines(report)
+    net = report.get("network")
+    if net:
+        lines.append(f"network: {net['nodes']} nodes ({net['junctions']} junctions, {net['crossings']} crossings, "
+                     f"{len(net['dead_ends'])} dead ends), {net['edges']} edges, {net['movements']} movements "
+                     f"analysed; {len(net['snaps_over_1cm'])} snaps over 1 cm, {len(net['kinks'])} kinks, "
+                     f"{len(net['near_misses'])} near misses; {len(net['violation_places'])} places with violations")
+        for k in net["kinks"][:10]:
+            lines.append(f"  kink at node {k['node']}: {k['from_edge']} -> {k['to_edge']} turns {k['turn_deg']:.1f} deg "
+                         "and cannot be driven; draw a curve if one is meant")
+        for m in net["near_misses"][:10]:
+            lines.append(f"  near miss: an end of {m['route']} is {m['gap_m']:.2f} m from another centerline and "
+                         "not joined (--snap)")
+    lines += reading_lines(report)
+    if verbose:
+        lines += route_detail(report, u)
+    lines += fillet_overview(report, u)
+    lines += verdict_table(report, verbose)
+    lines += closing_lines(report)
+    return "\n".join(lines)
+
+
+def _contexts(report) -> str:
+    """Which context (and wingtip clearance) the routes were checked in."""
+    u = report["units"]
+    used = {}
+    for r in report["routes"]:
+        used.setdefault((r.get("context"), r.get("wingtip_clearance")), []).append(r["id"])
+    if len(used) <= 1:
+        s = report["settings"]
+        ctx, c = next(iter(used)) if used else (s.get("context"), s["wingtip_clearance"])
+        how = " (--context)" if s.get("context_from") == "--context" else ""
+        return f"context {ctx}{how}, wingtip clearance {fixed(c)} {u}"
+    return "contexts by centerline layer: " + ", ".join(
+        f"{ctx} (wingtip clearance {fixed(c)} {u}) on {len(ids)} route{'s' * (len(ids) != 1)}"
+        for (ctx, c), ids in used.items())
