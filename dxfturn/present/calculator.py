@@ -10,7 +10,7 @@ import numpy as np
 
 from dxfturn.present.entries import proposal_entry, route_proof_entry
 from dxfturn.present.scale import Scale, quantities
-from dxfturn.present.wording import fixed
+from dxfturn.present.wording import fixed, proof_word
 from dxfturn.rules.criteria import TOLERANCE
 from dxfturn.units import parse_units
 
@@ -140,7 +140,7 @@ def calculator_table(result: dict) -> str:
         if p.get("applies") is False:
             proofs.append(f"  {label:15s} not applicable: {p['not_applicable']}")
             continue
-        v = {True: "verified", False: "SHORT", None: "not proved"}[p["verified"]]
+        v = proof_word(p["verified"])
         proofs.append(f"  {label:15s} {v:10s} min margin {mm:>7s} {u}  added {fixed(p['added_area'], 1):>8s} {u}2")
         if p["correction"]:
             proofs.append(f"  {'':15s} correction: {p['correction']['description']}")

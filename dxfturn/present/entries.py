@@ -7,11 +7,17 @@ RouteProof, Violation), plain data out, in the drawing's units and coordinates
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.present.scale import Scale, deg, quantities
+from dxfturn.present.wording import verdict
+
+if TYPE_CHECKING:
+    from dxfturn.analysis.analysis import RouteResult, Settings
 
 
 def edge_entry(edge, scale: Scale):
@@ -189,8 +195,18 @@ def violation_entry(v, scale: Scale) -> dict:
     }
 
 
-def route_entry(result, settings, scale: Scale) -> list[dict]:
-    """Report entries for one route, one per direction swept."""
+def entry_id(route, direction: str) -> str:
+    """A route entry's id: the route's, with ``-REV`` for the reversed direction."""
+    return route.id if direction == "FWD" else f"{route.id}-REV"
+
+
+def route_entry(result: RouteResult, settings: Settings, scale: Scale,
+                incomplete: Sequence[str] = ()) -> list[dict]:
+    """Report entries for one route, one per direction swept.
+
+    A direction's ``verdict`` is :func:`dxfturn.present.wording.verdict` of its
+    violations and the run's ``incomplete`` reasons.
+    """
     out = []
     route = result.route
     here = result.settings or settings     # with the route's context and clearance
@@ -198,7 +214,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
         sw = dr.sweep
         st, ang = dr.max_nose_steering
         entry = {
-            "id": route.id if dr.direction == "FWD" else f"{route.id}-REV",
+            "id": entry_id(route, dr.direction),
             "handle": route.handle,
             "handles": list(route.handles),
             "layer": route.layer,
@@ -219,7 +235,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
             "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
             "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],
-            "verdict": "fail" if dr.violations else "pass",
+            "verdict": verdict(len(dr.violations), incomplete),
             "notes": list(dr.notes) + list(route.warnings),
         }
         info = route.movement_info

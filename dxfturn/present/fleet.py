@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dxfturn.present.lines import (PASSING_ROWS, aircraft_warning_lines, closing_lines, fillet_overview,
                                    layers_read_lines, reading_lines, route_detail, verdict_table)
-from dxfturn.present.wording import fixed
+from dxfturn.present.wording import counted, fixed, verdict_word, worst_verdict
 
 
 def fleet_report(reports: list) -> dict:
@@ -25,8 +25,7 @@ def fleet_report(reports: list) -> dict:
                                     "metres_per_unit", "layer_template", "layers_read", "entities", "near_misses")}
     codes = [r["aircraft"]["code"] for r in reports]
     out["fleet"] = codes
-    verdicts = [r["verdict"] for r in reports]
-    out["verdict"] = "fail" if "fail" in verdicts else ("incomplete" if "incomplete" in verdicts else "pass")
+    out["verdict"] = worst_verdict(r["verdict"] for r in reports)
     out["incomplete_reasons"] = list(dict.fromkeys(w for r in reports for w in r.get("incomplete_reasons", [])))
     out["failing_routes"] = [f"{c}/{rid}" for c, r in zip(codes, reports) for rid in r["failing_routes"]]
     out["aircraft_runs"] = [{k: r.get(k) for k in ("aircraft", "settings", "verdict", "failing_routes", "warnings",
@@ -87,7 +86,7 @@ def fleet_summary(report: dict, verbose: bool = False) -> str:
     for run in report["aircraft_runs"]:
         ac, s = run["aircraft"], run["settings"]
         lines.append(f"  {ac['code']:<6} {ac['name'][:30]:<30} M {fixed(s['margin'])} {u}, wingtip clearance "
-                     f"{fixed(s['wingtip_clearance'])} {u} ({s['standard']}, {s.get('context')}): {run['verdict'].upper()}")
+                     f"{fixed(s['wingtip_clearance'])} {u} ({s['standard']}, {s.get('context')}): {verdict_word(run['verdict'])}")
     lines += aircraft_warning_lines(report)
     lines += layers_read_lines(report)
     lines += reading_lines(report)
@@ -107,7 +106,7 @@ def fleet_summary(report: dict, verbose: bool = False) -> str:
             if c["exact_fillet_area"]:
                 gov[c["exact_fillet_area"]["aircraft"]] = gov.get(c["exact_fillet_area"]["aircraft"], 0) + 1
         if gov:
-            lines.append("largest exact fillet by aircraft: " + ", ".join(f"{a} on {n} curve{'s' * (n != 1)}"
+            lines.append("largest exact fillet by aircraft: " + ", ".join(f"{a} on {counted(n, 'curve')}"
                                                                         for a, n in gov.items())
                          + " (per curve in the report, `critical.curves`)")
     lines += closing_lines(report)

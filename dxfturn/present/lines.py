@@ -7,7 +7,8 @@ the closing lines.
 from __future__ import annotations
 
 from dxfturn.checks.steering import STEERING_WARNING_DEG
-from dxfturn.present.wording import fixed, verdict_line
+from dxfturn.present.wording import (counted, fixed, proof_word, verdict_line, verdict_word, violations_text,
+                                     violations_total)
 
 
 def _fillet_lines(c, u) -> list[str]:
@@ -28,7 +29,7 @@ def _fillet_lines(c, u) -> list[str]:
         size = (f"r {fixed(p.get('r'))} l {fixed(p.get('l'))}" if key.startswith("icao") and p.get("r") is not None
                 else f"F {fixed(p.get('F'))} L {fixed(p.get('L'))}" if key == "faa" and p.get("F") is not None
                 else f"r {fixed(p.get('r'))}" if p.get("r") is not None else "")
-        proof = {True: "verified", False: "SHORT", None: "not proved"}[p["verified"]]
+        proof = proof_word(p["verified"])
         line = (f"          {key:<15} {size:<20} {proof:<10} min margin {fixed(p['min_margin'])} "
                 f"added {fixed(p['added_area'], 0)} {u}2")
         if p.get("missing_area") is not None:
@@ -47,8 +48,8 @@ def _route_proof_lines(proofs, u) -> list[str]:
         return []
     out = ["  fillets proved together over the whole route (every direction, all of a method's fillets paved):"]
     for m, rp in proofs.items():
-        verdict = "verified" if rp["verified"] else "SHORT"
-        line = f"    {m:<15} {verdict:<9} min margin {fixed(rp['min_margin'])} {u}"
+        outcome = proof_word(bool(rp["verified"]))
+        line = f"    {m:<15} {outcome:<9} min margin {fixed(rp['min_margin'])} {u}"
         if rp["route_patches_area"] and rp["verified"]:
             line += f" (with route patches of {fixed(rp['route_patches_area'], 0)} {u}2 where curves interact)"
         out.append(line)
@@ -155,7 +156,7 @@ def route_detail(report, u) -> list[str]:
                 lines.append(f"  * design warning (FAA: nose-wheel steering beyond {STEERING_WARNING_DEG:g} deg), "
                              "not a violation")
         n = sum(1 for v in viol if v["severity"] == "violation")
-        lines.append(f"  result: {'no violations' if not n else str(n) + ' violation' + 's' * (n != 1)}")
+        lines.append(f"  result: {violations_text(n)}")
         for n in r["notes"]:
             lines.append(f"  note: {n}")
     return lines
@@ -188,14 +189,14 @@ def verdict_table(report: dict, verbose: bool = False) -> list[str]:
                  f"{'viol':>4}"]
     for r in shown:
         n = sum(1 for v in r.get("violations") or [] if v["severity"] == "violation")
-        lines.append(f"{str(r['id'])[:width]:<{width}} {r['verdict'].upper():<10} "
+        lines.append(f"{str(r['id'])[:width]:<{width}} {verdict_word(r['verdict']):<10} "
                      f"{_worst(r.get('min_gear_edge_margin'), u):<40} "
                      f"{_worst(r.get('min_obstacle_clearance'), u):<40} {n:>4}")
     if len(shown) < len(rows):
         lines.append(f"... {len(rows) - len(shown)} more routes pass (all with -v, every one in the report)")
     fails = [r for r in routes if r["verdict"] == "fail"]
     nviol = sum(1 for r in routes for v in r.get("violations") or [] if v["severity"] == "violation")
-    total = f"{len(routes)} route{'s' * (len(routes) != 1)}: {len(fails)} fail, {nviol} violations"
+    total = f"{counted(len(routes), 'route')}: {len(fails)} fail, {violations_total(nviol)}"
     worst = min((r for r in routes if (r.get("min_gear_edge_margin") or {}).get("value") is not None),
                 key=lambda r: r["min_gear_edge_margin"]["value"], default=None)
     if worst is not None:

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from dxfturn.errors import DxfturnError
 from dxfturn.present.calculator import calculator_entry, calculator_table  # noqa: F401  (re-exported)
-from dxfturn.present.entries import (correction_entry, correction_text, curve_entry, edge_entry,  # noqa: F401
+from dxfturn.present.entries import (correction_entry, correction_text, curve_entry, edge_entry, entry_id,  # noqa: F401
                                      fillet_entry, margin_at_entry, minima_entry, proposal_entry,
                                      route_entry, route_proof_entry, violation_entry)
 from dxfturn.present.fleet import fleet_report, fleet_summary  # noqa: F401
@@ -43,10 +43,8 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
     """
     scale = Scale(drawing)
     ac = settings.aircraft
-    routes = [e for r in results for e in route_entry(r, settings, scale)]
-    for e in routes:
-        e["verdict"] = verdict(e["verdict"] == "fail", incomplete)
-    failing = [e["id"] for e in routes if e["verdict"] == "fail"]
+    routes = [e for r in results for e in route_entry(r, settings, scale, incomplete)]
+    failing = [entry_id(r.route, dr.direction) for r in results for dr in r.directions if dr.violations]
     return {
         "dxfturn_version": version,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),

@@ -8,7 +8,7 @@ from __future__ import annotations
 from dxfturn.present.fleet import fleet_summary
 from dxfturn.present.lines import (aircraft_warning_lines, closing_lines, fillet_overview, layers_read_lines,
                                    reading_lines, route_detail, verdict_table)
-from dxfturn.present.wording import fixed
+from dxfturn.present.wording import counted, fixed
 
 
 def summary(report: dict, verbose: bool = False) -> str:
@@ -73,5 +73,5 @@ def _contexts(report) -> str:
         how = " (--context)" if s.get("context_from") == "--context" else ""
         return f"context {ctx}{how}, wingtip clearance {fixed(c)} {u}"
     return "contexts by centerline layer: " + ", ".join(
-        f"{ctx} (wingtip clearance {fixed(c)} {u}) on {len(ids)} route{'s' * (len(ids) != 1)}"
+        f"{ctx} (wingtip clearance {fixed(c)} {u}) on {counted(len(ids), 'route')}"
         for (ctx, c), ids in used.items())
