@@ -209,7 +209,7 @@ class Result:
         if self.network is not None:
             from dxfturn.present.report import network_entry
 
-            rep["network"] = network_entry(self.network, self.found, rep, self.curve_groups, self.drawing)
+            rep["network"] = network_entry(self.network, self.found, self.routes, self.curve_groups, self.drawing)
         return rep
 
 
@@ -245,9 +245,10 @@ class FleetResult:
         return list(dict.fromkeys(w for r in self.results for w in r.warnings))
 
     def report(self, output=None) -> dict:
-        from dxfturn.present.report import fleet_report
+        from dxfturn.present.report import fleet_report, run_verdict
 
-        return fleet_report([r.report(output) for r in self.results])
+        return fleet_report([r.report(output) for r in self.results],
+                            [run_verdict(r.routes, r.incomplete) for r in self.results])
 
 
 def run(source, aircraft, options: Options | None = None, progress=None, **kw) -> Result | FleetResult:

@@ -271,3 +271,42 @@ def test_metres_assumed_against_an_imperial_hint_is_incomplete(tmp_path):
     assert rep["verdict"] in ("incomplete", "fail")
     assert any("$MEASUREMENT" in why for why in rep["incomplete_reasons"])
     assert pipeline.run(src, "B744", fillets="none", no_obstacles=True, units="ft").report()["verdict"] == "fail"
+
+
+def test_the_verdict_and_count_wording_is_one_and_unchanged():
+    """Every presenter words verdicts and counts through present.wording; the texts are
+    the ones the summaries have always printed, the table's "1 violations" included."""
+    from dxfturn.present.wording import counted, verdict, verdict_line, violations_text, violations_total
+
+    assert [verdict(0, ()), verdict(2, ()), verdict(0, ["why"]), verdict(1, ["why"])] == \
+        ["pass", "fail", "incomplete", "fail"]
+    assert (counted(1, "route"), counted(0, "route"), counted(3, "place")) == ("1 route", "0 routes", "3 places")
+    assert (violations_text(0), violations_text(1), violations_text(2)) == \
+        ("no violations", "1 violation", "2 violations")
+    assert violations_total(1) == "1 violations"
+    assert verdict_line({"verdict": "pass"}) == "VERDICT: PASS - no violations"
+    assert verdict_line({"verdict": "fail", "failing_routes": ["R1"]}) == "VERDICT: FAIL - 1 route with violations"
+    assert verdict_line({"verdict": "incomplete", "incomplete_reasons": list("abcd")}) == \
+        "VERDICT: INCOMPLETE - not everything could be checked (4 reasons): a; b; c ..."
+
+
+def test_violation_places_group_by_kind_part_side_and_grid_cell():
+    """The report's "same place": kind, part and side alike and the worst points in one
+    cell of the unit grid; the worst is the first smallest, warnings are no place."""
+    from dxfturn.analysis.places import violation_places
+    from dxfturn.model import Violation
+
+    def v(x, y, worst, side="left", severity="violation"):
+        return Violation("pavement", "main gear wing leg", side, 0.0, 1.0, worst, 0.5, x, y, 1.5,
+                         severity=severity)
+
+    a, b, c = v(10.2, 5.1, 0.9), v(9.8, 4.9, 0.4), v(10.1, 5.0, 0.4)
+    found = [("R1", a), ("R2", b), ("R3", c), ("R4", v(10.0, 5.0, 0.1, side="right")),
+             ("R5", v(12.0, 5.0, 0.2)), ("R6", v(10.0, 5.0, 0.0, severity="warning"))]
+    places = violation_places(found)
+    assert [(p.side, p.movements) for p in places] == [("left", ["R1", "R2", "R3"]), ("right", ["R4"]),
+                                                       ("left", ["R5"])]
+    assert places[0].worst is b
+    # the grid is in the coordinates given: halved, (10.2, 5.1) and (9.8, 4.9) fall in different cells
+    halved = violation_places(found[:2], to_grid=lambda x, y: (x / 2, y / 2))
+    assert [p.movements for p in halved] == [["R1"], ["R2"]]

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dxfturn.geom.segments import Arc, Line
+from dxfturn.model import Violation
 from dxfturn.present.scale import Scale, deg, quantities
 from dxfturn.present.wording import verdict
 
@@ -174,7 +175,12 @@ def minima_entry(minima: dict, scale: Scale) -> dict | None:
     return overall
 
 
-def violation_entry(v, scale: Scale) -> dict:
+def worst_value(v: Violation, scale: Scale) -> float | None:
+    """A violation's worst as the report gives it: degrees for steering, else drawing units."""
+    return deg(v.worst) if v.kind == "steering" else scale.length(v.worst)
+
+
+def violation_entry(v: Violation, scale: Scale) -> dict:
     """One violation: the keys other tools read (kind, part, side, stations, worst, x, y)."""
     x, y = scale.xy(v.x, v.y)
     steering = v.kind == "steering"
@@ -185,7 +191,7 @@ def violation_entry(v, scale: Scale) -> dict:
         "side": v.side,
         "station_start": scale.length(v.station_start),
         "station_end": scale.length(v.station_end),
-        "worst": deg(v.worst) if steering else scale.length(v.worst),
+        "worst": worst_value(v, scale),
         "worst_unit": "deg" if steering else scale.drawing.units,
         "station": scale.length(v.station),
         "required": deg(v.required) if steering else scale.length(v.required),

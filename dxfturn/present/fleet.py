@@ -7,10 +7,13 @@ from __future__ import annotations
 
 from dxfturn.present.lines import (PASSING_ROWS, aircraft_warning_lines, closing_lines, fillet_overview,
                                    layers_read_lines, reading_lines, route_detail, verdict_table)
-from dxfturn.present.wording import counted, fixed, verdict_word, worst_verdict
+from collections.abc import Sequence
+
+from dxfturn.present.verdicts import RunVerdict
+from dxfturn.present.wording import counted, fixed, verdict, verdict_word
 
 
-def fleet_report(reports: list) -> dict:
+def fleet_report(reports: list[dict], verdicts: Sequence[RunVerdict]) -> dict:
     """One report for several aircraft on one drawing.
 
     Shared keys (input, checksum, units, layers) once; ``fleet`` the aircraft codes;
@@ -19,17 +22,23 @@ def fleet_report(reports: list) -> dict:
     per route the aircraft with the smallest gear margin and obstacle clearance, and per
     curve the one with the largest deviation, nose-wheel steering and exact fillet;
     ``verdict`` the worst of the aircraft's.
+
+    ``reports`` are the aircraft's reports, ``verdicts`` their verdicts (from their
+    typed results, :func:`dxfturn.present.verdicts.run_verdict`), in the same order.
     """
     base = reports[0]
     out = {k: base.get(k) for k in ("dxfturn_version", "created", "input", "input_sha256", "output", "units",
                                     "metres_per_unit", "layer_template", "layers_read", "entities", "near_misses")}
     codes = [r["aircraft"]["code"] for r in reports]
     out["fleet"] = codes
-    out["verdict"] = worst_verdict(r["verdict"] for r in reports)
-    out["incomplete_reasons"] = list(dict.fromkeys(w for r in reports for w in r.get("incomplete_reasons", [])))
-    out["failing_routes"] = [f"{c}/{rid}" for c, r in zip(codes, reports) for rid in r["failing_routes"]]
-    out["aircraft_runs"] = [{k: r.get(k) for k in ("aircraft", "settings", "verdict", "failing_routes", "warnings",
-                                                   "network")} for r in reports]
+    # fail when any aircraft fails, else incomplete when any is: the rule over the fleet
+    reasons = list(dict.fromkeys(w for rv in verdicts for w in rv.incomplete))
+    out["verdict"] = verdict(sum(len(rv.failing) for rv in verdicts), reasons)
+    out["incomplete_reasons"] = reasons
+    out["failing_routes"] = [f"{c}/{rid}" for c, rv in zip(codes, verdicts) for rid in rv.failing]
+    out["aircraft_runs"] = [{"aircraft": r.get("aircraft"), "settings": r.get("settings"), "verdict": rv.verdict,
+                             "failing_routes": list(rv.failing), "warnings": r.get("warnings"),
+                             "network": r.get("network")} for r, rv in zip(reports, verdicts)]
     out["routes"] = [{**e, "id": f"{c}/{e['id']}", "route": e["id"], "aircraft": c}
                      for c, r in zip(codes, reports) for e in r["routes"]]
     out["critical"] = _critical(out["routes"])

@@ -6,26 +6,30 @@ drawing's units and coordinates.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from dxfturn.analysis.places import ViolationPlace, violation_places
+from dxfturn.present.entries import entry_id, worst_value
 from dxfturn.present.scale import Scale, deg
 
+if TYPE_CHECKING:
+    from dxfturn.analysis.analysis import RouteResult
 
-def network_entry(net, routes, report, groups=(), drawing=None) -> dict:
+
+def network_entry(net, routes, results: Sequence[RouteResult], groups=(), drawing=None) -> dict:
     """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
 
-    Each violation place (kind, part, side, worst point to the metre) is listed once,
-    with every movement that causes it.
+    ``routes`` are the routes read (movements among them), ``results`` their route
+    results. Each violation place (kind, part, side, worst point to the drawing unit:
+    :func:`dxfturn.analysis.places.violation_places`) is listed once, with every
+    movement that causes it.
     """
-    places = {}
-    for r in report["routes"]:
-        for v in r["violations"]:
-            if v["severity"] != "violation":
-                continue
-            key = (v["kind"], v["part"], v["side"], round(v["x"]), round(v["y"]))
-            p = places.setdefault(key, {"kind": v["kind"], "part": v["part"], "side": v["side"], "x": v["x"],
-                                        "y": v["y"], "worst": v["worst"], "movements": []})
-            if v["worst"] < p["worst"]:
-                p.update(worst=v["worst"], x=v["x"], y=v["y"])
-            p["movements"].append(r["id"])
+    scale = Scale(drawing)
+    found = [(entry_id(r.route, dr.direction), v) for r in results for dr in r.directions
+             for v in dr.checks.violations]
+    # the grid and the worst as the report gives them (drawing coordinates, rounded values)
+    places = violation_places(found, scale.xy, lambda v: worst_value(v, scale))
     mv = {r.id: r.movement for r in routes if r.movement is not None}
     return {
         **net.counts(),
@@ -37,9 +41,16 @@ def network_entry(net, routes, report, groups=(), drawing=None) -> dict:
         "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
         "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *Scale(drawing).xy(*n.xy)))) if drawing is not None
                       else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
-        "violation_places": list(places.values()),
+        "violation_places": [violation_place_entry(p, scale) for p in places],
         "curves": [curve_group_entry(g, Scale(drawing)) for g in groups],
     }
+
+
+def violation_place_entry(p: ViolationPlace, scale: Scale) -> dict:
+    """A violation place: what fails, its worst point and value, the movements failing there."""
+    x, y = scale.xy(p.worst.x, p.worst.y)
+    return {"kind": p.kind, "part": p.part, "side": p.side, "x": x, "y": y, "worst": worst_value(p.worst, scale),
+            "movements": list(p.movements)}
 
 
 def curve_group_entry(g, scale: Scale) -> dict:

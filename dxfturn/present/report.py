@@ -30,6 +30,7 @@ from dxfturn.present.lines import (PASSING_ROWS, aircraft_warning_lines, near_mi
 from dxfturn.present.network import curve_group_entry, network_entry  # noqa: F401
 from dxfturn.present.scale import Scale
 from dxfturn.present.summary import summary  # noqa: F401
+from dxfturn.present.verdicts import RunVerdict, run_verdict  # noqa: F401
 from dxfturn.present.wording import verdict, verdict_line  # noqa: F401
 from dxfturn.rules.criteria import TOLERANCE
 
@@ -44,13 +45,13 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
     scale = Scale(drawing)
     ac = settings.aircraft
     routes = [e for r in results for e in route_entry(r, settings, scale, incomplete)]
-    failing = [entry_id(r.route, dr.direction) for r in results for dr in r.directions if dr.violations]
+    rv = run_verdict(results, incomplete)
     return {
         "dxfturn_version": version,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "verdict": verdict(len(failing), incomplete),
+        "verdict": rv.verdict,
         "incomplete_reasons": list(incomplete),
-        "failing_routes": failing,
+        "failing_routes": list(rv.failing),
         "input": str(drawing.path),
         "input_sha256": _sha256(drawing.path),
         "output": str(output) if output else None,

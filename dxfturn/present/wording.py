@@ -19,12 +19,10 @@ before and after every change), quirks included.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
-
 from dxfturn.rules.criteria import verdict
 
 __all__ = ["counted", "fixed", "proof_word", "verdict", "verdict_line", "verdict_word", "violations_text",
-           "violations_total", "worst_verdict"]
+           "violations_total"]
 
 #: A fillet proof's outcome, by its ``verified`` (True, False, None: not proved).
 _PROOF_WORDS = {True: "verified", False: "SHORT", None: "not proved"}
@@ -49,13 +47,6 @@ def violations_total(n: int) -> str:
 def verdict_word(v: str) -> str:
     """A verdict as a summary's tables show it: ``PASS``, ``FAIL``, ``INCOMPLETE``."""
     return v.upper()
-
-
-def worst_verdict(verdicts: Iterable[str]) -> str:
-    """The verdict of several runs (a fleet): ``fail`` when any fails, else
-    ``incomplete`` when any is, else ``pass`` (:func:`verdict` over the runs)."""
-    verdicts = list(verdicts)
-    return verdict(verdicts.count("fail"), "incomplete" in verdicts)
 
 
 def proof_word(verified: bool | None) -> str:
