@@ -119,7 +119,7 @@ def closing_lines(report: dict) -> list[str]:
     return [f"warning: {w}" for w in report["warnings"]] + [verdict_line(report)]
 
 
-def route_detail(report, u) -> list[str]:
+def route_detail(report: dict, u: str) -> list[str]:
     """Per route: its curves and fillets, route proofs, minima, violations and notes."""
     lines = []
     for r in report["routes"]:
@@ -211,7 +211,7 @@ def verdict_table(report: dict, verbose: bool = False) -> list[str]:
     return lines
 
 
-def fillet_overview(report: dict, u) -> list[str]:
+def fillet_overview(report: dict, u: str) -> list[str]:
     """Per fillet method: curves proposed, verified, short, not applicable (with why),
     and the pavement added; route proofs in one line."""
     per = {}

@@ -14,10 +14,12 @@ from dxfturn.present.entries import entry_id, worst_value
 from dxfturn.present.scale import Scale, deg
 
 if TYPE_CHECKING:
-    from dxfturn.analysis.analysis import RouteResult
+    from dxfturn.analysis.analysis import CurveGroup, RouteResult
+    from dxfturn.motion.network import Network
 
 
-def network_entry(net, routes, results: Sequence[RouteResult], groups=(), drawing=None) -> dict:
+def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult],
+                  groups: Sequence[CurveGroup] = (), drawing=None) -> dict:
     """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
 
     ``routes`` are the routes read (movements among them), ``results`` their route
@@ -36,13 +38,13 @@ def network_entry(net, routes, results: Sequence[RouteResult], groups=(), drawin
         "movements": len(mv),
         "snaps_over_1cm": [{"node": n, "gap_m": round(g, 4), "routes": rs} for n, g, rs in net.snaps if g > 0.01],
         "near_misses": [{"gap_m": round(g, 4), "route": r,
-                         **dict(zip(("x", "y"), Scale(drawing).xy(*p) if drawing is not None else p))}
+                         **dict(zip(("x", "y"), scale.xy(*p) if drawing is not None else p))}
                         for p, g, r in net.near_misses],
         "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
-        "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *Scale(drawing).xy(*n.xy)))) if drawing is not None
+        "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *scale.xy(*n.xy)))) if drawing is not None
                       else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": [violation_place_entry(p, scale) for p in places],
-        "curves": [curve_group_entry(g, Scale(drawing)) for g in groups],
+        "curves": [curve_group_entry(g, scale) for g in groups],
     }
 
 
@@ -53,7 +55,7 @@ def violation_place_entry(p: ViolationPlace, scale: Scale) -> dict:
             "movements": list(p.movements)}
 
 
-def curve_group_entry(g, scale: Scale) -> dict:
+def curve_group_entry(g: CurveGroup, scale: Scale) -> dict:
     """A curve of the network: the movements over it and the worst one per side."""
     x, y = scale.xy(*g.xy)
     sides = {}

@@ -36,19 +36,20 @@ class Scale(DrawingLengths):
         return [list(self.xy(x, y)) for x, y in np.asarray(pts, float).reshape(-1, 2)]
 
 
-def deg(x):
+def deg(x: float | None) -> float | None:
+    """An angle (or a plain figure) rounded to 6 decimals; None when missing or not finite."""
     return None if x is None or not math.isfinite(x) else round(float(x), 6)
 
 
 def quantities(q: dict, scale: Scale) -> dict:
-    """Fillet quantities in drawing units: *deg stay degrees, *area* become areas."""
+    """Fillet quantities in drawing units: *_deg stay degrees, *area* become areas."""
     out = {}
     for k, v in q.items():
         if isinstance(v, dict):
             out[k] = quantities(v, scale)
         elif isinstance(v, (list, tuple)):
             out[k] = [quantities(x, scale) if isinstance(x, dict) else x for x in v]
-        elif isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or k.endswith("deg") \
+        elif isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or k.endswith("_deg") \
                 or k in ("R_over_d", "factor", "scale"):
             out[k] = v if not isinstance(v, (float, np.floating)) else deg(v)
         elif "area" in k:
