@@ -1,0 +1,72 @@
+"""The report's ``network`` object: counts, snaps, kinks, dead ends, violation places
+and the curves the movements share.
+
+Typed results in (the Network, its routes, the curve groups), plain data out in the
+drawing's units and coordinates.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from dxfturn.analysis.places import ViolationPlace, violation_places
+from dxfturn.present.entries import entry_id, worst_value
+from dxfturn.present.scale import Scale, deg
+
+if TYPE_CHECKING:
+    from dxfturn.analysis.analysis import CurveGroup, RouteResult
+    from dxfturn.motion.network import Network
+
+
+def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult],
+                  groups: Sequence[CurveGroup] = (), drawing=None) -> dict:
+    """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
+
+    ``routes`` are the routes read (movements among them), ``results`` their route
+    results. Each violation place (kind, part, side, worst point to the drawing unit:
+    :func:`dxfturn.analysis.places.violation_places`) is listed once, with every
+    movement that causes it.
+    """
+    scale = Scale(drawing)
+    found = [(entry_id(r.route, dr.direction), v) for r in results for dr in r.directions
+             for v in dr.checks.violations]
+    # the grid and the worst as the report gives them (drawing coordinates, rounded values)
+    places = violation_places(found, scale.xy, lambda v: worst_value(v, scale))
+    mv = {r.id: r.movement for r in routes if r.movement is not None}
+    return {
+        **net.counts(),
+        "movements": len(mv),
+        "snaps_over_1cm": [{"node": n, "gap_m": round(g, 4), "routes": rs} for n, g, rs in net.snaps if g > 0.01],
+        "near_misses": [{"gap_m": round(g, 4), "route": r,
+                         **dict(zip(("x", "y"), scale.xy(*p) if drawing is not None else p))}
+                        for p, g, r in net.near_misses],
+        "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
+        "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *scale.xy(*n.xy)))) if drawing is not None
+                      else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
+        "violation_places": [violation_place_entry(p, scale) for p in places],
+        "curves": [curve_group_entry(g, scale) for g in groups],
+    }
+
+
+def violation_place_entry(p: ViolationPlace, scale: Scale) -> dict:
+    """A violation place: what fails, its worst point and value, the movements failing there."""
+    x, y = scale.xy(p.worst.x, p.worst.y)
+    return {"kind": p.kind, "part": p.part, "side": p.side, "x": x, "y": y, "worst": worst_value(p.worst, scale),
+            "movements": list(p.movements)}
+
+
+def curve_group_entry(g: CurveGroup, scale: Scale) -> dict:
+    """A curve of the network: the movements over it and the worst one per side."""
+    x, y = scale.xy(*g.xy)
+    sides = {}
+    for r, c in g.members:
+        best = sides.get(c.direction)
+        if best is None or c.lambda_max > best[1].lambda_max:
+            sides[c.direction] = (r, c)
+    return {"x": x, "y": y, "radius": scale.length(g.worst[1].radius),
+            "deflection_deg": deg(g.worst[1].deflection_deg),
+            "movements": [r.route.id for r, _ in g.members],
+            "worst": {side: {"movement": r.route.id, "lambda_max": scale.length(c.lambda_max),
+                             "lambda_max_station": scale.length(c.lambda_max_station)}
+                      for side, (r, c) in sides.items()},
+            "fillets_in": g.worst[0].route.id}
