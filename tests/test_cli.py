@@ -4,6 +4,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 
 import ezdxf
 import numpy as np
@@ -253,6 +254,30 @@ def test_installed_console_script_runs_a_sample(tmp_path):
                        capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert out.is_file()
+
+
+def test_importing_the_command_line_loads_no_pipeline():
+    """The command line loads the pipeline (and ezdxf with it) only when a command runs:
+    the options' defaults from Options are read when click first needs them."""
+    code = ("import sys; import dxfturn.cli; "
+            "print(sorted(m for m in ('dxfturn.pipeline', 'ezdxf', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "PYTHONPATH": str(REPO)}).stdout
+    assert out.strip() == "[]"
+
+
+def test_run_and_check_take_their_defaults_from_options():
+    """One place for each default: a command line that gives no option is Options()
+    itself, and check's options are objects of its own, not run's changed in place."""
+    from dxfturn.cli.main import check_cmd, run_cmd
+    from dxfturn.cli.options import to_options
+    from dxfturn.pipeline import Options
+
+    for command, args in ((run_cmd, ["in.dxf"]), (check_cmd, ["in.dxf", "--expect", "e.json"])):
+        with command.make_context(command.name, args) as ctx:
+            assert to_options(ctx.params) == Options()
+    assert not {id(p) for p in run_cmd.params} & {id(p) for p in check_cmd.params}
+    assert [p.name for p in check_cmd.params][:2] == ["input", "expect"]
 
 
 def test_report_and_preview_never_overwrite_drawings(turn_dxf, tmp_path):

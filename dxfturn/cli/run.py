@@ -1,0 +1,118 @@
+"""``dxfturn run``: sweep the aircraft along a drawing's centerlines and write the result.
+
+The command checks what excludes what and every output path before anything is computed,
+calls :func:`dxfturn.pipeline.run` and :func:`dxfturn.pipeline.write`, prints the summary
+and sets the exit status (:data:`~dxfturn.cli.helpers.EXIT_VIOLATIONS` for violations
+with ``--fail-on-violation``, :data:`~dxfturn.cli.helpers.EXIT_USAGE` for an incomplete
+or, with ``--strict``, a caveated run).
+"""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from typing import Any
+
+import click
+
+from dxfturn.cli.helpers import (EXIT_USAGE, EXIT_VIOLATIONS, Status, expected_target, fail,
+                                 output_paths)
+from dxfturn.cli.options import RUN_OPTIONS, options, to_options
+from dxfturn.io.preview import summary_lines
+from dxfturn.present.report import summary, verdict_line
+from dxfturn.regress.expect import expected_from_report, save_expected as save
+
+
+@click.command("run")
+@click.argument("input", type=click.Path(dir_okay=False, path_type=Path))
+@options(*RUN_OPTIONS)
+def run_cmd(input: Path, aircraft_name: str | None, fleet: Path | None, output: Path | None, in_place: bool,
+            report: Path | None, preview: Path | None, preview_pages: int | None, fail_on_violation: bool,
+            strict: bool, verbose: bool, quiet: bool, save_expected: Path | None, **analysis: Any) -> None:
+    """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
+
+    Lengths given here (offsets, step, margins) are in the drawing's units.
+    """
+    from dxfturn import pipeline     # lazily: importing the command line loads no pipeline
+
+    aircraft_name = _aircraft(aircraft_name, fleet)
+    if save_expected is not None and len(pipeline.fleet_aircraft(aircraft_name)) > 1:
+        fail("--save-expected pins one aircraft: run it once per aircraft of the fleet")
+    if in_place and output:
+        fail("--in-place and --output exclude each other: pick one")
+    options = to_options(analysis)
+    options.validate()       # before any file is looked at
+    if preview_pages is not None and preview is None:
+        fail("--preview-pages draws pages of the preview: give --preview FILE too")
+    out, report_path = output_paths(input, output, in_place, report, preview)
+    if save_expected is not None:
+        expected_target(save_expected, input, out, report_path, preview)
+    status = Status(quiet)
+    result = pipeline.run(input, aircraft_name, options, progress=status)
+    if in_place:
+        _backup(input)
+    rep = pipeline.write(result, out, report_path, preview, progress=status, preview_pages=preview_pages)
+    if save_expected is not None:
+        save(expected_from_report(rep, options, aircraft_name), save_expected)
+    status.done()
+    _print_outcome(rep, out, report_path, save_expected, quiet, verbose)
+    _exit_status(result, fail_on_violation, strict, quiet)
+
+
+def _aircraft(aircraft_name: str | None, fleet: Path | None) -> str:
+    """The aircraft to run: ``--aircraft`` or the ``--fleet`` file (exactly one of them)."""
+    from dxfturn.pipeline import _is_fleet_file     # lazily: importing the command line loads no pipeline
+
+    if aircraft_name and fleet:
+        fail("--aircraft and --fleet exclude each other: list every aircraft in the fleet file, or give "
+             "them to --aircraft separated by commas")
+    if not (aircraft_name or fleet):
+        fail("name the aircraft: --aircraft B744 (or several, --aircraft A320,B744), or a --fleet file")
+    if fleet:
+        if not _is_fleet_file(fleet):
+            fail(f"--fleet {fleet}: not a fleet file; it needs a list `aircraft = [\"A320\", \"B744\"]`")
+        aircraft_name = str(fleet)
+    return aircraft_name
+
+
+def _backup(input: Path) -> None:
+    """The designer's drawing is about to be replaced: keep the previous version beside it."""
+    backup = input.with_name(input.name + ".dxfturn-backup")
+    try:
+        shutil.copy2(input, backup)
+    except OSError as exc:
+        fail(f"cannot keep a backup of {input} as {backup} ({exc.strerror or exc}); nothing was written")
+
+
+def _print_outcome(rep: dict, out: Path, report_path: Path, save_expected: Path | None, quiet: bool,
+                   verbose: bool) -> None:
+    """The summary and what was written; with ``--quiet`` only the warnings and a failing verdict."""
+    if not quiet:
+        click.echo(summary(rep, verbose=verbose))
+        if "preview" in rep:
+            click.echo("\n" + "\n".join(summary_lines(rep["preview"])))
+        click.echo(f"\nwrote {out} and {report_path}" + (" and the preview" if "preview" in rep else "")
+                   + (f" and {save_expected}" if save_expected else ""))
+    else:
+        # quiet hides the summary, never a warning: one may change what was checked
+        for w in rep["warnings"]:
+            click.echo(f"warning: {w}", err=True)
+        if rep["verdict"] != "pass":
+            click.echo(verdict_line(rep), err=True)
+
+
+def _exit_status(result: Any, fail_on_violation: bool, strict: bool, quiet: bool) -> None:
+    """Exit 1 for violations (``--fail-on-violation``), 2 for an incomplete run (with it
+    or ``--strict``) or, with ``--strict``, for warnings that change what was checked."""
+    ctx = click.get_current_context()
+    if fail_on_violation and result.failed:
+        if not quiet:
+            click.echo(f"{result.failed} violation{'s' * (result.failed != 1)}: exit status {EXIT_VIOLATIONS}",
+                       err=True)
+        ctx.exit(EXIT_VIOLATIONS)
+    if (fail_on_violation or strict) and result.incomplete:
+        click.echo(f"incomplete: {len(result.incomplete)} thing(s) not checked: exit status {EXIT_USAGE}", err=True)
+        ctx.exit(EXIT_USAGE)
+    if strict and result.caveats:
+        click.echo(f"--strict: {len(result.caveats)} warning(s) change what was checked: exit status {EXIT_USAGE}",
+                   err=True)
+        ctx.exit(EXIT_USAGE)
