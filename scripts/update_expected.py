@@ -22,7 +22,8 @@ REPO = Path(__file__).resolve().parents[1]
 EXPECTED = REPO / "tests" / "expected"
 sys.path.insert(0, str(REPO))
 
-from dxfturn.regress.expect import load_cases, save_expected, expected_from_case  # noqa: E402
+from dxfturn.regress.cases import expected_from_case, load_cases  # noqa: E402
+from dxfturn.regress.store import save_expected  # noqa: E402
 
 
 def main(argv=None) -> int:

@@ -18,7 +18,10 @@ from click.core import ParameterSource
 from dxfturn.cli.helpers import EXIT_MOVED, Status, expected_target, fail, output_paths
 from dxfturn.cli.options import RUN_OPTIONS, field_of, options, to_options
 from dxfturn.present.report import write_report
-from dxfturn.regress.expect import DRAWING_ONLY, compare, input_notes, load_expected, run_inputs, same_value
+from dxfturn.regress.expected import DRAWING_ONLY
+from dxfturn.regress.moved import compare, input_notes
+from dxfturn.regress.recorded import run_inputs, same_value
+from dxfturn.regress.store import load_expected
 from dxfturn.rules.aircraft import find_aircraft
 
 #: run's options that check does not take

@@ -6,7 +6,9 @@ A command takes its options with :func:`options` (``@options("guide", "margin")`
 may change what it says about one with :func:`option` (``option("margin", help=...)``);
 every command gets options of its own, so no command changes another's. Choice lists come
 from the code's own constants (:data:`dxfturn.fillets.fillet.METHODS`,
-:data:`dxfturn.rules.standards.CONTEXTS`, :data:`dxfturn.present.annotation.DETAIL`), and
+:data:`dxfturn.rules.standards.CONTEXTS`, :data:`dxfturn.present.annotation.DETAIL`, the
+guide points :data:`dxfturn.regress.recorded.GUIDES` the expected files are checked
+against), and
 the defaults of the analysis options from the fields of ``Options``. Those are read when
 a command first needs them (:class:`FieldOption`), so that importing the command line
 loads no pipeline.
@@ -27,11 +29,9 @@ import click
 from dxfturn.cli.helpers import fail
 from dxfturn.fillets.fillet import METHODS
 from dxfturn.present.annotation import DETAIL
+from dxfturn.regress.recorded import GUIDES
 from dxfturn.rules.standards import _STANDARD_ALIASES, CONTEXTS
 
-#: The aircraft points that can be kept on the centerline (no constant of the core
-#: names them yet: :meth:`dxfturn.rules.aircraft.Aircraft.datum_length` reads them).
-GUIDES = ("cockpit", "nose")
 #: The standards ``--standard`` takes: the canonical names the aliases map to.
 STANDARDS = tuple(dict.fromkeys(_STANDARD_ALIASES.values()))
 #: What ``--fillet`` takes besides one method.

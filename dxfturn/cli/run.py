@@ -19,7 +19,8 @@ from dxfturn.cli.helpers import (EXIT_USAGE, EXIT_VIOLATIONS, Status, expected_t
 from dxfturn.cli.options import RUN_OPTIONS, options, to_options
 from dxfturn.io.preview import summary_lines
 from dxfturn.present.report import summary, verdict_line
-from dxfturn.regress.expect import expected_from_report, save_expected as save
+from dxfturn.regress.expected import expected_from_report
+from dxfturn.regress.store import save_expected as save
 
 
 @click.command("run")
