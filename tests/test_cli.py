@@ -280,6 +280,25 @@ def test_run_and_check_take_their_defaults_from_options():
     assert [p.name for p in check_cmd.params][:2] == ["input", "expect"]
 
 
+def test_choice_lists_are_the_codes_own():
+    """The choices of the options are the constants the core checks against, not lists
+    written again by hand."""
+    from dxfturn.cli.main import check_cmd, fillet_cmd, run_cmd
+    from dxfturn.fillets.fillet import METHODS
+    from dxfturn.present.annotation import DETAIL
+    from dxfturn.regress.recorded import GUIDES
+    from dxfturn.rules.standards import CONTEXTS, normalise_standard
+
+    for command in (run_cmd, check_cmd):
+        choices = {p.name: tuple(p.type.choices) for p in command.params if hasattr(p.type, "choices")}
+        assert choices["fillet_method"] == ("default", *METHODS, "all", "none")
+        assert choices["context"] == CONTEXTS and choices["detail"] == tuple(DETAIL)
+        assert choices["guide"] == GUIDES
+        assert all(normalise_standard(s) == s for s in choices["standard"])
+    method = next(p for p in fillet_cmd.params if p.name == "method")
+    assert tuple(method.type.choices) == (*METHODS, "all")
+
+
 def test_report_and_preview_never_overwrite_drawings(turn_dxf, tmp_path):
     data = turn_dxf.read_bytes()
     for args in (["--report", turn_dxf], ["--preview", turn_dxf], ["-o", tmp_path / "a.dxf", "--report", tmp_path / "a.dxf"]):

@@ -11,7 +11,9 @@ import tomllib
 import pytest
 
 from conftest import REPO
-from dxfturn.cli.main import check_cmd, fillet_cmd, run_cmd
+from dxfturn.cli.check import check_cmd
+from dxfturn.cli.fillet import fillet_cmd
+from dxfturn.cli.run import run_cmd
 
 GUIDE = REPO / "docs" / "guide.md"
 README = REPO / "README.md"
