@@ -30,10 +30,9 @@ from dxfturn.cli.helpers import fail
 from dxfturn.fillets.fillet import METHODS
 from dxfturn.present.annotation import DETAIL
 from dxfturn.regress.recorded import GUIDES
-from dxfturn.rules.standards import _STANDARD_ALIASES, CONTEXTS
+from dxfturn.rules.standards import CONTEXTS, STANDARDS
 
 #: The standards ``--standard`` takes: the canonical names the aliases map to.
-STANDARDS = tuple(dict.fromkeys(_STANDARD_ALIASES.values()))
 #: What ``--fillet`` takes besides one method.
 FILLET_CHOICES = ("default", *METHODS, "all", "none")
 

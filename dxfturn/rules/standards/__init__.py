@@ -37,7 +37,7 @@ from dxfturn.rules.standards.classify import faa_adg, faa_tdg, icao_code_letter
 from dxfturn.rules.standards.fillet_tables import horonjeff_fillet, tdg_fillet_row
 from dxfturn.rules.standards.margins import gear_margin, taxiway_width
 from dxfturn.rules.standards.names import (
-    ADG_GROUPS, CODE_LETTERS, CONTEXTS, IMPERIAL_UNITS, TDG_GROUPS, default_standard, normalise_context,
+    ADG_GROUPS, CODE_LETTERS, CONTEXTS, IMPERIAL_UNITS, STANDARDS, TDG_GROUPS, default_standard, normalise_context,
     normalise_standard,
 )
 from dxfturn.rules.standards.provenance import FilletRow, Provenance, StandardValue
@@ -46,7 +46,7 @@ from dxfturn.rules.standards.wingtip import wingtip_clearance
 
 __all__ = [
     "FilletRow", "Provenance", "StandardValue", "tables",
-    "ADG_GROUPS", "CODE_LETTERS", "CONTEXTS", "IMPERIAL_UNITS", "TDG_GROUPS",
+    "ADG_GROUPS", "CODE_LETTERS", "CONTEXTS", "IMPERIAL_UNITS", "STANDARDS", "TDG_GROUPS",
     "default_standard", "normalise_context", "normalise_standard",
     "faa_adg", "faa_tdg", "icao_code_letter",
     "gear_margin", "taxiway_width", "wingtip_clearance",

@@ -28,6 +28,9 @@ _STANDARD_ALIASES = {
     "faa": "faa",
 }
 
+#: The standards dxfturn knows, by their canonical names (the command line's choices).
+STANDARDS = tuple(dict.fromkeys(_STANDARD_ALIASES.values()))
+
 #: Order of the ICAO code letters and FAA groups, least to most demanding.
 CODE_LETTERS = ("A", "B", "C", "D", "E", "F")
 ADG_GROUPS = ("I", "II", "III", "IV", "V", "VI")
