@@ -1,0 +1,155 @@
+"""One route analysed: swept in each direction, checked, its fillets proposed and proved.
+
+Contract: :func:`analyse_route` takes a route (local metres), the run's
+:class:`~dxfturn.analysis.settings.Settings`, the pavement and the obstacles, and
+returns a :class:`RouteResult`; it draws nothing.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from dxfturn.analysis.settings import Settings
+from dxfturn.analysis.widths import taxiway_band, taxiway_width_for
+from dxfturn.checks.route import CheckResult, check_route
+from dxfturn.errors import DxfturnError
+from dxfturn.fillets import fillet
+from dxfturn.motion.sweep import Sweep
+
+
+@dataclass
+class DirectionResult:
+    """One route swept in one direction, and what the checks found."""
+
+    direction: str
+    sweep: Sweep
+    checks: CheckResult
+    notes: list = field(default_factory=list)
+    fillets: dict = field(default_factory=dict)     # curve index -> CurveFillets
+    fillet_refs: dict = field(default_factory=dict)  # curve index -> route designing its fillets
+
+    @property
+    def max_nose_steering(self):
+        """(station, degrees) of the largest nose-wheel steering angle."""
+        ms = self.checks.max_steering
+        return ms["station"], ms["value"]
+
+    @property
+    def steering_exceeded(self):
+        """[(start, end)] where the aircraft's steering limit is exceeded."""
+        return [(v.station_start, v.station_end) for v in self.checks.violations
+                if v.kind == "steering" and v.severity == "violation"]
+
+    @property
+    def violations(self):
+        return [v for v in self.checks.violations if v.severity == "violation"]
+
+
+@dataclass
+class RouteResult:
+    """One route: its directions, and each fillet method proved over all of them.
+
+    ``proofs`` maps a method to its :class:`dxfturn.fillet.RouteProof`.
+    """
+
+    route: object
+    directions: list
+    proofs: dict = field(default_factory=dict)
+    settings: object = None    # the run's settings with this route's context and clearance
+
+
+def guideline_for(route, settings: Settings, direction: str):
+    """The centerline travelled in ``direction`` and the guideline the datum follows."""
+    centerline = route.guideline if direction == "FWD" else route.guideline.reversed()
+    return centerline, centerline.offset(settings.guide_offset)
+
+
+def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progress=None) -> RouteResult:
+    """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
+
+    Parameters
+    ----------
+    pavement : dxfturn.geom.PavementIndex or shapely geometry, optional
+        Existing pavement (local metres); None skips the gear-margin check.
+    obstacles : sequence of Obstacle
+    progress : callable, optional
+        Called with a short text as each curve's fillets are worked on.
+
+    Notes
+    -----
+    Fillets are designed once per curve, on the first direction swept, and proved on
+    every direction's own motion: per curve, and then every method's fillets together
+    over the whole route (:func:`dxfturn.fillet.design_route`).
+    """
+    out = []
+    ac = settings.aircraft
+    settings = settings.for_route(route)
+    for direction in settings.directions:
+        centerline, guideline = guideline_for(route, settings, direction)
+        sw = Sweep(guideline, ac, settings.guide, settings.step, settings.margin,
+                   settings.clearance, centerline=centerline)
+        # a network movement's history before its first own edge only sets the state
+        start = route.check_from if direction == "FWD" else 0.0
+        res = check_route(sw.motion, ac, pavement, obstacles, settings.margin, settings.clearance,
+                          station_range=(start, sw.guideline.length) if start > 0 else None, step=settings.step)
+        notes = merge_unreached(res.notes)
+        dead = route.dead_ends
+        ends = [v for v in res.violations if v.kind == "pavement"
+                and ((dead[0] and v.station_start <= 0.0) or (dead[1] and v.station_end >= sw.guideline.length))]
+        if ends:
+            notes.append(f"{len(ends)} pavement violation(s) touch the route's start or end: the aircraft "
+                         f"starts with its datum on the first station and its main gear {sw.motion.d:.1f} m "
+                         "behind it, and stops with the datum on the last; extend the pavement (or shorten "
+                         "the route) if those poses are not meant to be checked")
+        if sw.ignored_turns:
+            notes.append(f"{sw.ignored_turns} arcs or sharp vertices in runs turning less than 2 degrees "
+                         "in all are not listed as curves (they still steer the aircraft)")
+        if sw.motion.numeric_error > 0:
+            notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
+                         f"{math.degrees(sw.motion.numeric_error):.1e} deg")
+        out.append(DirectionResult(direction, sw, res, notes))
+    result = RouteResult(route, out, settings=settings)
+    if settings.fillets:
+        geom = getattr(pavement, "geometry", pavement)
+        sweeps = [(dr.direction, dr.sweep) for dr in out]
+        out[0].fillets = curve_fillets(sweeps, settings, geom, progress)
+        if out[0].fillets:
+            if progress:
+                progress("proving each method's fillets over the whole route")
+            base = geom if geom is not None else taxiway_band(out[0].sweep, settings)
+            result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
+    return result
+
+
+
+def curve_fillets(sweeps, settings: Settings, pavement=None, progress=None) -> dict:
+    """Fillet proposals for every curve of the first sweep that has a radius."""
+    sw = sweeps[0][1]
+    two_way = settings.two_way or len(settings.directions) > 1
+    out = {}
+    todo = [c for c in sw.curves if c.radius is not None]
+    for n, c in enumerate(todo):
+        if progress:
+            progress(f"fillets for curve {n + 1} of {len(todo)}")
+        width, source = taxiway_width_for(sw, c, settings, pavement)
+        try:
+            props = fillet.propose(sweeps, c, width, settings.margin, settings.fillets, settings.m1,
+                                   pavement=pavement, two_way=two_way)
+            note = ""
+        except DxfturnError as exc:   # a curve no construction fits must not stop the run
+            props, note = [], f"no fillet proposed: {exc}"
+        out[c.index] = fillet.CurveFillets(width, source, props, note)
+    return out
+
+
+
+def merge_unreached(notes):
+    """One note for all the parts no obstacle comes near, instead of one per part."""
+    prefix = "no obstacle within "
+    far = [n for n in notes if n.startswith(prefix)]
+    if len(far) < 2:
+        return list(notes)
+    head, _, _ = far[0].rpartition(" of the ")
+    parts = [n.rpartition(" of the ")[2] for n in far]
+    return [n for n in notes if not n.startswith(prefix)] + [f"{head} of: {', '.join(parts)}"]
+

@@ -1,0 +1,148 @@
+"""The options of a run, as given: what to read and how to analyse it.
+
+Contract: :class:`Options` holds lengths in the drawing's units (like the command
+line, which builds its options from these fields and defaults); :meth:`Options.validate`
+refuses what cannot be meant, and :func:`check_sizes` what the drawing's units make
+absurd. The defaults of the length options are in metres, whatever the drawing's units.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from dxfturn.errors import DxfturnError
+from dxfturn.fillets.fillet import METHODS
+from dxfturn.present.annotation import PlotScale, parse_plot_scale
+from dxfturn.values import finite_number
+
+
+@dataclass
+class Options:
+    """What to read and how to analyse it; lengths in the drawing's units.
+
+    Attributes
+    ----------
+    layers : str
+        Layer template: ``default``, ``ncs`` or a TOML file.
+    centerline_layers, pavement_layers, exclusion_layers, obstacle_layers : tuple of str
+        Input layers; empty takes the template's defaults present in the drawing.
+    routes : tuple of str
+        Only the routes holding these entity handles.
+    units : str, optional
+        Drawing units when ``$INSUNITS`` is missing or wrong.
+    chain_tolerance : float, optional
+        Largest gap closed when joining LINE/ARC chains (metres).
+    guide, guide_offset, step, snapshot_every, envelope :
+        See :class:`dxfturn.analysis.Settings`.
+    directions : tuple of {"FWD", "REV"}
+    standard : {"icao", "icao-2013", "faa"}, optional
+        The rule for the default margins and the fillets; None: FAA for a drawing in
+        feet (US practice), ICAO otherwise (the summary says which and why).
+    context : str, optional
+        Where the aircraft moves (:data:`dxfturn.standards.CONTEXTS`), setting the
+        wingtip clearance; None: the layer template's context for each centerline
+        layer, else ``taxiway``.
+    margin, wingtip_clearance : float, optional
+        Override the standard's gear edge margin M and wingtip clearance.
+    fillets : str or tuple of str
+        ``default`` (the standard's own method and the exact fillet: ICAO arc-and-tangent
+        and exact, or FAA and exact), ``all``, ``none``, a method or methods
+        (:data:`dxfturn.fillet.METHODS`).
+    taxiway_width, two_way, m1 :
+        Fillet design (see :class:`dxfturn.analysis.Settings`).
+    plot_scale : str or float
+        Plot scale ``1:N`` (or N) the drawing's text, dashes and detail are sized for.
+    detail : {"coarse", "normal", "fine"}
+        Chord tolerance of the drawn tracks (:data:`dxfturn.annotation.DETAIL`).
+    ignore_types : tuple of str
+        Entity types (``"TEXT"``, ``"3DSOLID"``, ...) whose refusal by the reader is
+        listed in the report but does not make the run incomplete.
+    """
+
+    layers: str = "default"
+    centerline_layers: tuple = ()
+    pavement_layers: tuple = ()
+    exclusion_layers: tuple = ()
+    obstacle_layers: tuple = ()
+    routes: tuple = ()
+    units: str | None = None
+    chain_tolerance: float | None = None
+    guide: str = "cockpit"
+    guide_offset: float = 0.0
+    step: float | None = None
+    snapshot_every: float | None = None
+    envelope: bool = True
+    directions: tuple = ("FWD",)
+    standard: str | None = None
+    context: str | None = None
+    margin: float | None = None
+    wingtip_clearance: float | None = None
+    fillets: object = "default"
+    taxiway_width: float | None = None
+    two_way: bool = False
+    m1: float | None = None
+    network: bool | None = None
+    snap: float | None = None
+    max_kink: float = 3.0
+    path: tuple = ()
+    no_obstacles: bool = False
+    jobs: int = 1
+    from_point: tuple | None = None
+    to_point: tuple | None = None
+    plot_scale: object = "1:1000"
+    detail: str = "normal"
+    ignore_types: tuple = ()
+
+    def validate(self):
+        """Every number is finite and in its range; raises DxfturnError naming the option."""
+        checks = [("--step", self.step, 0.0, False), ("--snapshot-every", self.snapshot_every, 0.0, False),
+                  ("--margin", self.margin, 0.0, False), ("--wingtip-clearance", self.wingtip_clearance, 0.0, False),
+                  ("--taxiway-width", self.taxiway_width, 0.0, False), ("--m1", self.m1, 0.0, False),
+                  ("--chain-tolerance", self.chain_tolerance, 0.0, True), ("--snap", self.snap, 0.0, True),
+                  ("--guide-offset", self.guide_offset, None, True)]
+        for name, value, low, inclusive in checks:
+            finite_number(name, value, low, inclusive)
+        finite_number("--max-kink", self.max_kink, 0.0, False)
+        finite_number("--chain-tolerance", self.chain_tolerance, 0.0, True, 50.0)    # metres
+        PlotScale(parse_plot_scale(self.plot_scale), self.detail)
+        if not isinstance(self.jobs, int) or isinstance(self.jobs, bool) or not 0 <= self.jobs <= 256:
+            raise DxfturnError(f"--jobs {self.jobs!r}: give a whole number of processes, 0 for every core")
+        if not self.max_kink < 90.0:
+            raise DxfturnError(f"--max-kink {self.max_kink:g}: give an angle below 90 degrees")
+
+    def methods(self, standard: str = "icao") -> tuple:
+        """The fillet methods to propose, ``default`` resolved for ``standard``."""
+        f = self.fillets
+        if f in (None, "none", ()):
+            return ()
+        if f == "all":
+            return METHODS
+        if f == "default":
+            return ("faa", "exact") if standard == "faa" else ("icao", "exact")
+        return (f,) if isinstance(f, str) else tuple(f)
+
+
+#: Defaults of the length options, in metres whatever the drawing's units (a default
+#: in drawing units would be 1 km in a kilometre drawing and 1 mm in a millimetre one).
+DEFAULT_STEP, DEFAULT_SNAPSHOT_EVERY, DEFAULT_SNAP = 1.0, 50.0, 0.5
+
+
+def metres_or(value, k: float, default: float) -> float:
+    """A length option in metres: ``value`` (drawing units) times ``k``, else ``default``."""
+    return default if value is None else value * k
+
+
+#: Largest values (metres) the length options can mean; beyond them a unit is wrong.
+SIZE_LIMITS = {"--step": ("step", 1000.0), "--snapshot-every": ("snapshot_every", 1.0e5),
+               "--margin": ("margin", 100.0), "--wingtip-clearance": ("wingtip_clearance", 500.0),
+               "--taxiway-width": ("taxiway_width", 500.0), "--m1": ("m1", 100.0),
+               "--guide-offset": ("guide_offset", 100.0), "--snap": ("snap", 50.0)}
+
+
+def check_sizes(opt: Options, k: float, units: str) -> None:
+    """Length options in the drawing's units that cannot be meant (a metre value given
+    for millimetres, 1e9): refused, naming the option, before any work."""
+    for name, (attr, limit) in SIZE_LIMITS.items():
+        v = getattr(opt, attr)
+        if v is not None and abs(v) * k > limit:
+            raise DxfturnError(f"{name} {v:g} {units} is {abs(v) * k:.4g} m, more than {limit:g} m can be meant; "
+                               f"check the value and the drawing's units (--units)")

@@ -1,0 +1,212 @@
+"""Reading a drawing for a run: the layers of each role, the centerlines (as a network
+or as pieces), the pavement and the obstacles, and what the reader could not use.
+
+Contract: :func:`read` opens the drawing once and returns a frozen :class:`Reading`
+that every aircraft of the run analyses; its warnings and incomplete reasons are in the
+order the summary and the report list them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import shapely
+
+from dxfturn.errors import DxfturnError
+from dxfturn.geom.pavement import PavementIndex
+from dxfturn.io.read import dxfread
+from dxfturn.io.templates import LayerTemplate
+from dxfturn.motion import network
+from dxfturn.pipeline.options import DEFAULT_SNAP, Options, check_sizes, metres_or
+from dxfturn.rules.standards import default_standard
+
+
+@dataclass(frozen=True)
+class Reading:
+    """What a run read from its drawing, shared by every aircraft analysed on it.
+
+    Attributes
+    ----------
+    drawing : dxfread.Drawing
+    template : LayerTemplate
+    standard, standard_reason : str
+        The rule for the default margins, and why (given, or the drawing's units).
+    roles : dict
+        Role -> layers looked at (``centerline``, ``pavement``, ``exclusion``, ``obstacles``).
+    layers : dict
+        Role -> layers read (what the report's ``layers_read`` lists).
+    network : Network or None
+        The centerlines as a network, when the run follows one.
+    pieces : list of Route or None
+        The centerlines as separate routes, when it does not.
+    pavement : PavementIndex or None
+    obstacles : list of Obstacle
+    warnings, incomplete : tuple of str
+        The reading's warnings, and the reasons the run is incomplete.
+    accounting : dxfread accounting
+        What the reader used and refused.
+    near_misses : list of dict
+        Centerline ends close to another centerline without meeting it (local metres).
+    """
+
+    drawing: Any
+    template: LayerTemplate
+    standard: str
+    standard_reason: str
+    roles: dict
+    layers: dict
+    network: Any = None
+    pieces: list | None = None
+    pavement: PavementIndex | None = None
+    obstacles: list = field(default_factory=list)
+    warnings: tuple = ()
+    incomplete: tuple = ()
+    accounting: Any = None
+    near_misses: list = field(default_factory=list)
+
+
+def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callable[[str], None]) -> Reading:
+    """Open ``source`` and read what ``opt`` asks, once for every aircraft of the run."""
+    drawing = dxfread.open_drawing(Path(source), units=opt.units, progress=say)
+    k = drawing.metres_per_unit
+    standard, standard_why = default_standard(opt.standard, drawing.units)
+    check_sizes(opt, k, drawing.units)
+    roles = _role_layers(drawing, template, opt)
+    far = dxfread.focus(drawing, [n for names in roles.values() for n in names], progress=say)
+
+    layers = roles["centerline"]
+    net = None
+    routed = bool(opt.path or opt.from_point or opt.to_point)
+    if opt.network is False and routed:
+        raise DxfturnError("--path, --from and --to follow the network; leave out --pieces")
+    if opt.network is not False:
+        every = dxfread.read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
+        net = network.build(every, metres_or(opt.snap, k, DEFAULT_SNAP), opt.max_kink)
+        if not (opt.network or routed or net.meets()):
+            net = None
+    pieces = None
+    if net is None:
+        pieces = dxfread.read_routes(drawing, layers, handles=list(opt.routes) or None,
+                                     chain_tolerance=opt.chain_tolerance)
+    warnings, incomplete = list(far), []
+    read = {"centerline": layers}
+    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read, incomplete, roles)
+    if pavement is not None:
+        warnings += _centerlines_over_islands(drawing, every if net is not None else pieces, pavement.geometry)
+    # what the reading could not use: a refused entity (not of an --ignore-type type)
+    # leaves a check incomplete; so does a damaged file missing part of its content
+    incomplete = list(dict.fromkeys(incomplete + list(drawing.incomplete)
+                                    + drawing.accounting.incomplete(opt.ignore_types)))
+    if net is not None:
+        near = [{"route": r, "other": None, "gap_m": round(g, 4), "x": float(p[0]), "y": float(p[1])}
+                for p, g, r in net.near_misses]
+    else:
+        near = dxfread.near_misses(pieces)
+    return Reading(drawing, template, standard, standard_why, roles, read, net, pieces, pavement, obstacles,
+                   tuple(warnings), tuple(incomplete), drawing.accounting, near)
+
+
+def _centerlines_over_islands(drawing, routes: list, pavement) -> list[str]:
+    """Warnings for centerlines that run over unpaved ground inside the pavement.
+
+    A hole in the pavement (an exclusion outline, or a ring nested in another) under a
+    centerline is where the gear checks will fail; it is usually an apron or a building
+    footprint drawn on an exclusion layer, so the warning names where, to be looked at.
+    """
+    holes = [shapely.Polygon(ring) for poly in shapely.get_parts(pavement) for ring in poly.interiors]
+    if not holes or not routes:
+        return []
+    tree = shapely.STRtree(holes)
+    out = []
+    for r in routes:
+        line = shapely.LineString(r.guideline.point(r.guideline.drawing_stations(2.0)))
+        for i in tree.query(line, predicate="intersects"):
+            over = line.intersection(holes[i]).length
+            if over > 1.0:
+                c = holes[i].representative_point()
+                x, y = drawing.to_drawing(np.array([[c.x, c.y]]))[0]
+                out.append(f"centerline {r.id} (handle {r.handle}) runs {over:.0f} m over unpaved ground inside "
+                           f"the pavement: a hole of {holes[i].area:.0f} m2 around ({x:.1f}, {y:.1f}); if that area "
+                           "is paved, take its outline off the exclusion layer (or out of the pavement's nesting)")
+    return out
+
+
+def _role_layers(drawing, template, opt: Options) -> dict:
+    """The layers read for each role: those given, else the template's defaults present."""
+    return {"centerline": _layers(drawing, opt.centerline_layers, template.input["centerline"]),
+            "pavement": _layers(drawing, opt.pavement_layers, template.input["pavement"], keep_missing=False),
+            "exclusion": _layers(drawing, opt.exclusion_layers, template.input.get("exclusion", []),
+                                 keep_missing=False),
+            "obstacles": _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)}
+
+
+def _layers(drawing, given, defaults, keep_missing=True):
+    """The layers to read: those given, else the template's defaults present in the drawing."""
+    if given:
+        return list(given)
+    used = drawing.used_layers()
+    chosen = [used[n.upper()] for n in defaults if n.upper() in used]
+    return chosen or (list(defaults) if keep_missing else [])
+
+
+def _pavement_and_obstacles(drawing, template, opt: Options, warnings, read: dict, incomplete: list, roles: dict):
+    """Existing pavement (as a dxfturn.geom.PavementIndex) and obstacles, or None / [] with a warning;
+    the layers read for each role go into ``read``, and a check left without its input
+    into ``incomplete``."""
+    pave_layers = roles["pavement"]
+    read["pavement"], read["exclusion"] = pave_layers, []
+    if pave_layers:
+        holes = roles["exclusion"]
+        read["exclusion"] = holes
+        geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
+        warnings += w
+        pavement = PavementIndex(geom)
+    else:
+        pavement = None
+        why = ("no pavement layer found (looked for " + ", ".join(opt.pavement_layers or template.input["pavement"])
+               + "): gear margins not checked; name it with --pavement-layer")
+        warnings.append(why)
+        incomplete.append(why)
+    # a layer named on the command line that the drawing does not have: whatever it
+    # should hold was not checked (centerlines included: a route may be missing)
+    for what, given, lost in (("centerline", opt.centerline_layers, "the routes drawn on it"),
+                              ("pavement", opt.pavement_layers, "the gear margins to that pavement"),
+                              ("exclusion", opt.exclusion_layers, "the islands they should hold (counted as paved)"),
+                              ("obstacle", opt.obstacle_layers, "the wingtip clearance to what they should hold")):
+        missing = [n for n in given if n.upper() not in drawing.used_layers()]
+        if missing:
+            why = (f"{what} layer{'s' * (len(missing) > 1)} {', '.join(missing)} not in the drawing (or empty): "
+                   f"{lost} not checked; check the spelling (layers in use: see `layers_read` in the report)")
+            warnings.append(why)
+            incomplete.append(why)
+    read["centerline"] = [n for n in read.get("centerline", []) if n.upper() in drawing.used_layers()]
+    obs_layers = roles["obstacles"]
+    if opt.no_obstacles:
+        # the designer states there is nothing to clear: the check is left out knowingly;
+        # entities on the obstacle layers contradict that
+        read["obstacles"] = []
+        warnings.append("--no-obstacles: no obstacle layer read, wingtip clearance not checked")
+        present = [n for n in obs_layers if n.upper() in drawing.used_layers()]
+        if present:
+            why = (f"--no-obstacles, yet the obstacle layer(s) {', '.join(present)} hold entities: their "
+                   "wingtip clearance was not checked; leave out --no-obstacles to check them")
+            warnings.append(why)
+            incomplete.append(why)
+        return pavement, []
+    read["obstacles"] = obs_layers
+    obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
+    refused = [r for r in drawing.accounting.refused if r["role"] == "obstacle"]
+    if not obstacles:
+        # nothing to clear was read (none drawn, or all refused or ignored): the wingtip
+        # clearance is unchecked, which only --no-obstacles may state
+        why = (f"no obstacle could be read: {len(refused)} entit{'ies' if len(refused) != 1 else 'y'} on "
+               f"{', '.join(obs_layers)} refused or ignored (see the report's entities): wingtip clearance not "
+               "checked" if refused else
+               "no obstacles found (looked on " + ", ".join(opt.obstacle_layers or template.input["obstacles"])
+               + "): wingtip clearance not checked; name them with --obstacle-layer, or give --no-obstacles "
+                 "when the drawing truly has none near the routes")
+        warnings.append(why)
+        incomplete.append(why)
+    return pavement, obstacles

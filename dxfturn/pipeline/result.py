@@ -1,0 +1,125 @@
+"""What a run found: one aircraft's :class:`Result`, several aircraft's :class:`FleetResult`.
+
+Contract: a result holds the typed analysis (settings, route results, features) and
+what was read; its ``report`` builds the JSON report from it without changing it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dxfturn import __version__
+from dxfturn.analysis.settings import Settings
+from dxfturn.present.report import build_report, fleet_report, network_entry
+
+
+@dataclass
+class Result:
+    """Everything one run found, ready for the writer and the report.
+
+    Attributes
+    ----------
+    drawing : dxfread.Drawing
+    settings : analysis.Settings
+    routes : list of RouteResult
+        One per route read, every direction and fillet proof inside.
+    features : list of Feature
+        What is drawn, in local metres.
+    blocks : list of BlockDef
+    warnings : list of str
+    template : LayerTemplate
+    layers : dict
+        The layers read for each role (``centerline``, ``pavement``, ``exclusion``,
+        ``obstacles``).
+    found : list of Route
+        The routes read.
+    pavement : shapely geometry or None
+        The existing pavement as read (local metres), for the preview.
+    obstacles : list of Obstacle
+        The obstacles as read.
+    """
+
+    drawing: object
+    settings: Settings
+    routes: list
+    features: list
+    blocks: list
+    warnings: list
+    template: object
+    layers: dict = field(default_factory=dict)
+    found: list = field(default_factory=list)
+    network: object = None
+    curve_groups: list = field(default_factory=list)
+    incomplete: list = field(default_factory=list)
+    pavement: object = None
+    obstacles: list = field(default_factory=list)
+    accounting: object = None
+    near_misses: list = field(default_factory=list)
+    ignore_types: tuple = ()
+
+    @property
+    def caveats(self) -> list:
+        """Warnings that change what was checked: the reasons of an incomplete run, and
+        the reading's own (assumed units, repairs, closed gaps)."""
+        return list(self.incomplete) + [w for w in self.drawing.warnings if w not in self.incomplete]
+
+    @property
+    def failed(self) -> int:
+        """Number of violations over every route and direction."""
+        return sum(len(dr.violations) for r in self.routes for dr in r.directions)
+
+    def report(self, output=None) -> dict:
+        """The JSON report (:func:`dxfturn.report.build_report`)."""
+        rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
+                           results=self.routes, warnings=self.warnings, layer_template=self.template.name,
+                           incomplete=self.incomplete)
+        rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
+        _reading_entries(self, rep)
+        if self.network is not None:
+            rep["network"] = network_entry(self.network, self.found, rep, self.curve_groups, self.drawing)
+        return rep
+
+
+@dataclass
+class FleetResult:
+    """Several aircraft analysed on one drawing read once: one :class:`Result` each.
+
+    The drawing gets one layer set per aircraft; the report has every aircraft's routes
+    (ids prefixed with the aircraft code) and, per route, check and curve, the critical
+    aircraft (see :func:`dxfturn.report.fleet_report`).
+    """
+
+    results: list
+
+    @property
+    def drawing(self):
+        return self.results[0].drawing
+
+    @property
+    def failed(self) -> int:
+        return sum(r.failed for r in self.results)
+
+    @property
+    def incomplete(self) -> list:
+        return list(dict.fromkeys(w for r in self.results for w in r.incomplete))
+
+    @property
+    def caveats(self) -> list:
+        return list(dict.fromkeys(w for r in self.results for w in r.caveats))
+
+    @property
+    def warnings(self) -> list:
+        return list(dict.fromkeys(w for r in self.results for w in r.warnings))
+
+    def report(self, output=None) -> dict:
+        return fleet_report([r.report(output) for r in self.results])
+
+
+def _reading_entries(result: Result, rep: dict) -> None:
+    """The reader's accounting and near misses in the report."""
+    if result.accounting is not None:
+        rep["entities"] = result.accounting.entry(result.ignore_types)
+    scale = result.drawing
+    rep["near_misses"] = [{**m, **dict(zip(("x", "y"), (float(v) for v in scale.to_drawing(
+        np.array([m["x"], m["y"]])))))} for m in result.near_misses]

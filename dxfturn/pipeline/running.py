@@ -1,0 +1,178 @@
+"""One dxfturn run as a library call: read the drawing once, then analyse each aircraft.
+
+Contract: :func:`run` validates the options, reads the drawing
+(:func:`dxfturn.pipeline.reading.read`) and returns a :class:`Result` per aircraft (a
+:class:`FleetResult` for several); it writes nothing. Lengths given in :class:`Options`
+are in the drawing's units; the core works in metres.
+"""
+from __future__ import annotations
+
+from dataclasses import fields, replace
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from dxfturn import __version__
+from dxfturn.analysis import analysis
+from dxfturn.errors import DxfturnError
+from dxfturn.io.read.dxfread import Route
+from dxfturn.io.templates import load_template
+from dxfturn.motion import network
+from dxfturn.parallel import map_jobs
+from dxfturn.pipeline.fleet import fleet_aircraft
+from dxfturn.pipeline.options import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Options, metres_or
+from dxfturn.pipeline.reading import Reading, read
+from dxfturn.pipeline.result import FleetResult, Result
+from dxfturn.fillets.handbook import DEFAULT_M1
+from dxfturn.present.annotation import parse_plot_scale, place_labels
+from dxfturn.rules.aircraft import aircraft_for_run
+from dxfturn.units import DrawingLengths
+
+
+def run(source: str | Path, aircraft, options: Options | None = None,
+        progress: Callable[[str], None] | None = None, **kw) -> Result | FleetResult:
+    """Analyse a drawing: read it, sweep every route, check, propose and prove fillets.
+
+    Parameters
+    ----------
+    source : str or Path
+        The DXF drawing.
+    aircraft : str, Aircraft or list
+        An aircraft (or its code, designator, name or TOML file), or a fleet: a list,
+        codes separated by commas, or a fleet TOML file (:func:`fleet_aircraft`).
+    options : Options, optional
+    progress : callable, optional
+        Called with a short text as the run goes.
+    **kw
+        :class:`Options` fields, overriding ``options``.
+
+    Returns
+    -------
+    Result or FleetResult
+        A FleetResult when more than one aircraft is given.
+    """
+    names = {f.name for f in fields(Options)}
+    bad = sorted(set(kw) - names)
+    if bad:
+        raise TypeError(f"unknown option(s) {', '.join(bad)}")
+    opt = Options(**{**(vars(options) if options else {}), **kw})
+    opt.validate()
+    say = progress or (lambda text: None)
+    template = load_template(opt.layers)
+    fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
+    reading = read(source, opt, template, say)
+
+    def one(n: int, ac, aircraft_notes: list, o: Options = opt) -> Result:
+        tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
+        return _analyse(ac, aircraft_notes, o, reading, tell)
+
+    if len(fleet) == 1:
+        return one(0, *fleet[0])
+    if opt.jobs == 1:
+        return FleetResult([one(n, ac, notes) for n, (ac, notes) in enumerate(fleet)])
+    # a fleet with --jobs: one aircraft per process; the drawing stays in this one
+    serial = replace(opt, jobs=1)
+    light = map_jobs(lambda item: replace(one(item[0], *item[1], o=serial), drawing=None, template=None,
+                                          network=None), list(enumerate(fleet)), opt.jobs,
+                     lambda n, total: say(f"aircraft analysed: {n} of {total}"))
+    return FleetResult([replace(r, drawing=reading.drawing, template=template, network=reading.network)
+                        for r in light])
+
+
+def _analyse(ac, aircraft_notes: list, opt: Options, reading: Reading, say: Callable[[str], None]) -> Result:
+    """One aircraft's analysis of a drawing already read."""
+    drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
+    k = drawing.metres_per_unit
+    standard = reading.standard
+
+    def metres(v):
+        return None if v is None else v * k
+
+    settings = analysis.Settings(
+        aircraft=ac, guide=opt.guide, guide_offset=opt.guide_offset * k, step=metres_or(opt.step, k, DEFAULT_STEP),
+        directions=tuple(opt.directions), standard=standard, margin=metres(opt.margin),
+        clearance=metres(opt.wingtip_clearance), snapshot_every=metres_or(opt.snapshot_every, k, DEFAULT_SNAPSHOT_EVERY), envelope=opt.envelope,
+        fillets=opt.methods(standard), taxiway_width=metres(opt.taxiway_width), two_way=opt.two_way,
+        m1=DEFAULT_M1 if opt.m1 is None else opt.m1 * k, context=opt.context or "taxiway",
+        layer_contexts=reading.template.input.get("context", {}), context_given=opt.context is not None,
+        plot_scale=parse_plot_scale(opt.plot_scale), detail=opt.detail)
+    settings.standard_reason = reading.standard_reason
+    found = _movements(net, opt, settings, drawing) if net is not None else reading.pieces
+    _check_work(found, settings, k, drawing.units)
+    warnings = list(drawing.warnings) + aircraft_notes + settings.warnings + list(reading.warnings)
+
+    fmt = DrawingLengths(k, drawing.units)
+    results, features, groups = [], [], []
+    if net is not None:
+        if len(settings.directions) > 1 or settings.directions[0] != "FWD":
+            warnings.append("network movements cover both directions of travel: --reverse and "
+                            "--both-directions do not apply (--pieces analyses polylines that way)")
+        settings.directions = ("FWD",)
+        results, groups = analysis.analyse_network(found, settings, pavement, obstacles, progress=say,
+                                                   jobs=opt.jobs)
+    elif opt.jobs == 1:
+        for n, route in enumerate(found):
+            where = f"route {route.id} ({n + 1} of {len(found)})"
+            say(f"{where}: sweeping and checking")
+            results.append(analysis.analyse_route(route, settings, pavement, obstacles,
+                                                  progress=lambda msg, where=where: say(f"{where}: {msg}")))
+    else:
+        results = map_jobs(lambda route: analysis.analyse_route(route, settings, pavement, obstacles), found,
+                           opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
+    for res in results:
+        features.extend(analysis.features_for(res, settings, __version__, fmt))
+    features = place_labels(features, analysis.text_height(settings))
+    return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings,
+                  reading.template, reading.layers, found, net, groups, list(reading.incomplete),
+                  None if pavement is None else pavement.geometry, obstacles, reading.accounting,
+                  list(reading.near_misses), tuple(opt.ignore_types))
+
+
+def _check_work(found: list, settings: analysis.Settings, k: float, units: str) -> None:
+    """Refuse a step or snapshot spacing that would draw more than can be meant."""
+    total = sum(r.guideline.length for r in found) * len(settings.directions)
+    if total / settings.step > 2.0e6:
+        raise DxfturnError(f"--step {settings.step / k:g} would draw {total / settings.step:.3g} points per track over "
+                           f"{total / k:.4g} {units} of routes; give a larger step (results do not depend "
+                           "on it), or check the centerlines' lengths")
+    if total / settings.snapshot_every > 20000:
+        raise DxfturnError(f"--snapshot-every {settings.snapshot_every / k:g} would place "
+                           f"{total / settings.snapshot_every:.3g} aircraft snapshots; give a larger spacing")
+
+
+def _movements(net, opt: Options, settings, drawing) -> list[Route]:
+    """Network movements as routes to analyse (see :mod:`dxfturn.motion.network`)."""
+    d = settings.aircraft.datum_length(settings.guide)
+    if opt.path:
+        mvs = [network.path_movement(net, network.path_states(net, opt.path), d)]
+    elif opt.from_point or opt.to_point:
+        if not (opt.from_point and opt.to_point):
+            raise DxfturnError("--from and --to go together: give both points")
+        a, b = drawing.to_local(np.array([opt.from_point, opt.to_point], float))
+        mvs = [network.path_movement(net, network.shortest_states(net, a, b), d)]
+    else:
+        mvs = network.movements(net, d)
+    if opt.routes:
+        wanted = {str(h).upper() for h in opt.routes}
+        mvs = [mv for mv in mvs if wanted & {h.upper() for h in mv.handles(net)}]
+        if not mvs:
+            raise DxfturnError(f"--route {', '.join(opt.routes)}: no movement of the network passes that entity")
+    routes = []
+    for mv in mvs:
+        handles = mv.handles(net)
+        r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
+                  guideline=mv.guideline, movement=mv)
+        r.movement_info = {
+            "kind": mv.notes[0], "also": mv.notes[1:], "junction_node": mv.node,
+            "edges": [{"edge": e, "centerline": net.edges[e].route, "handles": net.edges[e].handles,
+                       "layer": net.edges[e].layer,
+                       "direction": "as drawn" if fw else "reversed", "role": role}
+                      for i, (e, fw) in enumerate(mv.states)
+                      for role in ["history" if i < mv.into else "in" if i == mv.into else
+                                   "out" if i == mv.out else "on"]],
+            "checked_from_station": mv.check_from, "junction_station": mv.junction_station,
+            "drawn_to_station": min(mv.draw_to, mv.guideline.length),
+            "starts_at_dead_end": mv.start_dead_end, "ends_at_dead_end": mv.end_dead_end}
+        routes.append(r)
+    return routes
