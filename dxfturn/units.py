@@ -155,6 +155,20 @@ def parse_units(text: str) -> Unit:
     return unit
 
 
+def to_metres(value: float | None, k: float) -> float | None:
+    """A length in drawing units as metres; ``k`` is metres per drawing unit (None stays None).
+
+    With :func:`to_units` the one conversion pair of dxfturn: wherever a factor is named
+    ``k`` it is metres per drawing unit.
+    """
+    return None if value is None else value * k
+
+
+def to_units(metres: float, k: float) -> float:
+    """A length in metres as drawing units; ``k`` is metres per drawing unit."""
+    return metres / k
+
+
 class DrawingLengths:
     """Metres of the core expressed in a drawing's units, as numbers or as text.
 
@@ -163,25 +177,31 @@ class DrawingLengths:
     metres_per_unit : float
     unit : str
         Short name of the drawing unit, for text ("m", "ft", ...).
+
+    Attributes
+    ----------
+    per_metre : float
+        Drawing units per metre, the reciprocal of ``metres_per_unit`` (kept as the
+        reports have always multiplied by it, so that every number stays the same).
     """
 
     def __init__(self, metres_per_unit: float = 1.0, unit: str = "m"):
-        self.k = 1.0 / metres_per_unit
+        self.per_metre = 1.0 / metres_per_unit
         self.unit = unit
 
     def length(self, metres):
         """A length in drawing units (None and non-finite values give None)."""
         if metres is None or not math.isfinite(metres):
             return None
-        return round(float(metres) * self.k, 6)
+        return round(float(metres) * self.per_metre, 6)
 
     def area(self, m2):
         """An area in square drawing units."""
-        return None if m2 is None else round(float(m2) * self.k * self.k, 2)
+        return None if m2 is None else round(float(m2) * self.per_metre * self.per_metre, 2)
 
     def text(self, metres, digits: int = 2) -> str:
         """A length as text with its unit, e.g. ``"4.50 m"``."""
-        return "-" if metres is None else f"{metres * self.k:.{digits}f} {self.unit}"
+        return "-" if metres is None else f"{metres * self.per_metre:.{digits}f} {self.unit}"
 
     def area_text(self, m2, digits: int = 0) -> str:
-        return "-" if m2 is None else f"{m2 * self.k ** 2:.{digits}f} {self.unit}2"
+        return "-" if m2 is None else f"{m2 * self.per_metre ** 2:.{digits}f} {self.unit}2"

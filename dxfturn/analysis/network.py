@@ -6,8 +6,7 @@ Contract: :func:`analyse_network` returns the movements' :class:`RouteResult` an
 """
 from __future__ import annotations
 
-import copy
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -78,8 +77,7 @@ def analyse_network(routes, settings: Settings, pavement=None, obstacles=(), pro
     (list of RouteResult, list of CurveGroup)
     """
     say = progress or (lambda text: None)
-    plain = copy.copy(settings)
-    plain.fillets = ()
+    plain = replace(settings, fillets=())
     results = map_jobs(lambda route: analyse_route(route, plain, pavement, obstacles), routes, jobs,
                        lambda n, total: say(f"movements swept and checked: {n} of {total}"))
     groups = curve_groups(results)

@@ -1,20 +1,22 @@
 """The settings of one analysis: what to sweep and check, and how, in metres.
 
-Contract: a :class:`Settings` holds the run's choices already in metres and degrees
-(the pipeline converts the options); :meth:`Settings.for_route` gives the variant with
-the wingtip clearance of a route's context. Nothing here reads DXF or options.
+Contract: :meth:`Settings.resolve` builds a run's settings once, from values already in
+metres and degrees (the pipeline converts the options, :meth:`dxfturn.pipeline.options.
+Options.settings`), choosing every rule value there; the settings are frozen, and
+:meth:`Settings.for_route` gives the variant with the wingtip clearance of a route's
+context. Nothing here reads DXF or options.
 """
 from __future__ import annotations
 
-import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Any, Sequence
 
 from dxfturn.rules import standards
 from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale
 from dxfturn.io.templates import safe_name
 
 
-@dataclass
+@dataclass(frozen=True)
 class Settings:
     """What to analyse and how (metres and degrees).
 
@@ -45,9 +47,22 @@ class Settings:
     context_given : bool
         ``context`` was chosen by the designer (``--context``): it applies to every
         route, whatever its layer.
+    standard_reason, context_reason : str
+        Why this standard and this context (for the report).
+    margin_source, clearance_source : dict
+        The value of M and C with its provenance (a rule of the standard, or the option).
+    clearance_given : bool
+        ``clearance`` was given (``--wingtip-clearance``): every context uses it.
+    clearances : dict
+        Context -> (clearance, source) for every context the run's routes are checked in.
+    warnings : tuple of str
+        What the choice of these values asks the designer to know.
+
+    Build the settings of a run with :meth:`resolve`; they are frozen, and the variant
+    of one route is :meth:`for_route` (``dataclasses.replace``).
     """
 
-    aircraft: object
+    aircraft: Any
     guide: str = "cockpit"
     guide_offset: float = 0.0
     step: float = 1.0
@@ -66,50 +81,97 @@ class Settings:
     context_given: bool = False
     plot_scale: float = DEFAULT_PLOT_SCALE
     detail: str = "normal"
+    standard_reason: str = "given"
+    context_reason: str = "default"
+    margin_source: dict = field(default_factory=dict)
+    clearance_source: dict = field(default_factory=dict)
+    clearance_given: bool = False
+    clearances: dict = field(default_factory=dict)
+    warnings: tuple = ()
 
-    def __post_init__(self):
-        ac = self.aircraft
-        self.warnings = []
-        self.context = standards.normalise_context(self.context)
-        self.layer_contexts = {str(k).upper(): standards.normalise_context(v)
-                               for k, v in self.layer_contexts.items()}
-        self._clearances = {}
-        self.context_reason = "--context" if self.context_given else "default"
-        self.standard_reason = "given"
-        if self.two_way and len(self.directions) == 1:
-            # fillets that serve both directions are proved on both directions' motions
-            self.directions = (self.directions[0], "REV" if self.directions[0] == "FWD" else "FWD")
-        if self.margin is None:
-            sv = standards.gear_margin(ac, self.standard, on_curve=True)
-            self.margin, self.margin_source = float(sv.value), sv.as_dict()
-            straight = float(standards.gear_margin(ac, self.standard, on_curve=False).value)
-            if straight != self.margin:
-                self.warnings.append(
-                    f"{sv.provenance.source} asks M {straight:g} m on straights and {self.margin:g} m on curves "
-                    f"for this aircraft; dxfturn applies {self.margin:g} m along the whole route (conservative): "
+    @classmethod
+    def resolve(cls, aircraft: Any, *, routes: Sequence = (), margin: float | None = None,
+                clearance: float | None = None, context: str = "taxiway", layer_contexts: dict | None = None,
+                context_given: bool = False, directions: tuple = ("FWD",), two_way: bool = False,
+                standard: str = "icao", **choices: Any) -> "Settings":
+        """The settings of a run, every value chosen once (lengths already in metres).
+
+        Parameters
+        ----------
+        aircraft : Aircraft
+        routes : sequence of Route
+            The routes the run checks: the wingtip clearance of each one's context is
+            looked up here (:attr:`clearances`).
+        margin, clearance : float, optional
+            ``--margin`` and ``--wingtip-clearance`` (metres); None takes the standard's.
+        directions : tuple of {"FWD", "REV"}
+            The directions swept (:meth:`travelled`).
+        **choices
+            The other fields (guide, step, fillets, ...) as they are.
+        """
+        warnings = []
+        if margin is None:
+            sv = standards.gear_margin(aircraft, standard, on_curve=True)
+            margin, margin_source = float(sv.value), sv.as_dict()
+            straight = float(standards.gear_margin(aircraft, standard, on_curve=False).value)
+            if straight != margin:
+                warnings.append(
+                    f"{sv.provenance.source} asks M {straight:g} m on straights and {margin:g} m on curves "
+                    f"for this aircraft; dxfturn applies {margin:g} m along the whole route (conservative): "
                     f"give --margin to check the straights at their own value")
         else:
-            self.margin_source = {"value": self.margin, "unit": "m", "provenance": {"rule": "--margin"}}
-        self.clearance_given = self.clearance is not None
-        if self.clearance_given:
-            self.clearance_source = {"value": self.clearance, "unit": "m", "provenance": {"rule": "--wingtip-clearance"}}
-        else:
-            self.clearance, self.clearance_source = self.clearance_in(self.context)
+            margin_source = {"value": margin, "unit": "m", "provenance": {"rule": "--margin"}}
+        context = standards.normalise_context(context)
+        layer_contexts = {str(k).upper(): standards.normalise_context(v) for k, v in (layer_contexts or {}).items()}
+        base = cls(aircraft, directions=directions, two_way=two_way, standard=standard, margin=margin,
+                   margin_source=margin_source, context=context, layer_contexts=layer_contexts,
+                   context_given=context_given, context_reason="--context" if context_given else "default",
+                   warnings=tuple(warnings), **choices)
+        if clearance is not None:
+            source = {"value": clearance, "unit": "m", "provenance": {"rule": "--wingtip-clearance"}}
+            return replace(base, clearance=clearance, clearance_source=source, clearance_given=True)
+        # the contexts the routes are checked in: the default one, and each route's
+        needed = {context}.union(*(base.route_contexts(r) for r in routes))
+        table = {}
+        for c in sorted(needed):
+            sv = standards.wingtip_clearance(aircraft, standard, c)
+            table[c] = (float(sv.value), sv.as_dict())
+        return replace(base, clearance=table[context][0], clearance_source=table[context][1], clearances=table)
+
+    @staticmethod
+    def travelled(directions: tuple, two_way: bool) -> tuple:
+        """The directions to sweep: those asked, and with ``two_way`` the other one too
+        (fillets that serve both directions are proved on both directions' motions)."""
+        if two_way and len(directions) == 1:
+            return (directions[0], "REV" if directions[0] == "FWD" else "FWD")
+        return tuple(directions)
 
     def clearance_in(self, context: str) -> tuple[float, dict]:
         """The wingtip clearance C (metres) and its source in a context."""
         if self.clearance_given:
             return self.clearance, self.clearance_source
-        if context not in self._clearances:
-            sv = standards.wingtip_clearance(self.aircraft, self.standard, context)
-            self._clearances[context] = (float(sv.value), sv.as_dict())
-        return self._clearances[context]
+        return self.clearances[context]
 
     def clearances_used(self) -> dict:
-        """Context -> (clearance, source) for every context looked up so far."""
-        return dict(self._clearances)
+        """Context -> (clearance, source) for every context the routes are checked in."""
+        return dict(self.clearances)
 
-    def context_for(self, route) -> tuple[str, str]:
+    def route_layers(self, route: Any) -> list:
+        """The centerline layers a route is checked on: a movement's own edges (not its
+        history), else the route's layer."""
+        info = getattr(route, "movement_info", None) or {}
+        return [e.get("layer") for e in info.get("edges", []) if e.get("role") != "history"] or [route.layer]
+
+    def route_contexts(self, route: Any) -> set:
+        """The contexts of the layers a route is checked on (``context`` for a layer the
+        template does not name); only ``context`` with ``--context`` or no template contexts."""
+        if self.context_given or not self.layer_contexts:
+            return {self.context}
+        found = {self.layer_contexts.get(str(layer).upper(), self.context) for layer in self.route_layers(route)
+                 if layer}
+        return found or {self.context}
+
+    def context_for(self, route: Any) -> tuple[str, str]:
         """The context a route is checked in, and why.
 
         ``--context`` applies everywhere; otherwise each centerline layer the route is
@@ -119,24 +181,19 @@ class Settings:
         """
         if self.context_given or not self.layer_contexts:
             return self.context, "--context" if self.context_given else "default"
-        info = getattr(route, "movement_info", None) or {}
-        layers = [e.get("layer") for e in info.get("edges", []) if e.get("role") != "history"] or [route.layer]
-        found = {self.layer_contexts.get(str(layer).upper(), self.context) for layer in layers if layer}
-        found = found or {self.context}
+        layers = self.route_layers(route)
+        found = self.route_contexts(route)
         ctx = max(sorted(found), key=lambda c: self.clearance_in(c)[0])
         why = f"layer {layers[0]}" if len(found) == 1 else f"most demanding of {', '.join(sorted(found))}"
         return ctx, why
 
-    def for_route(self, route) -> "Settings":
+    def for_route(self, route: Any) -> "Settings":
         """These settings with the wingtip clearance of the route's context."""
         ctx, why = self.context_for(route)
         if ctx == self.context and why in ("default", "--context"):
             return self
-        other = copy.copy(self)
-        other.context = ctx
-        other.clearance, other.clearance_source = self.clearance_in(ctx)
-        other.context_reason = why
-        return other
+        clearance, source = self.clearance_in(ctx)
+        return replace(self, context=ctx, clearance=clearance, clearance_source=source, context_reason=why)
 
     @property
     def aircraft_code(self) -> str:

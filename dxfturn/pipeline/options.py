@@ -8,10 +8,14 @@ absurd. The defaults of the length options are in metres, whatever the drawing's
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Sequence
 
+from dxfturn.analysis.settings import Settings
 from dxfturn.errors import DxfturnError
+from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.fillets.fillet import METHODS
 from dxfturn.present.annotation import PlotScale, parse_plot_scale
+from dxfturn.units import to_metres
 from dxfturn.values import finite_number
 
 
@@ -120,15 +124,65 @@ class Options:
             return ("faa", "exact") if standard == "faa" else ("icao", "exact")
         return (f,) if isinstance(f, str) else tuple(f)
 
+    def in_metres(self, k: float) -> "Lengths":
+        """Every length option in metres (``k`` metres per drawing unit), defaults applied:
+        the one place where the options are converted."""
+        def or_default(value: float | None, default: float) -> float:
+            return default if value is None else to_metres(value, k)
+
+        return Lengths(guide_offset=to_metres(self.guide_offset, k), step=or_default(self.step, DEFAULT_STEP),
+                       snapshot_every=or_default(self.snapshot_every, DEFAULT_SNAPSHOT_EVERY),
+                       snap=or_default(self.snap, DEFAULT_SNAP), margin=to_metres(self.margin, k),
+                       clearance=to_metres(self.wingtip_clearance, k),
+                       taxiway_width=to_metres(self.taxiway_width, k), m1=or_default(self.m1, DEFAULT_M1))
+
+    def settings(self, k: float, aircraft: Any, standard: str, standard_reason: str, layer_contexts: dict,
+                 routes: Sequence, network: bool = False) -> Settings:
+        """The analysis settings these options ask for one aircraft, built once.
+
+        Parameters
+        ----------
+        k : float
+            Metres per drawing unit.
+        standard, standard_reason : str
+            The standard the run applies, and why.
+        layer_contexts : dict
+            Centerline layer -> context, from the layer template.
+        routes : sequence of Route
+            The routes the run checks (their contexts' clearances are looked up).
+        network : bool
+            The routes are network movements: they cover both directions of travel,
+            each swept as it goes (``FWD`` only).
+        """
+        m = self.in_metres(k)
+        return Settings.resolve(
+            aircraft, routes=routes, guide=self.guide, guide_offset=m.guide_offset, step=m.step,
+            directions=("FWD",) if network else Settings.travelled(tuple(self.directions), self.two_way),
+            standard=standard,
+            standard_reason=standard_reason, margin=m.margin, clearance=m.clearance,
+            snapshot_every=m.snapshot_every, envelope=self.envelope, fillets=self.methods(standard),
+            taxiway_width=m.taxiway_width, two_way=self.two_way, m1=m.m1, context=self.context or "taxiway",
+            layer_contexts=layer_contexts, context_given=self.context is not None,
+            plot_scale=parse_plot_scale(self.plot_scale), detail=self.detail)
+
 
 #: Defaults of the length options, in metres whatever the drawing's units (a default
 #: in drawing units would be 1 km in a kilometre drawing and 1 mm in a millimetre one).
 DEFAULT_STEP, DEFAULT_SNAPSHOT_EVERY, DEFAULT_SNAP = 1.0, 50.0, 0.5
 
 
-def metres_or(value, k: float, default: float) -> float:
-    """A length option in metres: ``value`` (drawing units) times ``k``, else ``default``."""
-    return default if value is None else value * k
+@dataclass(frozen=True)
+class Lengths:
+    """The length options in metres, their defaults applied (see :meth:`Options.in_metres`)."""
+
+    guide_offset: float
+    step: float
+    snapshot_every: float
+    snap: float
+    margin: float | None
+    clearance: float | None
+    taxiway_width: float | None
+    m1: float
 
 
 #: Largest values (metres) the length options can mean; beyond them a unit is wrong.
@@ -143,6 +197,6 @@ def check_sizes(opt: Options, k: float, units: str) -> None:
     for millimetres, 1e9): refused, naming the option, before any work."""
     for name, (attr, limit) in SIZE_LIMITS.items():
         v = getattr(opt, attr)
-        if v is not None and abs(v) * k > limit:
-            raise DxfturnError(f"{name} {v:g} {units} is {abs(v) * k:.4g} m, more than {limit:g} m can be meant; "
+        if v is not None and to_metres(abs(v), k) > limit:
+            raise DxfturnError(f"{name} {v:g} {units} is {to_metres(abs(v), k):.4g} m, more than {limit:g} m can be meant; "
                                f"check the value and the drawing's units (--units)")

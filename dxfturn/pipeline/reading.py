@@ -19,7 +19,7 @@ from dxfturn.geom.pavement import PavementIndex
 from dxfturn.io.read import dxfread
 from dxfturn.io.templates import LayerTemplate
 from dxfturn.motion import network
-from dxfturn.pipeline.options import DEFAULT_SNAP, Options, check_sizes, metres_or
+from dxfturn.pipeline.options import Options, check_sizes
 from dxfturn.rules.standards import default_standard
 
 
@@ -83,7 +83,7 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
         raise DxfturnError("--path, --from and --to follow the network; leave out --pieces")
     if opt.network is not False:
         every = dxfread.read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
-        net = network.build(every, metres_or(opt.snap, k, DEFAULT_SNAP), opt.max_kink)
+        net = network.build(every, opt.in_metres(k).snap, opt.max_kink)
         if not (opt.network or routed or net.meets()):
             net = None
     pieces = None

@@ -21,13 +21,12 @@ from dxfturn.io.templates import load_template
 from dxfturn.motion import network
 from dxfturn.parallel import map_jobs
 from dxfturn.pipeline.fleet import fleet_aircraft
-from dxfturn.pipeline.options import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Options, metres_or
+from dxfturn.pipeline.options import Options
 from dxfturn.pipeline.reading import Reading, read
 from dxfturn.pipeline.result import FleetResult, Result
-from dxfturn.fillets.handbook import DEFAULT_M1
-from dxfturn.present.annotation import parse_plot_scale, place_labels
+from dxfturn.present.annotation import place_labels
 from dxfturn.rules.aircraft import aircraft_for_run
-from dxfturn.units import DrawingLengths
+from dxfturn.units import DrawingLengths, to_units
 
 
 def run(source: str | Path, aircraft, options: Options | None = None,
@@ -84,31 +83,19 @@ def _analyse(ac, aircraft_notes: list, opt: Options, reading: Reading, say: Call
     """One aircraft's analysis of a drawing already read."""
     drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
     k = drawing.metres_per_unit
-    standard = reading.standard
-
-    def metres(v):
-        return None if v is None else v * k
-
-    settings = analysis.Settings(
-        aircraft=ac, guide=opt.guide, guide_offset=opt.guide_offset * k, step=metres_or(opt.step, k, DEFAULT_STEP),
-        directions=tuple(opt.directions), standard=standard, margin=metres(opt.margin),
-        clearance=metres(opt.wingtip_clearance), snapshot_every=metres_or(opt.snapshot_every, k, DEFAULT_SNAPSHOT_EVERY), envelope=opt.envelope,
-        fillets=opt.methods(standard), taxiway_width=metres(opt.taxiway_width), two_way=opt.two_way,
-        m1=DEFAULT_M1 if opt.m1 is None else opt.m1 * k, context=opt.context or "taxiway",
-        layer_contexts=reading.template.input.get("context", {}), context_given=opt.context is not None,
-        plot_scale=parse_plot_scale(opt.plot_scale), detail=opt.detail)
-    settings.standard_reason = reading.standard_reason
-    found = _movements(net, opt, settings, drawing) if net is not None else reading.pieces
+    # the movements depend on the datum only; the settings are then built once, for them
+    found = _movements(net, opt, ac.datum_length(opt.guide), drawing) if net is not None else reading.pieces
+    settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
+                            reading.template.input.get("context", {}), found, network=net is not None)
     _check_work(found, settings, k, drawing.units)
-    warnings = list(drawing.warnings) + aircraft_notes + settings.warnings + list(reading.warnings)
+    warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 
     fmt = DrawingLengths(k, drawing.units)
     results, features, groups = [], [], []
     if net is not None:
-        if len(settings.directions) > 1 or settings.directions[0] != "FWD":
+        if analysis.Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
             warnings.append("network movements cover both directions of travel: --reverse and "
                             "--both-directions do not apply (--pieces analyses polylines that way)")
-        settings.directions = ("FWD",)
         results, groups = analysis.analyse_network(found, settings, pavement, obstacles, progress=say,
                                                    jobs=opt.jobs)
     elif opt.jobs == 1:
@@ -133,17 +120,17 @@ def _check_work(found: list, settings: analysis.Settings, k: float, units: str) 
     """Refuse a step or snapshot spacing that would draw more than can be meant."""
     total = sum(r.guideline.length for r in found) * len(settings.directions)
     if total / settings.step > 2.0e6:
-        raise DxfturnError(f"--step {settings.step / k:g} would draw {total / settings.step:.3g} points per track over "
-                           f"{total / k:.4g} {units} of routes; give a larger step (results do not depend "
-                           "on it), or check the centerlines' lengths")
+        raise DxfturnError(f"--step {to_units(settings.step, k):g} would draw {total / settings.step:.3g} points "
+                           f"per track over {to_units(total, k):.4g} {units} of routes; give a larger step (results "
+                           "do not depend on it), or check the centerlines' lengths")
     if total / settings.snapshot_every > 20000:
-        raise DxfturnError(f"--snapshot-every {settings.snapshot_every / k:g} would place "
+        raise DxfturnError(f"--snapshot-every {to_units(settings.snapshot_every, k):g} would place "
                            f"{total / settings.snapshot_every:.3g} aircraft snapshots; give a larger spacing")
 
 
-def _movements(net, opt: Options, settings, drawing) -> list[Route]:
-    """Network movements as routes to analyse (see :mod:`dxfturn.motion.network`)."""
-    d = settings.aircraft.datum_length(settings.guide)
+def _movements(net: network.Network, opt: Options, d: float, drawing) -> list[Route]:
+    """Network movements as routes to analyse (see :mod:`dxfturn.motion.network`), for
+    an aircraft whose datum is ``d`` metres ahead of its main gear."""
     if opt.path:
         mvs = [network.path_movement(net, network.path_states(net, opt.path), d)]
     elif opt.from_point or opt.to_point:

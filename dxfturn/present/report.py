@@ -35,7 +35,7 @@ class Scale(DrawingLengths):
 
     def xy(self, x, y):
         if self.drawing is None:
-            return round(float(x) * self.k, 6), round(float(y) * self.k, 6)
+            return round(float(x) * self.per_metre, 6), round(float(y) * self.per_metre, 6)
         p = self.drawing.to_drawing(np.array([[x, y]]))[0]
         return round(float(p[0]), 6), round(float(p[1]), 6)
 
