@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Callable
 
 
 @dataclass
@@ -56,3 +57,79 @@ class Violation:
     @property
     def label(self) -> str:
         return f"{self.part} {self.side}".strip()
+
+
+@dataclass(frozen=True)
+class MovementEdge:
+    """One centerline edge a network movement travels, and its role in the movement.
+
+    Attributes
+    ----------
+    edge : int
+        The edge's index in the network.
+    centerline : str
+        Id of the centerline the edge is part of.
+    handles : sequence of str
+        Handles of the entities the edge was read from.
+    layer : str
+        Its centerline layer (which sets the context of the movement).
+    direction : str
+        ``"as drawn"`` or ``"reversed"``.
+    role : str
+        ``"history"`` (travelled before the movement is checked: it only sets the
+        aircraft's state), ``"in"`` (into the junction), ``"out"`` (out of it) or ``"on"``.
+    """
+
+    edge: int
+    centerline: str
+    handles: Any
+    layer: str
+    direction: str
+    role: str
+
+    def entry(self) -> dict:
+        """The report's entry for the edge."""
+        return {"edge": self.edge, "centerline": self.centerline, "handles": self.handles, "layer": self.layer,
+                "direction": self.direction, "role": self.role}
+
+
+@dataclass(frozen=True)
+class MovementInfo:
+    """What a network movement is: its kind, its edges and the stations that bound it
+    (metres along its guideline).
+
+    Attributes
+    ----------
+    kind : str
+        The movement's kind (``"junction"``, ...); ``also`` its further notes.
+    junction_node : int or None
+        The network node of its junction.
+    edges : tuple of MovementEdge
+    checked_from_station, junction_station, drawn_to_station : float or None
+        Where it is checked from, where its junction is, where its drawing ends.
+    starts_at_dead_end, ends_at_dead_end : bool
+    """
+
+    kind: str
+    also: tuple
+    junction_node: Any
+    edges: tuple
+    checked_from_station: float
+    junction_station: float | None
+    drawn_to_station: float
+    starts_at_dead_end: bool
+    ends_at_dead_end: bool
+
+    def checked_layers(self) -> list:
+        """The layers of the edges the movement is checked on (not its history)."""
+        return [e.layer for e in self.edges if e.role != "history"]
+
+    def entry(self, length: Callable[[Any], Any]) -> dict:
+        """The report's ``movement`` entry; ``length`` converts the stations (metres) to
+        the drawing's units."""
+        return {"kind": self.kind, "also": list(self.also), "junction_node": self.junction_node,
+                "edges": [e.entry() for e in self.edges],
+                "checked_from_station": length(self.checked_from_station),
+                "junction_station": length(self.junction_station),
+                "drawn_to_station": length(self.drawn_to_station),
+                "starts_at_dead_end": self.starts_at_dead_end, "ends_at_dead_end": self.ends_at_dead_end}

@@ -181,10 +181,10 @@ def test_layers_of_an_earlier_version_are_emptied_with_a_warning(tmp_path):
     doc.modelspace().add_lwpolyline([(0, 0), (5, 5)], dxfattribs={"layer": ly.dxf.name})
     doc.saveas(src)
     res = dxfturn.run(src, "A320", fillets="none", snapshot_every=1000.0, envelope=False)
-    dxfturn.write(res, tmp_path / "out.dxf")
+    rep = dxfturn.write(res, tmp_path / "out.dxf")
     out = ezdxf.readfile(tmp_path / "out.dxf")
     assert all(is_marked(e) for e in out.modelspace() if e.dxf.layer == ly.dxf.name)
-    assert any("earlier dxfturn version" in w for w in res.warnings)
+    assert any("earlier dxfturn version" in w for w in rep["warnings"])
 
 
 def test_a_recursive_block_does_not_stop_the_writer_nor_the_preview(tmp_path):

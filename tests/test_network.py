@@ -117,7 +117,7 @@ def test_lead_in_movement_has_its_real_history(tmp_path):
     # the movements through the side taxiway's bend and the lead-in onto the main taxiway,
     # in the direction of travel (the main taxiway travelled against its drawn direction)
     found = [r for r in res.routes
-             if [(e["centerline"], e["direction"]) for e in r.route.movement_info["edges"]]
+             if [(e.centerline, e.direction) for e in r.route.movement_info.edges]
              == [("R1", "as drawn"), ("R2", "as drawn"), ("R3", "reversed")]]
     assert found and {k for r in found for k in r.route.movement.notes} >= {"junction"}
     sw = found[0].directions[0].sweep
@@ -156,13 +156,13 @@ def test_path_and_from_to_on_the_network_sample():
     side, east = cl[0].dxf.handle, cl[1].dxf.handle
     res = dxfturn.run(src, AC, path=(side, east), fillets="none", envelope=False, snapshot_every=1000.0)
     (r,) = res.routes
-    names = [e["centerline"] for e in r.route.movement_info["edges"]]
+    names = [e.centerline for e in r.route.movement_info.edges]
     assert names[0] == "R1" and "R2" in names
     # from the side taxiway's far end to the main taxiway's west end: through the west lead-in
     res = dxfturn.run(src, AC, from_point=(-90.0, 420.0), to_point=(-390.0, 0.0), fillets="none",
                       envelope=False, snapshot_every=1000.0)
     (r,) = res.routes
-    assert [e["centerline"] for e in r.route.movement_info["edges"]][:2] == ["R1", "R3"]
+    assert [e.centerline for e in r.route.movement_info.edges][:2] == ["R1", "R3"]
 
 
 def test_pieces_keeps_one_route_per_polyline(tmp_path):

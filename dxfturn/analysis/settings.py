@@ -159,8 +159,8 @@ class Settings:
     def route_layers(self, route: Any) -> list:
         """The centerline layers a route is checked on: a movement's own edges (not its
         history), else the route's layer."""
-        info = getattr(route, "movement_info", None) or {}
-        return [e.get("layer") for e in info.get("edges", []) if e.get("role") != "history"] or [route.layer]
+        info = route.movement_info
+        return (info.checked_layers() if info is not None else []) or [route.layer]
 
     def route_contexts(self, route: Any) -> set:
         """The contexts of the layers a route is checked on (``context`` for a layer the

@@ -6,6 +6,8 @@ what was read; its ``report`` builds the JSON report from it without changing it
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
@@ -69,10 +71,12 @@ class Result:
         """Number of violations over every route and direction."""
         return sum(len(dr.violations) for r in self.routes for dr in r.directions)
 
-    def report(self, output=None) -> dict:
-        """The JSON report (:func:`dxfturn.report.build_report`)."""
+    def report(self, output: str | Path | None = None, notes: Sequence[str] = ()) -> dict:
+        """The JSON report (:func:`dxfturn.present.report.build_report`); ``notes`` are
+        the writer's, listed after the run's warnings."""
         rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
-                           results=self.routes, warnings=self.warnings, layer_template=self.template.name,
+                           results=self.routes, warnings=list(self.warnings) + list(notes),
+                           layer_template=self.template.name,
                            incomplete=self.incomplete)
         rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
         _reading_entries(self, rep)
@@ -112,8 +116,9 @@ class FleetResult:
     def warnings(self) -> list:
         return list(dict.fromkeys(w for r in self.results for w in r.warnings))
 
-    def report(self, output=None) -> dict:
-        return fleet_report([r.report(output) for r in self.results])
+    def report(self, output: str | Path | None = None, notes: Sequence[str] = ()) -> dict:
+        """The fleet's JSON report (:func:`dxfturn.present.report.fleet_report`)."""
+        return fleet_report([r.report(output, notes) for r in self.results])
 
 
 def _reading_entries(result: Result, rep: dict) -> None:

@@ -18,6 +18,7 @@ from dxfturn.analysis import analysis
 from dxfturn.errors import DxfturnError
 from dxfturn.io.read.dxfread import Route
 from dxfturn.io.templates import load_template
+from dxfturn.model import MovementEdge, MovementInfo
 from dxfturn.motion import network
 from dxfturn.parallel import map_jobs
 from dxfturn.pipeline.fleet import fleet_aircraft
@@ -150,16 +151,17 @@ def _movements(net: network.Network, opt: Options, d: float, drawing) -> list[Ro
         handles = mv.handles(net)
         r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
                   guideline=mv.guideline, movement=mv)
-        r.movement_info = {
-            "kind": mv.notes[0], "also": mv.notes[1:], "junction_node": mv.node,
-            "edges": [{"edge": e, "centerline": net.edges[e].route, "handles": net.edges[e].handles,
-                       "layer": net.edges[e].layer,
-                       "direction": "as drawn" if fw else "reversed", "role": role}
-                      for i, (e, fw) in enumerate(mv.states)
-                      for role in ["history" if i < mv.into else "in" if i == mv.into else
-                                   "out" if i == mv.out else "on"]],
-            "checked_from_station": mv.check_from, "junction_station": mv.junction_station,
-            "drawn_to_station": min(mv.draw_to, mv.guideline.length),
-            "starts_at_dead_end": mv.start_dead_end, "ends_at_dead_end": mv.end_dead_end}
+        r.movement_info = movement_info(net, mv)
         routes.append(r)
     return routes
+
+
+def movement_info(net: network.Network, mv: network.Movement) -> MovementInfo:
+    """What a movement is, typed: its kind, its edges with their roles, its stations."""
+    def role(i: int) -> str:
+        return "history" if i < mv.into else "in" if i == mv.into else "out" if i == mv.out else "on"
+
+    edges = tuple(MovementEdge(e, net.edges[e].route, net.edges[e].handles, net.edges[e].layer,
+                               "as drawn" if fw else "reversed", role(i)) for i, (e, fw) in enumerate(mv.states))
+    return MovementInfo(mv.notes[0], tuple(mv.notes[1:]), mv.node, edges, mv.check_from, mv.junction_station,
+                        min(mv.draw_to, mv.guideline.length), mv.start_dead_end, mv.end_dead_end)

@@ -1,7 +1,8 @@
 """Writing a run's result: the drawing with dxfturn's layers, the preview and the JSON
 report, as one set.
 
-Contract: :func:`write` writes all three or none, and returns the report written.
+Contract: :func:`write` writes all three or none, and returns the report written; it
+never changes the result (the writer's own notes go into the report).
 """
 from __future__ import annotations
 
@@ -52,9 +53,7 @@ def write(result: Result | FleetResult, output: str | Path, report: str | Path |
     with FileSet():
         notes = dxfwrite.write_output(first.drawing, features, blocks, first.template, output,
                                       codes[0] if len(codes) == 1 else codes, first.settings.paper)
-        for r in runs:
-            r.warnings += notes
-        rep = result.report(output)
+        rep = result.report(output, notes)
         if preview and first.found:
             say("rendering the preview")
             pages = pv.DEFAULT_PAGES if preview_pages is None else preview_pages

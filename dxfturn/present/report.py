@@ -277,9 +277,7 @@ def route_entry(result, settings, scale: Scale) -> list[dict]:
         }
         info = route.movement_info
         if info is not None:
-            entry["movement"] = {**info, "checked_from_station": scale.length(info["checked_from_station"]),
-                                 "junction_station": scale.length(info["junction_station"]),
-                                 "drawn_to_station": scale.length(info["drawn_to_station"])}
+            entry["movement"] = info.entry(scale.length)
         if dr is result.directions[0] and result.proofs:
             # every method's fillets proved together over the route, all directions
             entry["fillet_proofs"] = {m: route_proof_entry(rp, scale, drawn=_drawn_curves(dr, m))
