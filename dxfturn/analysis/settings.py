@@ -11,9 +11,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any, Sequence
 
+from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.rules import standards
 from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale
 from dxfturn.io.templates import safe_name
+
+
+#: Defaults of the step and the snapshot spacing, in metres whatever the drawing's
+#: units (a default in drawing units would be 1 km in a kilometre drawing and 1 mm in a
+#: millimetre one); the options take them from here.
+DEFAULT_STEP, DEFAULT_SNAPSHOT_EVERY = 1.0, 50.0
 
 
 @dataclass(frozen=True)
@@ -65,16 +72,16 @@ class Settings:
     aircraft: Any
     guide: str = "cockpit"
     guide_offset: float = 0.0
-    step: float = 1.0
+    step: float = DEFAULT_STEP
     directions: tuple = ("FWD",)
     standard: str = "icao"
     margin: float | None = None
     clearance: float | None = None
-    snapshot_every: float = 50.0
+    snapshot_every: float = DEFAULT_SNAPSHOT_EVERY
     fillets: tuple = ()
     taxiway_width: float | None = None
     two_way: bool = False
-    m1: float = 1.5
+    m1: float = DEFAULT_M1
     envelope: bool = True
     context: str = "taxiway"
     layer_contexts: dict = field(default_factory=dict)

@@ -3,18 +3,22 @@
 Contract: :class:`Options` holds lengths in the drawing's units (like the command
 line, which builds its options from these fields and defaults); :meth:`Options.validate`
 refuses what cannot be meant, and :func:`check_sizes` what the drawing's units make
-absurd. The defaults of the length options are in metres, whatever the drawing's units.
+absurd. The defaults of the length options are in metres, whatever the drawing's units,
+and each is written once where its idea lives: step and snapshot spacing in
+:mod:`dxfturn.analysis.settings`, snap and max kink in :mod:`dxfturn.motion.network`, M1
+in :mod:`dxfturn.fillets.handbook`, the plot scale in :mod:`dxfturn.present.annotation`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-from dxfturn.analysis.settings import Settings
+from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Settings
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets.handbook import DEFAULT_M1
+from dxfturn.motion.network import MAX_KINK, SNAP as DEFAULT_SNAP
 from dxfturn.fillets.fillet import METHODS
-from dxfturn.present.annotation import PlotScale, parse_plot_scale
+from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale, parse_plot_scale
 from dxfturn.units import to_metres
 from dxfturn.values import finite_number
 
@@ -86,13 +90,13 @@ class Options:
     m1: float | None = None
     network: bool | None = None
     snap: float | None = None
-    max_kink: float = 3.0
+    max_kink: float = MAX_KINK
     path: tuple = ()
     no_obstacles: bool = False
     jobs: int = 1
     from_point: tuple | None = None
     to_point: tuple | None = None
-    plot_scale: object = "1:1000"
+    plot_scale: object = f"1:{DEFAULT_PLOT_SCALE:g}"
     detail: str = "normal"
     ignore_types: tuple = ()
 
@@ -164,11 +168,6 @@ class Options:
             taxiway_width=m.taxiway_width, two_way=self.two_way, m1=m.m1, context=self.context or "taxiway",
             layer_contexts=layer_contexts, context_given=self.context is not None,
             plot_scale=parse_plot_scale(self.plot_scale), detail=self.detail)
-
-
-#: Defaults of the length options, in metres whatever the drawing's units (a default
-#: in drawing units would be 1 km in a kilometre drawing and 1 mm in a millimetre one).
-DEFAULT_STEP, DEFAULT_SNAPSHOT_EVERY, DEFAULT_SNAP = 1.0, 50.0, 0.5
 
 
 @dataclass(frozen=True)
