@@ -29,8 +29,9 @@ from dxfturn.geom.pavement import PavementIndex
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets.fillet import METHODS
 from dxfturn.fillets.handbook import DEFAULT_M1
+from dxfturn.present import draw
 from dxfturn.present.annotation import PlotScale, parse_plot_scale, place_labels
-from dxfturn.io.templates import load_template
+from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
 from dxfturn.units import DrawingLengths
 from dxfturn.rules.standards import default_standard
 from dxfturn.values import finite_number
@@ -461,9 +462,10 @@ def _analyse(ac, aircraft_notes, opt, drawing, template, standard, standard_why,
         results = map_jobs(lambda route: analysis.analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
     for res in results:
-        features.extend(analysis.features_for(res, settings, __version__, fmt))
-    features = place_labels(features, analysis.text_height(settings))
-    result = Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings, template,
+        features.extend(draw.features_for(res, settings, __version__, fmt, symbol_block_name(settings.aircraft_code)))
+    features = place_labels(features, draw.text_height(settings))
+    symbol = draw.symbol_block(settings, load_symbol(), symbol_block_name(settings.aircraft_code))
+    result = Result(drawing, settings, results, features, [symbol], warnings, template,
                     read, found, net, groups, incomplete,
                     None if pavement is None else pavement.geometry, obstacles)
     return _account(result, opt, roles)

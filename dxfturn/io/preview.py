@@ -135,7 +135,7 @@ def places(result) -> list[Place]:
     (same kind, part and side, worst points within :data:`SAME_PLACE`) is one place,
     shown with its worst violation.
     """
-    from dxfturn.analysis.analysis import violation_text
+    from dxfturn.present.draw import violation_text
     from dxfturn.units import DrawingLengths
 
     runs = _runs(result)
@@ -432,7 +432,7 @@ class Sheet:
 
     def _features(self):
         from dxfturn.fillets.fillet import METHODS
-        from dxfturn.analysis.analysis import fillet_key
+        from dxfturn.present.draw import fillet_key
 
         tmpl = self.first.template
         lines, areas = {}, {}

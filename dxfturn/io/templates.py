@@ -7,11 +7,11 @@ them to a drawing.
 """
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from dxfturn.analysis.paper import safe_name  # noqa: F401 - re-exported (layer and block names)
 from dxfturn.errors import DxfturnError
 from dxfturn.resources import templates_dir
 
@@ -49,11 +49,6 @@ class LayerTemplate:
         style = self.layers[key]
         name = style.name.format(prefix=self.prefix, aircraft=safe_name(aircraft), dir=direction)
         return name, style
-
-
-def safe_name(text: str) -> str:
-    """Upper-case text usable in a DXF layer or block name."""
-    return re.sub(r"[^A-Z0-9_\-]+", "_", text.upper()).strip("_") or "AIRCRAFT"
 
 
 def load_template(name_or_path: str = "default") -> LayerTemplate:

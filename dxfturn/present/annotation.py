@@ -1,5 +1,8 @@
 """How the drawing reads on paper: plot scale, detail level, and label placement.
 
+The sizes themselves (:class:`PlotScale`, re-exported here) live in
+:mod:`dxfturn.analysis.paper`, where the run's settings can hold them.
+
 Everything drawn is sized for one plot scale 1:N (``--plot-scale``): text is a
 paper height times N, dashes a paper length times N, and tracks are thinned to a
 chord tolerance that is a paper distance times N (``--detail``). Labels are placed
@@ -20,23 +23,17 @@ Rules (paper millimetres, times N for metres in the plan):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
+from dxfturn.analysis.paper import (DASH_PERIOD, DEFAULT_PLOT_SCALE, DETAIL, ENVELOPE_CLOSING,  # noqa: F401 - re-exported
+                                    TEXT_HEIGHT, PlotScale)
 from dxfturn.errors import DxfturnError
 from dxfturn.present.features import Feature
 
-#: Text height on paper (metres): ISO 3098-0's 2.5 mm.
-TEXT_HEIGHT = 2.5e-3
-#: Length on paper (metres) over which a linetype's pattern repeats once.
-DASH_PERIOD = 6.0e-3
-#: Chord tolerance on paper (metres) per ``--detail`` level.
-DETAIL = {"coarse": 0.2e-3, "normal": 0.05e-3, "fine": 0.01e-3}
-#: Closing radius on paper (metres) of the drawn swept envelope.
-ENVELOPE_CLOSING = 1.0e-3
 #: Labels whose spots lie within this many text heights of each other are merged.
 MERGE_HEIGHTS = 3.0
 #: A merged label lists at most this many lines; the report has them all.
@@ -47,61 +44,6 @@ LINE_SPACING = 5.0 / 3.0
 CHAR_WIDTH = 0.75
 #: Depth of descenders below the last baseline, in text heights.
 DESCENDER = 0.4
-#: The default plot scale 1:N.
-DEFAULT_PLOT_SCALE = 1000.0
-
-
-@dataclass(frozen=True)
-class PlotScale:
-    """Sizes for a plot scale 1:``denominator`` and a detail level, in metres.
-
-    Attributes
-    ----------
-    denominator : float
-        N of 1:N.
-    detail : str
-        A key of :data:`DETAIL`.
-    """
-
-    denominator: float = DEFAULT_PLOT_SCALE
-    detail: str = "normal"
-
-    def __post_init__(self):
-        if self.detail not in DETAIL:
-            raise DxfturnError(f"--detail {self.detail!r}: use one of {', '.join(DETAIL)}")
-        if not (math.isfinite(self.denominator) and self.denominator > 0):
-            raise DxfturnError(f"--plot-scale 1:{self.denominator:g}: give a positive scale such as 1:1000")
-
-    @property
-    def text_height(self) -> float:
-        """Text height in the plan (metres)."""
-        return TEXT_HEIGHT * self.denominator
-
-    @property
-    def dash_period(self) -> float:
-        """Length in the plan (metres) over which a dash pattern repeats."""
-        return DASH_PERIOD * self.denominator
-
-    @property
-    def chord_tolerance(self) -> float:
-        """Largest distance (metres) of a drawn track from the exact one."""
-        return DETAIL[self.detail] * self.denominator
-
-    @property
-    def envelope_closing(self) -> float:
-        """Closing radius (metres) of the drawn swept envelope: 1 mm on paper."""
-        return ENVELOPE_CLOSING * self.denominator
-
-    @property
-    def thinning(self) -> float:
-        """Douglas-Peucker tolerance (metres): nine tenths of the chord tolerance, the
-        last tenth left to the rounding of the written coordinates."""
-        return 0.9 * self.chord_tolerance
-
-    def decimals(self, units_per_metre: float) -> int:
-        """Decimals of the written coordinates in drawing units: rounding moves a point
-        by at most a tenth of the chord tolerance."""
-        return max(0, math.ceil(-math.log10(0.2 * self.chord_tolerance * units_per_metre)))
 
 
 def parse_plot_scale(text) -> float:

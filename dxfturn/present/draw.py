@@ -1,0 +1,253 @@
+"""What is drawn for an analysis, as :class:`~dxfturn.present.features.Feature` data.
+
+Turns a :class:`~dxfturn.analysis.analysis.RouteResult` into features in local metres:
+the tracks (thinned to the run's chord tolerance), the swept envelope, the aircraft
+snapshots, the stretches where the steering limit is exceeded, the violations with
+their markers and labels, the fillet proposals and the label of the run. Labels carry
+the spot they name (``anchor``) and are placed later by
+:func:`dxfturn.present.annotation.place_labels`.
+
+Contract: nothing here knows of DXF, of the layer template or of the symbol's file:
+a feature names its layer template key, and the aircraft symbol's definition and block
+name come in as arguments (the caller loads them with :mod:`dxfturn.io.templates`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+
+from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
+from dxfturn.checks.route import violation_tracks
+from dxfturn.model import Violation
+from dxfturn.motion.sweep import Sweep
+from dxfturn.present.annotation import PlotScale
+from dxfturn.present.features import BlockDef, Feature
+from dxfturn.units import DrawingLengths
+
+def symbol_block(settings: Settings, symbol: dict, name: str) -> BlockDef:
+    """The aircraft plan-view symbol, base point at the main gear turn centre.
+
+    Parameters
+    ----------
+    settings : Settings
+        The run's; its aircraft is drawn.
+    symbol : dict
+        The symbol definition (``templates/symbol.toml``,
+        :func:`dxfturn.io.templates.load_symbol`): colours and tyre sizes.
+    name : str
+        The block's name (:func:`dxfturn.io.templates.symbol_block_name`).
+    """
+    ac = settings.aircraft
+    sym = symbol
+    blk = BlockDef(name)
+    blk.polylines.append((np.asarray(ac.outline), True, sym["outline"]["color"]))
+    blk.polylines.append((np.array([[ac.nose_x, 0.0], [ac.tail_x, 0.0]]), False, sym["axis"]["color"]))
+    g = sym["gear"]
+    boxes = [(leg.x, leg.y_outer) for leg in ac.gear_legs]
+    for x, y in boxes:
+        for sgn in (1.0, -1.0):
+            y0, y1 = sgn * y, sgn * max(y - g["tyre_width"], 0.0)
+            blk.polylines.append((np.array([[x - g["tyre_length"] / 2, y0], [x + g["tyre_length"] / 2, y0],
+                                            [x + g["tyre_length"] / 2, y1], [x - g["tyre_length"] / 2, y1]]),
+                                  True, g["color"]))
+    w = ac.nose_gear_to_main_gear
+    blk.polylines.append((np.array([[w - g["tyre_length"] / 2, g["tyre_width"] / 2],
+                                    [w + g["tyre_length"] / 2, g["tyre_width"] / 2],
+                                    [w + g["tyre_length"] / 2, -g["tyre_width"] / 2],
+                                    [w - g["tyre_length"] / 2, -g["tyre_width"] / 2]]), True, g["color"]))
+    datum_x = ac.datum_length(settings.guide)
+    blk.circles.append(((datum_x, 0.0), sym["datum"]["radius"], sym["datum"]["color"]))
+    return blk
+
+
+def text_height(settings: Settings) -> float:
+    """Annotation height in metres: 2.5 mm on paper at the plot scale."""
+    return settings.paper.text_height
+
+
+def label_text(route, settings: Settings, direction: str, version: str, fmt: DrawingLengths) -> str:
+    """What the label at the start of a route says: version, aircraft, route, guidance, margins."""
+    ac = settings.aircraft
+    guide = "cockpit over centerline" if settings.guide == "cockpit" else "nose gear over centerline"
+    if settings.guide_offset:
+        guide += f", offset {fmt.text(settings.guide_offset)} (left +)"
+    return "\n".join([
+        f"dxfturn {version}: {ac.code} {ac.name}",
+        f"route {route.id} (handle {route.handle}), {'as drawn' if direction == 'FWD' else 'reversed'}; {guide}",
+        f"d {ac.datum_length(settings.guide):.3f} m, T {ac.main_gear_width:.3f} m, "
+        f"edge margin M {fmt.text(settings.margin)}, wingtip clearance {fmt.text(settings.clearance)} "
+        f"({settings.standard}, {settings.context})",
+    ])
+
+
+def violation_text(v: Violation, fmt: DrawingLengths) -> str:
+    """What a violation marker says: kind, part, value, station."""
+    what = f"{v.part} {v.side}".strip()
+    if v.kind == "steering":
+        value = f"{v.worst:.1f} deg > {v.required:g} deg"
+    else:
+        value = f"{fmt.text(v.worst)} < {fmt.text(v.required)}"
+    tag = "WARNING " if v.severity == "warning" else ""
+    return f"{tag}{v.kind}: {what} {value} at station {fmt.text(v.station, 1)}"
+
+
+#: Drawn polylines drop vertices that lie within this distance (m) of the chord through
+#: their neighbours: straights collapse to a few vertices, curves keep their density.
+#: The run's own tolerance comes from ``--detail`` (:attr:`Settings.paper`).
+DRAWING_TOLERANCE = 0.002
+
+
+def thin(points: np.ndarray, tolerance: float = DRAWING_TOLERANCE) -> np.ndarray:
+    """Douglas-Peucker thinning of a drawn track to ``tolerance`` (metres; never moves
+    a kept vertex)."""
+    if len(points) < 3:
+        return points
+    return np.asarray(shapely.simplify(shapely.LineString(points), tolerance).coords)
+
+
+#: Violation colours (ACI): red for what fails, orange for design warnings, green for a pass.
+RED, ORANGE, GREEN = 1, 30, 3
+
+
+def features_for(result: RouteResult, settings: Settings, version: str, fmt: DrawingLengths | None = None,
+                 block: str = "") -> list[Feature]:
+    """Everything drawn for one route: tracks, envelope, snapshots, violations, labels.
+
+    ``block`` names the aircraft symbol the snapshots insert (:func:`symbol_block`).
+    """
+    fmt = fmt or DrawingLengths()
+    settings = result.settings or settings
+    code = settings.aircraft_code
+    feats = []
+    h = text_height(settings)
+    tol = settings.paper.thinning
+    for dr in result.directions:
+        sw = dr.sweep
+        # a network movement draws from where it is checked: its history is another's
+        start, end = drawn_stretch(result.route, sw) if dr.direction == "FWD" else (0.0, math.inf)
+        keep = (sw.stations >= start) & (sw.stations <= end)
+        if keep.sum() >= 2:
+            for tr in sw.tracks():
+                feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep], tol),
+                                     name=tr.name))
+            if settings.envelope:
+                envelope = drawn_envelope(sw.envelope(start=start, end=end), settings.paper)
+                feats.append(Feature("envelope", "polygon", code, dr.direction,
+                                     geometry=envelope, hatch=True, outline=False, name="swept envelope"))
+        for st, u, psi in sw.snapshots(settings.snapshot_every):
+            if start <= st <= end:
+                feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]),
+                                     rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
+        for a, b in dr.steering_exceeded:
+            st = np.linspace(a, b, max(2, int(math.ceil((b - a) / 0.5)) + 1))
+            feats.append(Feature("steering", "polyline", code, dr.direction,
+                                 points=sw.guideline.point(st),
+                                 name="nose-wheel steering limit exceeded"))
+        feats += violation_features(dr, code, h, fmt, tol)
+        feats += fillet_features(dr, code, h, fmt)
+        # labels at the start of the route, placed beside it by annotation.place_labels
+        p0 = sw.guideline.point(np.array([min(max(start, 0.0), sw.guideline.length)]))[0]
+        text = label_text(result.route, settings, dr.direction, version, fmt)
+        feats.append(Feature("label", "text", code, dr.direction, anchor=p0, height=h, text=text))
+        n_fail, n_warn = len(dr.violations), len(dr.checks.violations) - len(dr.violations)
+        verdict = "no violations" if not n_fail else f"{n_fail} violation{'s' * (n_fail != 1)}"
+        if n_warn:
+            verdict += f", {n_warn} warning{'s' * (n_warn != 1)}"
+        feats.append(Feature("violations", "text", code, dr.direction, anchor=p0,
+                             height=1.5 * h, color=RED if n_fail else (ORANGE if n_warn else GREEN),
+                             text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))
+    return feats
+
+
+def drawn_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geometry:
+    """The swept envelope as drawn: closed by :attr:`PlotScale.envelope_closing` (it fills
+    the scallops between the outlines the envelope is the union of, 0.5 m apart, which
+    the true swept area does not have) and thinned like the tracks."""
+    r = paper.envelope_closing
+    closed = envelope.buffer(r, quad_segs=8).buffer(-r, quad_segs=8)
+    return shapely.simplify(closed, paper.thinning, preserve_topology=True)
+
+
+def drawn_stretch(route, sw: Sweep) -> tuple[float, float]:
+    """Stations over which a route's tracks are drawn.
+
+    A whole route as drawn; a network movement from where it is checked to the end of
+    its own edges (what comes before and after is another movement's). A junction
+    movement, onto another centerline, only over the stretch its curves influence:
+    a datum length before the first curve to where the last one's deviation has
+    decayed (nothing when it has no curve: the centerline movements draw it).
+    """
+    start, end = route.check_from, route.draw_to
+    mv = route.movement
+    if mv is not None and mv.notes[0] == "junction":
+        curves = [c for c in sw.curves if c.station_start >= start - 1e-6 and c.station_start <= end]
+        if not curves:
+            return 0.0, -1.0
+        start = max(start, min(c.station_start for c in curves) - sw.motion.d)
+        end = min(end, max(c.influence_end for c in curves))
+    return start, end
+
+
+def violation_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths,
+                       tol: float = DRAWING_TOLERANCE) -> list[Feature]:
+    """The offending stretch of each track, a marker and a label at each worst point
+    (labels at one place are merged and placed by :func:`dxfturn.annotation.place_labels`)."""
+    feats = []
+    tracks = violation_tracks(dr.sweep.motion, dr.checks.violations)
+    for v, track in zip(dr.checks.violations, tracks):
+        color = RED if v.severity == "violation" else ORANGE
+        feats.append(Feature("violations", "polyline", code, dr.direction, points=thin(track, tol), color=color,
+                             name=f"{v.kind} {v.part} {v.side}"))
+        at = np.array([[v.x, v.y]])
+        feats.append(Feature("violations", "circle", code, dr.direction, points=at, radius=0.8 * h, color=color))
+        feats.append(Feature("violations", "text", code, dr.direction, anchor=at[0],
+                             height=h, color=color, text=violation_text(v, fmt)))
+    return feats
+
+
+def fillet_key(method: str) -> str:
+    """Layer template key of a fillet method."""
+    return "fillet_" + method.replace("-", "_")
+
+
+def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths) -> list[Feature]:
+    """Each fillet proposal: its new pavement edge (lines and arcs), the pavement it adds
+    hatched (exactly what was proved: pave it and the proof holds), and a label saying
+    what it is and whether re-sweeping proves it."""
+    feats = []
+    curves = {c.index: c for c in dr.sweep.curves}
+    for index, cf in dr.fillets.items():
+        for p in cf.proposals:
+            drawn = p.drawn
+            key = fillet_key(p.method)
+            if not p.applies and index in curves:
+                # no geometry: say so where the fillet would be, on the curve
+                c = curves[index]
+                mid = dr.sweep.centerline.point(np.array([(c.station_start + c.station_end) / 2.0]))[0]
+                feats.append(Feature(key, "text", code, dr.direction, anchor=mid,
+                                     height=0.8 * h, text=f"{p.method} fillet not applicable: {p.not_applicable}"))
+                continue
+            if not drawn:
+                continue
+            if p.edge:
+                feats.append(Feature(key, "edge", code, dr.direction, geometry=p.edge,
+                                     name=f"{p.method} fillet edge ({p.side} side)"))
+            for poly in drawn:
+                feats.append(Feature(key, "polygon", code, dr.direction, geometry=poly, hatch=True,
+                                     name=f"{p.method} fillet pavement"))
+            q = p.quantities
+            size = (f"r {fmt.text(q.get('r'))}, l {fmt.text(q.get('l'))}" if p.method.startswith("icao") else
+                    f"F {fmt.text(q.get('F'))}, L {fmt.text(q.get('L'))}" if p.method == "faa" else
+                    f"r {fmt.text(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
+            if p.patches:
+                size += f" + {len(p.patches)} route patch{'es' * (len(p.patches) > 1)}"
+            proof = {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
+            if p.min_margin is not None:
+                proof += f", min margin {fmt.text(p.min_margin)}"
+            area = fmt.area_text(p.added_area)
+            where = np.asarray(drawn[0].representative_point().coords)[0]
+            feats.append(Feature(key, "text", code, dr.direction, anchor=where, height=0.8 * h,
+                                 text=f"{p.method} fillet ({p.side}): {size}; {proof}; +{area}"))
+    return feats
