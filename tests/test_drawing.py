@@ -11,7 +11,7 @@ from ezdxf.colors import aci2rgb
 
 import dxfturn
 from dxfturn.present.annotation import PlotScale, parse_plot_scale, place_labels, text_box
-from dxfturn.io.write import APPID, is_marked
+from dxfturn.io.marks import APP, has_marker
 from dxfturn.errors import DxfturnError
 from dxfturn.present.features import Feature
 from dxfturn.io.templates import BUILTIN, load_template
@@ -117,7 +117,7 @@ def test_envelope_is_one_transparent_hatch_in_its_colour_behind_the_tracks(writt
     def rank(e):       # AutoCAD draws by sort handle, its own handle when it has none
         return int(sort.get(e.dxf.handle, e.dxf.handle), 16)
     assert all(rank(hatch) < rank(e) for e in msp if e is not hatch)
-    ours = [e for e in msp if is_marked(e)]
+    ours = [e for e in msp if has_marker(e)]
     assert ours[0].dxftype() == "HATCH"                        # first in file order too (viewers without SORTENTS)
     assert res.failed > 0
 
@@ -139,7 +139,7 @@ def test_legend_lists_the_layers_written_and_extents_hold_everything(written):
     assert len(legend) == 1
     block = doc.blocks.get(legend[0].dxf.name)
     sample_layers = {e.dxf.layer for e in block if e.dxftype() == "LWPOLYLINE"}
-    drawn = {e.dxf.layer for e in msp if is_marked(e)} - {_layer(doc, "legend")}
+    drawn = {e.dxf.layer for e in msp if has_marker(e)} - {_layer(doc, "legend")}
     assert drawn == sample_layers
     lo, hi = np.array(doc.header["$EXTMIN"][:2]), np.array(doc.header["$EXTMAX"][:2])
     from ezdxf import bbox
@@ -151,10 +151,10 @@ def test_legend_lists_the_layers_written_and_extents_hold_everything(written):
 def test_everything_written_is_marked_and_a_rerun_keeps_the_designers_entities(written, tmp_path):
     src, out, _ = written
     doc = ezdxf.readfile(out)
-    assert APPID in doc.appids
+    assert APP in doc.appids
     ours = [ly for ly in doc.layers if ly.dxf.name.startswith("DXFTURN-")]
-    assert ours and all(is_marked(ly) for ly in ours)
-    assert all(is_marked(e) for e in doc.modelspace() if e.dxf.layer.startswith("DXFTURN-"))
+    assert ours and all(has_marker(ly) for ly in ours)
+    assert all(has_marker(e) for e in doc.modelspace() if e.dxf.layer.startswith("DXFTURN-"))
     # the designer draws on an output layer and on a layer only named like one
     wingtip = _layer(doc, "wingtip")
     doc.modelspace().add_line((0, 0), (10, 10), dxfattribs={"layer": wingtip})
@@ -162,15 +162,15 @@ def test_everything_written_is_marked_and_a_rerun_keeps_the_designers_entities(w
     doc.modelspace().add_circle((0, 0), 3, dxfattribs={"layer": "DXFTURN-A320-FWD-NOTES"})
     again = tmp_path / "again.dxf"
     doc.saveas(again)
-    before = sum(1 for e in doc.modelspace() if is_marked(e))
+    before = sum(1 for e in doc.modelspace() if has_marker(e))
     res = dxfturn.run(again, "A320", fillets="exact", snapshot_every=1000.0)
     second = tmp_path / "second.dxf"
     dxfturn.write(res, second)
     doc2 = ezdxf.readfile(second)
-    mine = [e for e in doc2.modelspace() if e.dxf.layer == wingtip and not is_marked(e)]
+    mine = [e for e in doc2.modelspace() if e.dxf.layer == wingtip and not has_marker(e)]
     assert [e.dxftype() for e in mine] == ["LINE"]
     assert len(doc2.modelspace().query('CIRCLE[layer=="DXFTURN-A320-FWD-NOTES"]')) == 1
-    assert sum(1 for e in doc2.modelspace() if is_marked(e)) == before    # replaced, not added
+    assert sum(1 for e in doc2.modelspace() if has_marker(e)) == before    # replaced, not added
 
 
 def test_layers_of_an_earlier_version_are_emptied_with_a_warning(tmp_path):
@@ -183,7 +183,7 @@ def test_layers_of_an_earlier_version_are_emptied_with_a_warning(tmp_path):
     res = dxfturn.run(src, "A320", fillets="none", snapshot_every=1000.0, envelope=False)
     dxfturn.write(res, tmp_path / "out.dxf")
     out = ezdxf.readfile(tmp_path / "out.dxf")
-    assert all(is_marked(e) for e in out.modelspace() if e.dxf.layer == ly.dxf.name)
+    assert all(has_marker(e) for e in out.modelspace() if e.dxf.layer == ly.dxf.name)
     assert any("earlier dxfturn version" in w for w in res.warnings)
 
 
@@ -228,7 +228,7 @@ def test_plot_scale_and_detail_on_the_command_line(tmp_path):
                               "--detail", "coarse", "-q"])
     assert res.exit_code == 0, res.output
     doc = ezdxf.readfile(tmp_path / "c_dxfturn.dxf")
-    heights = {round(e.dxf.char_height, 3) for e in doc.modelspace().query("MTEXT") if is_marked(e)}
+    heights = {round(e.dxf.char_height, 3) for e in doc.modelspace().query("MTEXT") if has_marker(e)}
     assert 1.25 in heights                       # 2.5 mm at 1:500
     bad = runner.invoke(cli, ["run", str(src), "-a", "A320", "--plot-scale", "1:zero"])
     assert bad.exit_code == 2 and "--plot-scale" in bad.output

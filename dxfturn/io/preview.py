@@ -42,6 +42,7 @@ import shapely
 
 from dxfturn.errors import DxfturnError
 from dxfturn.io.files import replace_atomically
+from dxfturn.io.marks import is_ours
 
 #: A4 landscape, inches.
 PAGE_SIZE = (11.69, 8.27)
@@ -679,16 +680,9 @@ def underlay(drawing, tol: float, max_entities: int = 200_000) -> list:
     layers left out), curves flattened to ``tol`` drawing units, block references
     exploded; at most ``max_entities`` of them."""
     from ezdxf import path as ezpath
-    from dxfturn.io.templates import MARK
 
     doc = drawing.doc
-    ours = set()
-    for layer in doc.layers:
-        try:
-            if (layer.description or "").startswith(MARK):
-                ours.add(layer.dxf.name.upper())
-        except Exception:  # noqa: BLE001 - an unreadable description is not ours
-            pass
+    ours = {layer.dxf.name.upper() for layer in doc.layers if is_ours(layer)}
     out = []
 
     def add(entities, depth):

@@ -13,13 +13,14 @@ from pathlib import Path
 
 from dxfturn.analysis.paper import safe_name  # noqa: F401 - re-exported (layer and block names)
 from dxfturn.errors import DxfturnError
+from dxfturn.io import marks
 from dxfturn.resources import templates_dir
 
 BUILTIN = {"default": "layers-default.toml", "ncs": "layers-ncs.toml"}
 
-#: Every layer dxfturn creates has a description starting with this (and XDATA of the
-#: application DXFTURN, see :mod:`dxfturn.dxfwrite`); the reader skips such layers.
-MARK = "dxfturn:"
+#: Every layer dxfturn creates has a description starting with this (see
+#: :mod:`dxfturn.io.marks`, whose :func:`~dxfturn.io.marks.is_ours` is the one test).
+MARK = marks.MARK
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 Rules it keeps (the designer's work is never lost):
 
 - every original entity stays untouched. Every layer and entity dxfturn writes carries
-  XDATA of the application ``DXFTURN``; a re-run for the same aircraft removes only
+  XDATA of the application ``DXFTURN`` (:mod:`dxfturn.io.marks`); a re-run for the same aircraft removes only
   entities that carry it, and a layer only once nothing else is left on it, so what
   a designer draws on a layer named like an output layer is kept. Layers made by
   versions before the marker (description ``dxfturn:``, no XDATA) are emptied as
@@ -39,39 +39,14 @@ from dxfturn.present.annotation import LINE_SPACING, PlotScale, text_box
 from dxfturn.io.files import replace_atomically
 from dxfturn.present.features import BlockDef, Feature
 from dxfturn.geom.segments import Arc, Line
-from dxfturn.io.templates import BUILTIN, MARK, LayerTemplate, load_template, symbol_block_name
+from dxfturn.io.marks import APP, MARK, is_legacy, is_ours, mark
+from dxfturn.io.templates import BUILTIN, LayerTemplate, load_template, symbol_block_name
 
 #: Linetypes the templates use, defined when the drawing lacks them.
 LINETYPES = {
     "DASHED": ("Dashed __ __ __", [0.75, 0.5, -0.25]),
     "CENTER": ("Center ____ _ ____", [2.0, 1.25, -0.25, 0.25, -0.25]),
 }
-
-#: Application name of the XDATA that marks what dxfturn wrote.
-APPID = "DXFTURN"
-_XDATA = [(1070, 1)]      # the marker's format version
-
-
-def is_marked(entity) -> bool:
-    """True for an entity or layer that dxfturn wrote (it carries DXFTURN XDATA)."""
-    try:
-        return entity.has_xdata(APPID)
-    except (AttributeError, DXFValueError):
-        return False
-
-
-def _mark(entity):
-    entity.set_xdata(APPID, _XDATA)
-
-
-def _is_legacy_layer(layer) -> bool:
-    """A layer made by a dxfturn before the XDATA marker: described, not marked."""
-    try:
-        desc = layer.description or ""
-    except (AttributeError, DXFValueError):
-        desc = ""
-    return desc.startswith(MARK) and not is_marked(layer)
-
 
 def output_layer_names(aircraft: str, templates=()) -> set[str]:
     """Every layer name dxfturn writes for one aircraft, in the built-in templates and
@@ -101,18 +76,18 @@ def remove_previous_output(doc, aircraft: str, templates=(), warnings: list | No
     """
     mine = output_layer_names(aircraft, templates)
     layers = {ly.dxf.name.upper(): ly for ly in doc.layers if ly.dxf.name.upper() in mine}
-    legacy = {name for name, ly in layers.items() if _is_legacy_layer(ly)}
-    ours = {name for name, ly in layers.items() if is_marked(ly)} | legacy
+    ours = {name for name, ly in layers.items() if is_ours(ly)}
+    legacy = {name for name in ours if is_legacy(layers[name])}
     removed, from_legacy, kept = 0, 0, set()
     for layout in doc.layouts:
         for e in list(layout):
             name = e.dxf.layer.upper()
             if name not in layers:
                 continue
-            if is_marked(e) or name in legacy:
+            if is_ours(e) or name in legacy:
                 layout.delete_entity(e)
                 removed += 1
-                from_legacy += name in legacy and not is_marked(e)
+                from_legacy += name in legacy and not is_ours(e)
             else:
                 kept.add(name)
     if from_legacy and warnings is not None:
@@ -137,8 +112,8 @@ def _ensure_linetypes(doc):
     for name, (desc, pattern) in LINETYPES.items():
         if name not in doc.linetypes:
             doc.linetypes.add(name, pattern=pattern, description=desc)
-    if APPID not in doc.appids:
-        doc.appids.new(APPID)
+    if APP not in doc.appids:
+        doc.appids.new(APP)
 
 
 #: Draw order of the features: areas first, then aircraft, tracks, markers, text.
@@ -200,7 +175,7 @@ class Writer:
                 if style.lineweight >= 0:
                     ly.dxf.lineweight = style.lineweight
                 ly.description = f"{MARK} {style.description}"
-            _mark(ly)
+            mark(ly)
         self.written.setdefault(name, (style, aircraft))
         return name, style
 
@@ -378,7 +353,7 @@ class Writer:
         """Mark every entity written, draw the areas behind the rest, set the extents."""
         for e in self.msp:
             if e.dxf.handle not in self._before:
-                _mark(e)
+                mark(e)
         if self.areas and not self.r12:
             order = dict(self.msp.get_redraw_order())
             # sort handles below every entity handle: the areas go behind everything
