@@ -66,7 +66,7 @@ def _boxes(placed):
 def test_labels_at_one_place_merge_and_placed_labels_never_overlap():
     spot = np.array([100.0, 50.0])
     track = Feature("main_gear_outer", "polyline", "A320", points=np.array([[0.0, 50.0], [200.0, 50.0]]))
-    same = [Feature("violations", "text", "A320", anchor=spot + [0.3 * i, 0.0], height=2.5, color=1,
+    same = [Feature("violations", "text", "A320", anchor=spot + [0.3 * i, 0.0], height=2.5, severity="violation",
                     text=f"pavement: leg {i} -0.3 m < 3.00 m") for i in range(5)]
     others = [Feature(k, "text", "A320", anchor=spot, height=2.0, text=f"{k} fillet (inner): r 24 m; verified")
               for k in ("fillet_icao", "fillet_icao_composite", "fillet_faa", "fillet_exact")]
@@ -74,7 +74,7 @@ def test_labels_at_one_place_merge_and_placed_labels_never_overlap():
     texts = [f for f in out if f.kind == "text"]
     assert len(texts) == 5                       # five violations at one place: one label
     merged = [f for f in texts if f.key == "violations"][0]
-    assert len(merged.text.splitlines()) == 5 and merged.color == 1
+    assert len(merged.text.splitlines()) == 5 and merged.severity == "violation"
     boxes = _boxes(texts)
     assert all(not a.intersects(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
     line = shapely.LineString(track.points)

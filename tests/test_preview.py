@@ -13,8 +13,10 @@ import pytest  # noqa: E402
 from click.testing import CliRunner  # noqa: E402
 
 import dxfturn  # noqa: E402
+import ezdxf  # noqa: E402
 from dxfturn.io import preview  # noqa: E402
 from dxfturn.cli.main import cli  # noqa: E402
+from dxfturn.resources import templates_dir  # noqa: E402
 
 from conftest import make_turn_dxf  # noqa: E402
 
@@ -239,3 +241,38 @@ def test_a_fleet_is_drawn_on_one_preview(turn_dxf, tmp_path):
     # the places say which aircraft fails there
     captions = [p["caption"] for p in entry["places"]]
     assert any("(A320 route" in c for c in captions) and any("(B744 route" in c for c in captions)
+
+
+def test_the_template_colours_violations_and_warnings(tmp_path):
+    """Another violation and another warning colour in the template: the written DXF
+    and the preview both draw in them (the template rules the drawing)."""
+    # a tight turn: the gear leaves the pavement and the steering angle passes the FAA's
+    # 50 degree warning and the aircraft's limit
+    src = make_turn_dxf(tmp_path / "tight.dxf", radius=15.0, deflection=120.0)
+    text = (templates_dir() / "layers-default.toml").read_text(encoding="utf-8")
+    mine = text.replace("color = 1\nwarning_color = 30\n", "color = 140\nwarning_color = 50\n")
+    assert mine != text
+    (tmp_path / "mine.toml").write_text(mine, encoding="utf-8")
+    result = dxfturn.run(src, "B744", fillets="none", layers=str(tmp_path / "mine.toml"))
+    found = {v.severity for rr in result.routes for d in rr.directions for v in d.checks.violations}
+    assert found == {"violation", "warning"}
+    out = tmp_path / "out.dxf"
+    dxfturn.write(result, out)
+
+    doc = ezdxf.readfile(out)
+    layer = result.template.layer("violations", "B744", "FWD")[0]
+    assert doc.layers.get(layer).color == 140
+    drawn = [e for e in doc.modelspace() if e.dxf.layer == layer]
+    by_kind = {}
+    for e in drawn:
+        by_kind.setdefault(e.dxftype(), set()).add(e.dxf.color)
+    assert by_kind["LWPOLYLINE"] == {140, 50}       # violation and warning stretches
+    assert by_kind["CIRCLE"] == {140, 50}           # their worst-point markers
+    assert {c for e in drawn for c in [e.dxf.color]} == {140, 50}   # nothing in the old red or orange
+
+    sheet = preview.Sheet(result, preview.PAGE_SIZE)
+    sheet.draw(preview.places(result))
+    handles = dict(zip([t.get_text() for t in sheet.legend.get_texts()], sheet.legend.legend_handles))
+    for label, aci in (("violation stretch", 140), ("warning stretch", 50)):
+        assert np.allclose(matplotlib.colors.to_rgb(handles[label].get_color()), preview.rgb(aci)), label
+    plt.close(sheet.fig)

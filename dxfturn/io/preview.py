@@ -438,15 +438,15 @@ class Sheet:
         tmpl = self.first.template
         lines, areas = {}, {}
         for f in (f for run in self.runs for f in run.features):
-            colour = None if f.color is None else rgb(f.color)
+            group = (f.key, f.severity)
             if f.kind == "polyline" and f.points is not None:
-                lines.setdefault((f.key, colour), []).append(self.xy(f.points))
+                lines.setdefault(group, []).append(self.xy(f.points))
             elif f.kind == "edge":
-                lines.setdefault((f.key, colour), []).extend(self.xy(_flatten(sg)) for sg in f.geometry)
+                lines.setdefault(group, []).extend(self.xy(_flatten(sg)) for sg in f.geometry)
             elif f.kind == "polygon":
                 areas.setdefault(f.key, []).append(f.geometry)
             elif f.kind == "insert":
-                lines.setdefault((f.key, colour), []).extend(self._symbol(f))
+                lines.setdefault(group, []).extend(self._symbol(f))
         fillet_styles = {fillet_key(m): (FILLET_NAMES.get(m, m), 1.0, "-", 7) for m in (*METHODS, "outer")}
         styles = {**STYLES, **fillet_styles}
         for key, polys in areas.items():
@@ -454,15 +454,14 @@ class Sheet:
             label, width, _, z = styles.get(key, (key, 0.5, "-", 2))
             fill = (*base, 0.10) if key == "envelope" else (*base, 0.35)
             self._areas(polys, fill, (*base, 0.6 if key == "envelope" else 1.0), width, z, label)
-        for (key, colour), segs in sorted(lines.items(), key=lambda kv: styles.get(kv[0][0], ("", 0, "", 4))[3]):
+        for (key, severity), segs in sorted(lines.items(), key=lambda kv: styles.get(kv[0][0], ("", 0, "", 4))[3]):
             label, width, style, z = styles.get(key, (key, 0.5, "-", 4))
             if key in fillet_styles and key in areas:
                 label = None        # the hatched area stands for the method in the legend
-            if colour is None:
-                colour = rgb(tmpl.layers[key].color) if key in tmpl.layers else (0.3, 0.3, 0.3)
-            if key == "violations":
-                # orange is a design warning, red a violation: both go in the legend
-                label = "warning stretch" if colour == rgb(30) else label
+            colour = rgb(tmpl.layers[key].color_for(severity)) if key in tmpl.layers else (0.3, 0.3, 0.3)
+            if key == "violations" and severity == "warning":
+                # a design warning and a violation each have their legend entry
+                label = "warning stretch"
             if key == "snapshots":
                 colour = (0.35, 0.35, 0.35)
             self._lines(segs, colour, width, style, z, label)

@@ -25,6 +25,13 @@ MARK = marks.MARK
 
 @dataclass(frozen=True)
 class LayerStyle:
+    """How one output layer is drawn (``[layers.KEY]`` of a template, see templates/README.md).
+
+    ``warning_color`` and ``pass_color`` colour what shows a design warning or a route
+    that passes (:attr:`dxfturn.present.features.Feature.severity`); ``color`` is the
+    layer's and a violation's.
+    """
+
     key: str
     name: str          # pattern with {prefix}, {aircraft}, {dir}
     color: int = 7
@@ -35,6 +42,18 @@ class LayerStyle:
     hatch_angle: float = 0.0
     transparency: float | None = None
     description: str = ""
+    warning_color: int | None = None
+    pass_color: int | None = None
+
+    def color_for(self, severity: str | None = None) -> int:
+        """The colour (ACI) of what is drawn on this layer at ``severity``.
+
+        ``"warning"`` takes ``warning_color`` and ``"pass"`` ``pass_color``, each the
+        layer's ``color`` when the template does not give it; a violation and anything
+        without a severity take ``color``.
+        """
+        own = {"warning": self.warning_color, "pass": self.pass_color}.get(severity)
+        return self.color if own is None else own
 
 
 @dataclass(frozen=True)

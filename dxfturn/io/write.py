@@ -214,8 +214,9 @@ class Writer:
     def add(self, f: Feature):
         layer, style = self.layer(f.key, f.aircraft, f.direction)
         attribs = {"layer": layer}
-        if f.color is not None:
-            attribs["color"] = f.color
+        if f.severity is not None:
+            # on the entity: one layer shows violations and warnings, each in its colour
+            attribs["color"] = style.color_for(f.severity)
         lts = self.ltscale(layer)
         if lts is not None and f.kind in ("polyline", "edge", "circle"):
             attribs["ltscale"] = lts

@@ -78,8 +78,8 @@ PLOT_SCALE_RANGE = (1.0, 1.0e6)
 
 # -- labels ----------------------------------------------------------------------------
 
-#: Severity order of label colours (ACI): red before orange before green.
-_SEVERITY = {1: 0, 30: 1, 3: 2}
+#: Severity order of merged labels: a violation before a warning before a pass.
+_SEVERITY = {"violation": 0, "warning": 1, "pass": 2}
 
 
 def text_box(text: str, height: float) -> tuple[float, float]:
@@ -93,7 +93,7 @@ def text_box(text: str, height: float) -> tuple[float, float]:
 def merge_labels(labels: list[Feature], height: float) -> list[Feature]:
     """One label per place: labels of one layer whose spots lie within
     :data:`MERGE_HEIGHTS` text heights are joined (repeated lines once, the most
-    severe colour, at most :data:`MAX_LINES` lines)."""
+    severe severity, at most :data:`MAX_LINES` lines)."""
     groups: list[list[Feature]] = []
     radius = MERGE_HEIGHTS * height
     for f in labels:
@@ -111,9 +111,9 @@ def merge_labels(labels: list[Feature], height: float) -> list[Feature]:
         lines = list(dict.fromkeys(line for f in g for line in f.text.splitlines()))
         if len(lines) > MAX_LINES:
             lines = lines[:MAX_LINES - 1] + [f"... and {len(lines) - MAX_LINES + 1} more here (see the report)"]
-        colors = [f.color for f in g if f.color is not None]
-        color = min(colors, key=lambda c: _SEVERITY.get(c, 9)) if colors else None
-        out.append(replace(g[0], text="\n".join(lines), color=color, height=max(f.height for f in g),
+        found = [f.severity for f in g if f.severity is not None]
+        severity = min(found, key=lambda s: _SEVERITY.get(s, 9)) if found else None
+        out.append(replace(g[0], text="\n".join(lines), severity=severity, height=max(f.height for f in g),
                            anchor=np.mean([f.anchor for f in g], axis=0)))
     return out
 
@@ -216,6 +216,6 @@ def place_labels(features: list[Feature], height: float) -> list[Feature]:
         spot = shapely.Point(f.anchor)
         if lead and box.distance(spot) > 0.5 * height:
             near = nearest_points(box, spot)[0]
-            placed.append(Feature(f.key, "polyline", f.aircraft, f.direction, color=f.color,
+            placed.append(Feature(f.key, "polyline", f.aircraft, f.direction, severity=f.severity,
                                   points=np.array([f.anchor, [near.x, near.y]]), name="leader"))
     return others + placed

@@ -107,10 +107,6 @@ def thin(points: np.ndarray, tolerance: float = DRAWING_TOLERANCE) -> np.ndarray
     return np.asarray(shapely.simplify(shapely.LineString(points), tolerance).coords)
 
 
-#: Violation colours (ACI): red for what fails, orange for design warnings, green for a pass.
-RED, ORANGE, GREEN = 1, 30, 3
-
-
 def features_for(result: RouteResult, settings: Settings, version: str, fmt: DrawingLengths | None = None,
                  block: str = "") -> list[Feature]:
     """Everything drawn for one route: tracks, envelope, snapshots, violations, labels.
@@ -156,7 +152,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         if n_warn:
             verdict += f", {n_warn} warning{'s' * (n_warn != 1)}"
         feats.append(Feature("violations", "text", code, dr.direction, anchor=p0,
-                             height=1.5 * h, color=RED if n_fail else (ORANGE if n_warn else GREEN),
+                             height=1.5 * h, severity="violation" if n_fail else ("warning" if n_warn else "pass"),
                              text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))
     return feats
 
@@ -197,13 +193,14 @@ def violation_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLen
     feats = []
     tracks = violation_tracks(dr.sweep.motion, dr.checks.violations)
     for v, track in zip(dr.checks.violations, tracks):
-        color = RED if v.severity == "violation" else ORANGE
-        feats.append(Feature("violations", "polyline", code, dr.direction, points=thin(track, tol), color=color,
-                             name=f"{v.kind} {v.part} {v.side}"))
+        severity = "violation" if v.severity == "violation" else "warning"
+        feats.append(Feature("violations", "polyline", code, dr.direction, points=thin(track, tol),
+                             severity=severity, name=f"{v.kind} {v.part} {v.side}"))
         at = np.array([[v.x, v.y]])
-        feats.append(Feature("violations", "circle", code, dr.direction, points=at, radius=0.8 * h, color=color))
+        feats.append(Feature("violations", "circle", code, dr.direction, points=at, radius=0.8 * h,
+                             severity=severity))
         feats.append(Feature("violations", "text", code, dr.direction, anchor=at[0],
-                             height=h, color=color, text=violation_text(v, fmt)))
+                             height=h, severity=severity, text=violation_text(v, fmt)))
     return feats
 
 

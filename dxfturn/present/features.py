@@ -36,6 +36,11 @@ class Feature:
         For a ``text``: the spot it labels. Such labels are placed by
         :func:`dxfturn.annotation.place_labels` (``points`` then holds the top-left
         corner of the text block) and get a leader to their spot.
+    severity : {"violation", "warning", "pass"} or None
+        What a check found, for what shows it (a violation's stretch, marker, label and
+        leader; a route's verdict line): the layer template gives each severity its
+        colour (:meth:`dxfturn.io.templates.LayerStyle.color_for`). None draws in the
+        layer's colour. A feature carries no colour of its own.
     """
 
     key: str
@@ -51,7 +56,7 @@ class Feature:
     rotation: float = 0.0        # radians
     radius: float = 0.0          # metres
     block: str = ""
-    color: int | None = None     # override of the layer colour (ACI)
+    severity: str | None = None
     name: str = ""               # what it is, for the designer (stored as XDATA-free comment)
     anchor: np.ndarray | None = None
     outline: bool = True         # a hatched polygon also gets its rings as closed polylines
@@ -64,7 +69,10 @@ class Feature:
 
 @dataclass
 class BlockDef:
-    """A block to define: named primitives in metres, base point at the origin."""
+    """A block to define: named primitives in metres, base point at the origin.
+
+    The colours (ACI) are the symbol template's (``templates/symbol.toml``).
+    """
 
     name: str
     polylines: list = field(default_factory=list)   # (points (n,2), closed, color)
