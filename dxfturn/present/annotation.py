@@ -131,6 +131,69 @@ def _candidates(anchor, w, h, step):
             yield x0, y0
 
 
+class _Board:
+    """The boxes of the labels placed so far and the drawn lines labels should not cross."""
+
+    def __init__(self, others: list[Feature], height: float):
+        lines = []
+        for f in others:
+            if f.kind == "polyline" and f.points is not None and len(f.points) >= 2:
+                lines.append(shapely.LineString(f.points))
+            elif f.kind == "circle":
+                lines.append(shapely.Point(f.points[0]).buffer(f.radius, quad_segs=4).exterior)
+        self.tree = shapely.STRtree(lines)
+        self.boxes = np.empty((0, 4))
+        self.gap = 0.5 * height      # clear space between two labels
+
+    def free(self, x0: float, y0: float, w: float, hb: float) -> bool:
+        """No placed label within :attr:`gap` of the box."""
+        boxes, gap = self.boxes, self.gap
+        return not (len(boxes) and np.any((boxes[:, 0] < x0 + w + gap) & (boxes[:, 2] + gap > x0)
+                                          & (boxes[:, 1] < y0 + hb + gap) & (boxes[:, 3] + gap > y0)))
+
+    def hits(self, x0: float, y0: float, w: float, hb: float) -> int:
+        """How many drawn lines the box crosses."""
+        return len(self.tree.query(shapely.box(x0, y0, x0 + w, y0 + hb), predicate="intersects"))
+
+    def overlaps(self, x0: float, y0: float, w: float, hb: float) -> int:
+        """How many placed labels the box overlaps."""
+        boxes = self.boxes
+        return int(np.sum((boxes[:, 0] < x0 + w) & (boxes[:, 2] > x0)
+                          & (boxes[:, 1] < y0 + hb) & (boxes[:, 3] > y0)))
+
+    def add(self, x0: float, y0: float, w: float, hb: float) -> None:
+        self.boxes = np.vstack([self.boxes, [x0, y0, x0 + w, y0 + hb]])
+
+
+def _nearest_box(board: _Board, anchor: np.ndarray, w: float, hb: float, height: float) -> tuple[float, float]:
+    """Lower-left corner of the nearest free box around ``anchor`` that crosses the
+    fewest drawn lines (the first crossing none)."""
+    best = None
+    for x0, y0 in _candidates(anchor, w, hb, 0.8 * height):
+        if not board.free(x0, y0, w, hb):
+            continue
+        n = board.hits(x0, y0, w, hb)
+        if best is None or n < best[0]:
+            best = (n, x0, y0)
+        if n == 0:
+            break
+    if best is None:
+        # crowded out: the nearest box overlapping the fewest labels, rather than a
+        # free one far away (a leader across the airport points at nothing)
+        return min(_candidates(anchor, w, hb, 0.8 * height), key=lambda c: board.overlaps(c[0], c[1], w, hb))
+    return best[1], best[2]
+
+
+def _leader(f: Feature, box: shapely.Polygon, height: float) -> list[Feature]:
+    """The leader from a label's spot to its box, when the box is not at the spot."""
+    spot = shapely.Point(f.anchor)
+    if box.distance(spot) <= 0.5 * height:
+        return []
+    near = nearest_points(box, spot)[0]
+    return [Feature(f.key, "polyline", f.aircraft, f.direction, severity=f.severity,
+                    points=np.array([f.anchor, [near.x, near.y]]), name="leader")]
+
+
 def place_labels(features: list[Feature], height: float) -> list[Feature]:
     """Merge and place every label that has a spot (``anchor``), add its leader.
 
@@ -158,23 +221,8 @@ def place_labels(features: list[Feature], height: float) -> list[Feature]:
     if not labels:
         return features
     others = [f for f in features if not (f.kind == "text" and f.anchor is not None)]
-    lines = []
-    for f in others:
-        if f.kind == "polyline" and f.points is not None and len(f.points) >= 2:
-            lines.append(shapely.LineString(f.points))
-        elif f.kind == "circle":
-            lines.append(shapely.Point(f.points[0]).buffer(f.radius, quad_segs=4).exterior)
-    tree = shapely.STRtree(lines)
-    boxes = np.empty((0, 4))
-    gap = 0.5 * height      # clear space between two labels
-
-    def free(x0, y0, w, hb):
-        return not (len(boxes) and np.any((boxes[:, 0] < x0 + w + gap) & (boxes[:, 2] + gap > x0)
-                                          & (boxes[:, 1] < y0 + hb + gap) & (boxes[:, 3] + gap > y0)))
-
-    def hits(x0, y0, w, hb):
-        return len(tree.query(shapely.box(x0, y0, x0 + w, y0 + hb), predicate="intersects"))
-
+    board = _Board(others, height)
+    gap = board.gap
     columns = []            # per spot labelled: [spot, left x, bottom y, top y, away from the spot: +1 up]
     placed = []
     for f in sorted(merge_labels(labels, height), key=lambda f: -len(f.text)):
@@ -185,37 +233,15 @@ def place_labels(features: list[Feature], height: float) -> list[Feature]:
         if col is not None:
             x0 = col[1]
             y0 = col[3] + gap if col[4] > 0 else col[2] - gap - hb
-        if col is not None and free(x0, y0, w, hb) and hits(x0, y0, w, hb) == 0:
+        if col is not None and board.free(x0, y0, w, hb) and board.hits(x0, y0, w, hb) == 0:
             col[2], col[3] = min(col[2], y0), max(col[3], y0 + hb)
             lead = False
         else:
-            best = None
-            for x0, y0 in _candidates(f.anchor, w, hb, 0.8 * height):
-                if not free(x0, y0, w, hb):
-                    continue
-                n = hits(x0, y0, w, hb)
-                if best is None or n < best[0]:
-                    best = (n, x0, y0)
-                if n == 0:
-                    break
-            if best is None:
-                # crowded out: the nearest box overlapping the fewest labels, rather than a
-                # free one far away (a leader across the airport points at nothing)
-                def overlaps(x0, y0):
-                    return int(np.sum((boxes[:, 0] < x0 + w) & (boxes[:, 2] > x0)
-                                      & (boxes[:, 1] < y0 + hb) & (boxes[:, 3] > y0)))
-
-                x0, y0 = min(_candidates(f.anchor, w, hb, 0.8 * height), key=lambda c: overlaps(*c))
-            else:
-                _, x0, y0 = best
+            x0, y0 = _nearest_box(board, f.anchor, w, hb, height)
             columns.append([f.anchor, x0, y0, y0 + hb, 1 if y0 + hb / 2 >= f.anchor[1] else -1])
             lead = True
-        boxes = np.vstack([boxes, [x0, y0, x0 + w, y0 + hb]])
+        board.add(x0, y0, w, hb)
         placed.append(replace(f, points=np.array([[x0, y0 + hb]]), rotation=0.0))
-        box = shapely.box(x0, y0, x0 + w, y0 + hb)
-        spot = shapely.Point(f.anchor)
-        if lead and box.distance(spot) > 0.5 * height:
-            near = nearest_points(box, spot)[0]
-            placed.append(Feature(f.key, "polyline", f.aircraft, f.direction, severity=f.severity,
-                                  points=np.array([f.anchor, [near.x, near.y]]), name="leader"))
+        if lead:
+            placed += _leader(f, shapely.box(x0, y0, x0 + w, y0 + hb), height)
     return others + placed

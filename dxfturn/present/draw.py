@@ -19,12 +19,13 @@ import numpy as np
 import shapely
 
 from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
+from dxfturn.analysis.paper import PlotScale
 from dxfturn.checks.route import violation_tracks
 from dxfturn.model import Violation
 from dxfturn.motion.sweep import Sweep
-from dxfturn.present.annotation import PlotScale
 from dxfturn.present.features import BlockDef, Feature
 from dxfturn.units import DrawingLengths
+
 
 def symbol_block(settings: Settings, symbol: dict, name: str) -> BlockDef:
     """The aircraft plan-view symbol, base point at the main gear turn centre.

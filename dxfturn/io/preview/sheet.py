@@ -1,58 +1,30 @@
-"""The preview a designer looks at: an overview page and one inset page per worst place.
+"""The preview's page: one matplotlib figure holding every artist once.
 
-:func:`render` draws a run's :class:`~dxfturn.pipeline.Result` with matplotlib (no
-screen) straight from its data, not by rendering the output DXF: dxfturn's features
-(local metres, mapped back to drawing coordinates), the pavement and obstacles as they
-were read, and the rest of the input drawing as thin grey lines underneath. Rendering
-the whole output modelspace with ezdxf's drawing add-on took most of a minute on a real
-airport; this takes seconds.
-
-Pages
------
-The **overview** shows the analysed area with a title line (drawing, aircraft, verdict,
-date), a legend with one entry per kind of thing drawn, a scale bar with a round length
-in the drawing's units, and every violation place marked and numbered. The **places**
-are numbered in one sequence: violation places first, worst first (pavement and
-obstacle violations by shortfall, then steering by excess angle), then the curves with
-fillet proposals, largest added area first. Each of the first ``pages`` places gets an
-**inset page** framed on it, with its own scale bar and a caption saying what, where and
-its number.
-
-Files: a ``.pdf`` holds every page in one document (overview first). A ``.png`` or
-``.svg`` holds the overview; the inset pages go beside it as ``NAME-1.png``,
-``NAME-2.png``, ... (:func:`page_paths`). Every file is written atomically.
-
-Sizes
------
-Pages are A4 landscape by default. Line widths, markers and text are in points (not
-drawing units, which vanish on an airport and swamp a turn) and scale with the page's
-size, so a larger page reads the same when fitted to a screen. Colours are the layer
-template's, darkened where they are too light to read on white paper (yellow, cyan).
-The drawing's +Y is drawn up; a DXF does not say where north is, so no north arrow.
+:class:`Sheet` draws the input underneath (pavement and obstacles as read, the rest of
+the drawing in grey, :func:`dxfturn.io.preview.underlay.underlay`), dxfturn's features
+in their layer template's colours (:func:`rgb`; a violation or warning in its
+severity's, :meth:`dxfturn.io.templates.LayerStyle.color_for`), the numbered places
+and a legend; a page (:meth:`Sheet.overview`, :meth:`Sheet.inset`) only moves the window
+and changes the title, scale bar and caption. Sizes are points at A4 (``k`` scales
+them with the page); matplotlib and ezdxf are loaded on use.
 """
 from __future__ import annotations
 
 import datetime
 import math
-from dataclasses import dataclass, field
+import textwrap
 from pathlib import Path
 
 import numpy as np
 import shapely
 
-from dxfturn.errors import DxfturnError
-from dxfturn.io.files import replace_atomically
-from dxfturn.io.marks import is_ours
+from dxfturn.fillets.fillet import METHODS
+from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_frame
+from dxfturn.io.preview.underlay import underlay
+from dxfturn.present.draw import fillet_key
 
 #: A4 landscape, inches.
 PAGE_SIZE = (11.69, 8.27)
-#: Resolution of PNG pages (dots per inch).
-DPI = 200
-#: Inset pages written when the caller does not say.
-DEFAULT_PAGES = 6
-FORMATS = ("png", "svg", "pdf")
-#: Worst points of the same kind, part and side closer than this (m) are one place.
-SAME_PLACE = 1.0
 
 #: Colours of the input drawn underneath dxfturn's layers.
 PAVEMENT_FILL, PAVEMENT_EDGE = "#e8e4d8", "#a39c88"
@@ -77,181 +49,7 @@ STYLES = {
     "steering": ("steering limit exceeded", 2.4, "-", 8),
     "violations": ("violation stretch", 2.4, "-", 8),
 }
-FILLET_NAMES = {"icao": "ICAO fillet", "icao-composite": "ICAO composite fillet", "faa": "FAA fillet",
-                "exact": "exact fillet", "outer": "outer side fillet"}
 DASHES = {"-": "-", "dashed": (0, (5.0, 2.5)), "center": (0, (9.0, 2.5, 2.0, 2.5))}
-
-
-@dataclass(eq=False)
-class Place:
-    """One numbered place of the preview: a violation or a curve's fillets.
-
-    Attributes
-    ----------
-    number : int
-        From 1, in the order of :func:`places`.
-    kind : str
-        ``"violation"`` or ``"fillet"``.
-    xy : array (2,)
-        Local metres: the worst point, or the middle of the fillets.
-    frame : (xmin, ymin, xmax, ymax)
-        Local metres the inset page shows (before it is grown to the page's aspect).
-    caption : str
-        What it is, in the drawing's units.
-    rank : float
-        Shortfall (m; degrees for steering), or added area (m2).
-    check : str
-        For a violation: ``"pavement"``, ``"obstacle"`` or ``"steering"``.
-    routes : list of str
-        The routes (movements) that fail there, or whose curve it is.
-    same : tuple
-        A violation's kind, part and side: what makes two worst points one place.
-    """
-
-    number: int
-    kind: str
-    xy: np.ndarray
-    frame: tuple
-    caption: str
-    rank: float
-    routes: list = field(default_factory=list)
-    check: str = ""
-    same: tuple = ()
-
-
-def page_paths(path, n: int) -> list[Path]:
-    """The files a preview of ``n`` inset pages writes: one PDF, or the overview and
-    ``NAME-1.EXT`` ... ``NAME-n.EXT`` beside it."""
-    path = Path(path)
-    if path.suffix.lower() == ".pdf":
-        return [path]
-    return [path] + [path.with_name(f"{path.stem}-{i}{path.suffix}") for i in range(1, n + 1)]
-
-
-def places(result) -> list[Place]:
-    """Every place worth a look, numbered: violation places worst first, then the
-    curves with fillet proposals, largest added area first.
-
-    A place where several routes (network movements, directions) fail the same way
-    (same kind, part and side, worst points within :data:`SAME_PLACE`) is one place,
-    shown with its worst violation.
-    """
-    from dxfturn.present.draw import violation_text
-    from dxfturn.units import DrawingLengths
-
-    runs = _runs(result)
-    drawing = runs[0].drawing
-    fmt = DrawingLengths(drawing.metres_per_unit, drawing.units)
-    found: list = []
-    for rr, span, code in _routes(runs):
-        for dr in rr.directions:
-            for v in dr.violations:
-                steering = v.kind == "steering"
-                short = (v.worst - v.required) if steering else (v.required - v.worst)
-                xy = np.array([v.x, v.y])
-                old = next((p for p in found if p.same == (v.kind, v.part, v.side)
-                            and np.hypot(*(p.xy - xy)) < SAME_PLACE), None)
-                if old is not None:
-                    old.routes.append(rr.route.id)
-                    if short <= old.rank:
-                        continue
-                st = np.linspace(v.station_start, v.station_end, 50)
-                pts = np.vstack([dr.sweep.guideline.point(st), [xy]])
-                x, y = drawing.to_drawing(xy)
-                where = f"{code}route {rr.route.id}" + ("" if dr.direction == "FWD" else " reversed")
-                caption = (f"{violation_text(v, fmt)} ({where}; short by "
-                           + (f"{short:.1f} deg" if steering else fmt.text(short)) + f"; x {x:.1f}, y {y:.1f})")
-                place = Place(0, "violation", xy, _frame(pts, span), caption, short,
-                              (old.routes if old else [rr.route.id]), v.kind, (v.kind, v.part, v.side))
-                if old is None:
-                    found.append(place)
-                else:
-                    found[next(i for i, p in enumerate(found) if p is old)] = place
-    # lengths before angles: a metre short and a degree over do not compare
-    ordered = sorted(found, key=lambda p: (p.check == "steering", -p.rank))
-    seen = set()
-    curves = []
-    for rr, span, code in _routes(runs):
-        for dr in rr.directions:
-            for index, cf in dr.fillets.items():
-                props = [p for p in cf.proposals if p.drawn and id(p) not in seen]
-                if not props:
-                    continue
-                seen.update(id(p) for p in props)
-                geom = shapely.union_all([g for p in props for g in p.drawn])
-                lo, hi = np.array(geom.bounds[:2]), np.array(geom.bounds[2:])
-                what = "; ".join(f"{FILLET_NAMES.get(p.method, p.method)} ({p.side}) +{fmt.area_text(p.added_area)}, "
-                                 + {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
-                                 for p in props)
-                x, y = drawing.to_drawing((lo + hi) / 2)
-                caption = f"{code}fillets of route {rr.route.id} curve {index + 1}: {what} (x {x:.1f}, y {y:.1f})"
-                curves.append(Place(0, "fillet", (lo + hi) / 2, _frame(np.array([lo, hi]), span), caption,
-                                    max(p.added_area for p in props), [rr.route.id]))
-    ordered += sorted(curves, key=lambda p: -p.rank)
-    for n, p in enumerate(ordered, 1):
-        p.number = n
-    return ordered
-
-
-def report_entry(files, every, pages: int, drawing) -> dict:
-    """The report's ``preview`` object: the files written and every numbered place
-    (drawing coordinates), with the page showing it when it has one."""
-    files = [str(f) for f in files]
-    pdf = len(files) == 1 and files[0].lower().endswith(".pdf")
-    out = []
-    for p in every:
-        x, y = drawing.to_drawing(p.xy)
-        page = None
-        if p.number <= pages:
-            page = f"{files[0]} page {p.number + 1}" if pdf else files[p.number]
-        out.append({"number": p.number, "kind": p.kind, "check": p.check or None, "x": round(float(x), 3),
-                    "y": round(float(y), 3), "routes": list(dict.fromkeys(p.routes)), "caption": p.caption,
-                    "page": page})
-    return {"files": files, "places": out}
-
-
-def summary_lines(entry: dict) -> list[str]:
-    """Terminal lines for the report's ``preview`` object: the files and the places
-    that have a page."""
-    lines = ["preview: " + ", ".join(entry["files"])]
-    for p in entry["places"]:
-        if p["page"]:
-            lines.append(f"  {p['number']:>3}  {p['caption']}")
-    rest = sum(1 for p in entry["places"] if not p["page"])
-    if rest:
-        lines.append(f"  ... and {rest} more place{'s' * (rest != 1)} numbered on the overview "
-                     "and listed in the report (--preview-pages)")
-    return lines
-
-
-def _runs(result) -> list:
-    """The runs of a result: one, or each aircraft's of a fleet."""
-    return list(getattr(result, "results", None) or [result])
-
-
-def _routes(runs):
-    """(route result, wingspan, caption prefix) of every route of every run; the prefix
-    names the aircraft when there are several."""
-    for run in runs:
-        code = f"{run.settings.aircraft_code} " if len(runs) > 1 else ""
-        for rr in run.routes:
-            yield rr, run.settings.aircraft.wingspan or 40.0, code
-
-
-def _frame(pts, span: float) -> tuple:
-    """A window around some points: padded by a wingspan, at least 2.5 wingspans wide."""
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    c, half = (lo + hi) / 2, np.maximum((hi - lo) / 2 + span, 1.25 * span)
-    return (*(c - half), *(c + half))
-
-
-def overview_frame(result) -> tuple:
-    """Local-metre window around the analysed routes, padded for the wingtip tracks."""
-    runs = _runs(result)
-    pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in runs[0].found])
-    pad = 1.5 * max(run.settings.aircraft.wingspan or 40.0 for run in runs) + 40.0
-    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
-    return (*lo, *hi)
 
 
 def scale_length(width: float) -> float:
@@ -259,70 +57,6 @@ def scale_length(width: float) -> float:
     target = width / 5.0
     power = 10.0 ** math.floor(math.log10(target))
     return max(m for m in (1.0, 2.0, 5.0) if m * power <= target) * power
-
-
-def render(result, path, pages: int = DEFAULT_PAGES, page_size=PAGE_SIZE, dpi: int = DPI) -> tuple:
-    """Draw the preview of ``result``: the overview and up to ``pages`` inset pages.
-
-    Parameters
-    ----------
-    result : dxfturn.pipeline.Result or FleetResult
-        A fleet's aircraft are drawn together, their places numbered in one sequence.
-    path : str or Path
-        ``.png``, ``.svg`` or ``.pdf``; the format follows the suffix.
-    pages : int
-        Inset pages, one per place (:func:`places`), worst first.
-    page_size : (float, float)
-        Page width and height, inches.
-    dpi : int
-        PNG resolution.
-
-    Returns
-    -------
-    (list of Path, list of Place)
-        The files written (overview first) and every place, numbered.
-
-    Raises
-    ------
-    DxfturnError
-        When the format is not one of :data:`FORMATS` or a file cannot be written.
-    """
-    path = Path(path)
-    fmt = path.suffix.lstrip(".").lower()
-    if fmt not in FORMATS:
-        raise DxfturnError(f"preview {path}: give a .png, .svg or .pdf file name")
-    if pages < 0:
-        raise DxfturnError(f"--preview-pages {pages}: give 0 or more pages")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    every = places(result)
-    inset = every[:pages]
-    sheet = Sheet(result, page_size)
-    try:
-        sheet.draw(every)
-        jobs = [(sheet.overview, None)] + [(sheet.inset, p) for p in inset]
-        if fmt == "pdf":
-            from matplotlib.backends.backend_pdf import PdfPages
-
-            def write_pdf(tmp):
-                with PdfPages(tmp) as pdf:
-                    for page, place in jobs:
-                        page(place)
-                        pdf.savefig(sheet.fig)
-
-            replace_atomically(path, write_pdf)
-            return [path], every
-        written = []
-        for (page, place), target in zip(jobs, page_paths(path, len(inset))):
-            page(place)
-            replace_atomically(target, lambda tmp: sheet.fig.savefig(tmp, format=fmt, dpi=dpi))
-            written.append(target)
-        return written, every
-    finally:
-        plt.close(sheet.fig)
 
 
 def rgb(aci: int) -> tuple:
@@ -349,7 +83,7 @@ class Sheet:
         import matplotlib.pyplot as plt
 
         self.result = result
-        self.runs = _runs(result)
+        self.runs = each_run(result)
         self.first = self.runs[0]
         self.drawing = self.first.drawing
         self.width, self.height = page_size
@@ -432,9 +166,6 @@ class Sheet:
         self._lines(centerlines, CENTERLINE, 0.5, style="center", z=1.5, label="centerlines analysed")
 
     def _features(self):
-        from dxfturn.fillets.fillet import METHODS
-        from dxfturn.present.draw import fillet_key
-
         tmpl = self.first.template
         lines, areas = {}, {}
         for f in (f for run in self.runs for f in run.features):
@@ -645,8 +376,6 @@ class Sheet:
 
 
 def _wrap(text: str, width: int) -> str:
-    import textwrap
-
     return "\n   ".join(textwrap.wrap(text, width))
 
 
@@ -672,43 +401,3 @@ def _path(xy, polygon):
         c[0], c[-1] = MplPath.MOVETO, MplPath.CLOSEPOLY
         codes.append(c)
     return MplPath(np.concatenate(verts), np.concatenate(codes))
-
-
-def underlay(drawing, tol: float, max_entities: int = 200_000) -> list:
-    """The input drawing's lines as polylines in drawing coordinates (dxfturn's own
-    layers left out), curves flattened to ``tol`` drawing units, block references
-    exploded; at most ``max_entities`` of them."""
-    from ezdxf import path as ezpath
-
-    doc = drawing.doc
-    ours = {layer.dxf.name.upper() for layer in doc.layers if is_ours(layer)}
-    out = []
-
-    def add(entities, depth):
-        for e in entities:
-            if len(out) > max_entities:
-                return
-            if e.dxf.get("layer", "0").upper() in ours:
-                continue
-            t = e.dxftype()
-            if t == "INSERT":
-                if depth < 4:
-                    try:
-                        add(e.virtual_entities(), depth + 1)
-                    except Exception:  # noqa: BLE001 - a broken block only loses its preview
-                        pass
-                continue
-            if t not in ("LINE", "LWPOLYLINE", "POLYLINE", "ARC", "CIRCLE", "ELLIPSE", "SPLINE", "SOLID", "TRACE",
-                         "3DFACE"):
-                continue
-            try:
-                p = ezpath.make_path(e)
-                for sub in p.sub_paths():
-                    pts = np.array([(v.x, v.y) for v in sub.flattening(tol, segments=4)])
-                    if len(pts) >= 2 and np.isfinite(pts).all():
-                        out.append(pts)
-            except Exception:  # noqa: BLE001 - what cannot be drawn is left out of the preview only
-                pass
-
-    add(doc.modelspace(), 0)
-    return out

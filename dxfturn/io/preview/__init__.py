@@ -1,0 +1,117 @@
+"""The preview a designer looks at: an overview page and one inset page per worst place.
+
+:func:`render` draws a run's :class:`~dxfturn.pipeline.Result` with matplotlib (no
+screen) straight from its data, not by rendering the output DXF: dxfturn's features
+(local metres, mapped back to drawing coordinates), the pavement and obstacles as they
+were read, and the rest of the input drawing as thin grey lines underneath. Rendering
+the whole output modelspace with ezdxf's drawing add-on took most of a minute on a real
+airport; this takes seconds.
+
+Pages
+-----
+The **overview** shows the analysed area with a title line (drawing, aircraft, verdict,
+date), a legend with one entry per kind of thing drawn, a scale bar with a round length
+in the drawing's units, and every violation place marked and numbered. The **places**
+are numbered in one sequence: violation places first, worst first (pavement and
+obstacle violations by shortfall, then steering by excess angle), then the curves with
+fillet proposals, largest added area first. Each of the first ``pages`` places gets an
+**inset page** framed on it, with its own scale bar and a caption saying what, where and
+its number.
+
+Modules: :mod:`~dxfturn.io.preview.places` (what is numbered, the report's entry),
+:mod:`~dxfturn.io.preview.sheet` (the figure and its pages),
+:mod:`~dxfturn.io.preview.underlay` (the input drawing underneath); this one renders.
+
+Files: a ``.pdf`` holds every page in one document (overview first). A ``.png`` or
+``.svg`` holds the overview; the inset pages go beside it as ``NAME-1.png``,
+``NAME-2.png``, ... (:func:`page_paths`). Every file is written atomically.
+
+Sizes
+-----
+Pages are A4 landscape by default. Line widths, markers and text are in points (not
+drawing units, which vanish on an airport and swamp a turn) and scale with the page's
+size, so a larger page reads the same when fitted to a screen. Colours are the layer
+template's, darkened where they are too light to read on white paper (yellow, cyan).
+The drawing's +Y is drawn up; a DXF does not say where north is, so no north arrow.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from dxfturn.errors import DxfturnError
+from dxfturn.io.files import replace_atomically
+from dxfturn.io.preview.places import (FILLET_NAMES, SAME_PLACE, Place, overview_frame,  # noqa: F401 - the API
+                                       page_paths, places, report_entry, same_place, summary_lines)
+from dxfturn.io.preview.sheet import (DASHES, PAGE_SIZE, STYLES, VIOLATION, Sheet, rgb,  # noqa: F401 - the API
+                                      scale_length)
+from dxfturn.io.preview.underlay import underlay  # noqa: F401 - the API
+
+#: Resolution of PNG pages (dots per inch).
+DPI = 200
+#: Inset pages written when the caller does not say.
+DEFAULT_PAGES = 6
+FORMATS = ("png", "svg", "pdf")
+
+
+def render(result, path, pages: int = DEFAULT_PAGES, page_size=PAGE_SIZE, dpi: int = DPI) -> tuple:
+    """Draw the preview of ``result``: the overview and up to ``pages`` inset pages.
+
+    Parameters
+    ----------
+    result : dxfturn.pipeline.Result or FleetResult
+        A fleet's aircraft are drawn together, their places numbered in one sequence.
+    path : str or Path
+        ``.png``, ``.svg`` or ``.pdf``; the format follows the suffix.
+    pages : int
+        Inset pages, one per place (:func:`places`), worst first.
+    page_size : (float, float)
+        Page width and height, inches.
+    dpi : int
+        PNG resolution.
+
+    Returns
+    -------
+    (list of Path, list of Place)
+        The files written (overview first) and every place, numbered.
+
+    Raises
+    ------
+    DxfturnError
+        When the format is not one of :data:`FORMATS` or a file cannot be written.
+    """
+    path = Path(path)
+    fmt = path.suffix.lstrip(".").lower()
+    if fmt not in FORMATS:
+        raise DxfturnError(f"preview {path}: give a .png, .svg or .pdf file name")
+    if pages < 0:
+        raise DxfturnError(f"--preview-pages {pages}: give 0 or more pages")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    every = places(result)
+    inset = every[:pages]
+    sheet = Sheet(result, page_size)
+    try:
+        sheet.draw(every)
+        jobs = [(sheet.overview, None)] + [(sheet.inset, p) for p in inset]
+        if fmt == "pdf":
+            from matplotlib.backends.backend_pdf import PdfPages
+
+            def write_pdf(tmp):
+                with PdfPages(tmp) as pdf:
+                    for page, place in jobs:
+                        page(place)
+                        pdf.savefig(sheet.fig)
+
+            replace_atomically(path, write_pdf)
+            return [path], every
+        written = []
+        for (page, place), target in zip(jobs, page_paths(path, len(inset))):
+            page(place)
+            replace_atomically(target, lambda tmp: sheet.fig.savefig(tmp, format=fmt, dpi=dpi))
+            written.append(target)
+        return written, every
+    finally:
+        plt.close(sheet.fig)
