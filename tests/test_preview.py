@@ -244,14 +244,19 @@ def test_a_fleet_is_drawn_on_one_preview(turn_dxf, tmp_path):
 
 
 def test_the_template_colours_violations_and_warnings(tmp_path):
-    """Another violation and another warning colour in the template: the written DXF
-    and the preview both draw in them (the template rules the drawing)."""
+    """Another violation colour, another warning colour and another linetype in the
+    template: the written DXF and the preview both follow (the template rules the
+    drawing)."""
     # a tight turn: the gear leaves the pavement and the steering angle passes the FAA's
     # 50 degree warning and the aircraft's limit
     src = make_turn_dxf(tmp_path / "tight.dxf", radius=15.0, deflection=120.0)
     text = (templates_dir() / "layers-default.toml").read_text(encoding="utf-8")
     mine = text.replace("color = 1\nwarning_color = 30\n", "color = 140\nwarning_color = 50\n")
     assert mine != text
+    # and the wingtip tracks dashed
+    mine = mine.replace('color = 6\ndescription = "wingtip tracks"',
+                        'color = 6\nlinetype = "DASHED"\ndescription = "wingtip tracks"')
+    assert 'linetype = "DASHED"\ndescription = "wingtip tracks"' in mine
     (tmp_path / "mine.toml").write_text(mine, encoding="utf-8")
     result = dxfturn.run(src, "B744", fillets="none", layers=str(tmp_path / "mine.toml"))
     found = {v.severity for rr in result.routes for d in rr.directions for v in d.checks.violations}
@@ -268,11 +273,13 @@ def test_the_template_colours_violations_and_warnings(tmp_path):
         by_kind.setdefault(e.dxftype(), set()).add(e.dxf.color)
     assert by_kind["LWPOLYLINE"] == {140, 50}       # violation and warning stretches
     assert by_kind["CIRCLE"] == {140, 50}           # their worst-point markers
-    assert {c for e in drawn for c in [e.dxf.color]} == {140, 50}   # nothing in the old red or orange
+    assert {e.dxf.color for e in drawn} == {140, 50}   # nothing in the old red or orange
 
     sheet = preview.Sheet(result, preview.PAGE_SIZE)
     sheet.draw(preview.places(result))
     handles = dict(zip([t.get_text() for t in sheet.legend.get_texts()], sheet.legend.legend_handles))
     for label, aci in (("violation stretch", 140), ("warning stretch", 50)):
         assert np.allclose(matplotlib.colors.to_rgb(handles[label].get_color()), preview.rgb(aci)), label
+    assert handles["wingtip tracks"].get_linestyle() == "--"
+    assert handles["outer main wheel tracks"].get_linestyle() == "-"
     plt.close(sheet.fig)

@@ -33,22 +33,25 @@ UNDERLAY = "#b4b4b4"
 CENTERLINE = "#8a7a00"
 VIOLATION = "#e00000"
 
-#: How each output layer is drawn: legend text, line width (points at A4), line style,
-#: drawing order. Fillet layers are added from :data:`dxfturn.fillet.METHODS`.
+#: How each output layer is drawn: legend text, line width (points at A4), drawing
+#: order. Fillet layers are added from :data:`dxfturn.fillet.METHODS`. Colours and line
+#: styles are the layer template's (:data:`LINETYPES`).
 STYLES = {
-    "envelope": ("swept envelope", 0.3, "-", 2),
-    "snapshots": ("aircraft snapshots", 0.3, "-", 3),
-    "stabiliser": ("stabiliser tip tracks", 0.4, "-", 4),
-    "main_gear_legs": ("gear leg wheel tracks", 0.35, "-", 4),
-    "nose_gear": ("nose gear track", 0.45, "-", 4),
-    "main_gear_centre": ("main gear centre track", 0.45, "center", 4),
-    "wingtip_clearance": ("wingtip clearance offset", 0.5, "dashed", 5),
-    "wingtip": ("wingtip tracks", 0.6, "-", 5),
-    "gear_margin": ("gear edge margin offset", 0.6, "dashed", 6),
-    "main_gear_outer": ("outer main wheel tracks", 0.9, "-", 6),
-    "steering": ("steering limit exceeded", 2.4, "-", 8),
-    "violations": ("violation stretch", 2.4, "-", 8),
+    "envelope": ("swept envelope", 0.3, 2),
+    "snapshots": ("aircraft snapshots", 0.3, 3),
+    "stabiliser": ("stabiliser tip tracks", 0.4, 4),
+    "main_gear_legs": ("gear leg wheel tracks", 0.35, 4),
+    "nose_gear": ("nose gear track", 0.45, 4),
+    "main_gear_centre": ("main gear centre track", 0.45, 4),
+    "wingtip_clearance": ("wingtip clearance offset", 0.5, 5),
+    "wingtip": ("wingtip tracks", 0.6, 5),
+    "gear_margin": ("gear edge margin offset", 0.6, 6),
+    "main_gear_outer": ("outer main wheel tracks", 0.9, 6),
+    "steering": ("steering limit exceeded", 2.4, 8),
+    "violations": ("violation stretch", 2.4, 8),
 }
+#: The preview's line style of each template linetype (any other is continuous).
+LINETYPES = {"DASHED": "dashed", "CENTER": "center"}
 DASHES = {"-": "-", "dashed": (0, (5.0, 2.5)), "center": (0, (9.0, 2.5, 2.0, 2.5))}
 
 
@@ -178,15 +181,16 @@ class Sheet:
                 areas.setdefault(f.key, []).append(f.geometry)
             elif f.kind == "insert":
                 lines.setdefault(group, []).extend(self._symbol(f))
-        fillet_styles = {fillet_key(m): (FILLET_NAMES.get(m, m), 1.0, "-", 7) for m in (*METHODS, "outer")}
+        fillet_styles = {fillet_key(m): (FILLET_NAMES.get(m, m), 1.0, 7) for m in (*METHODS, "outer")}
         styles = {**STYLES, **fillet_styles}
         for key, polys in areas.items():
             base = rgb(tmpl.layers[key].color) if key in tmpl.layers else (0.5, 0.5, 0.5)
-            label, width, _, z = styles.get(key, (key, 0.5, "-", 2))
+            label, width, z = styles.get(key, (key, 0.5, 2))
             fill = (*base, 0.10) if key == "envelope" else (*base, 0.35)
             self._areas(polys, fill, (*base, 0.6 if key == "envelope" else 1.0), width, z, label)
-        for (key, severity), segs in sorted(lines.items(), key=lambda kv: styles.get(kv[0][0], ("", 0, "", 4))[3]):
-            label, width, style, z = styles.get(key, (key, 0.5, "-", 4))
+        for (key, severity), segs in sorted(lines.items(), key=lambda kv: styles.get(kv[0][0], ("", 0, 4))[2]):
+            label, width, z = styles.get(key, (key, 0.5, 4))
+            style = LINETYPES.get(tmpl.layers[key].linetype.upper(), "-") if key in tmpl.layers else "-"
             if key in fillet_styles and key in areas:
                 label = None        # the hatched area stands for the method in the legend
             colour = rgb(tmpl.layers[key].color_for(severity)) if key in tmpl.layers else (0.3, 0.3, 0.3)
