@@ -13,8 +13,7 @@ from typing import Any, Sequence
 
 from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.rules import standards
-from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale
-from dxfturn.io.templates import safe_name
+from dxfturn.analysis.paper import DEFAULT_PLOT_SCALE, PlotScale, safe_name
 
 
 #: Defaults of the step and the snapshot spacing, in metres whatever the drawing's

@@ -7,23 +7,31 @@ them to a drawing.
 """
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from dxfturn.analysis.paper import safe_name  # noqa: F401 - re-exported (layer and block names)
 from dxfturn.errors import DxfturnError
+from dxfturn.io import marks
 from dxfturn.resources import templates_dir
 
 BUILTIN = {"default": "layers-default.toml", "ncs": "layers-ncs.toml"}
 
-#: Every layer dxfturn creates has a description starting with this (and XDATA of the
-#: application DXFTURN, see :mod:`dxfturn.dxfwrite`); the reader skips such layers.
-MARK = "dxfturn:"
+#: Every layer dxfturn creates has a description starting with this (see
+#: :mod:`dxfturn.io.marks`, whose :func:`~dxfturn.io.marks.is_ours` is the one test).
+MARK = marks.MARK
 
 
 @dataclass(frozen=True)
 class LayerStyle:
+    """How one output layer is drawn (``[layers.KEY]`` of a template, see templates/README.md).
+
+    ``warning_color`` and ``pass_color`` colour what shows a design warning or a route
+    that passes (:attr:`dxfturn.present.features.Feature.severity`); ``color`` is the
+    layer's and a violation's.
+    """
+
     key: str
     name: str          # pattern with {prefix}, {aircraft}, {dir}
     color: int = 7
@@ -34,6 +42,18 @@ class LayerStyle:
     hatch_angle: float = 0.0
     transparency: float | None = None
     description: str = ""
+    warning_color: int | None = None
+    pass_color: int | None = None
+
+    def color_for(self, severity: str | None = None) -> int:
+        """The colour (ACI) of what is drawn on this layer at ``severity``.
+
+        ``"warning"`` takes ``warning_color`` and ``"pass"`` ``pass_color``, each the
+        layer's ``color`` when the template does not give it; a violation and anything
+        without a severity take ``color``.
+        """
+        own = {"warning": self.warning_color, "pass": self.pass_color}.get(severity)
+        return self.color if own is None else own
 
 
 @dataclass(frozen=True)
@@ -49,11 +69,6 @@ class LayerTemplate:
         style = self.layers[key]
         name = style.name.format(prefix=self.prefix, aircraft=safe_name(aircraft), dir=direction)
         return name, style
-
-
-def safe_name(text: str) -> str:
-    """Upper-case text usable in a DXF layer or block name."""
-    return re.sub(r"[^A-Z0-9_\-]+", "_", text.upper()).strip("_") or "AIRCRAFT"
 
 
 def load_template(name_or_path: str = "default") -> LayerTemplate:

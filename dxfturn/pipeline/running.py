@@ -17,7 +17,7 @@ from dxfturn import __version__
 from dxfturn.analysis import analysis
 from dxfturn.errors import DxfturnError
 from dxfturn.io.read.dxfread import Route
-from dxfturn.io.templates import load_template
+from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
 from dxfturn.model import MovementEdge, MovementInfo
 from dxfturn.motion import network
 from dxfturn.parallel import map_jobs
@@ -25,6 +25,7 @@ from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
 from dxfturn.pipeline.reading import Reading, read
 from dxfturn.pipeline.result import FleetResult, Result
+from dxfturn.present import draw
 from dxfturn.present.annotation import place_labels
 from dxfturn.rules.aircraft import aircraft_for_run
 from dxfturn.units import DrawingLengths, to_units
@@ -108,10 +109,12 @@ def _analyse(ac, aircraft_notes: list, opt: Options, reading: Reading, say: Call
     else:
         results = map_jobs(lambda route: analysis.analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
+    block = symbol_block_name(settings.aircraft_code)
     for res in results:
-        features.extend(analysis.features_for(res, settings, __version__, fmt))
-    features = place_labels(features, analysis.text_height(settings))
-    return Result(drawing, settings, results, features, [analysis.symbol_block(settings)], warnings,
+        features.extend(draw.features_for(res, settings, __version__, fmt, block))
+    features = place_labels(features, draw.text_height(settings))
+    symbol = draw.symbol_block(settings, load_symbol(), block)
+    return Result(drawing, settings, results, features, [symbol], warnings,
                   reading.template, reading.layers, found, net, groups, list(reading.incomplete),
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types))

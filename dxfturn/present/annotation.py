@@ -1,5 +1,8 @@
 """How the drawing reads on paper: plot scale, detail level, and label placement.
 
+The sizes themselves (:class:`PlotScale`, re-exported here) live in
+:mod:`dxfturn.analysis.paper`, where the run's settings can hold them.
+
 Everything drawn is sized for one plot scale 1:N (``--plot-scale``): text is a
 paper height times N, dashes a paper length times N, and tracks are thinned to a
 chord tolerance that is a paper distance times N (``--detail``). Labels are placed
@@ -20,23 +23,17 @@ Rules (paper millimetres, times N for metres in the plan):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
+from dxfturn.analysis.paper import (DASH_PERIOD, DEFAULT_PLOT_SCALE, DETAIL, ENVELOPE_CLOSING,  # noqa: F401 - re-exported
+                                    TEXT_HEIGHT, PlotScale)
 from dxfturn.errors import DxfturnError
 from dxfturn.present.features import Feature
 
-#: Text height on paper (metres): ISO 3098-0's 2.5 mm.
-TEXT_HEIGHT = 2.5e-3
-#: Length on paper (metres) over which a linetype's pattern repeats once.
-DASH_PERIOD = 6.0e-3
-#: Chord tolerance on paper (metres) per ``--detail`` level.
-DETAIL = {"coarse": 0.2e-3, "normal": 0.05e-3, "fine": 0.01e-3}
-#: Closing radius on paper (metres) of the drawn swept envelope.
-ENVELOPE_CLOSING = 1.0e-3
 #: Labels whose spots lie within this many text heights of each other are merged.
 MERGE_HEIGHTS = 3.0
 #: A merged label lists at most this many lines; the report has them all.
@@ -47,61 +44,6 @@ LINE_SPACING = 5.0 / 3.0
 CHAR_WIDTH = 0.75
 #: Depth of descenders below the last baseline, in text heights.
 DESCENDER = 0.4
-#: The default plot scale 1:N.
-DEFAULT_PLOT_SCALE = 1000.0
-
-
-@dataclass(frozen=True)
-class PlotScale:
-    """Sizes for a plot scale 1:``denominator`` and a detail level, in metres.
-
-    Attributes
-    ----------
-    denominator : float
-        N of 1:N.
-    detail : str
-        A key of :data:`DETAIL`.
-    """
-
-    denominator: float = DEFAULT_PLOT_SCALE
-    detail: str = "normal"
-
-    def __post_init__(self):
-        if self.detail not in DETAIL:
-            raise DxfturnError(f"--detail {self.detail!r}: use one of {', '.join(DETAIL)}")
-        if not (math.isfinite(self.denominator) and self.denominator > 0):
-            raise DxfturnError(f"--plot-scale 1:{self.denominator:g}: give a positive scale such as 1:1000")
-
-    @property
-    def text_height(self) -> float:
-        """Text height in the plan (metres)."""
-        return TEXT_HEIGHT * self.denominator
-
-    @property
-    def dash_period(self) -> float:
-        """Length in the plan (metres) over which a dash pattern repeats."""
-        return DASH_PERIOD * self.denominator
-
-    @property
-    def chord_tolerance(self) -> float:
-        """Largest distance (metres) of a drawn track from the exact one."""
-        return DETAIL[self.detail] * self.denominator
-
-    @property
-    def envelope_closing(self) -> float:
-        """Closing radius (metres) of the drawn swept envelope: 1 mm on paper."""
-        return ENVELOPE_CLOSING * self.denominator
-
-    @property
-    def thinning(self) -> float:
-        """Douglas-Peucker tolerance (metres): nine tenths of the chord tolerance, the
-        last tenth left to the rounding of the written coordinates."""
-        return 0.9 * self.chord_tolerance
-
-    def decimals(self, units_per_metre: float) -> int:
-        """Decimals of the written coordinates in drawing units: rounding moves a point
-        by at most a tenth of the chord tolerance."""
-        return max(0, math.ceil(-math.log10(0.2 * self.chord_tolerance * units_per_metre)))
 
 
 def parse_plot_scale(text) -> float:
@@ -136,8 +78,8 @@ PLOT_SCALE_RANGE = (1.0, 1.0e6)
 
 # -- labels ----------------------------------------------------------------------------
 
-#: Severity order of label colours (ACI): red before orange before green.
-_SEVERITY = {1: 0, 30: 1, 3: 2}
+#: Severity order of merged labels: a violation before a warning before a pass.
+_SEVERITY = {"violation": 0, "warning": 1, "pass": 2}
 
 
 def text_box(text: str, height: float) -> tuple[float, float]:
@@ -151,7 +93,7 @@ def text_box(text: str, height: float) -> tuple[float, float]:
 def merge_labels(labels: list[Feature], height: float) -> list[Feature]:
     """One label per place: labels of one layer whose spots lie within
     :data:`MERGE_HEIGHTS` text heights are joined (repeated lines once, the most
-    severe colour, at most :data:`MAX_LINES` lines)."""
+    severe severity, at most :data:`MAX_LINES` lines)."""
     groups: list[list[Feature]] = []
     radius = MERGE_HEIGHTS * height
     for f in labels:
@@ -169,9 +111,9 @@ def merge_labels(labels: list[Feature], height: float) -> list[Feature]:
         lines = list(dict.fromkeys(line for f in g for line in f.text.splitlines()))
         if len(lines) > MAX_LINES:
             lines = lines[:MAX_LINES - 1] + [f"... and {len(lines) - MAX_LINES + 1} more here (see the report)"]
-        colors = [f.color for f in g if f.color is not None]
-        color = min(colors, key=lambda c: _SEVERITY.get(c, 9)) if colors else None
-        out.append(replace(g[0], text="\n".join(lines), color=color, height=max(f.height for f in g),
+        found = [f.severity for f in g if f.severity is not None]
+        severity = min(found, key=lambda s: _SEVERITY.get(s, 9)) if found else None
+        out.append(replace(g[0], text="\n".join(lines), severity=severity, height=max(f.height for f in g),
                            anchor=np.mean([f.anchor for f in g], axis=0)))
     return out
 
@@ -187,6 +129,69 @@ def _candidates(anchor, w, h, step):
             x0 = px if ux > 0 else (px - w if ux < 0 else px - w / 2)
             y0 = py if uy > 0 else (py - h if uy < 0 else py - h / 2)
             yield x0, y0
+
+
+class _Board:
+    """The boxes of the labels placed so far and the drawn lines labels should not cross."""
+
+    def __init__(self, others: list[Feature], height: float):
+        lines = []
+        for f in others:
+            if f.kind == "polyline" and f.points is not None and len(f.points) >= 2:
+                lines.append(shapely.LineString(f.points))
+            elif f.kind == "circle":
+                lines.append(shapely.Point(f.points[0]).buffer(f.radius, quad_segs=4).exterior)
+        self.tree = shapely.STRtree(lines)
+        self.boxes = np.empty((0, 4))
+        self.gap = 0.5 * height      # clear space between two labels
+
+    def free(self, x0: float, y0: float, w: float, hb: float) -> bool:
+        """No placed label within :attr:`gap` of the box."""
+        boxes, gap = self.boxes, self.gap
+        return not (len(boxes) and np.any((boxes[:, 0] < x0 + w + gap) & (boxes[:, 2] + gap > x0)
+                                          & (boxes[:, 1] < y0 + hb + gap) & (boxes[:, 3] + gap > y0)))
+
+    def hits(self, x0: float, y0: float, w: float, hb: float) -> int:
+        """How many drawn lines the box crosses."""
+        return len(self.tree.query(shapely.box(x0, y0, x0 + w, y0 + hb), predicate="intersects"))
+
+    def overlaps(self, x0: float, y0: float, w: float, hb: float) -> int:
+        """How many placed labels the box overlaps."""
+        boxes = self.boxes
+        return int(np.sum((boxes[:, 0] < x0 + w) & (boxes[:, 2] > x0)
+                          & (boxes[:, 1] < y0 + hb) & (boxes[:, 3] > y0)))
+
+    def add(self, x0: float, y0: float, w: float, hb: float) -> None:
+        self.boxes = np.vstack([self.boxes, [x0, y0, x0 + w, y0 + hb]])
+
+
+def _nearest_box(board: _Board, anchor: np.ndarray, w: float, hb: float, height: float) -> tuple[float, float]:
+    """Lower-left corner of the nearest free box around ``anchor`` that crosses the
+    fewest drawn lines (the first crossing none)."""
+    best = None
+    for x0, y0 in _candidates(anchor, w, hb, 0.8 * height):
+        if not board.free(x0, y0, w, hb):
+            continue
+        n = board.hits(x0, y0, w, hb)
+        if best is None or n < best[0]:
+            best = (n, x0, y0)
+        if n == 0:
+            break
+    if best is None:
+        # crowded out: the nearest box overlapping the fewest labels, rather than a
+        # free one far away (a leader across the airport points at nothing)
+        return min(_candidates(anchor, w, hb, 0.8 * height), key=lambda c: board.overlaps(c[0], c[1], w, hb))
+    return best[1], best[2]
+
+
+def _leader(f: Feature, box: shapely.Polygon, height: float) -> list[Feature]:
+    """The leader from a label's spot to its box, when the box is not at the spot."""
+    spot = shapely.Point(f.anchor)
+    if box.distance(spot) <= 0.5 * height:
+        return []
+    near = nearest_points(box, spot)[0]
+    return [Feature(f.key, "polyline", f.aircraft, f.direction, severity=f.severity,
+                    points=np.array([f.anchor, [near.x, near.y]]), name="leader")]
 
 
 def place_labels(features: list[Feature], height: float) -> list[Feature]:
@@ -216,23 +221,8 @@ def place_labels(features: list[Feature], height: float) -> list[Feature]:
     if not labels:
         return features
     others = [f for f in features if not (f.kind == "text" and f.anchor is not None)]
-    lines = []
-    for f in others:
-        if f.kind == "polyline" and f.points is not None and len(f.points) >= 2:
-            lines.append(shapely.LineString(f.points))
-        elif f.kind == "circle":
-            lines.append(shapely.Point(f.points[0]).buffer(f.radius, quad_segs=4).exterior)
-    tree = shapely.STRtree(lines)
-    boxes = np.empty((0, 4))
-    gap = 0.5 * height      # clear space between two labels
-
-    def free(x0, y0, w, hb):
-        return not (len(boxes) and np.any((boxes[:, 0] < x0 + w + gap) & (boxes[:, 2] + gap > x0)
-                                          & (boxes[:, 1] < y0 + hb + gap) & (boxes[:, 3] + gap > y0)))
-
-    def hits(x0, y0, w, hb):
-        return len(tree.query(shapely.box(x0, y0, x0 + w, y0 + hb), predicate="intersects"))
-
+    board = _Board(others, height)
+    gap = board.gap
     columns = []            # per spot labelled: [spot, left x, bottom y, top y, away from the spot: +1 up]
     placed = []
     for f in sorted(merge_labels(labels, height), key=lambda f: -len(f.text)):
@@ -243,37 +233,15 @@ def place_labels(features: list[Feature], height: float) -> list[Feature]:
         if col is not None:
             x0 = col[1]
             y0 = col[3] + gap if col[4] > 0 else col[2] - gap - hb
-        if col is not None and free(x0, y0, w, hb) and hits(x0, y0, w, hb) == 0:
+        if col is not None and board.free(x0, y0, w, hb) and board.hits(x0, y0, w, hb) == 0:
             col[2], col[3] = min(col[2], y0), max(col[3], y0 + hb)
             lead = False
         else:
-            best = None
-            for x0, y0 in _candidates(f.anchor, w, hb, 0.8 * height):
-                if not free(x0, y0, w, hb):
-                    continue
-                n = hits(x0, y0, w, hb)
-                if best is None or n < best[0]:
-                    best = (n, x0, y0)
-                if n == 0:
-                    break
-            if best is None:
-                # crowded out: the nearest box overlapping the fewest labels, rather than a
-                # free one far away (a leader across the airport points at nothing)
-                def overlaps(x0, y0):
-                    return int(np.sum((boxes[:, 0] < x0 + w) & (boxes[:, 2] > x0)
-                                      & (boxes[:, 1] < y0 + hb) & (boxes[:, 3] > y0)))
-
-                x0, y0 = min(_candidates(f.anchor, w, hb, 0.8 * height), key=lambda c: overlaps(*c))
-            else:
-                _, x0, y0 = best
+            x0, y0 = _nearest_box(board, f.anchor, w, hb, height)
             columns.append([f.anchor, x0, y0, y0 + hb, 1 if y0 + hb / 2 >= f.anchor[1] else -1])
             lead = True
-        boxes = np.vstack([boxes, [x0, y0, x0 + w, y0 + hb]])
+        board.add(x0, y0, w, hb)
         placed.append(replace(f, points=np.array([[x0, y0 + hb]]), rotation=0.0))
-        box = shapely.box(x0, y0, x0 + w, y0 + hb)
-        spot = shapely.Point(f.anchor)
-        if lead and box.distance(spot) > 0.5 * height:
-            near = nearest_points(box, spot)[0]
-            placed.append(Feature(f.key, "polyline", f.aircraft, f.direction, color=f.color,
-                                  points=np.array([f.anchor, [near.x, near.y]]), name="leader"))
+        if lead:
+            placed += _leader(f, shapely.box(x0, y0, x0 + w, y0 + hb), height)
     return others + placed
