@@ -17,7 +17,7 @@ import click
 from dxfturn.cli.helpers import (EXIT_USAGE, EXIT_VIOLATIONS, Status, expected_target, fail,
                                  output_paths)
 from dxfturn.cli.options import RUN_OPTIONS, options, to_options
-from dxfturn.io.preview import summary_lines
+from dxfturn.present.lines import summary_lines
 from dxfturn.present.report import summary, verdict_line
 from dxfturn.regress.expected import expected_from_report
 from dxfturn.regress.store import save_expected as save

@@ -244,3 +244,17 @@ def fillet_overview(report: dict, u: str) -> list[str]:
         if len(d["na"]) > 5:
             lines.append(f"    ... {len(d['na']) - 5} more not applicable (see the report)")
     return lines
+
+
+def summary_lines(entry: dict) -> list[str]:
+    """Terminal lines for the report's ``preview`` object: the files and the places
+    that have a page."""
+    lines = ["preview: " + ", ".join(entry["files"])]
+    for p in entry["places"]:
+        if p["page"]:
+            lines.append(f"  {p['number']:>3}  {p['caption']}")
+    rest = sum(1 for p in entry["places"] if not p["page"])
+    if rest:
+        lines.append(f"  ... and {rest} more place{'s' * (rest != 1)} numbered on the overview "
+                     "and listed in the report (--preview-pages)")
+    return lines

@@ -4,8 +4,8 @@ A **place** is a violation place (several routes, movements or directions failin
 same way at one spot are one place, :func:`same_place`) or a curve with fillet
 proposals. :func:`places` numbers them in one sequence, violation places worst first
 (pavement and obstacle violations by shortfall, then steering by excess angle), then
-the curves by added area. :func:`report_entry` and :func:`summary_lines` say in the
-report and on the terminal where each is and which page shows it; :func:`page_paths`
+the curves by added area. :func:`report_entry` says in the report where each is,
+and :func:`dxfturn.present.lines.summary_lines` on the terminal, and which page shows it; :func:`page_paths`
 names the files of the pages.
 """
 from __future__ import annotations
@@ -172,20 +172,6 @@ def report_entry(files, every, pages: int, drawing) -> dict:
                     "y": round(float(y), 3), "routes": list(dict.fromkeys(p.routes)), "caption": p.caption,
                     "page": page})
     return {"files": files, "places": out}
-
-
-def summary_lines(entry: dict) -> list[str]:
-    """Terminal lines for the report's ``preview`` object: the files and the places
-    that have a page."""
-    lines = ["preview: " + ", ".join(entry["files"])]
-    for p in entry["places"]:
-        if p["page"]:
-            lines.append(f"  {p['number']:>3}  {p['caption']}")
-    rest = sum(1 for p in entry["places"] if not p["page"])
-    if rest:
-        lines.append(f"  ... and {rest} more place{'s' * (rest != 1)} numbered on the overview "
-                     "and listed in the report (--preview-pages)")
-    return lines
 
 
 def each_run(result) -> list:
