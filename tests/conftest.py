@@ -1,9 +1,13 @@
-"""Shared fixtures: small drawings made here, and the ../shared material (skipped when absent)."""
+"""Shared test helpers: the command line through click's CliRunner, small drawings made
+here, and the ../shared material (skipped when absent)."""
 import math
 from pathlib import Path
 
 import ezdxf
 import pytest
+from click.testing import CliRunner, Result
+
+from dxfturn.cli.main import cli
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
@@ -15,6 +19,34 @@ def shared():
     if not SHARED.is_dir():
         pytest.skip(f"../shared not found at {SHARED}: real-data tests need it")
     return SHARED
+
+
+#: The subcommands that take no drawing (``invoke(..., fillets=False)`` leaves them alone).
+NO_DRAWING = ("fillet", "aircraft")
+
+
+def invoke(*args: object, fillets: bool = True) -> Result:
+    """The ``dxfturn`` command line on ``args`` (each passed through ``str``), in-process.
+
+    Parameters
+    ----------
+    *args
+        The command line after ``dxfturn``: paths, options and values.
+    fillets
+        False adds ``--fillet none`` to a drawing run that names no ``--fillet``, to skip
+        the fillet design in tests that never inspect it (tests/test_fillet_cli.py and
+        tests/test_route_proof.py do).
+
+    Returns
+    -------
+    click.testing.Result
+        Exit code and output (stderr mixed in). Exceptions other than ``SystemExit``
+        propagate, so a crash shows its traceback instead of a bare exit code 1.
+    """
+    argv = [str(a) for a in args]
+    if not fillets and argv and argv[0] not in NO_DRAWING and "--fillet" not in argv:
+        argv += ["--fillet", "none"]
+    return CliRunner().invoke(cli, argv, catch_exceptions=False)
 
 
 def make_turn_dxf(path, radius=45.6, deflection=90.0, lead=150.0, width=23.0, units=6,

@@ -8,26 +8,16 @@ import subprocess
 import ezdxf
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
-from dxfturn.cli.main import cli
 from dxfturn.geom.guideline import turn
 from dxfturn.motion.kinematics import Motion
 
 from conftest import REPO, make_turn_dxf
-
-
-def run(*args, fillets=False):
-    """The command line; drawing runs skip the fillet design unless asked (these tests
-    never inspect it: tests/test_fillet_cli.py and tests/test_route_proof.py do)."""
-    args = [str(a) for a in args]
-    if not fillets and args and args[0] not in ("fillet", "aircraft") and "--fillet" not in args:
-        args += ["--fillet", "none"]
-    return CliRunner().invoke(cli, args, catch_exceptions=False)
+from conftest import invoke
 
 
 def test_run_writes_output_report_and_summary(turn_dxf):
-    res = run(turn_dxf, "--aircraft", "B744", "-v", fillets=True)
+    res = invoke(turn_dxf, "--aircraft", "B744", "-v")
     assert res.exit_code == 0, res.output
     out = turn_dxf.with_name("turn_dxfturn.dxf")
     assert out.is_file() and out.with_suffix(".json").is_file()
@@ -54,7 +44,7 @@ def test_run_writes_output_report_and_summary(turn_dxf):
 
 def test_curve_figures_match_the_engine(turn_dxf):
     """lambda_max and beta_end in the report equal the engine's on the same turn (1 mm, 1e-4 deg)."""
-    res = run(turn_dxf, "--aircraft", "B744", "--no-envelope", "--step", "7.3")
+    res = invoke(turn_dxf, "--aircraft", "B744", "--no-envelope", "--step", "7.3", fillets=False)
     assert res.exit_code == 0, res.output
     curve = json.loads(turn_dxf.with_name("turn_dxfturn.json").read_text())["routes"][0]["curves"][0]
     d = 27.945
@@ -71,8 +61,8 @@ def test_step_does_not_change_reported_values(tmp_path):
     a = make_turn_dxf(tmp_path / "a.dxf")
     reps = []
     for step in ("0.5", "9.7"):
-        assert run(a, "--aircraft", "A388", "--step", step, "--no-envelope", "-o",
-                   tmp_path / f"o{step}.dxf").exit_code == 0
+        assert invoke(a, "--aircraft", "A388", "--step", step, "--no-envelope", "-o",
+                      tmp_path / f"o{step}.dxf", fillets=False).exit_code == 0
         reps.append(json.loads((tmp_path / f"o{step}.json").read_text())["routes"][0])
     for key in ("max_nose_steering_deg",):
         assert reps[0][key] == pytest.approx(reps[1][key], abs=1e-4)
@@ -85,7 +75,7 @@ def test_every_original_entity_survives(turn_dxf, tmp_path):
     before = ezdxf.readfile(turn_dxf)
     orig = {e.dxf.handle: (e.dxftype(), e.dxf.layer, e.dxfattribs()) for e in before.modelspace()}
     out = tmp_path / "out.dxf"
-    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "-o", out, fillets=False).exit_code == 0
     after = ezdxf.readfile(out)
     got = {e.dxf.handle: (e.dxftype(), e.dxf.layer, e.dxfattribs()) for e in after.modelspace()}
     for h, (kind, layer, attribs) in orig.items():
@@ -101,36 +91,36 @@ def test_every_original_entity_survives(turn_dxf, tmp_path):
 
 def test_input_is_never_overwritten_without_in_place(turn_dxf):
     data = turn_dxf.read_bytes()
-    res = run(turn_dxf, "-a", "B744", "-o", turn_dxf)
+    res = invoke(turn_dxf, "-a", "B744", "-o", turn_dxf, fillets=False)
     assert res.exit_code == 2
     assert "--in-place" in res.output
     assert turn_dxf.read_bytes() == data
-    assert run(turn_dxf, "-a", "B744", "--in-place").exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--in-place", fillets=False).exit_code == 0
     assert turn_dxf.read_bytes() != data
 
 
 def test_rerun_replaces_previous_layers(turn_dxf, tmp_path):
     first, second = tmp_path / "1.dxf", tmp_path / "2.dxf"
-    assert run(turn_dxf, "-a", "B744", "-o", first).exit_code == 0
-    assert run(first, "-a", "B744", "-o", second).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "-o", first, fillets=False).exit_code == 0
+    assert invoke(first, "-a", "B744", "-o", second, fillets=False).exit_code == 0
     count = lambda p: sum(1 for _ in ezdxf.readfile(p).modelspace())  # noqa: E731
     assert count(first) == count(second)
     layers = lambda p: sorted(ly.dxf.name for ly in ezdxf.readfile(p).layers)  # noqa: E731
     assert layers(first) == layers(second)
     # a different aircraft on the output adds its own set beside the B744's, to compare
     third, fourth = tmp_path / "3.dxf", tmp_path / "4.dxf"
-    assert run(second, "-a", "A320", "-o", third).exit_code == 0
+    assert invoke(second, "-a", "A320", "-o", third, fillets=False).exit_code == 0
     names = layers(third)
     assert any("B744" in n for n in names) and any("A320" in n for n in names)
     b744 = [n for n in names if "B744" in n]
     assert b744 == [n for n in layers(first) if "B744" in n]
     # and re-running the B744 on that replaces only the B744 set
-    assert run(third, "-a", "B744", "-o", fourth).exit_code == 0
+    assert invoke(third, "-a", "B744", "-o", fourth, fillets=False).exit_code == 0
     assert count(fourth) == count(third)
 
 
 def test_extents_are_set(turn_dxf):
-    run(turn_dxf, "-a", "B744")
+    invoke(turn_dxf, "-a", "B744", fillets=False)
     doc = ezdxf.readfile(turn_dxf.with_name("turn_dxfturn.dxf"))
     lo, hi = doc.header["$EXTMIN"], doc.header["$EXTMAX"]
     assert -400 < lo[0] < -150 and 100 < hi[1] < 400
@@ -138,7 +128,7 @@ def test_extents_are_set(turn_dxf):
 
 def test_both_directions_and_reverse_layers(turn_dxf, tmp_path):
     out = tmp_path / "b.dxf"
-    assert run(turn_dxf, "-a", "B744", "--both-directions", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--both-directions", "-o", out, fillets=False).exit_code == 0
     names = {ly.dxf.name for ly in ezdxf.readfile(out).layers}
     assert "DXFTURN-B744-FWD-WINGTIP" in names and "DXFTURN-B744-REV-WINGTIP" in names
     rep = json.loads(out.with_suffix(".json").read_text())
@@ -151,7 +141,7 @@ def test_both_directions_and_reverse_layers(turn_dxf, tmp_path):
 
 def test_ncs_layer_template(turn_dxf, tmp_path):
     out = tmp_path / "n.dxf"
-    assert run(turn_dxf, "-a", "B744", "--layers", "ncs", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--layers", "ncs", "-o", out, fillets=False).exit_code == 0
     names = {ly.dxf.name for ly in ezdxf.readfile(out).layers}
     assert "C-TURN-B744-WTIP-FWD" in names
 
@@ -160,8 +150,8 @@ def test_feet_drawing_gets_feet_geometry(tmp_path):
     ft = 0.3048
     path = make_turn_dxf(tmp_path / "ft.dxf", units=2, scale=1 / ft, offset=(2.0e6, 5.0e5))
     metric = make_turn_dxf(tmp_path / "m.dxf")
-    assert run(path, "-a", "B744", "--no-envelope").exit_code == 0
-    assert run(metric, "-a", "B744", "--no-envelope").exit_code == 0
+    assert invoke(path, "-a", "B744", "--no-envelope", fillets=False).exit_code == 0
+    assert invoke(metric, "-a", "B744", "--no-envelope", fillets=False).exit_code == 0
     rf = json.loads((tmp_path / "ft_dxfturn.json").read_text())
     rm = json.loads((tmp_path / "m_dxfturn.json").read_text())
     assert rf["units"] == "ft"
@@ -178,7 +168,7 @@ def test_feet_drawing_gets_feet_geometry(tmp_path):
 
 def test_r12_drawing(tmp_path):
     path = make_turn_dxf(tmp_path / "r12.dxf", version="R12")
-    res = run(path, "-a", "A320", "-o", tmp_path / "o.dxf")
+    res = invoke(path, "-a", "A320", "-o", tmp_path / "o.dxf", fillets=False)
     assert res.exit_code == 0, res.output
     assert ezdxf.readfile(tmp_path / "o.dxf").dxfversion == "AC1009"
 
@@ -190,25 +180,25 @@ def test_r12_drawing(tmp_path):
     (["--aircraft", "B744", "--reverse", "--both-directions"], "exclude"),
 ])
 def test_errors_say_what_to_do(turn_dxf, args, text):
-    res = run(turn_dxf, *args)
+    res = invoke(turn_dxf, *args, fillets=False)
     assert res.exit_code == 2
     assert text.lower() in res.output.lower()
     assert "Traceback" not in res.output
 
 
 def test_missing_and_broken_inputs(tmp_path):
-    res = run(tmp_path / "none.dxf", "-a", "B744")
+    res = invoke(tmp_path / "none.dxf", "-a", "B744", fillets=False)
     assert res.exit_code == 2 and "not found" in res.output
     bad = tmp_path / "bad.dxf"
     bad.write_bytes(b"\x00\x01 not a drawing")
-    res = run(bad, "-a", "B744")
+    res = invoke(bad, "-a", "B744", fillets=False)
     assert res.exit_code == 2 and "Traceback" not in res.output
 
 
 def test_user_aircraft_file(turn_dxf, tmp_path):
     f = tmp_path / "ex.toml"
     f.write_text('name = "Example"\ncockpit_to_main_gear = 22.0\nmain_gear_width = 8.0\n')
-    res = run(turn_dxf, "--aircraft", f)
+    res = invoke(turn_dxf, "--aircraft", f, fillets=False)
     assert res.exit_code == 0, res.output
     rep = json.loads(turn_dxf.with_name("turn_dxfturn.json").read_text())
     assert rep["aircraft"]["cockpit_to_main_gear"] == 22.0
@@ -216,7 +206,7 @@ def test_user_aircraft_file(turn_dxf, tmp_path):
 
 def test_guide_nose_and_offset(turn_dxf, tmp_path):
     out = tmp_path / "g.dxf"
-    assert run(turn_dxf, "-a", "B744", "--guide", "nose", "--guide-offset", "2", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--guide", "nose", "--guide-offset", "2", "-o", out, fillets=False).exit_code == 0
     rep = json.loads(out.with_suffix(".json").read_text())
     assert rep["settings"]["guide"] == "nose"
     assert rep["settings"]["datum_length"] == pytest.approx(25.605, abs=1e-3)
@@ -225,19 +215,19 @@ def test_guide_nose_and_offset(turn_dxf, tmp_path):
 
 
 def test_aircraft_list_and_show():
-    res = run("aircraft", "list", "747")
+    res = invoke("aircraft", "list", "747")
     assert res.exit_code == 0 and "B744" in res.output
-    res = run("aircraft", "list", "--code-letter", "F")
+    res = invoke("aircraft", "list", "--code-letter", "F")
     assert "A388" in res.output
-    res = run("aircraft", "show", "A388")
+    res = invoke("aircraft", "show", "A388")
     assert res.exit_code == 0 and "32.294" in res.output and "sources" in res.output
-    res = run("aircraft", "show", "--json", "b747")
+    res = invoke("aircraft", "show", "--json", "b747")
     assert json.loads(res.output)["code"] == "B744"
 
 
 def test_preview_png(turn_dxf, tmp_path):
     png = tmp_path / "p.png"
-    assert run(turn_dxf, "-a", "B744", "--preview", png, "--no-envelope").exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--preview", png, "--no-envelope", fillets=False).exit_code == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -258,10 +248,10 @@ def test_installed_console_script_runs_a_sample(tmp_path):
 def test_report_and_preview_never_overwrite_drawings(turn_dxf, tmp_path):
     data = turn_dxf.read_bytes()
     for args in (["--report", turn_dxf], ["--preview", turn_dxf], ["-o", tmp_path / "a.dxf", "--report", tmp_path / "a.dxf"]):
-        res = run(turn_dxf, "-a", "B744", *args)
+        res = invoke(turn_dxf, "-a", "B744", *args, fillets=False)
         assert res.exit_code == 2 and "overwrite" in res.output, args
     assert turn_dxf.read_bytes() == data
-    assert run(turn_dxf, "-a", "B744", "--preview", tmp_path / "p.txt").exit_code == 2
+    assert invoke(turn_dxf, "-a", "B744", "--preview", tmp_path / "p.txt", fillets=False).exit_code == 2
 
 
 def test_output_keeps_a_normal_file_mode(turn_dxf, tmp_path):
@@ -269,12 +259,12 @@ def test_output_keeps_a_normal_file_mode(turn_dxf, tmp_path):
     import stat
 
     out = tmp_path / "o.dxf"
-    assert run(turn_dxf, "-a", "B744", "-o", out, "--fillet", "none").exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "-o", out, "--fillet", "none", fillets=False).exit_code == 0
     umask = os.umask(0)
     os.umask(umask)
     assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask
     turn_dxf.chmod(0o640)
-    assert run(turn_dxf, "-a", "B744", "--in-place", "--fillet", "none").exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--in-place", "--fillet", "none", fillets=False).exit_code == 0
     assert stat.S_IMODE(turn_dxf.stat().st_mode) == 0o640
 
 
@@ -282,13 +272,13 @@ def test_output_keeps_a_normal_file_mode(turn_dxf, tmp_path):
 def test_calculator_rejects_bad_numbers(args):
     base = {"--angle": "90", "--radius": "45.6", "--width": "23"}
     base.update(dict(zip(args[::2], args[1::2])))
-    res = run("fillet", "-a", "B744", *[x for kv in base.items() for x in kv])
+    res = invoke("fillet", "-a", "B744", *[x for kv in base.items() for x in kv])
     assert res.exit_code == 2 and "Traceback" not in res.output
 
 
 def test_output_onto_a_device_node_is_refused(turn_dxf, tmp_path):
     """-o onto a device node must never replace it with a regular file."""
-    res = run(turn_dxf, "-a", "B744", "-o", "/dev/null")
+    res = invoke(turn_dxf, "-a", "B744", "-o", "/dev/null", fillets=False)
     assert res.exit_code == 2 and "not a regular file" in res.output
     assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
 
@@ -299,13 +289,13 @@ def test_report_write_follows_no_planted_link(turn_dxf, tmp_path):
     victim.write_text("keep me")
     out = tmp_path / "o.dxf"
     (tmp_path / ".o.json.tmp").symlink_to(victim)
-    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "-o", out, fillets=False).exit_code == 0
     assert victim.read_text() == "keep me"
 
 
 def test_envelope_hatch_in_its_template_colour(turn_dxf, tmp_path):
     out = tmp_path / "o.dxf"
-    assert run(turn_dxf, "-a", "B744", "-o", out).exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "-o", out, fillets=False).exit_code == 0
     doc = ezdxf.readfile(out)
     (h,) = doc.modelspace().query('HATCH[layer=="DXFTURN-B744-FWD-ENVELOPE"]')
     assert h.dxf.color == 9
@@ -315,13 +305,13 @@ def test_envelope_hatch_in_its_template_colour(turn_dxf, tmp_path):
                                           ("--guide-offset", "nan"), ("--m1", "-1"), ("--chain-tolerance", "nan"),
                                           ("--max-kink", "95"), ("--taxiway-width", "0")])
 def test_bad_numbers_are_refused_with_a_message(turn_dxf, option, value):
-    res = run(turn_dxf, "-a", "B744", option, value)
+    res = invoke(turn_dxf, "-a", "B744", option, value, fillets=False)
     assert res.exit_code == 2 and option in res.output, res.output
 
 
 def test_quiet_still_prints_warnings_and_the_report_has_a_verdict(turn_dxf, tmp_path):
     out = tmp_path / "o.dxf"
-    res = run(turn_dxf, "-a", "B744", "-o", out, "-q", "--obstacle-layer", "OBSTACLE_MISSPELT")
+    res = invoke(turn_dxf, "-a", "B744", "-o", out, "-q", "--obstacle-layer", "OBSTACLE_MISSPELT", fillets=False)
     assert res.exit_code == 0
     assert "wingtip clearance not checked" in res.output       # stderr is mixed in by CliRunner
     rep = json.loads(out.with_suffix(".json").read_text())
@@ -331,10 +321,10 @@ def test_quiet_still_prints_warnings_and_the_report_has_a_verdict(turn_dxf, tmp_
 
 def test_in_place_keeps_a_backup_and_respects_read_only(turn_dxf):
     data = turn_dxf.read_bytes()
-    assert run(turn_dxf, "-a", "B744", "--in-place").exit_code == 0
+    assert invoke(turn_dxf, "-a", "B744", "--in-place", fillets=False).exit_code == 0
     backup = turn_dxf.with_name(turn_dxf.name + ".dxfturn-backup")
     assert backup.read_bytes() == data and turn_dxf.read_bytes() != data
     turn_dxf.chmod(0o444)
     now = turn_dxf.read_bytes()
-    res = run(turn_dxf, "-a", "B744", "--in-place")
+    res = invoke(turn_dxf, "-a", "B744", "--in-place", fillets=False)
     assert res.exit_code == 2 and "read-only" in res.output and turn_dxf.read_bytes() == now

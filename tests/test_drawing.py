@@ -17,6 +17,7 @@ from dxfturn.present.features import Feature
 from dxfturn.io.templates import BUILTIN, load_template
 
 from conftest import make_turn_dxf
+from conftest import invoke
 
 #: Layers that draw lines or areas of the analysis (labels and snapshots are black/white).
 DRAWN = ("nose_gear", "main_gear_centre", "main_gear_outer", "main_gear_legs", "wingtip", "stabiliser",
@@ -218,19 +219,13 @@ def test_detail_trades_size_for_density_without_changing_a_result(tmp_path):
 
 
 def test_plot_scale_and_detail_on_the_command_line(tmp_path):
-    from click.testing import CliRunner
-
-    from dxfturn.cli.main import cli
-
     src = make_turn_dxf(tmp_path / "c.dxf", width=16.0, lead=60.0)
-    runner = CliRunner()
-    res = runner.invoke(cli, ["run", str(src), "-a", "A320", "--fillet", "none", "--plot-scale", "1:500",
-                              "--detail", "coarse", "-q"])
+    res = invoke("run", src, "-a", "A320", "--fillet", "none", "--plot-scale", "1:500", "--detail", "coarse", "-q")
     assert res.exit_code == 0, res.output
     doc = ezdxf.readfile(tmp_path / "c_dxfturn.dxf")
     heights = {round(e.dxf.char_height, 3) for e in doc.modelspace().query("MTEXT") if is_marked(e)}
     assert 1.25 in heights                       # 2.5 mm at 1:500
-    bad = runner.invoke(cli, ["run", str(src), "-a", "A320", "--plot-scale", "1:zero"])
+    bad = invoke("run", src, "-a", "A320", "--plot-scale", "1:zero")
     assert bad.exit_code == 2 and "--plot-scale" in bad.output
 
 

@@ -12,11 +12,10 @@ import random
 from dataclasses import fields
 
 import pytest
-from click.testing import CliRunner
 
 from conftest import REPO, SHARED
+from conftest import invoke
 from dxfturn import pipeline
-from dxfturn.cli.main import cli
 from dxfturn.errors import DxfturnError
 from dxfturn.regress.expect import OPTION_KINDS, TOLERANCE_CAP, TOLERANCES_M, compare, expected_from_report, input_notes, load_cases, load_expected, route_key, run_inputs, save_expected, tolerances
 
@@ -30,7 +29,7 @@ def test_check_passes_on_every_case(name):
     if not drawing.is_file():
         reason = "../shared" if SHARED in drawing.parents or not SHARED.is_dir() else "the drawing"
         pytest.skip(f"{drawing} not found: this case needs {reason}")
-    res = CliRunner().invoke(cli, ["check", str(drawing), "--expect", str(EXPECTED / f"{name}.json"), "-q"])
+    res = invoke("check", drawing, "--expect", EXPECTED / f"{name}.json", "-q")
     assert res.exit_code == 0, (f"{name} moved; if on purpose, run python scripts/update_expected.py {name} "
                                 f"and read the diff\n{res.output}")
     assert "check passed" in res.output
@@ -212,10 +211,6 @@ def test_unknown_option_in_file_is_refused(expected):
 
 
 # -- the command line --------------------------------------------------------------------------
-
-def invoke(*args):
-    return CliRunner().invoke(cli, [str(a) for a in args])
-
 
 @pytest.fixture(scope="module")
 def saved(tmp_path_factory):

@@ -4,23 +4,18 @@ import math
 
 import ezdxf
 import pytest
-from click.testing import CliRunner
 
-from dxfturn.cli.main import cli
 
 from conftest import make_turn_dxf
+from conftest import invoke
 
 ICAO_KEYS = ("lambda_max", "r", "lambda_allowed", "beta_max_deg", "beta_residual_deg", "F", "l")
 FAA_KEYS = ("A_max_deg", "B_max_deg", "F", "L")
 
 
-def run(*args):
-    return CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
-
-
 def test_calculator_json_keys_and_values():
-    res = run("fillet", "--aircraft", "B744", "--angle", "90", "--radius", "45.6", "--width", "23",
-              "--margin", "4.5", "--json")
+    res = invoke("fillet", "--aircraft", "B744", "--angle", "90", "--radius", "45.6", "--width", "23",
+                 "--margin", "4.5", "--json")
     assert res.exit_code == 0, res.output
     out = json.loads(res.output)
     for k in ICAO_KEYS:
@@ -37,10 +32,10 @@ def test_calculator_json_keys_and_values():
 
 def test_calculator_feet_input_gives_the_same_metres():
     ft = 0.3048
-    m = json.loads(run("fillet", "-a", "A321", "--angle", "90", "--radius", "35", "--width", "15",
-                       "--margin", "3", "--json", "--method", "icao").output)
-    f = json.loads(run("fillet", "-a", "A321", "--angle", "90", "--radius", 35 / ft, "--width", 15 / ft,
-                       "--margin", 3 / ft, "--units", "ft", "--json", "--method", "icao").output)
+    m = json.loads(invoke("fillet", "-a", "A321", "--angle", "90", "--radius", "35", "--width", "15",
+                          "--margin", "3", "--json", "--method", "icao").output)
+    f = json.loads(invoke("fillet", "-a", "A321", "--angle", "90", "--radius", 35 / ft, "--width", 15 / ft,
+                          "--margin", 3 / ft, "--units", "ft", "--json", "--method", "icao").output)
     # the answers come in the units asked in (feet), the same figures as the metre run
     assert f["units"] == "ft" and m["units"] == "m"
     for k in ICAO_KEYS:
@@ -53,9 +48,9 @@ def test_calculator_feet_input_gives_the_same_metres():
 
 
 def test_calculator_table_and_errors():
-    res = run("fillet", "-a", "B744", "--angle", "90", "--radius", "45.6", "--width", "23")
+    res = invoke("fillet", "-a", "B744", "--angle", "90", "--radius", "45.6", "--width", "23")
     assert res.exit_code == 0 and "ICAO arc-and-tangent" in res.output and "FAA" in res.output
-    res = run("fillet", "-a", "B744", "--angle", "0", "--radius", "45.6", "--width", "23")
+    res = invoke("fillet", "-a", "B744", "--angle", "0", "--radius", "45.6", "--width", "23")
     assert res.exit_code == 2 and "--angle" in res.output
 
 
@@ -64,7 +59,7 @@ def drawn(tmp_path_factory):
     d = tmp_path_factory.mktemp("fil")
     src = make_turn_dxf(d / "t.dxf")
     out = d / "o.dxf"
-    res = run(src, "-a", "B744", "--no-envelope", "-o", out, "--standard", "icao-2013", "--fillet", "all", "-v")
+    res = invoke(src, "-a", "B744", "--no-envelope", "-o", out, "--standard", "icao-2013", "--fillet", "all", "-v")
     assert res.exit_code == 0, res.output
     return out, json.loads(out.with_suffix(".json").read_text()), res.output
 
@@ -119,8 +114,8 @@ def test_verified_fillets_keep_the_margin_when_re_swept(drawn, tmp_path):
                 e.dxf.layer = "PAVEMENT"
         p = tmp_path / f"{method}.dxf"
         test_doc.saveas(p)
-        res = run(p, "-a", "B744", "--no-envelope", "--fillet", "none", "--standard", "icao-2013",
-                  "-o", tmp_path / f"{method}_out.dxf")
+        res = invoke(p, "-a", "B744", "--no-envelope", "--fillet", "none", "--standard", "icao-2013",
+                     "-o", tmp_path / f"{method}_out.dxf")
         assert res.exit_code == 0, res.output
         again = json.loads((tmp_path / f"{method}_out.json").read_text())["routes"][0]
         inner = [v for v in again["violations"] if v["kind"] == "pavement"
@@ -131,7 +126,7 @@ def test_verified_fillets_keep_the_margin_when_re_swept(drawn, tmp_path):
 
 def test_no_fillet_option(tmp_path):
     src = make_turn_dxf(tmp_path / "t.dxf")
-    res = run(src, "-a", "B744", "--no-envelope", "--fillet", "none")
+    res = invoke(src, "-a", "B744", "--no-envelope", "--fillet", "none")
     assert res.exit_code == 0
     rep = json.loads((tmp_path / "t_dxfturn.json").read_text())
     assert rep["routes"][0]["curves"][0]["fillet"] is None
@@ -143,7 +138,7 @@ def test_feet_drawing_fillet_in_feet(tmp_path):
     met = make_turn_dxf(tmp_path / "m.dxf")
     for p in (src, met):
         # the same standard for both: a feet drawing defaults to FAA
-        assert run(p, "-a", "B744", "--no-envelope", "--fillet", "icao", "--standard", "icao").exit_code == 0
+        assert invoke(p, "-a", "B744", "--no-envelope", "--fillet", "icao", "--standard", "icao").exit_code == 0
     f = json.loads((tmp_path / "ft_dxfturn.json").read_text())["routes"][0]["curves"][0]["fillet"]["icao"]
     m = json.loads((tmp_path / "m_dxfturn.json").read_text())["routes"][0]["curves"][0]["fillet"]["icao"]
     assert f["r"] * ft == pytest.approx(m["r"], abs=1e-5)
@@ -155,7 +150,7 @@ def test_right_turn_mirrors_left(tmp_path):
     left = make_turn_dxf(tmp_path / "l.dxf")
     right = make_turn_dxf(tmp_path / "r.dxf", left=False)
     for p in (left, right):
-        assert run(p, "-a", "A388", "--no-envelope", "--fillet", "icao").exit_code == 0
+        assert invoke(p, "-a", "A388", "--no-envelope", "--fillet", "icao").exit_code == 0
     a = json.loads((tmp_path / "l_dxfturn.json").read_text())["routes"][0]["curves"][0]
     b = json.loads((tmp_path / "r_dxfturn.json").read_text())["routes"][0]["curves"][0]
     assert (a["direction"], b["direction"]) == ("left", "right")
@@ -174,7 +169,7 @@ def test_s_bend_spline_is_two_curves_with_fillets():
     tmp = Path(tempfile.mkdtemp())
     src = tmp / "junction.dxf"
     shutil.copy(REPO / "samples" / "junction.dxf", src)
-    res = run(src, "-a", "A320", "--no-envelope", "--fillet", "icao")
+    res = invoke(src, "-a", "A320", "--no-envelope", "--fillet", "icao")
     assert res.exit_code == 0, res.output
     rep = json.loads((tmp / "junction_dxfturn.json").read_text())
     spline = [r for r in rep["routes"] if len(r["handles"]) == 1 and r["curves"]
@@ -202,7 +197,7 @@ def test_compound_curve_gets_fillets_on_an_idealised_arc(tmp_path):
                         (p2[0], p2[1] + 150, 0, 0, 0)], format="xyseb", dxfattribs={"layer": "TWY_CL"})
     path = tmp_path / "compound.dxf"
     doc.saveas(path)
-    res = run(path, "-a", "B744", "--no-envelope", "--fillet", "all", "--taxiway-width", "23")
+    res = invoke(path, "-a", "B744", "--no-envelope", "--fillet", "all", "--taxiway-width", "23")
     assert res.exit_code == 0, res.output
     (curve,) = json.loads((tmp_path / "compound_dxfturn.json").read_text())["routes"][0]["curves"]
     assert curve["compound"] and curve["deflection_deg"] == pytest.approx(90, abs=1e-6)
@@ -219,7 +214,7 @@ def test_compound_curve_gets_fillets_on_an_idealised_arc(tmp_path):
 
 def test_calculator_table_says_why_a_method_does_not_apply():
     # review: the table said "icao not proved"; the reason was only in the JSON notes
-    res = run("fillet", "--aircraft", "A388", "--angle", "90", "--radius", "20", "--width", "25")
+    res = invoke("fillet", "--aircraft", "A388", "--angle", "90", "--radius", "20", "--width", "25")
     assert res.exit_code == 0, res.output
     for method in ("icao", "icao-composite"):
         line = next(x for x in res.output.splitlines() if x.strip().startswith(method + " "))
@@ -240,7 +235,7 @@ def test_an_unknown_faa_group_is_refused_by_run_and_fillet(tmp_path):
     src = make_turn_dxf(tmp_path / "t.dxf")
     for args in (("fillet", "-a", plane, "--angle", "90", "--radius", "45.6", "--width", "23", "--standard", "faa"),
                  ("run", src, "-a", plane, "--standard", "faa", "--fillet", "none", "-o", tmp_path / "o.dxf")):
-        res = run(*args)
+        res = invoke(*args)
         assert res.exit_code == 2, res.output
         assert "plane.toml" in res.output and "classification.faa_adg" in res.output, res.output
 
@@ -249,12 +244,12 @@ def test_aircraft_warnings_are_in_the_terminal_summary(tmp_path):
     plane = _plane(tmp_path)
     src = make_turn_dxf(tmp_path / "t.dxf")
     warning = "aircraft plane data warning: gear track read off a drawing: check it"
-    res = run(src, "-a", plane, "--fillet", "none", "--no-envelope", "-o", tmp_path / "o.dxf")
+    res = invoke(src, "-a", plane, "--fillet", "none", "--no-envelope", "-o", tmp_path / "o.dxf")
     assert res.exit_code == 0, res.output
     lines = res.output.splitlines()
     assert warning in lines
     assert lines.index(warning) < next(i for i, x in enumerate(lines) if x.startswith("VERDICT"))
-    fleet = run(src, "-a", f"{plane},A320", "--fillet", "none", "--no-envelope", "-o", tmp_path / "f.dxf")
+    fleet = invoke(src, "-a", f"{plane},A320", "--fillet", "none", "--no-envelope", "-o", tmp_path / "f.dxf")
     assert fleet.exit_code == 0, fleet.output
     assert warning in fleet.output.splitlines()
     assert any(x.startswith("aircraft A320 data warning: wingspan 35.8 m") for x in fleet.output.splitlines())

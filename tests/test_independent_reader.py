@@ -10,13 +10,12 @@ import subprocess
 import numpy as np
 import pytest
 import shapely
-from click.testing import CliRunner
 
-from dxfturn.cli.main import cli
 from dxfturn.geom.guideline import turn
 from dxfturn.motion.kinematics import Motion
 
 from conftest import make_turn_dxf
+from conftest import invoke
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +23,7 @@ def output(tmp_path_factory):
     d = tmp_path_factory.mktemp("gdal")
     src = make_turn_dxf(d / "t.dxf")
     out = d / "out.dxf"
-    res = CliRunner().invoke(cli, [str(src), "-a", "B744", "-o", str(out)])
+    res = invoke(src, "-a", "B744", "-o", out)
     assert res.exit_code == 0, res.output
     return out
 

@@ -21,6 +21,7 @@ from dxfturn.io.read.dxfread import Route
 from dxfturn.geom.guideline import Guideline
 from dxfturn.geom.segments import Line, bulge_arc
 
+from conftest import invoke
 from oracle import Route as OracleRoute, sweep
 
 AC = find_aircraft("A320")
@@ -135,13 +136,8 @@ def test_lead_in_movement_has_its_real_history(tmp_path):
 
 
 def test_network_run_on_the_command_line(tmp_path):
-    from click.testing import CliRunner
-
-    from dxfturn.cli.main import cli
-
     draw_junction(tmp_path / "j.dxf")
-    res = CliRunner().invoke(cli, [str(tmp_path / "j.dxf"), "-a", "A320", "--network", "--fillet", "none",
-                                   "--no-envelope"])
+    res = invoke(tmp_path / "j.dxf", "-a", "A320", "--network", "--fillet", "none", "--no-envelope")
     assert res.exit_code == 0, res.output
 
 

@@ -10,13 +10,12 @@ import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from click.testing import CliRunner  # noqa: E402
 
 import dxfturn  # noqa: E402
 from dxfturn.io import preview  # noqa: E402
-from dxfturn.cli.main import cli  # noqa: E402
 
 from conftest import make_turn_dxf  # noqa: E402
+from conftest import invoke  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -201,8 +200,7 @@ def test_widths_and_markers_grow_with_the_page(turn_result):
 
 def test_report_and_terminal_list_the_preview(turn_dxf, tmp_path):
     out, pdf = tmp_path / "o.dxf", tmp_path / "o.pdf"
-    res = CliRunner().invoke(cli, [str(turn_dxf), "-a", "B744", "-o", str(out), "--fillet", "none",
-                                   "--preview", str(pdf), "--preview-pages", "1"], catch_exceptions=False)
+    res = invoke(turn_dxf, "-a", "B744", "-o", out, "--fillet", "none", "--preview", pdf, "--preview-pages", "1")
     assert res.exit_code == 0, res.output
     rep = json.loads(out.with_suffix(".json").read_text())
     entry = rep["preview"]
@@ -214,11 +212,9 @@ def test_report_and_terminal_list_the_preview(turn_dxf, tmp_path):
 
 
 def test_preview_pages_needs_a_preview(turn_dxf, tmp_path):
-    res = CliRunner().invoke(cli, [str(turn_dxf), "-a", "B744", "-o", str(tmp_path / "o.dxf"),
-                                   "--preview-pages", "2"], catch_exceptions=False)
+    res = invoke(turn_dxf, "-a", "B744", "-o", tmp_path / "o.dxf", "--preview-pages", "2")
     assert res.exit_code == 2 and "--preview" in res.output
-    res = CliRunner().invoke(cli, [str(turn_dxf), "-a", "B744", "--preview", str(tmp_path / "p.png"),
-                                   "--preview-pages", "-1"], catch_exceptions=False)
+    res = invoke(turn_dxf, "-a", "B744", "--preview", tmp_path / "p.png", "--preview-pages", "-1")
     assert res.exit_code == 2
 
 
@@ -231,8 +227,8 @@ def test_scale_length():
 
 def test_a_fleet_is_drawn_on_one_preview(turn_dxf, tmp_path):
     png = tmp_path / "fleet.png"
-    res = CliRunner().invoke(cli, [str(turn_dxf), "-a", "A320,B744", "-o", str(tmp_path / "f.dxf"), "--fillet",
-                                   "none", "--preview", str(png), "--preview-pages", "1"], catch_exceptions=False)
+    res = invoke(turn_dxf, "-a", "A320,B744", "-o", tmp_path / "f.dxf", "--fillet", "none", "--preview", png,
+                 "--preview-pages", "1")
     assert res.exit_code == 0, res.output
     entry = json.loads((tmp_path / "f.json").read_text())["preview"]
     assert entry["files"] == [str(png), str(tmp_path / "fleet-1.png")]

@@ -8,21 +8,17 @@ import json
 
 import ezdxf
 import pytest
-from click.testing import CliRunner
 
-from dxfturn.cli.main import cli
+from conftest import SHARED, invoke
 
 
 def run_krakow(folder, *extra):
     """The command line on the Krakow drawing (B738, no fillets): (source, output, result)."""
-    from conftest import SHARED
-
     src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
     if not src.is_file():
         pytest.skip(f"{src} not found: the real-airport test needs ../shared")
     out = folder / "epkk.dxf"
-    res = CliRunner().invoke(cli, [str(src), "-a", "B738", "-o", str(out), "--fillet", "none",
-                                   "--exclusion-layer", "PAVEMENT_HOLES", *extra])
+    res = invoke(src, "-a", "B738", "-o", out, "--fillet", "none", "--exclusion-layer", "PAVEMENT_HOLES", *extra)
     return src, out, res
 
 

@@ -15,10 +15,9 @@ import numpy as np
 import pytest
 import shapely
 import shapely.ops
-from click.testing import CliRunner
 from shapely.geometry import LineString
 
-from dxfturn.cli.main import cli
+from conftest import invoke
 
 R = 50.0
 TAXIWAY = 15.0
@@ -65,8 +64,7 @@ def build(path, *, runway_only=False, obstacle_on_wingtip=False, wingtip_y=None)
 
 
 def analyse(path, aircraft, *extra):
-    res = CliRunner().invoke(cli, [str(path), "-a", aircraft, "--no-envelope", "--fillet", "none",
-                                   "--fail-on-violation", *extra])
+    res = invoke(path, "-a", aircraft, "--no-envelope", "--fillet", "none", "--fail-on-violation", *extra)
     rep = json.loads(path.with_name(path.stem + "_dxfturn.json").read_text())
     return res, rep["routes"][0]
 

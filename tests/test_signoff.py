@@ -8,14 +8,13 @@ import json
 import ezdxf
 import numpy as np
 import pytest
-from click.testing import CliRunner
 
 from dxfturn import pipeline
 from dxfturn.rules.aircraft import find_aircraft
-from dxfturn.cli.main import cli
 from dxfturn.fillets.fillet import AREA_MULTIPLE, calculate
 
 from conftest import make_turn_dxf
+from conftest import invoke
 
 A320_SEMI_SPAN = find_aircraft("A320").wingspan / 2          # 17.9 m
 TAXIWAY_C = 26.0 - A320_SEMI_SPAN                           # code C taxiway: 8.1 m
@@ -39,10 +38,6 @@ def straight_taxiway(path, layer="TWY_CL", obstacle_at=A320_SEMI_SPAN + 7.3, uni
                        dxfattribs={"layer": obstacle_layer})
     doc.saveas(path)
     return path
-
-
-def invoke(*args):
-    return CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
 
 
 def test_taxiway_clearance_is_table_3_1_less_semi_span(tmp_path):
