@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import math
 
-import ezdxf
 import numpy as np
 import pytest
 import shapely
@@ -13,20 +12,9 @@ from dxfturn.errors import DrawingError, DxfturnError
 from dxfturn.geom.segments import Curve
 from dxfturn.units import metres_per_unit, parse_units, unit_for_code
 
+from conftest import new_drawing, save
+
 B90 = math.tan(math.radians(90) / 4)  # bulge of a quarter circle
-
-
-def save(tmp_path, doc, name="t.dxf", insunits=6):
-    if insunits is not None:
-        doc.header["$INSUNITS"] = insunits
-    path = tmp_path / name
-    doc.saveas(path)
-    return path
-
-
-def new_doc():
-    doc = ezdxf.new("R2013")
-    return doc, doc.modelspace()
 
 
 def l_shape(msp, dx=0.0, dy=0.0, layer="CL", **kw):
@@ -64,7 +52,7 @@ def test_units_table_and_parsing():
 
 
 def test_lwpolyline_bulge_is_exact_arc(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     l_shape(msp)
     d = open_drawing(save(tmp_path, doc))
     (route,) = read_routes(d, ["cl"])  # layer match ignores case
@@ -79,7 +67,7 @@ def test_lwpolyline_bulge_is_exact_arc(tmp_path):
 
 
 def test_polyline2d_with_bulges(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     msp.add_polyline2d([(0, 0, 0), (100, 0, B90), (150, 50, 0), (150, 150, 0)], format="xyb",
                        dxfattribs={"layer": "CL"})
     d = open_drawing(save(tmp_path, doc))
@@ -89,7 +77,7 @@ def test_polyline2d_with_bulges(tmp_path):
 
 
 def test_closed_polyline_includes_closing_segment(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     # a 100 x 50 rectangle whose closing edge is a half circle bulge
     msp.add_lwpolyline([(0, 0, 0), (100, 0, 0), (100, 50, 0), (0, 50, 1.0)], format="xyb", close=True,
                        dxfattribs={"layer": "CL"})
@@ -99,7 +87,7 @@ def test_closed_polyline_includes_closing_segment(tmp_path):
 
 
 def test_line_arc_chain_scrambled_with_gap(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     a = msp.add_arc((100, 50), 50, -90, 0, dxfattribs={"layer": "CL"})            # drawn first
     b = msp.add_line((150, 150), (150, 50.003), dxfattribs={"layer": "CL"})      # reversed, 3 mm gap
     c = msp.add_line((0, 0), (100, 0), dxfattribs={"layer": "CL"})
@@ -118,7 +106,7 @@ def test_line_arc_chain_scrambled_with_gap(tmp_path):
 
 
 def test_chain_through_arc_clockwise_reverses_it(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     msp.add_line((150, 150), (150, 50), dxfattribs={"layer": "CL"})   # drawn first: defines direction
     msp.add_arc((100, 50), 50, -90, 0, dxfattribs={"layer": "CL"})
     msp.add_line((0, 0), (100, 0), dxfattribs={"layer": "CL"})
@@ -130,7 +118,7 @@ def test_chain_through_arc_clockwise_reverses_it(tmp_path):
 
 
 def test_gap_above_tolerance_starts_new_route_and_branch_splits(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     msp.add_line((0, 0), (10, 0), dxfattribs={"layer": "CL"})
     msp.add_line((10.05, 0), (20, 0), dxfattribs={"layer": "CL"})   # 5 cm: too far at 1 cm
     # a junction of three lines at (50, 0)
@@ -146,7 +134,7 @@ def test_gap_above_tolerance_starts_new_route_and_branch_splits(tmp_path):
 
 
 def test_spline_length_and_curvature(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     r = 40.0
     fit = [(r * math.cos(a), r * math.sin(a)) for a in np.linspace(0, math.pi / 2, 9)]
     sp = msp.add_spline(fit_points=fit, dxfattribs={"layer": "CL"})
@@ -169,7 +157,7 @@ def test_spline_length_and_curvature(tmp_path):
 
 
 def test_ellipse_circle_curvature(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     msp.add_ellipse((10, 20), major_axis=(0, 30), ratio=1.0, start_param=0.2, end_param=2.5,
                     dxfattribs={"layer": "CL"})
     d = open_drawing(save(tmp_path, doc))
@@ -190,7 +178,7 @@ def _transform(pts, scale, angle, insert, mirror=False):
 
 
 def test_block_insert_rotation_scale_and_mirror(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     blk = doc.blocks.new("GUIDE")
     blk.add_lwpolyline([(0, 0, 0), (100, 0, B90), (150, 50, 0), (150, 150, 0)], format="xyb")  # layer 0
     ang = math.radians(30)
@@ -219,7 +207,7 @@ def test_block_insert_rotation_scale_and_mirror(tmp_path):
 
 
 def test_nested_insert_and_minsert(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     inner = doc.blocks.new("INNER")
     inner.add_line((0, 0), (10, 0))
     outer = doc.blocks.new("OUTER")
@@ -236,7 +224,7 @@ def test_nested_insert_and_minsert(tmp_path):
 
 
 def test_feet_drawing_converts_to_metres(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     l_shape(msp)
     d = open_drawing(save(tmp_path, doc, insunits=2))
     assert d.units == "ft" and d.metres_per_unit == 0.3048
@@ -247,7 +235,7 @@ def test_feet_drawing_converts_to_metres(tmp_path):
 
 def test_utm_offset_gives_identical_local_geometry(tmp_path):
     def make(dx, dy, name):
-        doc, msp = new_doc()
+        doc, msp = new_drawing()
         l_shape(msp, dx, dy)
         msp.add_arc((300 + dx, 20 + dy), 35.5, 10, 170, dxfattribs={"layer": "CL"})
         msp.add_line((300 + dx + 35.5 * math.cos(math.radians(10)), 20 + dy + 35.5 * math.sin(math.radians(10))),
@@ -266,7 +254,7 @@ def test_utm_offset_gives_identical_local_geometry(tmp_path):
 
 
 def test_ocs_mirrored_polyline(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     # in the OCS of extrusion -Z, x runs the other way: draw it mirrored, and the
     # plain drawing of what CAD shows beside it
     msp.add_lwpolyline([(0, 0, 0), (100, 0, B90), (150, 50, 0), (150, 150, 0)], format="xyb",
@@ -285,7 +273,7 @@ def test_ocs_mirrored_polyline(tmp_path):
 
 
 def test_handles_selection_and_errors(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     p = l_shape(msp)
     l_shape(msp, 500, 0)
     msp.add_line((0, 0), (1, 0), dxfattribs={"layer": "OTHER"})
@@ -299,7 +287,7 @@ def test_handles_selection_and_errors(tmp_path):
 
 
 def test_zero_length_segments_dropped(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     msp.add_lwpolyline([(0, 0), (10, 0), (10, 0), (10, 10)], dxfattribs={"layer": "CL"})
     msp.add_line((50, 50), (50, 50), dxfattribs={"layer": "CL"})
     d = open_drawing(save(tmp_path, doc))
@@ -311,7 +299,7 @@ def test_zero_length_segments_dropped(tmp_path):
 
 
 def test_units_missing_assumed_metres_or_required(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     l_shape(msp)
     path = save(tmp_path, doc, insunits=0)
     d = open_drawing(path)
@@ -325,7 +313,7 @@ def test_units_missing_assumed_metres_or_required(tmp_path):
 
 
 def test_origin_rounded_for_big_coordinates(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     l_shape(msp, 58_123.4, 42_456.7)
     d = open_drawing(save(tmp_path, doc))
     # extents centre (58198.4, 42531.7) rounded to whole thousands
@@ -361,7 +349,7 @@ def square(msp, x0, y0, size, layer="PAVE"):
 
 
 def test_pavement_nesting_even_odd_and_overlap(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     square(msp, 0, 0, 100)
     square(msp, 40, 40, 20)        # hole
     square(msp, 45, 45, 10)        # island in the hole: paved again
@@ -374,7 +362,7 @@ def test_pavement_nesting_even_odd_and_overlap(tmp_path):
 
 
 def test_pavement_exclusion_layer(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     square(msp, 0, 0, 100)
     square(msp, 10, 10, 10, layer="HOLES")
     square(msp, 95, 0, 10, layer="HOLES")
@@ -384,7 +372,7 @@ def test_pavement_exclusion_layer(tmp_path):
 
 
 def test_pavement_hatch_with_arc_edges_and_circle(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     hatch = msp.add_hatch(dxfattribs={"layer": "PAVE"})
     ep = hatch.paths.add_edge_path()
     ep.add_line((0, 0), (100, 0))
@@ -403,7 +391,7 @@ def test_pavement_hatch_with_arc_edges_and_circle(tmp_path):
 
 
 def test_pavement_hatch_clockwise_arc_edge(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     hatch = msp.add_hatch(dxfattribs={"layer": "PAVE"})
     ep = hatch.paths.add_edge_path()
     ep.add_line((0, 0), (0, 50))
@@ -417,7 +405,7 @@ def test_pavement_hatch_clockwise_arc_edge(tmp_path):
 
 
 def test_pavement_open_outlines(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     near = msp.add_lwpolyline([(0, 0), (100, 0), (100, 100), (0, 100), (0, 0.5)], dxfattribs={"layer": "PAVE"})
     far = msp.add_lwpolyline([(200, 0), (300, 0), (300, 100), (200, 100), (200, 5)], dxfattribs={"layer": "PAVE"})
     # an outline of LINE entities closes by chaining
@@ -432,7 +420,7 @@ def test_pavement_open_outlines(tmp_path):
 
 
 def test_pavement_bow_tie_names_handle(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     square(msp, 0, 0, 100)
     bow = msp.add_lwpolyline([(200, 0), (300, 100), (300, 0), (200, 100)], close=True, dxfattribs={"layer": "PAVE"})
     d = open_drawing(save(tmp_path, doc))
@@ -441,7 +429,7 @@ def test_pavement_bow_tie_names_handle(tmp_path):
 
 
 def test_pavement_slightly_self_touching_is_repaired(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     # a spike back along an edge: make_valid gives one polygon of the same area
     msp.add_lwpolyline([(0, 0), (100, 0), (100, 100), (50, 100), (50, 120), (50, 100), (0, 100)],
                        close=True, dxfattribs={"layer": "PAVE"})
@@ -451,7 +439,7 @@ def test_pavement_slightly_self_touching_is_repaired(tmp_path):
 
 
 def test_pavement_in_block_and_solid(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     blk = doc.blocks.new("APRON")
     square(blk, 0, 0, 10, layer="0")
     msp.add_blockref("APRON", (100, 100), dxfattribs={"layer": "PAVE", "xscale": 2, "yscale": 3})
@@ -462,7 +450,7 @@ def test_pavement_in_block_and_solid(tmp_path):
 
 
 def test_pavement_empty_is_an_error(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     square(msp, 0, 0, 10, layer="APRON")
     d = open_drawing(save(tmp_path, doc))
     with pytest.raises(DrawingError, match=r"PAVE.*APRON \(1\)"):
@@ -473,7 +461,7 @@ def test_pavement_empty_is_an_error(tmp_path):
 
 
 def test_obstacles(tmp_path):
-    doc, msp = new_doc()
+    doc, msp = new_drawing()
     b = square(msp, 0, 0, 10, layer="OBST")
     msp.add_line((20, 0), (30, 0), dxfattribs={"layer": "OBST"})
     msp.add_arc((50, 0), 5, 0, 90, dxfattribs={"layer": "OBST"})

@@ -8,6 +8,7 @@ import pytest
 
 from conftest import make_turn_dxf
 from conftest import invoke
+from conftest import new_drawing
 
 ICAO_KEYS = ("lambda_max", "r", "lambda_allowed", "beta_max_deg", "beta_residual_deg", "F", "l")
 FAA_KEYS = ("A_max_deg", "B_max_deg", "F", "L")
@@ -186,9 +187,7 @@ def test_s_bend_spline_is_two_curves_with_fillets():
 def test_compound_curve_gets_fillets_on_an_idealised_arc(tmp_path):
     """Two tangent arcs (R 40 then R 60, 45 degrees each): fillets are still proposed,
     built on one idealised arc and proved on the drawn geometry."""
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
-    msp = doc.modelspace()
+    doc, msp = new_drawing()
     b = math.tan(math.radians(45) / 4)
     p1 = (40 * math.sin(math.radians(45)), 40 - 40 * math.cos(math.radians(45)))
     c2 = (p1[0] - 60 * math.sin(math.radians(45)), p1[1] + 60 * math.cos(math.radians(45)))

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 
-import ezdxf
 import numpy as np
 import pytest
 import shapely
@@ -22,7 +21,8 @@ from dxfturn.geom.guideline import Guideline
 from dxfturn.geom.segments import Line, bulge_arc
 
 from conftest import invoke
-from oracle import Route as OracleRoute, sweep
+from conftest import draw_junction
+from oracle import sweep
 
 AC = find_aircraft("A320")
 D = AC.datum_length("cockpit")
@@ -80,33 +80,6 @@ def test_gap_beyond_snap_is_a_dead_end_near_miss():
     assert net.near_misses and abs(net.near_misses[0][1] - 0.8) < 1e-9
     joined = network.build([a, b], snap=1.0)
     assert joined.counts()["dead_ends"] == 2
-
-
-def draw_junction(path):
-    """A side taxiway with a 30 deg bend, then a 90 deg lead-in curve (its own polyline)
-    ending on the interior of the main taxiway, which is drawn against the direction of
-    travel; all on TWY_CL, a wide apron as pavement."""
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
-    msp = doc.modelspace()
-    # side taxiway: from (0, 300) heading -y, a 30 deg left bend (R 60), straight to the lead-in
-    side = OracleRoute([("line", 100.0), ("arc", 60.0, math.radians(30)), ("line", 60.0)],
-                       start=(0.0, 300.0), heading=-math.pi / 2)
-    lead = OracleRoute([("arc", 50.0, math.radians(60))], start=tuple(side.end), heading=float(side.heading(
-        np.array([side.length]))[0]))
-    msp.add_lwpolyline(side.lwpolyline_vertices(), format="xyb", dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline(lead.lwpolyline_vertices(), format="xyb", dxfattribs={"layer": "TWY_CL"})
-    # the main taxiway through the lead-in's end, tangent to it, drawn the other way
-    end, h = np.asarray(lead.end), float(lead.heading(np.array([lead.length]))[0])
-    u = np.array([math.cos(h), math.sin(h)])
-    msp.add_lwpolyline([tuple(end + 300 * u), tuple(end - 300 * u)], dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline([(-800, -800), (800, -800), (800, 800), (-800, 800)], close=True,
-                       dxfattribs={"layer": "PAVEMENT"})
-    doc.saveas(path)
-    chained = OracleRoute([("line", 100.0), ("arc", 60.0, math.radians(30)), ("line", 60.0),
-                           ("arc", 50.0, math.radians(60)), ("line", 300.0)], start=(0.0, 300.0),
-                          heading=-math.pi / 2)
-    return chained
 
 
 def test_lead_in_movement_has_its_real_history(tmp_path):

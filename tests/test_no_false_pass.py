@@ -1,8 +1,8 @@
 """Never a false pass on the reading side (issue 10, items 1-6 and 11).
 
 Every entity on a role's layers is used or refused with its handle; a refused one
-makes the run incomplete. The drawings are built here: a straight taxiway with an
-obstacle (or an island) beside it, drawn in every way CAD allows, must give the same
+makes the run incomplete. The drawings are conftest's builders: a straight taxiway with
+an obstacle (or an island) beside it, drawn in every way CAD allows, must give the same
 violation as the plain LWPOLYLINE.
 
 The hypothesis test draws the same turn several ways; CI runs a few examples, the
@@ -15,48 +15,25 @@ import math
 import os
 import random
 
-import ezdxf
 import hypothesis
 import hypothesis.strategies as st
 import numpy as np
 import pytest
-import shapely
 from ezdxf.acis import api as acis
 from ezdxf.render import forms
-from ezdxf.render.mesh import MeshBuilder
 
 from dxfturn.io.read import dxfread
 from dxfturn import pipeline
 from dxfturn.cli.main import main
 from dxfturn.errors import DxfturnError
 
+from conftest import POINT_WAYS, SQUARE, SQUARE_WAYS, far_mast, island, new_drawing, taxiway, two_piece_curve
+# hypothesis seeds a derandomized test from its source: the name in it stays, so do its examples
+from conftest import turn_ways as _turn_ways
+
 
 EXAMPLES = int(os.environ.get("DXFTURN_HYPOTHESIS_EXAMPLES", "2"))
 FUZZ_CASES = int(os.environ.get("DXFTURN_FUZZ_CASES", "24"))
-
-#: the obstacle: a 4 m square whose near side is 19 m left of the taxiway axis (A320
-#: half-span 17.9 m: about 1.1 m, well inside any wingtip clearance)
-SQUARE = [(-60.0, 19.0), (-56.0, 19.0), (-56.0, 23.0), (-60.0, 23.0)]
-NEAR = (-58.0, 19.0)
-
-
-def taxiway(version="R2013"):
-    """A 200 m straight centerline on TWY_CL inside a 23 m wide PAVEMENT strip."""
-    doc = ezdxf.new(version)
-    doc.header["$INSUNITS"] = 6
-    for name in ("TWY_CL", "PAVEMENT", "OBSTACLES", "PAVEMENT_HOLES", "WALLS"):
-        doc.layers.add(name)
-    msp = doc.modelspace()
-    msp.add_lwpolyline([(-150, 0), (50, 0)], dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline([(-200, -11.5), (60, -11.5), (60, 11.5), (-200, 11.5)], close=True,
-                       dxfattribs={"layer": "PAVEMENT"})
-    return doc, msp
-
-
-def far_mast():
-    """A small obstacle 300 m from the taxiway: read, never in the way."""
-    return [(0, 300), (1, 300), (1, 301), (0, 301)]
-
 
 def run(doc, tmp_path, name="t.dxf", **kw):
     path = tmp_path / name
@@ -75,73 +52,20 @@ def min_clearance(result):
     return min(dr.checks.min_obstacle_clearance["overall"]["value"] for r in result.routes for dr in r.directions)
 
 
-def square_region(msp, layer="OBSTACLES"):
-    mesh = MeshBuilder()
-    mesh.add_face([(x, y, 0) for x, y in SQUARE])
-    region = msp.add_region(dxfattribs={"layer": layer})
-    acis.export_dxf(region, [acis.body_from_mesh(mesh)])
-    return region
-
-
-def square_mline(msp, layer="OBSTACLES"):
-    # a multiline of the standard style (offsets 0.5 and -0.5), centred, along the square's middle
-    ml = msp.add_mline([(-60, 21), (-56, 21)], dxfattribs={"layer": layer, "justification": 1})
-    ml.dxf.scale_factor = 4.0
-    ml.update_geometry()
-    return ml
-
-
-def square_mesh(msp, layer="OBSTACLES"):
-    mesh = msp.add_mesh(dxfattribs={"layer": layer})
-    with mesh.edit_data() as data:
-        data.vertices = [(x, y, 5.0) for x, y in SQUARE] + [(x, y, 0.0) for x, y in SQUARE]
-        data.faces = [(0, 1, 2, 3), (0, 1, 5, 4)]
-    return mesh
-
-
-def square_polyface(msp, layer="OBSTACLES"):
-    pf = msp.add_polyface(dxfattribs={"layer": layer})
-    pf.append_face([(x, y, 3.0) for x, y in SQUARE])
-    return pf
-
-
-DRAWN = {
-    "LWPOLYLINE": lambda msp: msp.add_lwpolyline(SQUARE, close=True, dxfattribs={"layer": "OBSTACLES"}),
-    "REGION": square_region,
-    "MLINE": square_mline,
-    "MESH": square_mesh,
-    "POLYFACE": square_polyface,
-    "WIPEOUT": lambda msp: on_layer(msp.add_wipeout(SQUARE), "OBSTACLES"),
-    "3D POLYLINE": lambda msp: msp.add_polyline3d([(x, y, 4.0) for x, y in SQUARE], close=True,
-                                                  dxfattribs={"layer": "OBSTACLES"}),
-}
-
-POINTS = {
-    "POINT": lambda msp: msp.add_point(NEAR, dxfattribs={"layer": "OBSTACLES"}),
-    "zero-length LINE": lambda msp: msp.add_line(NEAR, NEAR, dxfattribs={"layer": "OBSTACLES"}),
-    "one-vertex LWPOLYLINE": lambda msp: msp.add_lwpolyline([NEAR], dxfattribs={"layer": "OBSTACLES"}),
-}
-
-
-def on_layer(entity, layer):
-    entity.dxf.layer = layer  # add_wipeout ignores dxfattribs
-    return entity
-
-
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     doc, msp = taxiway()
-    DRAWN["LWPOLYLINE"](msp)
+    SQUARE_WAYS["LWPOLYLINE"](msp)
     res = run(doc, tmp_path_factory.mktemp("ref"))
     assert obstacle_violations(res) and not res.incomplete
     return res
 
 
-@pytest.mark.parametrize("kind", sorted(DRAWN) + sorted(POINTS))
+@pytest.mark.parametrize("kind", sorted(SQUARE_WAYS) + sorted(POINT_WAYS))
 def test_obstacle_drawn_any_way_gives_the_same_violation(kind, reference, tmp_path):
     """Outlines and point obstacles (a mast at the square's nearest point) alike."""
     doc, msp = taxiway()
-    {**DRAWN, **POINTS}[kind](msp)
+    {**SQUARE_WAYS, **POINT_WAYS}[kind](msp)
     res = run(doc, tmp_path)
     assert not res.incomplete, res.incomplete
     assert obstacle_violations(res)
@@ -204,20 +128,6 @@ def test_incomplete_exits_2_under_fail_on_violation(tmp_path, capsys):
     msp.add_lwpolyline(far_mast(), close=True, dxfattribs={"layer": "OBSTACLES"})
     doc.saveas(tmp_path / "s.dxf")
     assert main(args + ["--ignore-type", "3dsolid"]) == 0
-
-
-def island(msp, kind):
-    pts = [(-60, 3), (-40, 3), (-40, 9), (-60, 9)]  # inside the strip, under the left main gear
-    layer = {"layer": "PAVEMENT_HOLES"}
-    if kind == "LWPOLYLINE":
-        return msp.add_lwpolyline(pts, close=True, dxfattribs=layer)
-    if kind == "WIPEOUT":
-        return on_layer(msp.add_wipeout(pts), "PAVEMENT_HOLES")
-    mesh = MeshBuilder()
-    mesh.add_face([(x, y, 0) for x, y in pts])
-    region = msp.add_region(dxfattribs=layer)
-    acis.export_dxf(region, [acis.body_from_mesh(mesh)])
-    return region
 
 
 def gear_margin(res):
@@ -285,7 +195,7 @@ def test_nan_pavement_or_obstacle_vertex_is_refused(layer, tmp_path):
 @pytest.mark.parametrize("far", [1e16, 3e12])
 def test_a_stray_far_point_changes_nothing(far, reference, tmp_path):
     doc, msp = taxiway()
-    DRAWN["LWPOLYLINE"](msp)
+    SQUARE_WAYS["LWPOLYLINE"](msp)
     msp.add_point((far, far), dxfattribs={"layer": "0"})
     res = run(doc, tmp_path)
     assert res.drawing.origin == (0.0, 0.0)
@@ -295,7 +205,7 @@ def test_a_stray_far_point_changes_nothing(far, reference, tmp_path):
 
 def test_far_entities_on_role_layers_are_reported(tmp_path):
     doc, msp = taxiway()
-    DRAWN["LWPOLYLINE"](msp)
+    SQUARE_WAYS["LWPOLYLINE"](msp)
     far = msp.add_lwpolyline([(9e5, 0), (9e5 + 4, 0), (9e5 + 4, 4)], close=True, dxfattribs={"layer": "OBSTACLES"})
     res = run(doc, tmp_path)
     assert res.drawing.origin == (0.0, 0.0)
@@ -307,18 +217,9 @@ def test_far_entities_on_role_layers_are_reported(tmp_path):
     assert any(absurd.dxf.handle in r and "beyond any place" in r for r in res.incomplete)
 
 
-def two_piece_curve(msp, gap):
-    """The turn of make_turn_dxf as LINE - ARC - LINE, with ``gap`` between the arc and the exit."""
-    r = 45.6
-    msp.add_line((-150, 0), (0, 0), dxfattribs={"layer": "TWY_CL"})
-    msp.add_arc((0, r), r, -90, 0, dxfattribs={"layer": "TWY_CL"})
-    msp.add_line((r, r + gap), (r, r + 150), dxfattribs={"layer": "TWY_CL"})
-
-
 def test_two_piece_curve_with_a_gap_is_a_near_miss(tmp_path):
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
-    two_piece_curve(doc.modelspace(), 0.02)
+    doc, msp = new_drawing()
+    two_piece_curve(msp, 0.02)
     res = run(doc, tmp_path, network=False)
     assert len(res.found) == 2
     (m, *more) = res.near_misses
@@ -335,9 +236,8 @@ def test_two_piece_curve_with_a_gap_is_a_near_miss(tmp_path):
 
 
 def test_wide_chain_tolerance_joins_them(tmp_path):
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
-    two_piece_curve(doc.modelspace(), 0.02)
+    doc, msp = new_drawing()
+    two_piece_curve(msp, 0.02)
     res = run(doc, tmp_path, network=False, chain_tolerance=0.05)
     assert len(res.found) == 1 and not res.near_misses
 
@@ -362,7 +262,7 @@ def test_directory_input_is_called_a_folder(tmp_path):
 def square_text(tmp_path) -> str:
     """The DXF text of the taxiway with the square obstacle, to damage."""
     doc, msp = taxiway()
-    DRAWN["LWPOLYLINE"](msp)
+    SQUARE_WAYS["LWPOLYLINE"](msp)
     doc.saveas(tmp_path / "full.dxf")
     return (tmp_path / "full.dxf").read_text()
 
@@ -424,61 +324,6 @@ def test_fillet_radius_beyond_any_taxiway_is_refused(capsys):
 
 
 # -------------------------------------------------------------- property: the same turn, drawn several ways
-
-
-def _turn_ways(radius, deflection, gap, angle, mirror, width=23.0):
-    """The same left turn as (name, doc) pairs: one polyline, LINE/ARC pieces with gaps,
-    three polylines, and the one polyline inside a block placed with a transform."""
-    lead = 120.0
-    d = math.radians(deflection)
-    pc, centre = (0.0, 0.0), (0.0, radius)
-    pt = (radius * math.sin(d), radius - radius * math.cos(d))
-    p3 = (pt[0] + lead * math.cos(d), pt[1] + lead * math.sin(d))
-    bulge = math.tan(d / 4)
-    far = np.add(p3, 40.0 * np.array([math.cos(d), math.sin(d)]))
-    arc = [(radius * math.sin(t), radius - radius * math.cos(t)) for t in np.linspace(0.0, d, 120)]
-    strip = shapely.LineString([(-lead - 40.0, 0.0)] + arc + [tuple(far)]).buffer(
-        width / 2, cap_style="flat", join_style="mitre")
-    pave = [tuple(p) for p in strip.exterior.coords[:-1]]
-
-    def base():
-        doc = ezdxf.new("R2013")
-        doc.header["$INSUNITS"] = 6
-        return doc, doc.modelspace()
-
-    ways = []
-    doc, msp = base()
-    msp.add_lwpolyline([(-lead, 0, 0, 0, 0), (*pc, 0, 0, bulge), (*pt, 0, 0, 0), (*p3, 0, 0, 0)],
-                       format="xyseb", dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline(pave, close=True, dxfattribs={"layer": "PAVEMENT"})
-    both = {"directions": ("FWD", "REV"), "network": False}
-    ways.append(("polyline", doc, both))
-
-    doc, msp = base()
-    msp.add_line((-lead, 0), (-gap, 0), dxfattribs={"layer": "TWY_CL"})
-    msp.add_arc(centre, radius, -90, -90 + deflection, dxfattribs={"layer": "TWY_CL"})
-    shift = np.array([math.cos(d), math.sin(d)]) * gap
-    msp.add_line(tuple(np.add(pt, shift)), p3, dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline(pave, close=True, dxfattribs={"layer": "PAVEMENT"})
-    ways.append(("line-arc pieces", doc, both))
-
-    doc, msp = base()
-    msp.add_lwpolyline([(-lead, 0), pc], dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline([(*pc, 0, 0, bulge), (*pt, 0, 0, 0)], format="xyseb", dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline([pt, p3], dxfattribs={"layer": "TWY_CL"})
-    msp.add_lwpolyline(pave, close=True, dxfattribs={"layer": "PAVEMENT"})
-    ways.append(("three polylines", doc, {"network": True}))
-
-    doc, msp = base()
-    blk = doc.blocks.new("TURN")
-    blk.add_lwpolyline([(-lead, 0, 0, 0, 0), (*pc, 0, 0, bulge), (*pt, 0, 0, 0), (*p3, 0, 0, 0)],
-                       format="xyseb", dxfattribs={"layer": "0"})
-    blk.add_lwpolyline(pave, close=True, dxfattribs={"layer": "PAVEMENT"})
-    ref = msp.add_blockref("TURN", (5000.0, -300.0), dxfattribs={"layer": "TWY_CL", "rotation": angle})
-    if mirror:
-        ref.dxf.xscale = -1.0
-    ways.append(("block", doc, both))
-    return ways
 
 
 @hypothesis.settings(max_examples=EXAMPLES, deadline=None, derandomize=True,

@@ -32,25 +32,14 @@ from dxfturn.rules.criteria import TOLERANCE
 from dxfturn.checks.gear import gear_points
 from dxfturn.fillets.fillet import curve_runs
 
+# hypothesis seeds a derandomized test from its source: the name in it stays, so do its examples
+from conftest import draw_route as draw
 from oracle import Route, brute_margin, sweep
 
 X, M = 23.0, 4.5
 LEAD, TAIL = 80.0, 200.0
 AC = find_aircraft("B744")
 D = AC.datum_length("cockpit")
-
-
-def draw(path, pieces, lead=LEAD, tail=TAIL, width=X):
-    """The route on TWY_CL as one bulge polyline, and its band on PAVEMENT."""
-    route = Route([("line", lead), *pieces, ("line", tail)])
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
-    msp = doc.modelspace()
-    msp.add_lwpolyline(route.lwpolyline_vertices(), format="xyb", dxfattribs={"layer": "TWY_CL"})
-    band = route.band(width, extend=60.0)
-    msp.add_lwpolyline(list(band.exterior.coords)[:-1], close=True, dxfattribs={"layer": "PAVEMENT"})
-    doc.saveas(path)
-    return route, band
 
 
 def analyse(path, **kw):

@@ -14,6 +14,7 @@ from dxfturn.rules.aircraft import find_aircraft
 from dxfturn.fillets.fillet import AREA_MULTIPLE, calculate
 
 from conftest import make_turn_dxf
+from conftest import straight_taxiway
 from conftest import invoke
 
 A320_SEMI_SPAN = find_aircraft("A320").wingspan / 2          # 17.9 m
@@ -21,23 +22,6 @@ TAXIWAY_C = 26.0 - A320_SEMI_SPAN                           # code C taxiway: 8.
 TAXILANE_C = 24.5 - A320_SEMI_SPAN                          # code C stand taxilane: 6.6 m
 #: The half-span of the A320's plan outline, where its wingtip track runs on a straight.
 A320_HALF = float(np.max(np.abs(np.asarray(find_aircraft("A320").outline)[:, 1])))
-
-
-def straight_taxiway(path, layer="TWY_CL", obstacle_at=A320_SEMI_SPAN + 7.3, units=6, obstacle_layer="BUILDINGS"):
-    """A 300 m straight centerline on ``layer``, 23 m of pavement, and a 10 m building
-    whose near face is ``obstacle_at`` from the centerline (7.3 m from the A320's
-    wingtip: short of the taxiway clearance, enough for a stand taxilane)."""
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = units
-    msp = doc.modelspace()
-    msp.add_lwpolyline([(0, 0), (300, 0)], dxfattribs={"layer": layer})
-    msp.add_lwpolyline([(-60, -11.5), (360, -11.5), (360, 11.5), (-60, 11.5)], close=True,
-                       dxfattribs={"layer": "PAVEMENT"})
-    y = obstacle_at
-    msp.add_lwpolyline([(140, y), (150, y), (150, y + 10), (140, y + 10)], close=True,
-                       dxfattribs={"layer": obstacle_layer})
-    doc.saveas(path)
-    return path
 
 
 def test_taxiway_clearance_is_table_3_1_less_semi_span(tmp_path):

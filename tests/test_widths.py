@@ -2,16 +2,17 @@
 
 A wall drawn as a 20 wide LWPOLYLINE must give the violation and clearance of the same
 wall drawn as its closed outline; read as its centre line it passed with 10 m to spare.
-The drawings are the straight taxiway of ``test_no_false_pass``.
+The drawings are the straight taxiway of ``conftest.taxiway``.
 """
 import math
 
-import ezdxf
 import pytest
 import shapely
 
 from dxfturn.io.read.dxfread import open_drawing, read_obstacles, read_pavement
-from test_no_false_pass import NEAR, POINTS, gear_margin, island, min_clearance, obstacle_violations, run, taxiway
+from test_no_false_pass import gear_margin, min_clearance, obstacle_violations, run
+
+from conftest import NEAR, POINT_WAYS, island, new_drawing, save, taxiway
 
 OBSTACLE = {"layer": "OBSTACLES"}
 
@@ -89,8 +90,7 @@ def read_one(doc, tmp_path):
 
 
 def test_wide_bulged_polyline_is_its_arc_band(tmp_path):
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
+    doc, _ = new_drawing()
     # a half circle of radius 10 (bulge 1), 2 wide: the band between radii 9 and 11
     doc.modelspace().add_lwpolyline([(0.0, 0.0, 0.0, 0.0, 1.0), (20.0, 0.0, 0.0, 0.0, 0.0)], format="xyseb",
                                     dxfattribs={**OBSTACLE, "const_width": 2.0})
@@ -100,8 +100,7 @@ def test_wide_bulged_polyline_is_its_arc_band(tmp_path):
 
 
 def test_nonuniformly_scaled_wide_polyline_takes_the_larger_scale(tmp_path):
-    doc = ezdxf.new("R2013")
-    doc.header["$INSUNITS"] = 6
+    doc, _ = new_drawing()
     block = doc.blocks.new("W")
     block.add_lwpolyline([(0.0, 0.0), (10.0, 0.0)], dxfattribs={"const_width": 1.0})
     doc.modelspace().add_blockref("W", (0.0, 0.0), dxfattribs={**OBSTACLE, "xscale": 1.0, "yscale": 3.0})
@@ -123,7 +122,7 @@ def test_unevenly_scaled_wide_arc_is_refused_not_thinned(tmp_path):
 
 def test_wide_point_is_a_disc(tmp_path):
     doc, msp = taxiway()
-    POINTS["one-vertex LWPOLYLINE"](msp)
+    POINT_WAYS["one-vertex LWPOLYLINE"](msp)
     point = min_clearance(run(doc, tmp_path, "point.dxf"))
     doc, msp = taxiway()
     msp.add_lwpolyline([NEAR], dxfattribs={**OBSTACLE, "const_width": 2.0})
@@ -146,11 +145,11 @@ def test_island_drawn_as_a_wide_polyline_cuts_the_pavement(tmp_path):
 
 def test_pavement_outline_width_is_a_drawing_style(tmp_path):
     doc, msp = taxiway()
-    ref = read_pavement(open_drawing(_save(doc, tmp_path, "plain.dxf")), ["PAVEMENT"])[0]
+    ref = read_pavement(open_drawing(save(tmp_path, doc, "plain.dxf", insunits=None)), ["PAVEMENT"])[0]
     doc, msp = taxiway()
     (edge,) = msp.query("LWPOLYLINE[layer=='PAVEMENT']")
     edge.dxf.const_width = 3.0
-    area = read_pavement(open_drawing(_save(doc, tmp_path, "wide.dxf")), ["PAVEMENT"])[0]
+    area = read_pavement(open_drawing(save(tmp_path, doc, "wide.dxf", insunits=None)), ["PAVEMENT"])[0]
     assert shapely.equals_exact(area.normalize(), ref.normalize(), tolerance=1e-9)
 
 
@@ -159,8 +158,3 @@ def test_absurd_width_is_refused(tmp_path):
     wall = msp.add_lwpolyline(WALL_LINE, dxfattribs={**OBSTACLE, "const_width": 1e12})
     res = run(doc, tmp_path)
     assert any(wall.dxf.handle in r and "width" in r for r in res.incomplete), res.incomplete
-
-
-def _save(doc, tmp_path, name):
-    doc.saveas(tmp_path / name)
-    return tmp_path / name
