@@ -23,12 +23,13 @@ def run_krakow(folder, *extra):
 
 
 @pytest.fixture(scope="module")
-def krakow(tmp_path_factory):
+def krakow_pieces(tmp_path_factory):
+    """The run with --pieces (one route per polyline): (source, output, result)."""
     return run_krakow(tmp_path_factory.mktemp("epkk"), "--pieces", "--snapshot-every", "100")
 
 
-def test_runs_and_reports_every_route(krakow):
-    src, out, res = krakow
+def test_runs_and_reports_every_route(krakow_pieces):
+    src, out, res = krakow_pieces
     assert res.exit_code == 0, res.output
     rep = json.loads(out.with_suffix(".json").read_text())
     assert rep["units"] == "m"
@@ -73,8 +74,8 @@ def test_network_is_the_default_and_finds_every_junction(krakow_network):
     assert len(keys) == len(set(keys))
 
 
-def test_original_drawing_kept(krakow):
-    src, out, _ = krakow
+def test_original_drawing_kept(krakow_pieces):
+    src, out, _ = krakow_pieces
     before = ezdxf.readfile(src)
     after = ezdxf.readfile(out)
     handles = {e.dxf.handle: e.dxftype() for e in before.modelspace()}
