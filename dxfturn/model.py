@@ -1,7 +1,13 @@
-"""The typed data that flows from the reader through the analysis to the presenters."""
+"""The typed data that flows from the reader through the analysis to the presenters.
+
+A :class:`Route` (what the reader or the network gives the analysis), the
+:class:`Violation` a check finds, and a network movement's :class:`MovementInfo`.
+Plain dataclasses: nothing here computes, reads or draws.
+"""
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from typing import Any, Callable
 
 
@@ -133,3 +139,53 @@ class MovementInfo:
                 "junction_station": length(self.junction_station),
                 "drawn_to_station": length(self.drawn_to_station),
                 "starts_at_dead_end": self.starts_at_dead_end, "ends_at_dead_end": self.ends_at_dead_end}
+
+
+@dataclass
+class Route:
+    """One centerline to analyse.
+
+    Parameters
+    ----------
+    id : str
+        ``"R1"``, ``"R2"``, ... in drawing order.
+    handle : str
+        Handle (or block handle path) of the route's first source entity.
+    handles : list of str
+        All source entities, in travel order.
+    layer : str
+    guideline : dxfturn.geom.guideline.Guideline
+        In local metres.
+    gaps : list of float
+        Joint gaps closed when chaining, drawing units.
+    warnings : list of str
+    movement : network.Movement, optional
+        When the route is a movement through a taxiway network.
+    """
+
+    id: str
+    handle: str
+    handles: list
+    layer: str
+    guideline: Any
+    gaps: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
+    closed: bool = False
+    movement: object = None         # the network.Movement this route is, if any
+    movement_info: MovementInfo | None = None   # its edges and stations, typed
+
+    @property
+    def check_from(self) -> float:
+        """Station from which the route is checked (a movement's history only sets the state)."""
+        return self.movement.check_from if self.movement is not None else 0.0
+
+    @property
+    def draw_to(self) -> float:
+        """Station up to which its tracks are drawn."""
+        return self.movement.draw_to if self.movement is not None else math.inf
+
+    @property
+    def dead_ends(self) -> tuple[bool, bool]:
+        """Whether the route starts and ends where the network ends (start and end poses count)."""
+        mv = self.movement
+        return (True, True) if mv is None else (mv.start_dead_end, mv.end_dead_end)

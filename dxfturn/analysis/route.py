@@ -49,7 +49,7 @@ class DirectionResult:
 class RouteResult:
     """One route: its directions, and each fillet method proved over all of them.
 
-    ``proofs`` maps a method to its :class:`dxfturn.fillet.RouteProof`.
+    ``proofs`` maps a method to its :class:`dxfturn.fillets.route.RouteProof`.
     """
 
     route: object
@@ -79,7 +79,7 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
     -----
     Fillets are designed once per curve, on the first direction swept, and proved on
     every direction's own motion: per curve, and then every method's fillets together
-    over the whole route (:func:`dxfturn.fillet.design_route`).
+    over the whole route (:func:`dxfturn.fillets.route.design_route`).
     """
     out = []
     ac = settings.aircraft

@@ -36,7 +36,7 @@ class Settings:
         used along the whole route (ICAO 2018 asks 1 m more on curves for some
         aircraft): one M per run keeps the check and the drawn offsets consistent.
     fillets : tuple of str
-        Fillet methods to propose for every curve (:data:`dxfturn.fillet.METHODS`).
+        Fillet methods to propose for every curve (:data:`dxfturn.fillets.proposal.METHODS`).
     taxiway_width : float or None
         X for the fillets; None measures it from the pavement beside each curve, or
         takes the standard's width when there is no pavement.
@@ -45,7 +45,7 @@ class Settings:
         fillets serve and are proved for both, and the outer side of each curve is
         checked too (also implied by two directions).
     context : str
-        Where the aircraft moves (:data:`dxfturn.standards.CONTEXTS`); it sets the
+        Where the aircraft moves (:data:`dxfturn.rules.standards.CONTEXTS`); it sets the
         wingtip clearance C unless ``clearance`` is given.
     layer_contexts : dict
         Centerline layer (upper case) -> context, from the layer template; used for the

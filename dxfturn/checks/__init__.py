@@ -27,7 +27,7 @@ Conventions
   and built to): a violation is a stretch below the required value whose worst point
   is deeper than that, and its ends are where the value crosses the required value.
   The same tolerance decides every check here and every fillet proof
-  (:mod:`dxfturn.proof`), so that pavement proved to pass passes the check too.
+  (:mod:`dxfturn.fillets.proof`), so that pavement proved to pass passes the check too.
   A violation is one maximal run of samples below the required value; two violations
   separated by less than a sample spacing may be reported as one.
 

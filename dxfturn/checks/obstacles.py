@@ -90,6 +90,37 @@ def _obstacle_items(obstacles):
     return np.asarray(geoms, dtype=object), handles
 
 
+def _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra: float):
+    """(part index, obstacle index, station index) of every sample where an obstacle
+    may come within a part's required clearance plus ``search_extra``, each block of
+    such samples padded by one sample on each side; None when none comes near.
+
+    A part's reach covers its own size, the clearance, ``search_extra`` and how far it
+    can move in half the largest step, so that an obstacle out of reach at two
+    neighbouring samples is clear by more than C + ``search_extra`` between them.
+    """
+    tree = STRtree(geoms)
+    u, e, n = kin.frames(st)
+    hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
+    pair_part, pair_obs, key_station = [], [], []
+    for i, p in enumerate(parts):
+        centre = u + p.centre[0] * e + p.centre[1] * n
+        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
+        reach = p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max)
+        si, oi = tree.query(shapely.points(centre), predicate="dwithin", distance=reach)
+        if not len(si):
+            continue
+        si = np.concatenate([si - 1, si, si + 1])
+        oi = np.concatenate([oi, oi, oi])
+        ok = (si >= 0) & (si < len(st))
+        pair_part.append(np.full(ok.sum(), i))
+        pair_obs.append(oi[ok])
+        key_station.append(si[ok])
+    if not pair_part:
+        return None
+    return tuple(np.concatenate(a) for a in (pair_part, pair_obs, key_station))
+
+
 def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
                         max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None):
     """Clearance from each part of the moving plan outline to the obstacles.
@@ -130,30 +161,12 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
            for i, p in enumerate(parts)}
     if not len(geoms) or len(st) == 0:
         return out, [], notes
-    tree = STRtree(geoms)
-    u, e, n = kin.frames(st)
-    hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
-    pair_part, pair_obs, key_station = [], [], []
-    for i, p in enumerate(parts):
-        centre = u + p.centre[0] * e + p.centre[1] * n
-        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
-        # out of reach at two neighbouring samples means clear by > c + search_extra between them
-        reach = p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max)
-        si, oi = tree.query(shapely.points(centre), predicate="dwithin", distance=reach)
-        if not len(si):
-            continue
-        # pad each block of in-reach stations by one sample on each side
-        si = np.concatenate([si - 1, si, si + 1])
-        oi = np.concatenate([oi, oi, oi])
-        ok = (si >= 0) & (si < len(st))
-        pair_part.append(np.full(ok.sum(), i))
-        pair_obs.append(oi[ok])
-        key_station.append(si[ok])
-    if not pair_part:
+    pairs = _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra)
+    if pairs is None:
         for lab in out:
             notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {lab}")
         return out, [], notes
-    pp, po, ps = (np.concatenate(a) for a in (pair_part, pair_obs, key_station))
+    pp, po, ps = pairs
     chan_key = pp * len(geoms) + po
     keys, chan = np.unique(chan_key, return_inverse=True)
     ch_part, ch_obs = keys // len(geoms), keys % len(geoms)

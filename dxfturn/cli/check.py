@@ -17,7 +17,7 @@ from click.core import ParameterSource
 
 from dxfturn.cli.helpers import EXIT_MOVED, Status, expected_target, fail, output_paths
 from dxfturn.cli.options import RUN_OPTIONS, field_of, options, to_options
-from dxfturn.present.report import write_report
+from dxfturn.io.files import write_report
 from dxfturn.regress.expected import DRAWING_ONLY
 from dxfturn.regress.moved import compare, input_notes
 from dxfturn.regress.recorded import run_inputs, same_value

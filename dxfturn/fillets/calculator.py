@@ -60,7 +60,7 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
         Turn direction (a right turn is the mirror image: same numbers).
     units : str
         Units of the lengths given (m, ft, ...). Results are metres and degrees; the
-        report layer converts them back (:func:`dxfturn.report.fillet_result`).
+        report layer converts them back (:func:`dxfturn.present.report.fillet_result`).
     both_directions : bool
         Two-way taxiway: proved both ways, outer side checked too.
     geometry : bool
@@ -73,7 +73,7 @@ def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: f
     -------
     dict
         ``inputs``, ``aircraft``, ``margin_source``, ``motion``, ``quantities`` (the
-        :func:`dxfturn.handbook.curve_quantities` blocks), ``proposals`` (list of
+        :func:`dxfturn.fillets.handbook.curve_quantities` blocks), ``proposals`` (list of
         FilletProposal, when ``geometry``), ``route`` (method -> RouteProof), ``notes``.
         Metres and degrees.
     """

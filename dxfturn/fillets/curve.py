@@ -325,7 +325,7 @@ def propose(sweeps, curve, width: float, margin: float, methods=METHODS, m1: flo
         The taxiway is used both ways: the outer side gets a check (and if needed a
         widening) too. Fillets are proved in every direction of ``sweeps`` anyway.
     quantities : dict, optional
-        :func:`dxfturn.handbook.curve_quantities` result when already computed.
+        :func:`dxfturn.fillets.handbook.curve_quantities` result when already computed.
 
     Returns
     -------

@@ -51,7 +51,7 @@ class CurveDesign:
         self.margin = float(margin)
         self.reference = frame.reference_taxiway(extension)
         self.tracks = Tracks(runs, aircraft)
-        # the proofs only need the pavement near the tyre edges (see dxfturn.proof)
+        # the proofs only need the pavement near the tyre edges (see dxfturn.fillets.proof)
         self.base = proof.window(existing if existing is not None else self.reference, self.tracks.points)
         self.existing = None if existing is None else self.base
         self._fast = None

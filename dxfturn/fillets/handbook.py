@@ -1,10 +1,10 @@
 """Handbook fillet formulae, evaluated exactly: ICAO Doc 9157, its composite variant, FAA 1989.
 
 The handbooks read ``lambda_max`` and the steering angle at the curve's end off charts;
-here they come from the exact engine (:class:`dxfturn.sweep.Sweep`), and the formulae
+here they come from the exact engine (:class:`dxfturn.motion.sweep.Sweep`), and the formulae
 of ``../shared/reference/kinematics.md`` are applied to them as written. Nothing in this
-module draws or proves a fillet: :mod:`dxfturn.turnframe` builds the edges and
-:mod:`dxfturn.fillet` designs and proves them.
+module draws or proves a fillet: :mod:`dxfturn.fillets.turnframe` builds the edges and
+:mod:`dxfturn.fillets.curve` designs and proves them.
 
 The R/d < 1 rule
 ----------------
@@ -27,6 +27,7 @@ from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import turn
 from dxfturn.motion.sweep import Sweep
 from dxfturn.checks.steering import STEERING_WARNING_DEG
+from dxfturn.rules import standards
 
 #: Reduced margin M1 of the ICAO composite fillet when none is given (metres).
 DEFAULT_M1 = 1.5
@@ -180,8 +181,6 @@ def faa_quantities(d: float, wheelbase: float, radius: float, width: float, gear
 
 def tdg_row(aircraft, deflection_deg: float) -> dict | None:
     """The 13A TDG fillet row for the aircraft's TDG, as plain data (or None)."""
-    from dxfturn.rules import standards
-
     cls = aircraft.classification
     tdg = cls.get("faa_tdg")
     how = "FAA-assigned TDG"

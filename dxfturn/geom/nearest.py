@@ -8,6 +8,7 @@ from __future__ import annotations
 
 
 import numpy as np
+import shapely
 
 
 from dxfturn.geom.segments import Arc, Line, arc_points
@@ -108,8 +109,6 @@ class _PieceIndex:
     RADIUS = 20.0
 
     def __init__(self, pieces):
-        import shapely
-
         self.pieces = pieces
         self.lines = _Lines(pieces)
         lo, hi = np.empty((len(pieces), 2)), np.empty((len(pieces), 2))
@@ -146,8 +145,6 @@ class _PieceIndex:
         Every piece nearer than r has its box within r: once the nearest candidate
         within r is at most r away, no other piece can be nearer.
         """
-        import shapely
-
         n = len(pts)
         points = shapely.points(pts)
         best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)

@@ -9,6 +9,7 @@ never half of one, and a planted link or a device node is never written through.
 from __future__ import annotations
 
 import contextvars
+import json
 import os
 import re
 import stat
@@ -176,3 +177,16 @@ def _staged(path: Path, write) -> str:
         Path(tmp).unlink(missing_ok=True)
         raise
     return tmp
+
+
+def write_report(report: dict, path: Path) -> None:
+    """Write a JSON report, indented, atomically (:func:`replace_atomically`).
+
+    ``allow_nan=False``: a NaN or infinity in a report is a bug upstream, and JSON
+    readers would take it differently; it fails here instead of being written.
+    """
+    text = json.dumps(report, indent=2, allow_nan=False) + "\n"
+    try:
+        replace_atomically(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    except DxfturnError as exc:
+        raise DxfturnError(f"cannot write the report: {exc}") from None

@@ -2,7 +2,7 @@
 
 A layer template (TOML) names the input layers dxfturn reads by default and the
 output layers it writes, with colours and linetypes; ``--layers default|ncs|PATH``
-selects one. This module only reads and formats them; :mod:`dxfturn.dxfwrite` applies
+selects one. This module only reads and formats them; :mod:`dxfturn.io.write` applies
 them to a drawing.
 """
 from __future__ import annotations

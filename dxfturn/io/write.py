@@ -13,7 +13,7 @@ Rules it keeps (the designer's work is never lost):
 - ``$EXTMIN``/``$EXTMAX`` are the input's extents grown by what dxfturn drew (known
   here, so no pass over the designer's entities), so other viewers zoom correctly.
 
-How it reads in CAD (sizes from :class:`dxfturn.annotation.PlotScale`):
+How it reads in CAD (sizes from :class:`dxfturn.present.annotation.PlotScale`):
 
 - the envelope is one HATCH (its boundary is the hatch's; a fillet's added pavement
   also gets its closed outline, to pave from), areas written before every line
@@ -398,7 +398,7 @@ def set_extents(doc, low, high):
 
 
 def save_atomic(doc, path: Path):
-    """Write ``doc`` to ``path`` safely (:func:`dxfturn.files.replace_atomically`)."""
+    """Write ``doc`` to ``path`` safely (:func:`dxfturn.io.files.replace_atomically`)."""
     replace_atomically(path, doc.saveas)
 
 

@@ -46,7 +46,7 @@ class Options:
         The rule for the default margins and the fillets; None: FAA for a drawing in
         feet (US practice), ICAO otherwise (the summary says which and why).
     context : str, optional
-        Where the aircraft moves (:data:`dxfturn.standards.CONTEXTS`), setting the
+        Where the aircraft moves (:data:`dxfturn.rules.standards.CONTEXTS`), setting the
         wingtip clearance; None: the layer template's context for each centerline
         layer, else ``taxiway``.
     margin, wingtip_clearance : float, optional
@@ -54,13 +54,13 @@ class Options:
     fillets : str or tuple of str
         ``default`` (the standard's own method and the exact fillet: ICAO arc-and-tangent
         and exact, or FAA and exact), ``all``, ``none``, a method or methods
-        (:data:`dxfturn.fillet.METHODS`).
+        (:data:`dxfturn.fillets.proposal.METHODS`).
     taxiway_width, two_way, m1 :
         Fillet design (see :class:`dxfturn.analysis.Settings`).
     plot_scale : str or float
         Plot scale ``1:N`` (or N) the drawing's text, dashes and detail are sized for.
     detail : {"coarse", "normal", "fine"}
-        Chord tolerance of the drawn tracks (:data:`dxfturn.annotation.DETAIL`).
+        Chord tolerance of the drawn tracks (:data:`dxfturn.present.annotation.DETAIL`).
     ignore_types : tuple of str
         Entity types (``"TEXT"``, ``"3DSOLID"``, ...) whose refusal by the reader is
         listed in the report but does not make the run incomplete.

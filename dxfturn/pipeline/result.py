@@ -91,7 +91,7 @@ class FleetResult:
 
     The drawing gets one layer set per aircraft; the report has every aircraft's routes
     (ids prefixed with the aircraft code) and, per route, check and curve, the critical
-    aircraft (see :func:`dxfturn.report.fleet_report`).
+    aircraft (see :func:`dxfturn.present.fleet.fleet_report`).
     """
 
     results: list

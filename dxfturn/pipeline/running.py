@@ -16,7 +16,7 @@ import numpy as np
 from dxfturn import __version__
 from dxfturn.analysis import analysis
 from dxfturn.errors import DxfturnError
-from dxfturn.io.read.dxfread import Route
+from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
 from dxfturn.model import MovementEdge, MovementInfo
 from dxfturn.motion import network

@@ -11,16 +11,15 @@ from typing import Callable
 
 from dxfturn.io import preview as pv
 from dxfturn.io import write as dxfwrite
-from dxfturn.io.files import FileSet
+from dxfturn.io.files import FileSet, write_report
 from dxfturn.pipeline.result import FleetResult, Result
-from dxfturn.present.report import write_report
 
 
 def write(result: Result | FleetResult, output: str | Path, report: str | Path | None = None,
           preview: str | Path | None = None, progress: Callable[[str], None] | None = None,
           preview_pages: int | None = None) -> dict:
     """Write the result: the drawing with dxfturn's layers, a preview, the JSON report,
-    as one set (:class:`dxfturn.files.FileSet`): when one fails, none is replaced.
+    as one set (:class:`dxfturn.io.files.FileSet`): when one fails, none is replaced.
 
     Parameters
     ----------

@@ -16,7 +16,7 @@ from dxfturn.units import parse_units
 
 
 def calculator_entry(result: dict) -> dict:
-    """A :func:`dxfturn.fillet.calculate` result as plain data (metres and degrees).
+    """A :func:`dxfturn.fillets.calculator.calculate` result as plain data (metres and degrees).
 
     One block per method, named like the methods (and the drawing report's fillet
     keys): its handbook quantities and its ``proposal`` with the proof; ``outer`` for

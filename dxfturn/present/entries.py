@@ -105,7 +105,7 @@ def fillet_entry(cf, scale: Scale) -> dict:
 
 
 def route_proof_entry(rp, scale: Scale, curve_ids=None, drawn=None) -> dict:
-    """One method's route-level proof (see :class:`dxfturn.fillet.RouteProof`).
+    """One method's route-level proof (see :class:`dxfturn.fillets.route.RouteProof`).
 
     ``drawn``: the curves where the method drew a fillet; a shortfall on another
     curve's stretch (the method not applicable there, or nothing needed) is not

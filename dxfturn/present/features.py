@@ -1,7 +1,7 @@
 """What dxfturn draws, as plain data: the bridge from the core to the DXF writer.
 
 The analysis turns tracks, envelopes, violations and fillets into :class:`Feature`
-objects in local metres; :mod:`dxfturn.dxfwrite` converts them to drawing units and
+objects in local metres; :mod:`dxfturn.io.write` converts them to drawing units and
 entities. Keeping this layer free of ezdxf makes what is drawn testable without a
 drawing.
 """
@@ -25,7 +25,7 @@ class Feature:
         polylines and optionally hatched; ``outline=False`` leaves the hatch alone,
         its boundary being the outline), ``edge`` (``geometry`` is a list of
         :class:`~dxfturn.geom.segments.Line` / :class:`~dxfturn.geom.segments.Arc` segments or
-        (n, 2) polylines, see :attr:`dxfturn.fillet.FilletProposal.edge`),
+        (n, 2) polylines, see :attr:`dxfturn.fillets.proposal.FilletProposal.edge`),
         ``text``, ``insert`` (block reference), ``circle``, ``point``.
     points : array (n, 2), optional
         Local metres; for ``text``/``insert``/``circle``/``point`` the first point is
@@ -34,7 +34,7 @@ class Feature:
         For ``polygon``.
     anchor : array (2,), optional
         For a ``text``: the spot it labels. Such labels are placed by
-        :func:`dxfturn.annotation.place_labels` (``points`` then holds the top-left
+        :func:`dxfturn.present.annotation.place_labels` (``points`` then holds the top-left
         corner of the text block) and get a leader to their spot.
     severity : {"violation", "warning", "pass"} or None
         What a check found, for what shows it (a violation's stretch, marker, label and

@@ -16,10 +16,7 @@ from __future__ import annotations
 
 import datetime
 import hashlib
-import json
-from pathlib import Path
 
-from dxfturn.errors import DxfturnError
 from dxfturn.present.calculator import calculator_entry, calculator_table  # noqa: F401  (re-exported)
 from dxfturn.present.entries import (correction_entry, correction_text, curve_entry, edge_entry, entry_id,  # noqa: F401
                                      fillet_entry, margin_at_entry, minima_entry, proposal_entry,
@@ -110,14 +107,3 @@ def _sha256(path) -> str | None:
         return h.hexdigest()
     except OSError:
         return None
-
-
-def write_report(report: dict, path: Path):
-    """Write the report as indented JSON (:func:`dxfturn.files.replace_atomically`)."""
-    from dxfturn.io.files import replace_atomically
-
-    text = json.dumps(report, indent=2, allow_nan=False) + "\n"
-    try:
-        replace_atomically(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
-    except DxfturnError as exc:
-        raise DxfturnError(f"cannot write the report: {exc}") from None

@@ -19,7 +19,7 @@ from dxfturn.regress.structure import Malformed, check_file
 
 
 def save_expected(expected: dict, path) -> None:
-    """Write an expected file atomically (:func:`dxfturn.files.replace_atomically`)."""
+    """Write an expected file atomically (:func:`dxfturn.io.files.replace_atomically`)."""
     text = json.dumps(expected, indent=1, sort_keys=True, allow_nan=False) + "\n"
     try:
         replace_atomically(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))

@@ -22,18 +22,17 @@ from dxfturn.io.read.accounting import AREA_TYPES
 from dxfturn.io.read.document import Drawing, layer_summary
 from dxfturn.io.read.outlines import collect_outlines
 from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+from dxfturn.io.marks import is_ours
 
 #: An open pavement outline whose ends are closer than this is closed (metres).
 CLOSE_GAP = 1.0
 
 
 def _dxfturn_layer(drawing: Drawing, name: str) -> bool:
-    """True for a layer dxfturn made (its description carries dxfturn's mark)."""
-    from dxfturn.io.templates import MARK
-
+    """True for a layer dxfturn made (:func:`dxfturn.io.marks.is_ours`)."""
     try:
-        return drawing.doc.layers.get(name).description.startswith(MARK)
-    except Exception:  # noqa: BLE001 - a layer without a table entry or description is the designer's
+        return is_ours(drawing.doc.layers.get(name))
+    except Exception:  # noqa: BLE001 - a layer without a table entry is the designer's
         return False
 
 

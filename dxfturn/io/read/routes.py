@@ -10,7 +10,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,6 +23,7 @@ from dxfturn.io.read.accounting import ANNOTATION_TYPES, LINEAR_TYPES, Accountin
 from dxfturn.io.read.curves import entity_segments
 from dxfturn.io.read.document import Drawing, check_coordinates, layer_summary
 from dxfturn.io.read.walk import Walker
+from dxfturn.model import Route
 
 
 @dataclass
@@ -42,56 +43,6 @@ class _Piece:
     @property
     def end(self):
         return np.asarray(self.segments[-1].end, float)
-
-
-@dataclass
-class Route:
-    """One centerline to analyse.
-
-    Parameters
-    ----------
-    id : str
-        ``"R1"``, ``"R2"``, ... in drawing order.
-    handle : str
-        Handle (or block handle path) of the route's first source entity.
-    handles : list of str
-        All source entities, in travel order.
-    layer : str
-    guideline : Guideline
-        In local metres.
-    gaps : list of float
-        Joint gaps closed when chaining, drawing units.
-    warnings : list of str
-    movement : network.Movement, optional
-        When the route is a movement through a taxiway network.
-    """
-
-    id: str
-    handle: str
-    handles: list
-    layer: str
-    guideline: Guideline
-    gaps: list = field(default_factory=list)
-    warnings: list = field(default_factory=list)
-    closed: bool = False
-    movement: object = None         # the network.Movement this route is, if any
-    movement_info: dict | None = None   # its edges and stations, for the report
-
-    @property
-    def check_from(self) -> float:
-        """Station from which the route is checked (a movement's history only sets the state)."""
-        return self.movement.check_from if self.movement is not None else 0.0
-
-    @property
-    def draw_to(self) -> float:
-        """Station up to which its tracks are drawn."""
-        return self.movement.draw_to if self.movement is not None else math.inf
-
-    @property
-    def dead_ends(self) -> tuple[bool, bool]:
-        """Whether the route starts and ends where the network ends (start and end poses count)."""
-        mv = self.movement
-        return (True, True) if mv is None else (mv.start_dead_end, mv.end_dead_end)
 
 
 def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float | None = None) -> list[Route]:
