@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dxfturn.errors import DxfturnError
-
+from dxfturn.geom.stations import even_stations
 from dxfturn.geom.vectors import TAU, left_normal, unit
 
 
@@ -70,8 +70,7 @@ class Segment:
 
     def drawing_stations(self, step: float) -> np.ndarray:
         """Stations at which to draw this segment at about ``step`` spacing, ends included."""
-        n = max(1, int(math.ceil(self.length / step)))
-        return np.linspace(0.0, self.length, n + 1)
+        return even_stations(0.0, self.length, step)
 
 
 @dataclass(frozen=True)
@@ -222,10 +221,10 @@ class Arc(Segment):
         at_end = Line(tuple(self.end), tuple(self.end + unit(self.end_heading))).side(pts)
         return np.where(self.within(pts), radial, np.where(near_start, at_start, at_end))
 
-    def drawing_stations(self, step):
+    def drawing_stations(self, step: float) -> np.ndarray:
         # at least one point every 2 degrees so arcs look round at any step
-        n = max(1, int(math.ceil(self.length / step)), int(math.ceil(abs(self.sweep) / math.radians(2))))
-        return np.linspace(0.0, self.length, n + 1)
+        every_2deg = int(math.ceil(abs(self.sweep) / math.radians(2)))
+        return even_stations(0.0, self.length, step, min_intervals=every_2deg)
 
 
 class Curve(Segment):
@@ -351,9 +350,9 @@ class Curve(Segment):
             out[k : k + 256] = np.where(ab[j, 0] * rel[:, 1] - ab[j, 1] * rel[:, 0] >= 0.0, 1.0, -1.0)
         return out
 
-    def drawing_stations(self, step):
-        n = max(1, int(math.ceil(self.length / step)))
-        return np.union1d(np.linspace(0.0, self.length, n + 1), self.s[:: max(1, len(self.s) // 400)])
+    def drawing_stations(self, step: float) -> np.ndarray:
+        # the even stations and every few nodes, so the drawing follows the curve's bends
+        return np.union1d(even_stations(0.0, self.length, step), self.s[:: max(1, len(self.s) // 400)])
 
 
 

@@ -4,8 +4,9 @@ Checks, proofs, per-curve maxima, the swept envelope and the drawn violation
 stretches all sample a :class:`~dxfturn.motion.kinematics.Motion` here
 (:func:`sample_stations`); what comes out is refined between samples where it
 matters, so no spacing changes a result. Its two parts serve on their own too:
-:func:`even_stations` (a stretch at a spacing, both ends included) and
-:func:`split_turns` (more stations where the heading turns fast).
+:func:`even_stations` (a stretch at a spacing, both ends included; it lives in
+:mod:`dxfturn.geom.stations` and is re-exported here) and :func:`split_turns` (more
+stations where the heading turns fast).
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import math
 import numpy as np
 
 from dxfturn.errors import DxfturnError
+from dxfturn.geom.stations import even_stations
 
 #: Cap on the aircraft heading change between measuring samples.
 MAX_TURN = math.radians(2.0)
@@ -56,28 +58,6 @@ def sample_stations(motion, step: float = 1.0, station_range=None, max_step: flo
     s = s[(s >= s0) & (s <= s1)]
     # heading changes by at most ~1/d per metre; split where it turned more than 2 deg
     return split_turns(s, np.unwrap(motion.heading(s)), MAX_TURN)
-
-
-def even_stations(start: float, end: float, spacing: float, nearest: bool = False) -> np.ndarray:
-    """Evenly spaced stations from ``start`` to ``end``, both ends included.
-
-    Parameters
-    ----------
-    start, end : float
-        The stretch's first and last station.
-    spacing : float
-        The spacing asked for (positive).
-    nearest : bool
-        False: at most ``spacing`` apart (the fewest intervals that are); True: as near
-        ``spacing`` as a whole number of intervals comes (at least one interval).
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    ratio = (end - start) / spacing
-    n = max(1, int(round(ratio) if nearest else math.ceil(ratio)))
-    return np.linspace(start, end, n + 1)
 
 
 def split_turns(stations: np.ndarray, heading: np.ndarray, max_turn: float) -> np.ndarray:
