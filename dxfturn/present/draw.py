@@ -21,6 +21,7 @@ import shapely
 from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
 from dxfturn.analysis.paper import PlotScale
 from dxfturn.checks.route import violation_tracks
+from dxfturn.geom.stations import even_stations
 from dxfturn.model import Violation
 from dxfturn.motion.sweep import Sweep
 from dxfturn.present.features import BlockDef, Feature
@@ -138,7 +139,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
                 feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]),
                                      rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
         for a, b in dr.steering_exceeded:
-            st = np.linspace(a, b, max(2, int(math.ceil((b - a) / 0.5)) + 1))
+            st = even_stations(a, b, 0.5)
             feats.append(Feature("steering", "polyline", code, dr.direction,
                                  points=sw.guideline.point(st),
                                  name="nose-wheel steering limit exceeded"))

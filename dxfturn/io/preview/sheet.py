@@ -19,6 +19,7 @@ import numpy as np
 import shapely
 
 from dxfturn.fillets.fillet import METHODS
+from dxfturn.geom.stations import even_stations
 from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_frame
 from dxfturn.io.preview.underlay import underlay
 from dxfturn.present.draw import fillet_key
@@ -387,8 +388,7 @@ def _flatten(segment):
     """A Line/Arc edge segment, or an (n, 2) polyline, as points every metre or so."""
     if isinstance(segment, np.ndarray):
         return segment
-    n = max(2, int(math.ceil(segment.length / 1.0)) + 1)
-    return segment.point(np.linspace(0.0, segment.length, n))
+    return segment.point(even_stations(0.0, segment.length, 1.0))
 
 
 def _path(xy, polygon):
