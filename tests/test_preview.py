@@ -1,6 +1,7 @@
 """The preview: files and pages written, violation markers where the violations are,
 legend and scale bar present and true, widths in page units."""
 import json
+from pathlib import Path
 import re
 
 import matplotlib
@@ -279,3 +280,23 @@ def test_the_template_colours_violations_and_warnings(tmp_path):
     assert handles["wingtip tracks"].get_linestyle() == "--"
     assert handles["outer main wheel tracks"].get_linestyle() == "-"
     plt.close(sheet.fig)
+
+
+def test_the_preview_numbers_the_places_the_report_counts(tmp_path):
+    """One "same place" rule (dxfturn.analysis.places): on a network where a B744 fails
+    at several places, some of them shared by several movements, the preview numbers
+    exactly the report's violation places (count, positions, movements) and the terminal
+    says that count."""
+    src = Path(__file__).parents[1] / "samples" / "network.dxf"
+    png = tmp_path / "net.png"
+    res = invoke(src, "-a", "B744", "-o", tmp_path / "net.dxf", "--fillet", "none", "--preview", png,
+                 "--preview-pages", "0")
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp_path / "net.json").read_text())
+    report = rep["network"]["violation_places"]
+    shown = [p for p in rep["preview"]["places"] if p["kind"] == "violation"]
+    assert len(report) > 3 and any(len(p["movements"]) > 1 for p in report)
+    assert len(shown) == len(report)
+    assert (sorted((round(p["x"], 3), round(p["y"], 3), tuple(p["movements"])) for p in report)
+            == sorted((p["x"], p["y"], tuple(p["routes"])) for p in shown))
+    assert f"; {len(report)} places with violations" in res.output

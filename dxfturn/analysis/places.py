@@ -12,13 +12,12 @@ Violations in (the typed :class:`dxfturn.model.Violation`, each with the id of t
 movement it belongs to), places out; nothing here formats or rounds for a report
 beyond the grid itself.
 
-Two other groupings are not this one:
-
-- the preview joins worst points within 1 m (:data:`dxfturn.io.preview.SAME_PLACE`);
-  it is to use this module next;
-- the network's curve groups (:func:`dxfturn.analysis.analysis.curve_groups`) join
-  curves whose middles are within 2 m and keep that rule: a group decides which
-  movement's curve the fillets are designed on, so another rule would change fillets.
+The preview numbers these places too (:func:`dxfturn.io.preview.places.places`, with
+the report's grid and worst), so that it shows exactly the places the report counts.
+One other grouping is not this one: the network's curve groups
+(:func:`dxfturn.analysis.analysis.curve_groups`) join curves whose middles are within
+2 m and keep that rule: a group decides which movement's curve the fillets are designed
+on, so another rule would change fillets.
 """
 from __future__ import annotations
 

@@ -18,7 +18,8 @@ from dxfturn.cli.helpers import (EXIT_USAGE, EXIT_VIOLATIONS, Status, expected_t
                                  output_paths)
 from dxfturn.cli.options import RUN_OPTIONS, options, to_options
 from dxfturn.present.lines import summary_lines
-from dxfturn.present.report import summary, verdict_line
+from dxfturn.present.report import summary
+from dxfturn.present.wording import counted, verdict_line
 from dxfturn.regress.expected import expected_from_report
 from dxfturn.regress.store import save_expected as save
 
@@ -107,7 +108,7 @@ def _exit_status(result: Any, fail_on_violation: bool, strict: bool, quiet: bool
     ctx = click.get_current_context()
     if fail_on_violation and result.failed:
         if not quiet:
-            click.echo(f"{result.failed} violation{'s' * (result.failed != 1)}: exit status {EXIT_VIOLATIONS}",
+            click.echo(f"{counted(result.failed, 'violation')}: exit status {EXIT_VIOLATIONS}",
                        err=True)
         ctx.exit(EXIT_VIOLATIONS)
     if (fail_on_violation or strict) and result.incomplete:

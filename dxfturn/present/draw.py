@@ -24,6 +24,7 @@ from dxfturn.checks.route import violation_tracks
 from dxfturn.model import Violation
 from dxfturn.motion.sweep import Sweep
 from dxfturn.present.features import BlockDef, Feature
+from dxfturn.present.wording import counted, violations_text
 from dxfturn.units import DrawingLengths
 
 
@@ -149,9 +150,9 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         text = label_text(result.route, settings, dr.direction, version, fmt)
         feats.append(Feature("label", "text", code, dr.direction, anchor=p0, height=h, text=text))
         n_fail, n_warn = len(dr.violations), len(dr.checks.violations) - len(dr.violations)
-        verdict = "no violations" if not n_fail else f"{n_fail} violation{'s' * (n_fail != 1)}"
+        verdict = violations_text(n_fail)
         if n_warn:
-            verdict += f", {n_warn} warning{'s' * (n_warn != 1)}"
+            verdict += ", " + counted(n_warn, "warning")
         feats.append(Feature("violations", "text", code, dr.direction, anchor=p0,
                              height=1.5 * h, severity="violation" if n_fail else ("warning" if n_warn else "pass"),
                              text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))

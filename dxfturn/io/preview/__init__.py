@@ -41,8 +41,8 @@ from pathlib import Path
 from dxfturn.errors import DxfturnError
 from dxfturn.io.files import replace_atomically
 from dxfturn.present.lines import summary_lines  # noqa: F401 - the API
-from dxfturn.io.preview.places import (FILLET_NAMES, SAME_PLACE, Place, overview_frame,  # noqa: F401 - the API
-                                       page_paths, places, report_entry, same_place)
+from dxfturn.io.preview.places import (FILLET_NAMES, Place, overview_frame, page_paths, places,  # noqa: F401 - API
+                                       report_entry)
 from dxfturn.io.preview.sheet import (DASHES, LINETYPES, PAGE_SIZE, STYLES, VIOLATION, Sheet,  # noqa: F401 - API
                                       rgb, scale_length)
 from dxfturn.io.preview.underlay import underlay  # noqa: F401 - the API

@@ -1,27 +1,33 @@
 """The places of a preview: what is worth a look, numbered, and how they are reported.
 
-A **place** is a violation place (several routes, movements or directions failing the
-same way at one spot are one place, :func:`same_place`) or a curve with fillet
-proposals. :func:`places` numbers them in one sequence, violation places worst first
-(pavement and obstacle violations by shortfall, then steering by excess angle), then
-the curves by added area. :func:`report_entry` says in the report where each is,
-and :func:`dxfturn.present.lines.summary_lines` on the terminal, and which page shows it; :func:`page_paths`
-names the files of the pages.
+A **place** is a violation place or a curve with fillet proposals. Violation places are
+the report's (:func:`dxfturn.analysis.places.violation_places`, with the grid and the
+worst as the report's network entry gives them): several routes, movements or
+directions failing the same way at one spot are one place, so the preview numbers
+exactly the places the report and the terminal count; each aircraft of a fleet has its
+own places, as it has its own report. Only the order and the captions are the
+preview's: :func:`places` numbers the places in one sequence, violation places worst
+first (pavement and obstacle violations by shortfall, then steering by excess angle),
+then the curves by added area. :func:`report_entry` says in the report where each is,
+and :func:`dxfturn.present.lines.summary_lines` on the terminal, and which page shows
+it; :func:`page_paths` names the files of the pages.
 """
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import shapely
 
+from dxfturn.analysis.places import violation_places
 from dxfturn.model import Violation
 from dxfturn.present.draw import violation_text
+from dxfturn.present.entries import worst_value
+from dxfturn.present.scale import Scale
 from dxfturn.units import DrawingLengths
 
-#: Worst points of the same kind, part and side closer than this (m) are one place.
-SAME_PLACE = 1.0
 #: How fillet methods are named in captions and in the legend.
 FILLET_NAMES = {"icao": "ICAO fillet", "icao-composite": "ICAO composite fillet", "faa": "FAA fillet",
                 "exact": "exact fillet", "outer": "outer side fillet"}
@@ -50,7 +56,8 @@ class Place:
     routes : list of str
         The routes (movements) that fail there, or whose curve it is.
     same : tuple
-        A violation's kind, part and side: what makes two worst points one place.
+        A violation's kind, part and side (with the grid cell of the worst point, what
+        makes violations one place: :func:`dxfturn.analysis.places.place_key`).
     """
 
     number: int
@@ -78,7 +85,8 @@ def places(result) -> list[Place]:
     curves with fillet proposals, largest added area first.
 
     A place where several routes (network movements, directions) fail the same way is
-    one place (:func:`same_place`), shown with its worst violation.
+    one place (:func:`dxfturn.analysis.places.violation_places`, as the report groups
+    them), shown with its worst violation.
     """
     runs = each_run(result)
     drawing = runs[0].drawing
@@ -93,43 +101,42 @@ def places(result) -> list[Place]:
     return ordered
 
 
-def same_place(found: list[Place], v: Violation, xy: np.ndarray) -> Place | None:
-    """The violation place already ``found`` that violation ``v``, worst point ``xy``
-    (local metres), is one with: the same kind, part and side, worst points closer than
-    :data:`SAME_PLACE` (the preview's "same place" rule). None when it is a new place."""
-    return next((p for p in found if p.same == (v.kind, v.part, v.side)
-                 and np.hypot(*(p.xy - xy)) < SAME_PLACE), None)
-
-
 def _violation_places(runs: list, fmt: DrawingLengths) -> list[Place]:
-    """One place per violation place (:func:`same_place`), each with its worst violation
-    and every route that fails there, in the order found."""
-    drawing = runs[0].drawing
-    found: list = []
-    for rr, span, code in _routes(runs):
-        for dr in rr.directions:
-            for v in dr.violations:
-                steering = v.kind == "steering"
-                short = (v.worst - v.required) if steering else (v.required - v.worst)
-                xy = np.array([v.x, v.y])
-                old = same_place(found, v, xy)
-                if old is not None:
-                    old.routes.append(rr.route.id)
-                    if short <= old.rank:
-                        continue
-                st = np.linspace(v.station_start, v.station_end, 50)
-                pts = np.vstack([dr.sweep.guideline.point(st), [xy]])
-                x, y = drawing.to_drawing(xy)
-                where = f"{code}route {rr.route.id}" + ("" if dr.direction == "FWD" else " reversed")
-                caption = (f"{violation_text(v, fmt)} ({where}; short by "
-                           + (f"{short:.1f} deg" if steering else fmt.text(short)) + f"; x {x:.1f}, y {y:.1f})")
-                place = Place(0, "violation", xy, _frame(pts, span), caption, short,
-                              (old.routes if old else [rr.route.id]), v.kind, (v.kind, v.part, v.side))
-                if old is None:
-                    found.append(place)
-                else:
-                    found[next(i for i, p in enumerate(found) if p is old)] = place
+    """One place per violation place of each run, as the report groups them, each with
+    its worst violation and every route that fails there, in the order found."""
+    found: list[Place] = []
+    for run, span, code in _runs(runs):
+        scale = Scale(run.drawing)
+        where: dict[int, tuple] = {}
+        found_here: list[tuple[str, Violation]] = []
+        for rr in run.routes:
+            for dr in rr.directions:
+                for v in dr.violations:
+                    where[id(v)] = (rr, dr)
+                    found_here.append((rr.route.id, v))
+        # the grid and the worst as the report's network entry gives them
+        # (dxfturn.present.network.network_entry): drawing coordinates, reported values
+        for vp in violation_places(found_here, scale.xy, lambda v: worst_value(v, scale)):
+            rr, dr = where[id(vp.worst)]
+            found.append(_violation_place(vp.worst, vp.movements, rr, dr, span, code, scale, fmt))
     return found
+
+
+def _violation_place(v: Violation, routes: list[str], rr, dr, span: float, code: str, scale: Scale,
+                     fmt: DrawingLengths) -> Place:
+    """The numbered place of a violation place whose worst violation is ``v`` (of
+    direction ``dr`` of route result ``rr``): its frame, caption and shortfall."""
+    steering = v.kind == "steering"
+    short = (v.worst - v.required) if steering else (v.required - v.worst)
+    xy = np.array([v.x, v.y])
+    st = np.linspace(v.station_start, v.station_end, 50)
+    pts = np.vstack([dr.sweep.guideline.point(st), [xy]])
+    x, y = scale.drawing.to_drawing(xy)
+    where = f"{code}route {rr.route.id}" + ("" if dr.direction == "FWD" else " reversed")
+    caption = (f"{violation_text(v, fmt)} ({where}; short by "
+               + (f"{short:.1f} deg" if steering else fmt.text(short)) + f"; x {x:.1f}, y {y:.1f})")
+    return Place(0, "violation", xy, _frame(pts, span), caption, short, list(routes), v.kind,
+                 (v.kind, v.part, v.side))
 
 
 def _fillet_places(runs: list, fmt: DrawingLengths) -> list[Place]:
@@ -179,13 +186,18 @@ def each_run(result) -> list:
     return list(getattr(result, "results", None) or [result])
 
 
-def _routes(runs):
-    """(route result, wingspan, caption prefix) of every route of every run; the prefix
-    names the aircraft when there are several."""
+def _runs(runs: list) -> Iterator[tuple]:
+    """(run, wingspan, caption prefix) of every run; the prefix names the aircraft when
+    there are several."""
     for run in runs:
-        code = f"{run.settings.aircraft_code} " if len(runs) > 1 else ""
+        yield run, run.settings.aircraft.wingspan or 40.0, f"{run.settings.aircraft_code} " if len(runs) > 1 else ""
+
+
+def _routes(runs: list) -> Iterator[tuple]:
+    """(route result, wingspan, caption prefix) of every route of every run (:func:`_runs`)."""
+    for run, span, code in _runs(runs):
         for rr in run.routes:
-            yield rr, run.settings.aircraft.wingspan or 40.0, code
+            yield rr, span, code
 
 
 def _frame(pts, span: float) -> tuple:

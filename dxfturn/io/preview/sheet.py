@@ -22,6 +22,7 @@ from dxfturn.fillets.fillet import METHODS
 from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_frame
 from dxfturn.io.preview.underlay import underlay
 from dxfturn.present.draw import fillet_key
+from dxfturn.present.wording import counted, violations_text
 
 #: A4 landscape, inches.
 PAGE_SIZE = (11.69, 8.27)
@@ -341,11 +342,10 @@ class Sheet:
 
     def _title(self, text):
         aircraft = ", ".join(f"{run.settings.aircraft.code} {run.settings.aircraft.name}" for run in self.runs)
-        n = self.result.failed
-        verdict = "no violations" if not n else f"{n} violation{'s' * (n != 1)}"
+        verdict = violations_text(self.result.failed)
         viol = sum(1 for p, _ in self.numbers if p.kind == "violation")
         if viol:
-            verdict += f" at {viol} place{'s' * (viol != 1)}"
+            verdict += f" at {counted(viol, 'place')}"
         self.title.set_text(f"{Path(self.drawing.path).name}  |  {aircraft}  |  {verdict}  |  "
                             f"{datetime.date.today().isoformat()}{text}")
 
