@@ -289,3 +289,13 @@ def test_violation_places_group_by_kind_part_side_and_grid_cell():
     # the grid is in the coordinates given: halved, (10.2, 5.1) and (9.8, 4.9) fall in different cells
     halved = violation_places(found[:2], to_grid=lambda x, y: (x / 2, y / 2))
     assert [p.movements for p in halved] == [["R1"], ["R2"]]
+
+
+def test_fail_on_violation_counts_the_violations_in_words(tmp_path):
+    """The exit line says how many violations as the wording does ("1 violation")."""
+    src = straight_taxiway(tmp_path / "t.dxf")      # the mast inside the wingtip clearance
+    res = invoke(src, "-a", "A320", "--fillet", "none", "--fail-on-violation")
+    rep = json.loads((tmp_path / "t_dxfturn.json").read_text())
+    n = sum(1 for r in rep["routes"] for v in r["violations"] if v["severity"] == "violation")
+    assert res.exit_code == 1 and n >= 1
+    assert f"\n{n} violation{'s' * (n != 1)}: exit status 1\n" in res.output
