@@ -13,6 +13,8 @@ from typing import Any, Sequence
 
 from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.rules import standards
+from dxfturn.model import Route
+from dxfturn.rules.aircraft import Aircraft
 from dxfturn.analysis.paper import DEFAULT_PLOT_SCALE, PlotScale, safe_name
 
 
@@ -68,7 +70,7 @@ class Settings:
     of one route is :meth:`for_route` (``dataclasses.replace``).
     """
 
-    aircraft: Any
+    aircraft: Aircraft
     guide: str = "cockpit"
     guide_offset: float = 0.0
     step: float = DEFAULT_STEP
@@ -96,7 +98,7 @@ class Settings:
     warnings: tuple = ()
 
     @classmethod
-    def resolve(cls, aircraft: Any, *, routes: Sequence = (), margin: float | None = None,
+    def resolve(cls, aircraft: Aircraft, *, routes: Sequence = (), margin: float | None = None,
                 clearance: float | None = None, context: str = "taxiway", layer_contexts: dict | None = None,
                 context_given: bool = False, directions: tuple = ("FWD",), two_way: bool = False,
                 standard: str = "icao", **choices: Any) -> "Settings":
@@ -162,13 +164,13 @@ class Settings:
         """Context -> (clearance, source) for every context the routes are checked in."""
         return dict(self.clearances)
 
-    def route_layers(self, route: Any) -> list:
+    def route_layers(self, route: Route) -> list:
         """The centerline layers a route is checked on: a movement's own edges (not its
         history), else the route's layer."""
         info = route.movement_info
         return (info.checked_layers() if info is not None else []) or [route.layer]
 
-    def route_contexts(self, route: Any) -> set:
+    def route_contexts(self, route: Route) -> set:
         """The contexts of the layers a route is checked on (``context`` for a layer the
         template does not name); only ``context`` with ``--context`` or no template contexts."""
         if self.context_given or not self.layer_contexts:
@@ -177,7 +179,7 @@ class Settings:
                  if layer}
         return found or {self.context}
 
-    def context_for(self, route: Any) -> tuple[str, str]:
+    def context_for(self, route: Route) -> tuple[str, str]:
         """The context a route is checked in, and why.
 
         ``--context`` applies everywhere; otherwise each centerline layer the route is
@@ -193,7 +195,7 @@ class Settings:
         why = f"layer {layers[0]}" if len(found) == 1 else f"most demanding of {', '.join(sorted(found))}"
         return ctx, why
 
-    def for_route(self, route: Any) -> "Settings":
+    def for_route(self, route: Route) -> "Settings":
         """These settings with the wingtip clearance of the route's context."""
         ctx, why = self.context_for(route)
         if ctx == self.context and why in ("default", "--context"):

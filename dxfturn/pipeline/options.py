@@ -11,10 +11,11 @@ in :mod:`dxfturn.fillets.handbook`, the plot scale in :mod:`dxfturn.present.anno
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Sequence
 
 from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Settings
 from dxfturn.errors import DxfturnError
+from dxfturn.rules.aircraft import Aircraft
 from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.motion.network import MAX_KINK, SNAP as DEFAULT_SNAP
 from dxfturn.fillets.fillet import METHODS
@@ -140,7 +141,7 @@ class Options:
                        clearance=to_metres(self.wingtip_clearance, k),
                        taxiway_width=to_metres(self.taxiway_width, k), m1=or_default(self.m1, DEFAULT_M1))
 
-    def settings(self, k: float, aircraft: Any, standard: str, standard_reason: str, layer_contexts: dict,
+    def settings(self, k: float, aircraft: Aircraft, standard: str, standard_reason: str, layer_contexts: dict,
                  routes: Sequence, network: bool = False) -> Settings:
         """The analysis settings these options ask for one aircraft, built once.
 

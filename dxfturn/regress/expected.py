@@ -93,9 +93,10 @@ def is_number(v: object) -> bool:
 
 def tolerances(metres_per_unit: float, units: str) -> dict:
     """The default tolerances in a drawing's units (see the module docstring)."""
-    k = 1.0 / metres_per_unit
-    return {"units": units, "length": TOLERANCES_M["length"] * k, "station": TOLERANCES_M["station"] * k,
-            "area": TOLERANCES_M["area"] * k * k, "angle_deg": TOLERANCES_M["angle_deg"]}
+    per_metre = 1.0 / metres_per_unit     # units per metre (k is metres per unit everywhere)
+    return {"units": units, "length": TOLERANCES_M["length"] * per_metre,
+            "station": TOLERANCES_M["station"] * per_metre, "area": TOLERANCES_M["area"] * per_metre * per_metre,
+            "angle_deg": TOLERANCES_M["angle_deg"]}
 
 
 def kind_of(key: str) -> str:
