@@ -36,13 +36,21 @@ This module is core: plain numpy and shapely, no DXF, no command line.
 """
 from __future__ import annotations
 
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from dxfturn.geom.segments import Arc, Curve, Line
 from dxfturn.geom.vectors import unit
 from dxfturn.rules.criteria import TOLERANCE
+
+if TYPE_CHECKING:
+    from dxfturn.checks.gear import _GearProblem
+    from dxfturn.checks.obstacles import _ObstacleProblem
+    from dxfturn.checks.steering import _SteeringProblem
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.motion.kinematics import Motion
+    from collections.abc import Sequence
 
 #: Minima are found to this tolerance (metres for distances).
 TOL_VALUE = 1e-3
@@ -61,7 +69,7 @@ _MAX_ITER = 80
 # --------------------------------------------------------------------------- sampling
 
 
-def _segment_kmax(guideline) -> np.ndarray:
+def _segment_kmax(guideline: Guideline) -> np.ndarray:
     """Largest |curvature| on each segment (for the chord-deviation bound)."""
     out = []
     for seg in guideline.segments:
@@ -79,22 +87,22 @@ def _segment_kmax(guideline) -> np.ndarray:
 class _Kinematic:
     """Pose and the bounds shared by all body-point checks."""
 
-    def __init__(self, motion):
+    def __init__(self, motion: Motion) -> None:
         self.motion = motion
         self.d = motion.d
         self.kmax = _segment_kmax(motion.guideline)
         # curves are RK4 + Hermite: allow their second derivative some numeric slack
         self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
 
-    def frames(self, s):
+    def frames(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         u, psi = self.motion.pose(s)
         return u, unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
 
-    def speed(self, r):
+    def speed(self, r: float | np.ndarray) -> np.ndarray:
         """Largest speed (m per m of station) of a body point at distance r from U."""
         return np.sqrt(1.0 + (np.asarray(r, float) / self.d) ** 2)
 
-    def deviation(self, sa, sb, r):
+    def deviation(self, sa: np.ndarray, sb: np.ndarray, r: float | np.ndarray) -> np.ndarray:
         """Upper bound of the distance of a body point's track from its chord on [sa, sb]."""
         h = sb - sa
         seg, _ = self.motion.guideline.locate(0.5 * (sa + sb))
@@ -109,7 +117,7 @@ class _Kinematic:
 # --------------------------------------------------------------------------- engine
 
 
-def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True):
+def _refine(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray, group: np.ndarray, tol_value: float, refine_min: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Branch and bound on sampled channels (see the module docstring).
 
     Parameters
@@ -190,7 +198,7 @@ def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True)
     return ch, s, f, gap
 
 
-def _summaries(ch, s, f, gap, required, n_channels):
+def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray, n_channels: int) -> tuple[list[tuple[float, float] | None], list[tuple[int, float, float, float, float]]]:
     """Per channel minimum and violation runs of refined samples.
 
     Returns
@@ -226,13 +234,13 @@ def _summaries(ch, s, f, gap, required, n_channels):
     return minima, runs
 
 
-def _initial(problem, n_channels, stations):
+def _initial(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, n_channels: int, stations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     ch = np.repeat(np.arange(n_channels), len(stations))
     s = np.tile(stations, n_channels)
     return ch, s, problem.values(ch, s), np.zeros(len(s), bool)
 
 
-def _required(value, parts, default=-np.inf):
+def _required(value: float | Mapping[str, float] | None, parts: Sequence[str], default: float = -np.inf) -> np.ndarray:
     """Threshold per channel from a number, a {part: value} mapping, or None."""
     out = []
     for part in parts:
@@ -246,7 +254,7 @@ def _required(value, parts, default=-np.inf):
     return np.asarray(out, float)
 
 
-def _add_overall(d):
+def _add_overall(d: dict[str, dict]) -> None:
     vals = [(v["value"], k) for k, v in d.items() if v.get("value") is not None]
     if vals:
         _, k = min(vals)

@@ -1,6 +1,8 @@
 """Gear margins: the signed distance of every gear tyre edge to the pavement edge along a route."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 
 import numpy as np
 
@@ -9,6 +11,12 @@ from dxfturn.motion.sampling import sample_stations
 from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _refine, _required, _summaries)
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.model import Violation
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+    import shapely
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.rules.aircraft import Aircraft
 
 
 # --------------------------------------------------------------------------- gear
@@ -19,7 +27,7 @@ def _leg_part(name: str) -> str:
     return name if "gear" in name.lower() else f"main gear {name} leg"
 
 
-def tyre_edges(aircraft, side=None):
+def tyre_edges(aircraft: Aircraft, side: str | None = None) -> list[tuple[str, str, float, float]]:
     """The outer tyre edge points of the main gear: every leg, both sides.
 
     Parameters
@@ -45,7 +53,7 @@ def tyre_edges(aircraft, side=None):
     return [p for p in pts if side is None or p[1] == side]
 
 
-def gear_points(aircraft):
+def gear_points(aircraft: Aircraft) -> list[tuple[str, str, float, float]]:
     """The tyre edge points checked against the pavement edge.
 
     Returns
@@ -65,24 +73,24 @@ def gear_points(aircraft):
 
 
 class _GearProblem:
-    def __init__(self, kin: _Kinematic, pts, index: PavementIndex):
+    def __init__(self, kin: _Kinematic, pts: Sequence[tuple[float, float]], index: PavementIndex) -> None:
         self.kin = kin
         self.pts = np.asarray(pts, float).reshape(-1, 2)
         self.r = np.hypot(self.pts[:, 0], self.pts[:, 1])
         self.index = index
 
-    def positions(self, ch, s):
+    def positions(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         u, e, n = self.kin.frames(s)
         p = self.pts[ch]
         return u + p[:, :1] * e + p[:, 1:] * n
 
-    def values(self, ch, s):
+    def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return self.index.signed_distance(self.positions(ch, s))
 
-    def cheap_bound(self, ch, sa, sb, fa, fb):
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
         return 0.5 * (fa + fb - (sb - sa) * self.kin.speed(self.r[ch]))
 
-    def fine_bound(self, ch, sa, sb, fa, fb):
+    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
         pa, pb = self.positions(ch, sa), self.positions(ch, sb)
         e = self.kin.deviation(sa, sb, self.r[ch])
         lb = 0.5 * (fa + fb - np.hypot(*(pb - pa).T)) - e
@@ -95,8 +103,8 @@ class _GearProblem:
 
 
 
-def gear_margins(motion, aircraft, pavement, margin=None, station_range=None, step=1.0, max_step=MAX_STEP,
-                 stations=None, points=None):
+def gear_margins(motion: Motion, aircraft: Aircraft, pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex, margin: float | Mapping[str, float] | None = None, station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP,
+                 stations: np.ndarray | None = None, points: Sequence[tuple[str, str, float, float]] | None = None) -> tuple[dict, list[Violation], list[str]]:
     """Pavement-edge margin of every gear tyre edge point along the route.
 
     Parameters

@@ -1,6 +1,8 @@
 """Obstacle clearance: the distance from each part of the moving plan outline to each obstacle."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 
 import numpy as np
 import shapely
@@ -12,28 +14,36 @@ from dxfturn.checks.engine import MAX_STEP, TOL_VALUE, _add_overall, _Kinematic,
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.model import Violation
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Iterator, Sequence
+    from dxfturn.checks.parts import Part
+    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.rules.aircraft import Aircraft
+    from collections.abc import Mapping
+
 #: Obstacles within clearance + this distance of a part are measured for it (metres).
 SEARCH_EXTRA = 10.0
 
 
 
-def _place(u, e, n, pts):
+def _place(u: np.ndarray, e: np.ndarray, n: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """World coordinates (n, k, 2) of body points pts (k, 2) at poses (u, e, n) (n, 2)."""
     return u[:, None, :] + pts[None, :, :1] * e[:, None, :] + pts[None, :, 1:] * n[:, None, :]
 
 
 class _ObstacleProblem:
-    def __init__(self, kin: _Kinematic, parts, geoms, pair_part, pair_obs):
+    def __init__(self, kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, pair_part: np.ndarray, pair_obs: np.ndarray) -> None:
         self.kin, self.parts, self.geoms = kin, parts, geoms
         self.pair_part, self.pair_obs = pair_part, pair_obs
         self.speed = np.array([kin.speed(p.r_max) for p in parts])
 
-    def _by_part(self, ch):
+    def _by_part(self, ch: np.ndarray) -> Iterator[tuple[int, np.ndarray]]:
         pp = self.pair_part[ch]
         for p in np.unique(pp):
             yield p, np.flatnonzero(pp == p)
 
-    def values(self, ch, s):
+    def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         out = np.full(len(ch), np.inf)
         u, e, n = self.kin.frames(s)
         for p, m in self._by_part(ch):
@@ -43,10 +53,10 @@ class _ObstacleProblem:
                 out[m] = np.minimum(out[m], shapely.distance(polys, obs))
         return out
 
-    def cheap_bound(self, ch, sa, sb, fa, fb):
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
         return 0.5 * (fa + fb - (sb - sa) * self.speed[self.pair_part[ch]])
 
-    def fine_bound(self, ch, sa, sb, fa, fb):
+    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
         out = np.full(len(ch), -np.inf)
         ua, ea, na = self.kin.frames(sa)
         ub, eb, nb = self.kin.frames(sb)
@@ -62,7 +72,7 @@ class _ObstacleProblem:
             out[m] = dist - self.kin.deviation(sa[m], sb[m], part.r_max)
         return out
 
-    def closest(self, c, s):
+    def closest(self, c: int, s: float) -> tuple[np.ndarray, tuple[float, float]]:
         """World and body coordinates of the point of the part nearest the obstacle."""
         p = self.pair_part[c]
         u, e, n = self.kin.frames(np.array([s]))
@@ -78,7 +88,7 @@ class _ObstacleProblem:
         return xy, (float(rel @ e[0]), float(rel @ n[0]))
 
 
-def _obstacle_items(obstacles):
+def _obstacle_items(obstacles: Iterable[Obstacle | shapely.Geometry]) -> tuple[np.ndarray, list[str]]:
     geoms, handles = [], []
     for i, ob in enumerate(obstacles):
         g = getattr(ob, "geometry", ob)
@@ -90,7 +100,7 @@ def _obstacle_items(obstacles):
     return np.asarray(geoms, dtype=object), handles
 
 
-def _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra: float):
+def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray, req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(part index, obstacle index, station index) of every sample where an obstacle
     may come within a part's required clearance plus ``search_extra``, each block of
     such samples padded by one sample on each side; None when none comes near.
@@ -121,8 +131,8 @@ def _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra: float):
     return tuple(np.concatenate(a) for a in (pair_part, pair_obs, key_station))
 
 
-def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
-                        max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None):
+def obstacle_clearances(motion: Motion, aircraft: Aircraft, obstacles: Iterable[Obstacle | shapely.Geometry], clearance: float | Mapping[str, float] | None = None, station_range: tuple[float, float] | None = None, step: float = 1.0,
+                        max_step: float | None = MAX_STEP, stations: np.ndarray | None = None, search_extra: float = SEARCH_EXTRA, parts: Sequence[Part] | None = None) -> tuple[dict, list[Violation], list[str]]:
     """Clearance from each part of the moving plan outline to the obstacles.
 
     Parameters

@@ -1,10 +1,15 @@
 """The aircraft's plan outline cut into the parts whose obstacle clearance is reported."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
+
+if TYPE_CHECKING:
+    from dxfturn.rules.aircraft import Aircraft
 
 
 #: Outer fraction of the wing semi-span that is "wingtip".
@@ -48,7 +53,7 @@ class Part:
         return f"{self.name} {self.side}".strip()
 
 
-def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fraction=STABILISER_FRACTION):
+def aircraft_parts(aircraft: Aircraft, wingtip_fraction: float = WINGTIP_FRACTION, stabiliser_fraction: float = STABILISER_FRACTION) -> list[Part]:
     """Cut the aircraft's plan outline into the parts whose clearance is reported.
 
     Parameters
@@ -108,7 +113,7 @@ def aircraft_parts(aircraft, wingtip_fraction=WINGTIP_FRACTION, stabiliser_fract
     return [p for p in parts if p is not None]
 
 
-def _make_part(name, side, geom):
+def _make_part(name: str, side: str, geom: shapely.Geometry) -> Part | None:
     polys = [p for p in shapely.get_parts(geom) if p.geom_type == "Polygon" and p.area > 1e-9]
     polys = [q for p in polys for q in shapely.get_parts(shapely.make_valid(shapely.Polygon(p.exterior)))
              if q.geom_type == "Polygon"]

@@ -1,6 +1,8 @@
 """All checks of one route, and the tracks that show where each violation is."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -11,6 +13,15 @@ from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.gear import gear_margins
 from dxfturn.checks.obstacles import SEARCH_EXTRA, obstacle_clearances
 from dxfturn.checks.steering import steering_checks
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Mapping, Sequence
+    import shapely
+    from dxfturn.geom.pavement import PavementIndex
+    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.rules.aircraft import Aircraft
+    from dxfturn.model import Violation
 
 
 
@@ -46,8 +57,8 @@ class CheckResult:
 # --------------------------------------------------------------------------- the route
 
 
-def check_route(motion, aircraft, pavement=None, obstacles=(), margin=None, clearance=None,
-                station_range=None, step=1.0, max_step=MAX_STEP, search_extra=SEARCH_EXTRA) -> CheckResult:
+def check_route(motion: Motion, aircraft: Aircraft, pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex | None = None, obstacles: Iterable[Obstacle | shapely.Geometry] = (), margin: float | Mapping[str, float] | None = None, clearance: float | Mapping[str, float] | None = None,
+                station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP, search_extra: float = SEARCH_EXTRA) -> CheckResult:
     """All checks of one route: gear margins, obstacle clearance, steering.
 
     Parameters
@@ -98,7 +109,7 @@ def check_route(motion, aircraft, pavement=None, obstacles=(), margin=None, clea
     return res
 
 
-def violation_tracks(motion, violations, step=0.5):
+def violation_tracks(motion: Motion, violations: Iterable[Violation], step: float = 0.5) -> list[np.ndarray]:
     """The track of each violation's offending point over its stretch, for highlighting.
 
     Parameters

@@ -1,6 +1,8 @@
 """Nose-wheel steering against the aircraft's limit and the FAA 50 degree warning."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -9,6 +11,10 @@ from dxfturn.motion.sampling import sample_stations
 
 from dxfturn.checks.engine import MAX_STEP, TOL_ANGLE, _initial, _Kinematic, _refine, _summaries
 from dxfturn.model import Violation
+
+if TYPE_CHECKING:
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.rules.aircraft import Aircraft
 
 #: FAA design practice flags nose-wheel steering angles above this (degrees).
 STEERING_WARNING_DEG = 50.0
@@ -20,23 +26,23 @@ STEERING_WARNING_DEG = 50.0
 class _SteeringProblem:
     """f = -|B| in degrees, so that 'too much steering' is 'f below -limit'."""
 
-    def __init__(self, kin: _Kinematic, wheelbase):
+    def __init__(self, kin: _Kinematic, wheelbase: float) -> None:
         self.kin, self.w = kin, float(wheelbase)
         d = kin.d
         # |dB/dbeta| <= max(w/d, d/w) and |dbeta/ds| <= |k| + 1/d
         self.gain = max(self.w / d, d / self.w) * 180.0 / math.pi
 
-    def values(self, ch, s):
+    def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w)))
 
-    def cheap_bound(self, ch, sa, sb, fa, fb):
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
         seg, _ = self.kin.motion.guideline.locate(0.5 * (sa + sb))
         rate = self.gain * (self.kin.kmax[seg] + 1.0 / self.kin.d) * self.kin.slack[seg]
         return 0.5 * (fa + fb - (sb - sa) * rate)
 
 
-def steering_checks(motion, aircraft, station_range=None, step=1.0, max_step=MAX_STEP, stations=None,
-                    warning_deg=STEERING_WARNING_DEG):
+def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
+                    warning_deg: float = STEERING_WARNING_DEG) -> tuple[dict, list[Violation], list[str]]:
     """Nose-wheel steering angle against the aircraft limit and the 50 degree warning.
 
     Parameters
@@ -75,7 +81,7 @@ def steering_checks(motion, aircraft, station_range=None, step=1.0, max_step=MAX
     ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.zeros(len(levels), int), TOL_ANGLE)
     minima, runs = _summaries(ch, s, f, gap, required, len(levels))
 
-    def nose(sta):
+    def nose(sta: float) -> np.ndarray:
         return motion.body_points(np.array([sta]), w, 0.0)[0]
 
     summary = {}

@@ -10,6 +10,8 @@ Metres, local coordinates and radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import copy
 import math
 
@@ -24,6 +26,12 @@ from dxfturn.fillets.proof import MarginResult, Tracks
 from dxfturn.fillets.proposal import Correction, FilletProposal, paving
 from dxfturn.fillets.turnframe import TurnFrame
 from dxfturn.rules.criteria import TOLERANCE, passes, raise_target, short_by
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from dxfturn.fillets.proof import Run
+    from dxfturn.geom.segments import Segment
+    from dxfturn.rules.aircraft import Aircraft
 
 
 class CurveDesign:
@@ -42,8 +50,8 @@ class CurveDesign:
         Length the reference taxiway's straights run on beyond the drawn ones.
     """
 
-    def __init__(self, frame: TurnFrame, runs, aircraft, margin, existing=None, extension=0.0,
-                 room=(math.inf, math.inf)):
+    def __init__(self, frame: TurnFrame, runs: Sequence[Run], aircraft: Aircraft, margin: float, existing: shapely.Geometry | None = None, extension: float = 0.0,
+                 room: tuple[float, float] = (math.inf, math.inf)) -> None:
         self.frame = frame
         self.room = room
         self.runs = runs
@@ -56,7 +64,7 @@ class CurveDesign:
         self.existing = None if existing is None else self.base
         self._fast = None
 
-    def sibling(self, runs) -> "CurveDesign":
+    def sibling(self, runs: Sequence[Run]) -> "CurveDesign":
         """The same turn, pavement and reference proved over other runs (the outer side).
 
         The pavement window is kept: it reaches 60 m beyond the inner tracks, which
@@ -79,7 +87,7 @@ class CurveDesign:
     def legs_y(self) -> float:
         return max(abs(p[3]) for p in checks.tyre_edges(self.aircraft))
 
-    def build(self, r, l_entry, l_exit, mids_entry=(), mids_exit=()):
+    def build(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]] = (), mids_exit: Sequence[tuple[float, float]] = ()) -> tuple[list[Segment], Polygon, list[str]]:
         """(edge segments, fill polygon, notes) of an arc-and-tangent edge."""
         f = self.frame
         before = [f.edge_point("entry", l_entry)] + [f.edge_point("entry", l, dep) for l, dep in mids_entry]
@@ -87,22 +95,22 @@ class CurveDesign:
         coords, segments, notes = f.fillet_edge(r, before, after)
         return segments, f.fill_polygon(coords, l_entry, l_exit), notes
 
-    def pavement(self, fill):
+    def pavement(self, fill: shapely.Geometry | None) -> shapely.Geometry:
         """The base (existing or reference) united with a fill."""
         if fill is None or fill.is_empty:
             return self.base
         return shapely.union_all([self.base, fill])
 
-    def fast_margin(self, fill) -> float:
+    def fast_margin(self, fill: shapely.Geometry | None) -> float:
         """:meth:`dxfturn.fillets.proof.Tracks.min_margin` of the base united with ``fill``."""
         if self._fast is None:
             self._fast = proof.FastMargin(self.tracks, self.base)
         return self._fast(fill)
 
-    def prove(self, fill) -> MarginResult:
+    def prove(self, fill: shapely.Geometry | None) -> MarginResult:
         return proof.measure(self.runs, self.aircraft, self.pavement(fill))
 
-    def added(self, fill) -> Polygon:
+    def added(self, fill: shapely.Geometry) -> Polygon:
         return TurnFrame.added_part(fill, self.reference)
 
     def with_fill(self, prop: "FilletProposal") -> "FilletProposal":
@@ -113,15 +121,15 @@ class CurveDesign:
             prop.pave = paving(prop.fill, self.existing)
         return prop
 
-    def no_fillet(self, method, quantities, notes) -> FilletProposal:
+    def no_fillet(self, method: str, quantities: dict, notes: Sequence[str]) -> FilletProposal:
         """A proposal that adds nothing, proved on the pavement as it is."""
         res = self.prove(None)
         return self.with_fill(FilletProposal(method, None, Polygon(), Polygon(), quantities,
                                              passes(res.min_margin, self.margin), res.min_margin, res,
                                              notes=list(notes)))
 
-    def proposal(self, method, r, l_entry, l_exit, quantities, notes, mids_entry=(), mids_exit=(),
-                 correct=True) -> FilletProposal:
+    def proposal(self, method: str, r: float, l_entry: float, l_exit: float, quantities: dict, notes: Sequence[str], mids_entry: Sequence[tuple[float, float]] = (), mids_exit: Sequence[tuple[float, float]] = (),
+                 correct: bool = True) -> FilletProposal:
         try:
             segments, fill, edge_notes = self.build(r, l_entry, l_exit, mids_entry, mids_exit)
         except DxfturnError as exc:
@@ -140,7 +148,7 @@ class CurveDesign:
                     prop.notes.append("no correction of r or l verifies: see the exact fillet")
         return prop
 
-    def correction(self, r, l_entry, l_exit, mids_entry, mids_exit) -> Correction | None:
+    def correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]], mids_exit: Sequence[tuple[float, float]]) -> Correction | None:
         """Smallest verifying change: longer tangents (all distances scaled) or smaller r.
 
         The bisections use the fast sampled check; the winner is then proved, and if the
@@ -156,17 +164,17 @@ class CurveDesign:
         return raise_target(lambda target: self._correction(r, l_entry, l_exit, mids_entry, mids_exit, target),
                             shortfall, self.margin - TOLERANCE + 0.002, 0.001)
 
-    def _correction(self, r, l_entry, l_exit, mids_entry, mids_exit, target):
+    def _correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]], mids_exit: Sequence[tuple[float, float]], target: float) -> Correction | None:
         f = self.frame
         options = []
         cap = max(0.0, min(f.exit_len, f.entry_len) - f.width)
 
-        def scaled(k):
+        def scaled(k: float) -> tuple[tuple[list[Segment], Polygon, list[str]], tuple[float, float]]:
             le, lx = min(l_entry * k, cap), min(l_exit * k, cap)
             return self.build(r, le, lx, [(l * k, dep) for l, dep in mids_entry],
                               [(l * k, dep) for l, dep in mids_exit]), (le, lx)
 
-        def ok_scaled(k):
+        def ok_scaled(k: float) -> bool:
             return self.fast_margin(scaled(k)[0][1]) >= target
 
         lmax = max(l_entry, l_exit)
@@ -176,7 +184,7 @@ class CurveDesign:
             (segments, fill, _), (le, lx) = scaled(k)
             options.append(("longer tangents", {"l_entry": le, "l_exit": lx, "r": r, "scale": k}, segments, fill))
 
-        def ok_r(rr):
+        def ok_r(rr: float) -> bool:
             return self.fast_margin(self.build(rr, l_entry, l_exit, mids_entry, mids_exit)[1]) >= target
 
         if r > 0 and ok_r(0.0):
@@ -195,7 +203,7 @@ class CurveDesign:
                           [{"kind": o[0], "added_area": float(a.area), **o[1]} for o, a in zip(options, added)])
 
 
-def bisect(ok, lo, hi, tol):
+def bisect(ok: Callable[[float], bool], lo: float, hi: float, tol: float) -> float:
     """Smallest x in [lo, hi] with ok(x), for ok monotone (False then True); ok(hi) holds."""
     if ok(lo):
         return lo

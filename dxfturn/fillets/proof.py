@@ -23,6 +23,8 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -35,6 +37,10 @@ from dxfturn.rules.criteria import TOLERANCE, passes
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.sampling import sample_stations
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from dxfturn.rules.aircraft import Aircraft
 
 #: Extra margin the designs aim at (metres), so that the samples between which the
 #: fast checks do not look can never put a design below ``M - TOLERANCE``.
@@ -97,11 +103,11 @@ class MarginResult:
     direction: str = "FWD"
 
 
-def _index(pavement):
+def _index(pavement: shapely.Geometry | PavementIndex) -> PavementIndex:
     return pavement if isinstance(pavement, PavementIndex) else PavementIndex(pavement)
 
 
-def measure(runs, aircraft, pavement) -> MarginResult:
+def measure(runs: Iterable[Run], aircraft: Aircraft, pavement: shapely.Geometry | PavementIndex) -> MarginResult:
     """Smallest margin of the main gear tyre edges over the runs (refined to 1 mm).
 
     Parameters
@@ -122,7 +128,7 @@ def measure(runs, aircraft, pavement) -> MarginResult:
     return best
 
 
-def shortfalls(runs, aircraft, pavement, margin: float) -> tuple[MarginResult, list]:
+def shortfalls(runs: Iterable[Run], aircraft: Aircraft, pavement: shapely.Geometry | PavementIndex, margin: float) -> tuple[MarginResult, list]:
     """Every gear point the route check judges (main and nose gear, both sides) over the
     runs: the smallest margin and each stretch that fails ``margin``, as the check's own
     :class:`dxfturn.model.Violation` with its run's ``direction``.
@@ -154,7 +160,7 @@ class Tracks:
         Body points; default each run's :func:`dxfturn.checks.gear.tyre_edges` (its side).
     """
 
-    def __init__(self, runs, aircraft, points=None, spacing=FAST_SPACING):
+    def __init__(self, runs: Iterable[Run], aircraft: Aircraft, points: Sequence[tuple] | None = None, spacing: float = FAST_SPACING) -> None:
         self.tracks = []
         for run in runs:
             pts = checks.tyre_edges(aircraft, run.side) if points is None else points
@@ -164,7 +170,7 @@ class Tracks:
             self.tracks += [body[:, k, :] for k in range(body.shape[1])]
         self.points = np.concatenate([t for t in self.tracks]) if self.tracks else np.zeros((0, 2))
 
-    def min_margin(self, pavement) -> float:
+    def min_margin(self, pavement: shapely.Geometry | PavementIndex) -> float:
         """Smallest sampled signed distance to the pavement edge (fast, no refinement)."""
         return float(np.min(_index(pavement).signed_distance(self.points)))
 
@@ -192,13 +198,13 @@ class FastMargin:
     #: Points measured in the first batch; each later batch is twice as large.
     BATCH = 64
 
-    def __init__(self, tracks: Tracks, base):
+    def __init__(self, tracks: Tracks, base: shapely.Geometry) -> None:
         self.base = base
         bound = _index(base).signed_distance(tracks.points)
         order = np.argsort(bound, kind="stable")
         self.points, self.bound = tracks.points[order], bound[order]
 
-    def __call__(self, fill) -> float:
+    def __call__(self, fill: shapely.Geometry | None) -> float:
         """Smallest sampled signed distance to the edge of the base united with ``fill``."""
         if fill is None or fill.is_empty or not len(self.points):
             return float(np.min(self.bound, initial=np.inf))
@@ -210,7 +216,7 @@ class FastMargin:
         return best
 
 
-def envelope(tracks, radius: float):
+def envelope(tracks: Sequence[np.ndarray], radius: float) -> shapely.Geometry:
     """The disc union of tracks: every point within ``radius`` of one of them.
 
     The Minkowski sum of each track with a disc, the exact region a margin of
@@ -221,7 +227,7 @@ def envelope(tracks, radius: float):
     return shapely.union_all(parts) if parts else Polygon()
 
 
-def window(geometry, points, pad: float = LOCAL_WINDOW):
+def window(geometry: shapely.Geometry, points: np.ndarray, pad: float = LOCAL_WINDOW) -> shapely.Geometry:
     """``geometry`` clipped to the box around ``points`` grown by ``pad``.
 
     A geometry of many parts (a whole airport's pavement) is clipped from only the
@@ -239,7 +245,7 @@ WINDOW_TREE_PARTS = 64
 _windowed = {"geometry": None, "parts": None, "tree": None}
 
 
-def _parts_near(geometry, box):
+def _parts_near(geometry: shapely.Geometry, box: Polygon) -> shapely.Geometry:
     if shapely.get_type_id(geometry) != 6 or shapely.get_num_geometries(geometry) < WINDOW_TREE_PARTS:
         return geometry
     if _windowed["geometry"] is not geometry:

@@ -16,6 +16,8 @@ Metres, local coordinates, radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -26,6 +28,11 @@ from shapely.geometry import Polygon
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.segments import Arc, Line, arc_points
 from dxfturn.geom.vectors import line_intersection, unit, wrap_angle
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.motion.sweep import CurveInfo
 
 #: Largest chord sagitta when arcs are flattened for polygons (metres).
 SAGITTA = 5e-4
@@ -62,7 +69,7 @@ class TurnFrame:
     entry_len: float
     exit_len: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.center = np.asarray(self.center, float)
         if self.width / 2.0 >= self.radius:
             raise DxfturnError(
@@ -76,14 +83,14 @@ class TurnFrame:
         """Radius of the inner edge of the curve without fillet, R - X/2."""
         return self.radius - self.width / 2.0
 
-    def polar(self, phi, rho):
+    def polar(self, phi: float | np.ndarray, rho: float | np.ndarray) -> np.ndarray:
         """Point at turn angle ``phi`` after the PC (radians) and distance ``rho`` from O."""
         return self.center + rho * unit(self.theta_pc + self.sign * np.asarray(phi, float))
 
-    def theta(self, phi):
+    def theta(self, phi: float) -> float:
         return self.theta_pc + self.sign * phi
 
-    def phi_of(self, p) -> float:
+    def phi_of(self, p: Sequence[float] | np.ndarray) -> float:
         """Turn angle (after the PC) of point p, wrapped around the middle of the curve."""
         q = np.asarray(p, float) - self.center
         ang = math.atan2(q[1], q[0])
@@ -91,32 +98,32 @@ class TurnFrame:
         return float(wrap_angle(self.sign * (ang - mid))) + self.delta / 2.0
 
     @property
-    def e_in(self):
+    def e_in(self) -> np.ndarray:
         """Outward radial unit vector at the PC."""
         return unit(self.theta_pc)
 
     @property
-    def e_out(self):
+    def e_out(self) -> np.ndarray:
         return unit(self.theta(self.delta))
 
     @property
-    def t_in(self):
+    def t_in(self) -> np.ndarray:
         """Direction of travel along the entry straight."""
         return self.sign * unit(self.theta_pc + math.pi / 2.0)
 
     @property
-    def t_out(self):
+    def t_out(self) -> np.ndarray:
         return self.sign * unit(self.theta(self.delta) + math.pi / 2.0)
 
     @property
-    def pc(self):
+    def pc(self) -> np.ndarray:
         return self.polar(0.0, self.radius)
 
     @property
-    def pt(self):
+    def pt(self) -> np.ndarray:
         return self.polar(self.delta, self.radius)
 
-    def edge_point(self, end: str, l: float, depth: float = 0.0, outer: bool = False):
+    def edge_point(self, end: str, l: float, depth: float = 0.0, outer: bool = False) -> np.ndarray:
         """A point of the old taxiway edge ``l`` beyond a curve end.
 
         Parameters
@@ -187,7 +194,7 @@ class TurnFrame:
         return np.asarray(pts)
 
     # -- fillet edges -------------------------------------------------------------------
-    def _tangent_angle(self, p, r: float, leaving: bool):
+    def _tangent_angle(self, p: Sequence[float] | np.ndarray, r: float, leaving: bool) -> float | None:
         """Polar angle of the point where a line through p touches the circle (O, r).
 
         ``leaving``: the edge runs along the circle in the turn direction and leaves it
@@ -273,13 +280,13 @@ class TurnFrame:
         return shapely.union_all(parts) if parts else Polygon()
 
     @staticmethod
-    def added_part(fill, reference) -> Polygon:
+    def added_part(fill: shapely.Geometry, reference: shapely.Geometry) -> Polygon:
         """The part of a fill polygon outside the reference taxiway (slivers dropped)."""
         added = fill.difference(reference).buffer(-1e-4).buffer(1e-4)
         return added if not added.is_empty else Polygon()
 
 
-def frame_from_curve(guideline, curve, width: float, centerline=None, entry_straight: float = 0.0) -> TurnFrame | None:
+def frame_from_curve(guideline: Guideline, curve: CurveInfo, width: float, centerline: Guideline | None = None, entry_straight: float = 0.0) -> TurnFrame | None:
     """The :class:`TurnFrame` of a sweep curve that is one circular arc, else ``None``.
 
     The taxiway edges are offsets of the *centerline*: when the guideline is an offset
@@ -306,7 +313,7 @@ def frame_from_curve(guideline, curve, width: float, centerline=None, entry_stra
                      arc.deflection, float(width), entry_len, exit_len)
 
 
-def fitted_frame(guideline, curve, width: float, entry_straight: float = 0.0) -> TurnFrame | None:
+def fitted_frame(guideline: Guideline, curve: CurveInfo, width: float, entry_straight: float = 0.0) -> TurnFrame | None:
     """An idealised arc-between-straights for a curve drawn otherwise (several arcs,
     short chords, a spline), so that the fillet constructions apply to real drawings.
 

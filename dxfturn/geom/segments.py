@@ -7,6 +7,7 @@ Metres and local coordinates; nothing here knows about DXF.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,13 +23,13 @@ class Segment:
     kind = "segment"
     length: float
 
-    def point(self, s):
+    def point(self, s: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def heading(self, s):
+    def heading(self, s: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def curvature(self, s):
+    def curvature(self, s: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
     def reversed(self) -> "Segment":
@@ -37,14 +38,14 @@ class Segment:
     def offset(self, e: float) -> "Segment":
         raise NotImplementedError
 
-    def distance(self, pts):
+    def distance(self, pts: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
-    def side(self, pts):
+    def side(self, pts: np.ndarray) -> np.ndarray:
         """+1 for points left of the segment (seen along it), -1 right, from its nearest point."""
         raise NotImplementedError
 
-    def project(self, pts):
+    def project(self, pts: np.ndarray) -> np.ndarray:
         """Local station of the nearest point of the segment to each point."""
         raise NotImplementedError
 
@@ -53,11 +54,11 @@ class Segment:
         raise NotImplementedError
 
     @property
-    def start(self):
+    def start(self) -> np.ndarray:
         return self.point(np.array([0.0]))[0]
 
     @property
-    def end(self):
+    def end(self) -> np.ndarray:
         return self.point(np.array([self.length]))[0]
 
     @property
@@ -81,29 +82,29 @@ class Line(Segment):
     p1: tuple
     kind = "line"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         d = np.subtract(self.p1, self.p0)
         object.__setattr__(self, "length", float(math.hypot(*d)))
         object.__setattr__(self, "_phi", float(math.atan2(d[1], d[0])))
 
-    def point(self, s):
+    def point(self, s: np.ndarray) -> np.ndarray:
         s = np.asarray(s, dtype=float)
         return np.asarray(self.p0, float) + s[:, None] * unit(self._phi)[None, :]
 
-    def heading(self, s):
+    def heading(self, s: np.ndarray) -> np.ndarray:
         return np.full(np.shape(s), self._phi)
 
-    def curvature(self, s):
+    def curvature(self, s: np.ndarray) -> np.ndarray:
         return np.zeros(np.shape(s))
 
-    def reversed(self):
+    def reversed(self) -> Line:
         return Line(self.p1, self.p0)
 
-    def offset(self, e):
+    def offset(self, e: float) -> Line:
         n = left_normal(self._phi) * e
         return Line(tuple(np.add(self.p0, n)), tuple(np.add(self.p1, n)))
 
-    def distance(self, pts):
+    def distance(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         p0 = np.asarray(self.p0, float)
         u = unit(self._phi)
@@ -111,15 +112,15 @@ class Line(Segment):
         t = np.clip(rel @ u, 0.0, self.length)
         return np.hypot(*(rel - t[:, None] * u).T)
 
-    def project(self, pts):
+    def project(self, pts: np.ndarray) -> np.ndarray:
         rel = np.atleast_2d(pts) - np.asarray(self.p0, float)
         return np.clip(rel @ unit(self._phi), 0.0, self.length)
 
-    def sub(self, a, b):
+    def sub(self, a: float, b: float) -> Line:
         p = self.point(np.array([a, b]))
         return Line(tuple(p[0]), tuple(p[1]))
 
-    def side(self, pts):
+    def side(self, pts: np.ndarray) -> np.ndarray:
         rel = np.atleast_2d(pts) - np.asarray(self.p0, float)
         u = unit(self._phi)
         return np.where(u[0] * rel[:, 1] - u[1] * rel[:, 0] >= 0.0, 1.0, -1.0)
@@ -146,7 +147,7 @@ class Arc(Segment):
     sweep: float
     kind = "arc"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.radius <= 0 or self.sweep == 0:
             raise DxfturnError(f"degenerate arc (radius {self.radius}, sweep {self.sweep})")
         object.__setattr__(self, "length", float(self.radius * abs(self.sweep)))
@@ -161,22 +162,22 @@ class Arc(Segment):
         """Change of direction, radians, unsigned."""
         return abs(self.sweep)
 
-    def polar(self, s):
+    def polar(self, s: np.ndarray | float) -> np.ndarray:
         return self.start_angle + self.sign * np.asarray(s, dtype=float) / self.radius
 
-    def point(self, s):
+    def point(self, s: np.ndarray) -> np.ndarray:
         return np.asarray(self.center, float) + self.radius * unit(self.polar(s))
 
-    def heading(self, s):
+    def heading(self, s: np.ndarray) -> np.ndarray:
         return self.polar(s) + self.sign * (math.pi / 2)
 
-    def curvature(self, s):
+    def curvature(self, s: np.ndarray) -> np.ndarray:
         return np.full(np.shape(s), self.sign / self.radius)
 
-    def reversed(self):
+    def reversed(self) -> Arc:
         return Arc(self.center, self.radius, self.start_angle + self.sweep, -self.sweep)
 
-    def offset(self, e):
+    def offset(self, e: float) -> Arc:
         r = self.radius - self.sign * e
         if r <= 0:
             raise DxfturnError(
@@ -185,20 +186,20 @@ class Arc(Segment):
             )
         return Arc(self.center, r, self.start_angle, self.sweep)
 
-    def within(self, pts):
+    def within(self, pts: np.ndarray) -> np.ndarray:
         """True where a point's polar angle lies inside the arc's angular span."""
         pts = np.atleast_2d(pts)
         ang = np.arctan2(pts[:, 1] - self.center[1], pts[:, 0] - self.center[0])
         rel = np.mod(self.sign * (ang - self.start_angle), TAU)
         return rel <= abs(self.sweep)
 
-    def distance(self, pts):
+    def distance(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         radial = np.abs(np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) - self.radius)
         ends = np.minimum(np.hypot(*(pts - self.start).T), np.hypot(*(pts - self.end).T))
         return np.where(self.within(pts), radial, ends)
 
-    def project(self, pts):
+    def project(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         ang = np.arctan2(pts[:, 1] - self.center[1], pts[:, 0] - self.center[0])
         rel = np.mod(self.sign * (ang - self.start_angle), TAU)
@@ -208,10 +209,10 @@ class Arc(Segment):
         rel = np.where(over, np.where(back, 0.0, abs(self.sweep)), rel)
         return rel * self.radius
 
-    def sub(self, a, b):
+    def sub(self, a: float, b: float) -> Arc:
         return Arc(self.center, self.radius, float(self.polar(a)), self.sign * (b - a) / self.radius)
 
-    def side(self, pts):
+    def side(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         inside = np.hypot(pts[:, 0] - self.center[0], pts[:, 1] - self.center[1]) < self.radius
         radial = np.where(inside, self.sign, -self.sign)
@@ -238,7 +239,7 @@ class Curve(Segment):
 
     kind = "curve"
 
-    def __init__(self, s, xy, phi, kappa):
+    def __init__(self, s: np.ndarray, xy: np.ndarray, phi: np.ndarray, kappa: np.ndarray) -> None:
         self.s = np.asarray(s, dtype=float) - float(s[0])
         self.xy = np.asarray(xy, dtype=float)
         self.phi = np.unwrap(np.asarray(phi, dtype=float))
@@ -248,7 +249,7 @@ class Curve(Segment):
             raise DxfturnError("a curve of zero length cannot be a guideline")
 
     @classmethod
-    def from_derivatives(cls, pts, d1, d2):
+    def from_derivatives(cls, pts: np.ndarray, d1: np.ndarray, d2: np.ndarray) -> Curve:
         """Curve from samples of a parametric curve r(t) at a dense, increasing t grid.
 
         Parameters
@@ -270,14 +271,14 @@ class Curve(Segment):
         s = np.concatenate([[0.0], np.cumsum(chords * (1.0 + (chords * k_mid) ** 2 / 24.0))])
         return cls(s, pts, phi, kappa)
 
-    def _locate(self, s):
+    def _locate(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
         i = np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.s) - 2)
         h = self.s[i + 1] - self.s[i]
         u = (s - self.s[i]) / h
         return i, u, h
 
-    def point(self, s):
+    def point(self, s: np.ndarray) -> np.ndarray:
         i, u, h = self._locate(s)
         m0 = unit(self.phi[i]) * h[:, None]
         m1 = unit(self.phi[i + 1]) * h[:, None]
@@ -288,18 +289,18 @@ class Curve(Segment):
         h11 = u**3 - u**2
         return h00 * self.xy[i] + h10 * m0 + h01 * self.xy[i + 1] + h11 * m1
 
-    def heading(self, s):
+    def heading(self, s: np.ndarray) -> np.ndarray:
         i, u, _ = self._locate(s)
         return self.phi[i] + u * (self.phi[i + 1] - self.phi[i])
 
-    def curvature(self, s):
+    def curvature(self, s: np.ndarray) -> np.ndarray:
         i, u, _ = self._locate(s)
         return self.kappa[i] + u * (self.kappa[i + 1] - self.kappa[i])
 
-    def reversed(self):
+    def reversed(self) -> Curve:
         return Curve(self.length - self.s[::-1], self.xy[::-1], self.phi[::-1] + math.pi, -self.kappa[::-1])
 
-    def offset(self, e):
+    def offset(self, e: float) -> Curve:
         if np.any(self.kappa * e >= 1.0):
             raise DxfturnError(f"offset {e:g} m is larger than the curve's radius somewhere")
         xy = self.xy + e * left_normal(self.phi)
@@ -307,7 +308,7 @@ class Curve(Segment):
         s = np.concatenate([[0.0], np.cumsum(ds)])
         return Curve(s, xy, self.phi, self.kappa / (1.0 - e * self.kappa))
 
-    def distance(self, pts):
+    def distance(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         a, b = self.xy[:-1], self.xy[1:]
         ab = b - a
@@ -319,7 +320,7 @@ class Curve(Segment):
             best[k : k + 256] = dist.min(axis=1)
         return best
 
-    def project(self, pts):
+    def project(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         a, b = self.xy[:-1], self.xy[1:]
         ab = b - a
@@ -332,12 +333,12 @@ class Curve(Segment):
             out[k : k + 256] = self.s[j] + tj * (self.s[j + 1] - self.s[j])
         return out
 
-    def sub(self, a, b):
+    def sub(self, a: float, b: float) -> Curve:
         inner = (self.s > a) & (self.s < b)
         s = np.concatenate([[a], self.s[inner], [b]])
         return Curve(s, self.point(s), self.heading(s), self.curvature(s))
 
-    def side(self, pts):
+    def side(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(pts)
         a, b = self.xy[:-1], self.xy[1:]
         out = np.empty(len(pts))
@@ -356,7 +357,7 @@ class Curve(Segment):
 
 
 
-def arc_points(center, radius: float, a0: float, a1: float, sagitta: float, outside: bool = False) -> np.ndarray:
+def arc_points(center: Sequence[float] | np.ndarray, radius: float, a0: float, a1: float, sagitta: float, outside: bool = False) -> np.ndarray:
     """Polyline of the arc from polar angle ``a0`` to ``a1`` (signed), chord error <= ``sagitta``.
 
     The chords are inscribed (they cut inside the circle) unless ``outside``, which
@@ -374,7 +375,7 @@ def arc_points(center, radius: float, a0: float, a1: float, sagitta: float, outs
     return np.asarray(center, float) + rho * unit(ang)
 
 
-def bulge_arc(p0, p1, bulge: float) -> Arc:
+def bulge_arc(p0: Sequence[float] | np.ndarray, p1: Sequence[float] | np.ndarray, bulge: float) -> Arc:
     """The exact arc of a polyline bulge from ``p0`` to ``p1``.
 
     The bulge is tan(sweep/4), positive counter-clockwise (DXF).
