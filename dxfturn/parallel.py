@@ -9,13 +9,19 @@ Where fork is not available the pieces run one after the other.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import multiprocessing
 import os
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable
+    from typing import Any
 
 _work = None     # (function, items) of the map in progress, inherited by the workers
 
 
-def _one(i):
+def _one(i: int) -> object:
     fn, items = _work
     return fn(items[i])
 
@@ -27,7 +33,7 @@ def available_jobs(jobs: int | None) -> int:
     return max(1, int(jobs))
 
 
-def map_jobs(fn, items, jobs: int = 1, progress=None) -> list:
+def map_jobs(fn: Callable[[Any], Any], items: Iterable, jobs: int = 1, progress: Callable[[int, int], None] | None = None) -> list:
     """``[fn(x) for x in items]`` on up to ``jobs`` processes.
 
     Parameters

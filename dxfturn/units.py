@@ -95,7 +95,7 @@ for _u in UNITS.values():
         _BY_NAME[_alias.lower()] = _u
 
 
-def unit_for_code(code) -> Unit:
+def unit_for_code(code: int | None) -> Unit:
     """The :class:`Unit` of an ``$INSUNITS`` code.
 
     Parameters
@@ -114,7 +114,7 @@ def unit_for_code(code) -> Unit:
         return UNITS[0]
 
 
-def metres_per_unit(code) -> float:
+def metres_per_unit(code: int | None) -> float:
     """Metres in one drawing unit for an ``$INSUNITS`` code (``nan`` when unitless)."""
     return unit_for_code(code).metres
 
@@ -185,23 +185,23 @@ class DrawingLengths:
         reports have always multiplied by it, so that every number stays the same).
     """
 
-    def __init__(self, metres_per_unit: float = 1.0, unit: str = "m"):
+    def __init__(self, metres_per_unit: float = 1.0, unit: str = "m") -> None:
         self.per_metre = 1.0 / metres_per_unit
         self.unit = unit
 
-    def length(self, metres):
+    def length(self, metres: float | None) -> float | None:
         """A length in drawing units (None and non-finite values give None)."""
         if metres is None or not math.isfinite(metres):
             return None
         return round(float(metres) * self.per_metre, 6)
 
-    def area(self, m2):
+    def area(self, m2: float | None) -> float | None:
         """An area in square drawing units."""
         return None if m2 is None else round(float(m2) * self.per_metre * self.per_metre, 2)
 
-    def text(self, metres, digits: int = 2) -> str:
+    def text(self, metres: float | None, digits: int = 2) -> str:
         """A length as text with its unit, e.g. ``"4.50 m"``."""
         return "-" if metres is None else f"{metres * self.per_metre:.{digits}f} {self.unit}"
 
-    def area_text(self, m2, digits: int = 0) -> str:
+    def area_text(self, m2: float | None, digits: int = 0) -> str:
         return "-" if m2 is None else f"{m2 * self.per_metre ** 2:.{digits}f} {self.unit}2"

@@ -13,12 +13,18 @@ Pure plane geometry in local metres (numpy and :mod:`dxfturn.geom.segments`, no 
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from collections import defaultdict
 
 import numpy as np
 
 from dxfturn.geom.segments import Line
+
+if TYPE_CHECKING:
+    from dxfturn.geom.segments import Segment
+    from collections.abc import Sequence
 
 #: Default tolerance for joining piece ends into a chain (metres).
 CHAIN_TOL = 0.01
@@ -77,10 +83,10 @@ def chain_pieces(starts: np.ndarray, ends: np.ndarray, tol: float) -> list[tuple
     degree = {nid: len(lst) for nid, lst in incident.items()}
     used = [False] * n
 
-    def node_of(piece, end):
+    def node_of(piece: int, end: int) -> int:
         return node[piece + end * n]
 
-    def extend(nid):
+    def extend(nid: int) -> tuple[list[tuple[int, bool]], int]:
         """Walk on from node ``nid`` through degree-2 nodes; (piece, reversed) list."""
         out = []
         while degree[nid] == 2:
@@ -152,7 +158,7 @@ def orient_sequence(parts: list) -> list:
     if len(parts) < 2:
         return parts
 
-    def rev(part):
+    def rev(part: Sequence[Segment]) -> list[Segment]:
         return [sg.reversed() for sg in reversed(part)]
 
     out = []

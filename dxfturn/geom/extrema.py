@@ -6,14 +6,19 @@ trusting the sampling grid: the result does not depend on the output step.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 
 
-def golden_max(f, a: float, b: float, tol: float = 1e-4):
+def golden_max(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, tol: float = 1e-4) -> tuple[float, float]:
     """Maximise a scalar function on [a, b] by golden-section search.
 
     The reference search, one station per evaluation; :func:`grid_max` finds the same
@@ -33,7 +38,7 @@ def golden_max(f, a: float, b: float, tol: float = 1e-4):
     -------
     (station, value)
     """
-    def g(x):
+    def g(x: float) -> float:
         return float(f(np.array([x]))[0])
 
     c, d = b - _GOLD * (b - a), a + _GOLD * (b - a)
@@ -55,7 +60,7 @@ def golden_max(f, a: float, b: float, tol: float = 1e-4):
 GRID = 48
 
 
-def grid_max(f, a: float, b: float, tol: float = 1e-4):
+def grid_max(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, tol: float = 1e-4) -> tuple[float, float]:
     """Maximise a function on [a, b] by passes of a vectorised grid.
 
     Each pass evaluates ``f`` at :data:`GRID` + 1 stations across the bracket in one
@@ -78,7 +83,7 @@ def grid_max(f, a: float, b: float, tol: float = 1e-4):
         a, b = xs[max(i - 1, 0)], xs[min(i + 1, GRID)]
 
 
-def refine_max(f, stations, values=None, tol: float = 1e-4):
+def refine_max(f: Callable[[np.ndarray], np.ndarray], stations: np.ndarray, values: np.ndarray | None = None, tol: float = 1e-4) -> tuple[float, float]:
     """Global maximum of ``f`` over a sampled range, refined around the best sample.
 
     Parameters

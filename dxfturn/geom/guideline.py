@@ -8,6 +8,8 @@ DEVELOPERS.md); nothing here knows about DXF.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
@@ -18,6 +20,10 @@ from dxfturn.errors import DxfturnError
 from dxfturn.geom.nearest import NEAREST_BRUTE, _Arcs, _Lines, _PieceIndex, _signed
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.geom.vectors import line_intersection, unit, wrap_angle
+
+if TYPE_CHECKING:
+    from collections.abc import Iterator, Sequence
+    from dxfturn.geom.segments import Segment
 
 #: Joints whose tangent directions differ by less than this are smooth (radians).
 TANGENT_TOL = 1e-6
@@ -48,7 +54,7 @@ class Guideline:
     segments: list
     gaps: list = field(default_factory=list)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.segments = [sg for sg in self.segments if sg.length > 0]
         if not self.segments:
             raise DxfturnError("the route has no length")
@@ -64,13 +70,13 @@ class Guideline:
             if abs(jump) > TANGENT_TOL:
                 self.kinks.append(Kink(float(self.starts[i]), i, jump))
 
-    def locate(self, s):
+    def locate(self, s: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and local station for each station ``s``."""
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
         i = np.clip(np.searchsorted(self.starts, s, side="right") - 1, 0, len(self.segments) - 1)
         return i, s - self.starts[i]
 
-    def _per_segment(self, method, s, width):
+    def _per_segment(self, method: str, s: float | np.ndarray, width: int) -> np.ndarray:
         s = np.atleast_1d(np.asarray(s, dtype=float))
         idx, local = self.locate(s)
         out = np.empty((len(s), width) if width else len(s))
@@ -83,15 +89,15 @@ class Guideline:
             out[rest[m]] = getattr(self.segments[i], method)(local[rest[m]])
         return out
 
-    def point(self, s):
+    def point(self, s: float | np.ndarray) -> np.ndarray:
         """Positions (n, 2) at stations ``s``."""
         return self._per_segment("point", s, 2)
 
-    def heading(self, s):
+    def heading(self, s: float | np.ndarray) -> np.ndarray:
         """Path direction phi (radians) at stations ``s``, continuous along the route."""
         return self._per_segment("heading", s, 0)
 
-    def curvature(self, s):
+    def curvature(self, s: float | np.ndarray) -> np.ndarray:
         return self._per_segment("curvature", s, 0)
 
     def drawing_stations(self, step: float) -> np.ndarray:
@@ -99,7 +105,7 @@ class Guideline:
         parts = [st + sg.drawing_stations(step) for st, sg in zip(self.starts, self.segments)]
         return np.unique(np.concatenate(parts))
 
-    def project(self, pt) -> tuple[float, float]:
+    def project(self, pt: Sequence[float] | np.ndarray) -> tuple[float, float]:
         """(station, distance) of the guideline's nearest point to ``pt``."""
         pt = np.atleast_2d(np.asarray(pt, float))
         dist = np.array([sg.distance(pt)[0] for sg in self.segments])
@@ -166,7 +172,7 @@ class Guideline:
                 pieces.append(Line(tuple(p1), tuple(p1 + far * unit(h1))))
         return pieces
 
-    def distance(self, pts, first=0, last=None, extend: bool = False):
+    def distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None, extend: bool = False) -> np.ndarray:
         """Distance from points to the guideline (segments ``first`` to ``last`` only).
 
         ``first`` and ``last`` are segment indices, or arrays of one per point (each
@@ -178,13 +184,13 @@ class Guideline:
         """
         return self._nearest_piece(np.atleast_2d(pts), first, last, extend)[2]
 
-    def signed_distance(self, pts, first=0, last=None, extend: bool = False):
+    def signed_distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None, extend: bool = False) -> np.ndarray:
         """:meth:`distance`, positive left of the guideline and negative right of it
         (the side of the nearest segment)."""
         pts = np.atleast_2d(np.asarray(pts, float))
         return _signed(pts, *self._nearest_piece(pts, first, last, extend))
 
-    def _nearest_piece(self, pts, first, last, extend):
+    def _nearest_piece(self, pts: np.ndarray, first: int | np.ndarray, last: int | np.ndarray | None, extend: bool) -> tuple[list[Segment], np.ndarray, np.ndarray]:
         """(pieces, index of the nearest piece, its distance) for each point.
 
         The pieces are the segments (0 to n - 1) and the two straight extensions (n and
@@ -216,7 +222,7 @@ class Guideline:
 
 
 
-def by_segment(idx):
+def by_segment(idx: np.ndarray) -> Iterator[tuple[int, slice | np.ndarray]]:
     """(segment index, its stations) for each segment present in ``idx``, in order.
 
     The stations are a slice when ``idx`` is sorted (stations in order, the usual

@@ -6,6 +6,8 @@ tree of the pieces' boxes leaves only those that can be nearest. Used by
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 
 import numpy as np
 import shapely
@@ -14,8 +16,12 @@ import shapely
 from dxfturn.geom.segments import Arc, Line, arc_points
 from dxfturn.geom.vectors import TAU, unit
 
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from dxfturn.geom.segments import Segment
 
-def _signed(pts, pieces, j, dist):
+
+def _signed(pts: np.ndarray, pieces: Sequence[Segment], j: np.ndarray, dist: np.ndarray) -> np.ndarray:
     """``dist`` signed by the side of each point's nearest piece ``pieces[j]``."""
     sides = np.empty(len(pts))
     for k in np.unique(j):
@@ -28,7 +34,7 @@ def _signed(pts, pieces, j, dist):
 NEAREST_BRUTE = 48
 
 
-def _rows_of(pieces, kind):
+def _rows_of(pieces: Sequence[Segment], kind: type[Segment]) -> tuple[np.ndarray, list[tuple[int, Segment]]]:
     """(row of each piece among those of ``kind``, or -1; the [(index, piece)] of that kind)."""
     row = np.full(len(pieces), -1, dtype=int)
     chosen = [(k, sg) for k, sg in enumerate(pieces) if isinstance(sg, kind)]
@@ -40,14 +46,14 @@ def _rows_of(pieces, kind):
 class _Lines:
     """The straight segments of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
 
-    def __init__(self, pieces):
+    def __init__(self, pieces: Sequence[Segment]) -> None:
         self.row, lines = _rows_of(pieces, Line)
         self.p0 = np.array([sg.p0 for _, sg in lines], float).reshape(-1, 2)
         self.phi = np.array([sg._phi for _, sg in lines], float)
         self.u = unit(self.phi).reshape(-1, 2)
         self.length = np.array([sg.length for _, sg in lines], float)
 
-    def evaluate(self, method, rows, local):
+    def evaluate(self, method: str, rows: np.ndarray, local: np.ndarray) -> np.ndarray:
         """``Line.point``, ``heading`` or ``curvature`` of rows ``rows`` at local stations."""
         if method == "point":
             return self.p0[rows] + local[:, None] * self.u[rows]
@@ -55,7 +61,7 @@ class _Lines:
             return self.phi[rows]
         return np.zeros(len(rows))
 
-    def distances(self, pts):
+    def distances(self, pts: np.ndarray) -> np.ndarray:
         """(pieces, points) array: ``Line.distance`` of every point to every straight
         piece (rows of other pieces are left undefined)."""
         out = np.empty((len(self.row), len(pts)))
@@ -65,7 +71,7 @@ class _Lines:
         out[straight] = pairs.reshape(len(rows), len(pts))
         return out
 
-    def distance(self, rows, pts):
+    def distance(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
         """``Line.distance`` of each point to the line of the same position in ``rows``."""
         rel = pts - self.p0[rows]
         u = self.u[rows]
@@ -76,7 +82,7 @@ class _Lines:
 class _Arcs:
     """The arcs of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
 
-    def __init__(self, pieces):
+    def __init__(self, pieces: Sequence[Segment]) -> None:
         self.row, arcs = _rows_of(pieces, Arc)
         self.center = np.array([sg.center for _, sg in arcs], float).reshape(-1, 2)
         self.radius = np.array([sg.radius for _, sg in arcs], float)
@@ -86,7 +92,7 @@ class _Arcs:
         self.start = np.array([sg.start for _, sg in arcs], float).reshape(-1, 2)
         self.end = np.array([sg.end for _, sg in arcs], float).reshape(-1, 2)
 
-    def distances(self, pts, out):
+    def distances(self, pts: np.ndarray, out: np.ndarray) -> np.ndarray:
         """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
         if not len(self.radius):
             return out
@@ -108,7 +114,7 @@ class _PieceIndex:
     #: nearest allowed piece is certain.
     RADIUS = 20.0
 
-    def __init__(self, pieces):
+    def __init__(self, pieces: Sequence[Segment]) -> None:
         self.pieces = pieces
         self.lines = _Lines(pieces)
         lo, hi = np.empty((len(pieces), 2)), np.empty((len(pieces), 2))
@@ -125,7 +131,7 @@ class _PieceIndex:
             lo[k], hi[k] = xy.min(axis=0), xy.max(axis=0)
         self.tree = shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
 
-    def _exact(self, i, j, pts):
+    def _exact(self, i: np.ndarray, j: np.ndarray, pts: np.ndarray) -> np.ndarray:
         """Distances of points ``pts[i]`` to pieces ``j`` (pairwise)."""
         out = np.empty(len(i))
         rows = self.lines.row[j]
@@ -136,7 +142,7 @@ class _PieceIndex:
             out[m] = self.pieces[k].distance(pts[i[m]])
         return out
 
-    def nearest(self, pts, allowed):
+    def nearest(self, pts: np.ndarray, allowed: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """(index of the nearest allowed piece, its distance) for each point.
 
         ``allowed`` is a function of (point indices, piece indices) giving which pairs

@@ -4,12 +4,17 @@ Positive inside the pavement, negative outside; local metres.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 
 import numpy as np
 import shapely
 from shapely import STRtree
 
 from dxfturn.errors import DxfturnError
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 #: First search radius for the nearest pavement edge (metres).
 NEAREST_REACH = 30.0
@@ -39,7 +44,7 @@ class PavementIndex:
     directly: the same nearest segment, the same number, without building the tree.
     """
 
-    def __init__(self, pavement):
+    def __init__(self, pavement: shapely.Geometry | Iterable[shapely.Geometry] | PavementIndex) -> None:
         geom = _pavement_geometry(pavement)
         self.geometry = geom
         rings = shapely.get_rings(shapely.get_parts(geom))
@@ -57,7 +62,7 @@ class PavementIndex:
             self.tree = STRtree(self.segments)
         shapely.prepare(geom)
 
-    def edge_distance(self, geoms):
+    def edge_distance(self, geoms: np.ndarray) -> np.ndarray:
         """Distance from each geometry to the nearest pavement edge."""
         if self.tree is None:
             return shapely.distance(self.edges, geoms)
@@ -74,7 +79,7 @@ class PavementIndex:
             reach = reach * 8.0 if reach < 1e6 else None
         return out
 
-    def signed_distance(self, xy):
+    def signed_distance(self, xy: np.ndarray) -> np.ndarray:
         """Signed distance (m) of points (n, 2): + inside the pavement, - outside."""
         xy = np.atleast_2d(np.asarray(xy, float))
         if not len(xy):
@@ -83,14 +88,14 @@ class PavementIndex:
         inside = shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
         return np.where(inside, d, -d)
 
-    def chord_distance(self, a, b):
+    def chord_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Distance from each segment a[i]-b[i] to the nearest pavement edge."""
         if not len(a):
             return np.zeros(0)
         return self.edge_distance(shapely.linestrings(np.stack([a, b], axis=1)))
 
 
-def _pavement_geometry(pavement):
+def _pavement_geometry(pavement: shapely.Geometry | Iterable[shapely.Geometry] | PavementIndex) -> shapely.Geometry:
     if isinstance(pavement, PavementIndex):
         return pavement.geometry
     if isinstance(pavement, shapely.Geometry):

@@ -4,20 +4,25 @@ Radians, metres; vectorised with numpy.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 
 TAU = 2.0 * math.pi
 
 
-def wrap_angle(a):
+def wrap_angle(a: float | np.ndarray) -> np.ndarray:
     """Wrap angles to (-pi, pi]."""
     return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), TAU)
 
 
-def unit(angle):
+def unit(angle: float | np.ndarray) -> np.ndarray:
     """Unit vectors (n, 2) for heading angles."""
     # filled in place rather than np.stack: the same numbers, without stack's overhead
     # on the millions of small arrays a run's refinements make
@@ -28,7 +33,7 @@ def unit(angle):
     return out
 
 
-def left_normal(angle):
+def left_normal(angle: float | np.ndarray) -> np.ndarray:
     """Left-pointing unit normals (n, 2) for heading angles."""
     angle = np.asarray(angle, dtype=float)
     out = np.empty(angle.shape + (2,))
@@ -38,7 +43,7 @@ def left_normal(angle):
 
 
 
-def line_intersection(p, u, q, v):
+def line_intersection(p: Sequence[float] | np.ndarray, u: Sequence[float] | np.ndarray, q: Sequence[float] | np.ndarray, v: Sequence[float] | np.ndarray) -> np.ndarray | None:
     """Intersection of the lines ``p + s u`` and ``q + t v``; None when parallel."""
     p, u, q, v = (np.asarray(a, float) for a in (p, u, q, v))
     den = u[0] * v[1] - u[1] * v[0]

@@ -26,7 +26,7 @@ from dxfturn.geom.segments import Arc, Curve, Line
 from dxfturn.geom.vectors import unit, wrap_angle
 
 
-def propagate_line(beta0, s, d):
+def propagate_line(beta0: float | np.ndarray, s: np.ndarray, d: float) -> np.ndarray:
     """Steering angle after travelling ``s`` along a straight (the tractrix).
 
     ``tan(beta/2) = tan(beta0/2) * exp(-s/d)``.
@@ -36,7 +36,7 @@ def propagate_line(beta0, s, d):
     return 2.0 * np.arctan2(np.sin(half) * np.exp(-s / d), np.cos(half))
 
 
-def _sinc_like(x, hyperbolic):
+def _sinc_like(x: np.ndarray, hyperbolic: np.ndarray) -> np.ndarray:
     """tanh(x)/x (hyperbolic) or sin(x)/x, accurate near x = 0."""
     x = np.asarray(x, dtype=float)
     small = np.abs(x) < 1e-6
@@ -46,7 +46,7 @@ def _sinc_like(x, hyperbolic):
     return np.where(small, series, f)
 
 
-def propagate_arc(beta0, s, radius, sign, d):
+def propagate_arc(beta0: float | np.ndarray, s: np.ndarray, radius: float, sign: float, d: float) -> np.ndarray:
     """Steering angle after travelling ``s`` along an arc.
 
     Parameters
@@ -91,11 +91,11 @@ def propagate_arc(beta0, s, radius, sign, d):
     return sign * 2.0 * np.arctan2(p, q)
 
 
-def _rate(beta, kappa, d):
+def _rate(beta: float | np.ndarray, kappa: float | np.ndarray, d: float) -> float | np.ndarray:
     return kappa - np.sin(beta) / d
 
 
-def _rk4_step(curve: Curve, s0, beta0, h, d):
+def _rk4_step(curve: Curve, s0: float | np.ndarray, beta0: float | np.ndarray, h: float | np.ndarray, d: float) -> float | np.ndarray:
     """One classical RK4 step of length ``h`` (vectorised) from station ``s0``."""
     k_mid = curve.curvature(s0 + h / 2.0)
     k1 = _rate(beta0, curve.curvature(s0), d)
@@ -105,7 +105,7 @@ def _rk4_step(curve: Curve, s0, beta0, h, d):
     return beta0 + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def integrate_curve(curve: Curve, beta0: float, d: float, stride: int = 1):
+def integrate_curve(curve: Curve, beta0: float, d: float, stride: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Steering angle at the curve's nodes (every ``stride``-th), by RK4."""
     nodes = curve.s[::stride]
     if nodes[-1] != curve.length:
@@ -138,7 +138,7 @@ class Motion:
         estimate of the integration error.
     """
 
-    def __init__(self, guideline: Guideline, datum_length: float, beta0: float = 0.0):
+    def __init__(self, guideline: Guideline, datum_length: float, beta0: float = 0.0) -> None:
         if datum_length <= 0:
             raise ValueError("datum length must be positive")
         self.guideline = guideline
@@ -155,7 +155,7 @@ class Motion:
             self.segment_beta.append(beta)
             beta = float(self._segment_beta(i, np.array([seg.length]))[0])
 
-    def _segment_beta(self, i, local):
+    def _segment_beta(self, i: int, local: np.ndarray) -> np.ndarray:
         seg, b0 = self.guideline.segments[i], self.segment_beta[i]
         if isinstance(seg, Line):
             return propagate_line(b0, local, self.d)
@@ -173,7 +173,7 @@ class Motion:
             return _rk4_step(seg, nodes[j], beta[j], local - nodes[j], self.d)
         raise TypeError(f"unknown segment {seg!r}")
 
-    def beta(self, s):
+    def beta(self, s: np.ndarray) -> np.ndarray:
         """Steering angle (radians, in (-pi, pi]) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
         idx, local = self.guideline.locate(s)
@@ -187,18 +187,18 @@ class Motion:
             out[rest[m]] = self._segment_beta(i, local[rest[m]])
         return wrap_angle(out)
 
-    def heading(self, s):
+    def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""
         return self.guideline.heading(s) - self.beta(s)
 
-    def pose(self, s):
+    def pose(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Main gear turn centre U (n, 2) and heading psi (n,) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
         psi = self.heading(s)
         u = self.guideline.point(s) - self.d * unit(psi)
         return u, psi
 
-    def body_points(self, s, x, y):
+    def body_points(self, s: np.ndarray, x: float | np.ndarray, y: float | np.ndarray) -> np.ndarray:
         """Drawing positions of body point(s) (x, y) at stations ``s``.
 
         Parameters
@@ -218,7 +218,7 @@ class Motion:
             return u + x * e + y * n
         return u[:, None, :] + x[None, :, None] * e[:, None, :] + y[None, :, None] * n[:, None, :]
 
-    def nose_steering(self, s, wheelbase):
+    def nose_steering(self, s: np.ndarray, wheelbase: float) -> np.ndarray:
         """Nose-wheel steering angle B (radians, signed) at stations ``s``.
 
         ``B = atan((w/d) tan beta)``, taken continuously through 90 degrees so that a

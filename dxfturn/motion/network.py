@@ -34,6 +34,8 @@ local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
@@ -46,6 +48,10 @@ from dxfturn.geom.guideline import Guideline
 from dxfturn.geom.nearmiss import NEAR_MISS, end_neighbours, sampled_lines
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from dxfturn.model import Route
 
 #: Ends closer than this to another centerline meet it (metres).
 SNAP = 0.5
@@ -130,18 +136,18 @@ class Network:
                 "snaps": len([s for s in self.snaps if s[1] > REPORT_SNAP]), "kinks": len(self.kinks)}
 
     # -- travelling -----------------------------------------------------------------
-    def guideline(self, state) -> Guideline:
+    def guideline(self, state: tuple[str, bool]) -> Guideline:
         e = self.edges[state[0]]
         return e.guideline if state[1] else e.guideline.reversed()
 
-    def heads(self, state) -> tuple[float, float]:
+    def heads(self, state: tuple[str, bool]) -> tuple[float, float]:
         """Headings (radians) at the start and the end of a state's travel."""
         g = self.guideline(state)
         return g.segments[0].start_heading, g.segments[-1].end_heading
 
 
 
-def _touching(routes, snap: float):
+def _touching(routes: Sequence[Route], snap: float) -> list[tuple[int, float, np.ndarray, str, float]]:
     """Split points of every centerline: (route index, station, point, kind, gap)."""
     guidelines = [r.guideline for r in routes]
     lines = sampled_lines(guidelines)
@@ -172,7 +178,7 @@ def _touching(routes, snap: float):
     return out
 
 
-def build(routes, snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
+def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
     """The network of some centerlines (:class:`dxfturn.io.read.dxfread.Route`, local metres).
 
     Parameters
@@ -246,7 +252,7 @@ def build(routes, snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
     return net
 
 
-def _link(net: Network, max_kink: float):
+def _link(net: Network, max_kink: float) -> None:
     """The drivable passages between states, and the kinks."""
     by_node = {}
     for e in net.edges.values():
@@ -330,7 +336,7 @@ class Movement:
         return out
 
 
-def chain(net: Network, states) -> Guideline:
+def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
     """The guideline of a path of states, their segments end to end."""
     segs = []
     for s in states:
@@ -338,7 +344,7 @@ def chain(net: Network, states) -> Guideline:
     return Guideline(segs)
 
 
-def _walk(net: Network, state, length: float, back: bool):
+def _walk(net: Network, state: tuple[str, bool], length: float, back: bool) -> list[tuple[str, bool]]:
     """States along the straightest drivable path from ``state``, about ``length`` long
     (fewer at a dead end), nearest first: before it (``back``) or after it."""
     out, cur, total = [], state, 0.0
@@ -355,15 +361,15 @@ def _walk(net: Network, state, length: float, back: bool):
     return out
 
 
-def _upstream(net: Network, state, length: float):
+def _upstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
     return _walk(net, state, length, back=True)
 
 
-def _downstream(net: Network, state, length: float):
+def _downstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
     return _walk(net, state, length, back=False)
 
 
-def _start_state(states_before, net, d):
+def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: float) -> float:
     """Steering angle at the end of an upstream path started aligned at its start."""
     if not states_before:
         return 0.0
@@ -371,7 +377,7 @@ def _start_state(states_before, net, d):
     return float(Motion(g, d).beta(np.array([g.length]))[0])
 
 
-def _history(net: Network, state, d: float):
+def _history(net: Network, state: tuple[str, bool], d: float) -> tuple[list[tuple[str, bool]], bool]:
     """Upstream states long enough for the state at ``state``'s start to converge."""
     length = 10.0 * d
     for _ in range(8):
@@ -406,7 +412,7 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
     reach = 30.0 * d if reach is None else reach
     out, seen = [], {}
 
-    def add(kind, node, body, into, out_i):
+    def add(kind: str, node: int | None, body: list[tuple[str, bool]], into: int, out_i: int) -> None:
         found_h = _histories(net, body[0], d)
         for hist, dead in found_h:
             after = _downstream(net, body[-1], reach - sum(net.states.nodes[s]["length"] for s in body[out_i:]))
@@ -443,7 +449,7 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
     return out
 
 
-def _histories(net: Network, state, d: float):
+def _histories(net: Network, state: tuple[str, bool], d: float) -> list[tuple[list[tuple[str, bool]], bool]]:
     """The upstream histories of ``state`` to analyse: the straightest one, and each other
     first predecessor whose history changes the state at ``state``'s start by > 1 cm."""
     hist, dead = _history(net, state, d)
@@ -461,7 +467,7 @@ def _histories(net: Network, state, d: float):
     return found
 
 
-def path_movement(net: Network, states, d: float, name: str = "P1") -> Movement:
+def path_movement(net: Network, states: Sequence[tuple[str, bool]], d: float, name: str = "P1") -> Movement:
     """One movement along given states (a ``--path`` or ``--from``/``--to`` route), with
     the history of its first state."""
     hist, dead = _history(net, states[0], d)
@@ -473,7 +479,7 @@ def path_movement(net: Network, states, d: float, name: str = "P1") -> Movement:
                     dead and not hist, end_dead, ["path"])
 
 
-def path_states(net: Network, handles) -> list:
+def path_states(net: Network, handles: Sequence[str]) -> list:
     """The shortest drivable states through the entities with these handles, in that
     order (each leg the shortest drivable path on to the next entity's edges)."""
     wanted = [str(h).upper() for h in handles]
@@ -483,7 +489,7 @@ def path_states(net: Network, handles) -> list:
     if missing:
         raise DxfturnError(f"--path: no centerline entity with handle {', '.join(missing)}")
 
-    def length(states):
+    def length(states: Sequence[tuple[str, bool]]) -> float:
         return sum(net.states.nodes[s]["length"] for s in states)
 
     best = None
@@ -511,14 +517,14 @@ def path_states(net: Network, handles) -> list:
     return best
 
 
-def nearest_state(net: Network, xy) -> tuple:
+def nearest_state(net: Network, xy: Sequence[float] | np.ndarray) -> tuple:
     """The state (forward) of the edge nearest a point, and the station on it."""
     p = np.asarray(xy, float)
     best = min(net.edges.values(), key=lambda e: e.guideline.project(p)[1])
     return (best.id, True), best.guideline.project(p)[0]
 
 
-def shortest_states(net: Network, a, b) -> list:
+def shortest_states(net: Network, a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> list:
     """The shortest drivable path of states from the point ``a`` to the point ``b``."""
     (ea, _), _ = nearest_state(net, a)
     (eb, _), _ = nearest_state(net, b)

@@ -10,6 +10,8 @@ stations where the heading turns fast).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -17,13 +19,16 @@ import numpy as np
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.stations import even_stations
 
+if TYPE_CHECKING:
+    from dxfturn.motion.kinematics import Motion
+
 #: Cap on the aircraft heading change between measuring samples.
 MAX_TURN = math.radians(2.0)
 #: Station offset used to sample the approach side of a sharp vertex.
 _KINK_EPS = 1e-7
 
 
-def sample_stations(motion, step: float = 1.0, station_range=None, max_step: float | None = 1.0):
+def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[float, float] | None = None, max_step: float | None = 1.0) -> np.ndarray:
     """Stations to measure a motion at: spacing <= step (and <= max_step), <= 2 deg turn.
 
     The one sampler behind every measurement (checks, proofs, per-curve maxima, the
@@ -73,7 +78,7 @@ def split_turns(stations: np.ndarray, heading: np.ndarray, max_turn: float) -> n
     return np.unique(np.concatenate([stations] + extra))
 
 
-def clip_range(motion, station_range):
+def clip_range(motion: Motion, station_range: tuple[float, float] | None) -> tuple[float, float]:
     """The (start, end) of ``station_range`` clipped to the route (default: all of it)."""
     length = motion.guideline.length
     if station_range is None:

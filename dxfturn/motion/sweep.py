@@ -6,6 +6,8 @@ drawn. Maxima (deviation, steering) are refined between samples.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -17,6 +19,10 @@ from dxfturn.geom.segments import Arc, Curve
 from dxfturn.geom.guideline import Guideline
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.sampling import even_stations, sample_stations, split_turns
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping
+    from dxfturn.rules.aircraft import Aircraft
 
 #: Heading change between drawn samples, at most (radians); keeps tracks smooth.
 MAX_HEADING_STEP = math.radians(1.0)
@@ -161,7 +167,7 @@ def _curves(guideline: Guideline) -> tuple[list[CurveInfo], int]:
     return out, ignored
 
 
-def _bends(curve: Curve):
+def _bends(curve: Curve) -> list[tuple[float, float, float, float]]:
     """Split a numeric curve where its curvature changes sign (an S-bend is two curves).
 
     Returns
@@ -202,8 +208,8 @@ class Sweep:
         The drawn centerline, for deviations when the guideline is an offset of it.
     """
 
-    def __init__(self, guideline, aircraft, guide="cockpit", step=1.0, margin=None,
-                 clearance=None, centerline=None, beta0=0.0):
+    def __init__(self, guideline: Guideline, aircraft: Aircraft, guide: str = "cockpit", step: float = 1.0, margin: float | Mapping[str, float] | None = None,
+                 clearance: float | Mapping[str, float] | None = None, centerline: Guideline | None = None, beta0: float = 0.0) -> None:
         self.guideline = guideline
         self.centerline = centerline or guideline
         self.aircraft = aircraft
@@ -221,17 +227,17 @@ class Sweep:
             self._measure_curve(c, same[0] if same else guideline.length)
 
     # -- sampling ---------------------------------------------------------------
-    def _drawing_stations(self):
+    def _drawing_stations(self) -> np.ndarray:
         base = self.guideline.drawing_stations(self.step)
         # add stations where the heading changes fast (tight turns at a coarse step)
         return split_turns(base, self.motion.heading(base), MAX_HEADING_STEP)
 
-    def dense_stations(self, spacing=0.5):
+    def dense_stations(self, spacing: float = 0.5) -> np.ndarray:
         """Stations at most ``spacing`` apart (and 2 degrees of heading), for measuring."""
         return sample_stations(self.motion, spacing, max_step=None)
 
     # -- per-curve figures ------------------------------------------------------
-    def inner_deviation(self, curve):
+    def inner_deviation(self, curve: CurveInfo) -> Callable[[np.ndarray], np.ndarray]:
         """Signed deviation of U from the guideline towards ``curve``'s inner side.
 
         A vectorised function of station. Each batch of stations is measured against
@@ -242,7 +248,7 @@ class Sweep:
         g, d = self.guideline, self.motion.d
         sigma = 1.0 if curve.direction == "left" else -1.0
 
-        def lam(s):
+        def lam(s: np.ndarray) -> np.ndarray:
             s = np.atleast_1d(np.asarray(s, dtype=float))
             if not len(s):
                 return np.zeros(0)
@@ -255,7 +261,7 @@ class Sweep:
             return sigma * g.signed_distance(u, first[batch], last[batch], extend=True)
         return lam
 
-    def _measure_curve(self, c: CurveInfo, next_same: float):
+    def _measure_curve(self, c: CurveInfo, next_same: float) -> None:
         lam = self.inner_deviation(c)
         g = self.guideline
         a, b = c.station_start, max(c.station_end, c.station_start + 1e-9)
@@ -280,12 +286,12 @@ class Sweep:
         _, c.max_nose_steering_deg = refine_max(steer, grid)
 
     # -- steering -----------------------------------------------------------------
-    def nose_steering_deg(self, s):
+    def nose_steering_deg(self, s: np.ndarray) -> np.ndarray:
         """Nose-wheel steering angle (degrees, + left) at stations ``s``."""
         return np.degrees(self.motion.nose_steering(s, self.wheelbase))
 
     # -- tracks -------------------------------------------------------------------
-    def track(self, x, y, stations=None):
+    def track(self, x: float | np.ndarray, y: float | np.ndarray, stations: np.ndarray | None = None) -> np.ndarray:
         """Drawing positions of body point (x, y) at the drawing stations."""
         return self.motion.body_points(self.stations if stations is None else stations, x, y)
 
@@ -318,7 +324,7 @@ class Sweep:
         return out
 
     # -- envelope and snapshots -------------------------------------------------------
-    def envelope(self, spacing=0.5, start=0.0, end=math.inf):
+    def envelope(self, spacing: float = 0.5, start: float = 0.0, end: float = math.inf) -> shapely.Geometry:
         """The area swept by the whole plan outline, as a shapely Polygon.
 
         Outlines placed at most ``spacing`` metres (and 2 degrees of heading,
@@ -334,14 +340,14 @@ class Sweep:
         env = shapely.union_all(chunks)
         return env.simplify(0.01)
 
-    def snapshots(self, every: float):
+    def snapshots(self, every: float) -> list[tuple[float, np.ndarray, float]]:
         """(station, U, heading) every ``every`` metres, ends included."""
         st = even_stations(0.0, self.guideline.length, every, nearest=True)
         u, psi = self.motion.pose(st)
         return [(float(s), p, float(h)) for s, p, h in zip(st, u, psi)]
 
 
-def normal_offset(points, e):
+def normal_offset(points: np.ndarray, e: float) -> np.ndarray:
     """Offset a polyline sideways by ``e`` (left positive) along its local normals."""
     p = np.asarray(points, dtype=float)
     if len(p) < 2:

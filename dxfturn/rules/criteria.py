@@ -8,7 +8,10 @@ target" loop of the fillet designs.
 """
 from __future__ import annotations
 
-from typing import Callable, TypeVar
+from typing import TYPE_CHECKING, Callable, TypeVar
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 #: A requirement is met within this (metres for margins and clearances, degrees for
 #: steering): below drawing precision. Shared by the checks and the fillet proofs.
@@ -28,7 +31,7 @@ def short_by(value: float, required: float) -> float:
     return required - TOLERANCE - value
 
 
-def verdict(violations: int, incomplete) -> str:
+def verdict(violations: int, incomplete: Sequence[str]) -> str:
     """``fail`` when anything violates, else ``incomplete`` when something could not be
     checked (a refused entity, a check without its input), else ``pass``."""
     return "fail" if violations else ("incomplete" if incomplete else "pass")
