@@ -6,6 +6,8 @@ Contract: :func:`analyse_network` returns the movements' :class:`RouteResult` an
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -16,6 +18,16 @@ from dxfturn.analysis.widths import taxiway_band, taxiway_width_for
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets import fillet
 from dxfturn.parallel import map_jobs
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    import shapely
+    from dxfturn.analysis.route import RouteResult
+    from dxfturn.fillets.proposal import FilletProposal
+    from dxfturn.geom.pavement import PavementIndex
+    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Route
+    from dxfturn.motion.sweep import CurveInfo
 
 
 @dataclass
@@ -35,11 +47,11 @@ class CurveGroup:
     xy: np.ndarray
 
     @property
-    def worst(self):
+    def worst(self) -> tuple[RouteResult, CurveInfo]:
         return max(self.members, key=lambda m: m[1].lambda_max)
 
 
-def curve_groups(results) -> list[CurveGroup]:
+def curve_groups(results: Sequence[RouteResult]) -> list[CurveGroup]:
     """The curves of network movements, grouped by place (their middles within 2 m).
 
     A movement's curves in its history (before the station it is checked from) are
@@ -64,7 +76,7 @@ def curve_groups(results) -> list[CurveGroup]:
     return groups
 
 
-def analyse_network(routes, settings: Settings, pavement=None, obstacles=(), progress=None, jobs=1) -> tuple:
+def analyse_network(routes: Sequence[Route], settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (), progress: Callable[[str], None] | None = None, jobs: int | None = 1) -> tuple:
     """Network movements: each swept and checked, then the fillets designed once per
     curve against every movement over it, and each movement's fillets proved together.
 
@@ -86,7 +98,7 @@ def analyse_network(routes, settings: Settings, pavement=None, obstacles=(), pro
     geom = getattr(pavement, "geometry", pavement)
     ac = settings.aircraft
 
-    def design(g):
+    def design(g: CurveGroup) -> tuple[float, str, list[FilletProposal], str]:
         res, c = g.worst
         sweeps = [("FWD", res.directions[0].sweep)] + [("FWD", r.directions[0].sweep) for r, _ in g.members
                                                        if r is not res]

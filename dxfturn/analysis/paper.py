@@ -42,7 +42,7 @@ class PlotScale:
     denominator: float = DEFAULT_PLOT_SCALE
     detail: str = "normal"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.detail not in DETAIL:
             raise DxfturnError(f"--detail {self.detail!r}: use one of {', '.join(DETAIL)}")
         if not (math.isfinite(self.denominator) and self.denominator > 0):

@@ -6,6 +6,8 @@ returns a :class:`RouteResult`; it draws nothing.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
@@ -15,6 +17,14 @@ from dxfturn.checks.route import CheckResult, check_route
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets import fillet
 from dxfturn.motion.sweep import Sweep
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    import shapely
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.pavement import PavementIndex
+    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Route, Violation
 
 
 @dataclass
@@ -29,19 +39,19 @@ class DirectionResult:
     fillet_refs: dict = field(default_factory=dict)  # curve index -> route designing its fillets
 
     @property
-    def max_nose_steering(self):
+    def max_nose_steering(self) -> tuple[float, float]:
         """(station, degrees) of the largest nose-wheel steering angle."""
         ms = self.checks.max_steering
         return ms["station"], ms["value"]
 
     @property
-    def steering_exceeded(self):
+    def steering_exceeded(self) -> list[tuple[float, float]]:
         """[(start, end)] where the aircraft's steering limit is exceeded."""
         return [(v.station_start, v.station_end) for v in self.checks.violations
                 if v.kind == "steering" and v.severity == "violation"]
 
     @property
-    def violations(self):
+    def violations(self) -> list[Violation]:
         return [v for v in self.checks.violations if v.severity == "violation"]
 
 
@@ -58,13 +68,13 @@ class RouteResult:
     settings: object = None    # the run's settings with this route's context and clearance
 
 
-def guideline_for(route, settings: Settings, direction: str):
+def guideline_for(route: Route, settings: Settings, direction: str) -> tuple[Guideline, Guideline]:
     """The centerline travelled in ``direction`` and the guideline the datum follows."""
     centerline = route.guideline if direction == "FWD" else route.guideline.reversed()
     return centerline, centerline.offset(settings.guide_offset)
 
 
-def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progress=None) -> RouteResult:
+def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (), progress: Callable[[str], None] | None = None) -> RouteResult:
     """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
 
     Parameters
@@ -122,7 +132,7 @@ def analyse_route(route, settings: Settings, pavement=None, obstacles=(), progre
 
 
 
-def curve_fillets(sweeps, settings: Settings, pavement=None, progress=None) -> dict:
+def curve_fillets(sweeps: Sequence[tuple[str, Sweep]], settings: Settings, pavement: shapely.Geometry | None = None, progress: Callable[[str], None] | None = None) -> dict:
     """Fillet proposals for every curve of the first sweep that has a radius."""
     sw = sweeps[0][1]
     two_way = settings.two_way or len(settings.directions) > 1
@@ -143,7 +153,7 @@ def curve_fillets(sweeps, settings: Settings, pavement=None, progress=None) -> d
 
 
 
-def merge_unreached(notes):
+def merge_unreached(notes: Sequence[str]) -> list[str]:
     """One note for all the parts no obstacle comes near, instead of one per part."""
     prefix = "no obstacle within "
     far = [n for n in notes if n.startswith(prefix)]

@@ -6,6 +6,8 @@ drawing's pavement measured across the centerline, or the standard);
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -16,8 +18,11 @@ from dxfturn.fillets import proof
 from dxfturn.motion.sweep import Sweep
 from dxfturn.rules import standards
 
+if TYPE_CHECKING:
+    from dxfturn.motion.sweep import CurveInfo
 
-def taxiway_band(sw: Sweep, settings: Settings):
+
+def taxiway_band(sw: Sweep, settings: Settings) -> shapely.Geometry:
     """The plain taxiway along a route when the drawing has no pavement: width X (the
     standard's, or ``--taxiway-width``), its straight ends run on by d + X."""
     width = settings.taxiway_width or float(standards.taxiway_width(settings.aircraft, settings.standard).value)
@@ -36,7 +41,7 @@ def taxiway_band(sw: Sweep, settings: Settings):
 MAX_MEASURED_WIDTH = 60.0
 
 
-def taxiway_width_for(sw: Sweep, curve, settings: Settings, pavement) -> tuple[float, str]:
+def taxiway_width_for(sw: Sweep, curve: CurveInfo, settings: Settings, pavement: shapely.Geometry | None) -> tuple[float, str]:
     """Taxiway width X for a curve's fillets, and where it came from.
 
     ``--taxiway-width`` first; else the narrowest paved width across the centerline at

@@ -9,6 +9,8 @@ Metres and degrees out; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dxfturn import checks
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets import handbook
@@ -22,13 +24,17 @@ from dxfturn.motion.sweep import Sweep
 from dxfturn.rules import standards
 from dxfturn.units import parse_units
 
+if TYPE_CHECKING:
+    from dxfturn.motion.sweep import CurveInfo
+    from dxfturn.rules.aircraft import Aircraft
+
 #: The calculator's bounds (metres): beyond them the figures cannot be meant, and the
 #: straights it builds would need unbounded memory.
 MAX_RADIUS = 10000.0
 MAX_WIDTH = 500.0
 
 
-def calculate(aircraft, angle_deg: float, radius: float, width: float, margin: float | None = None,
+def calculate(aircraft: Aircraft, angle_deg: float, radius: float, width: float, margin: float | None = None,
               method: str = "all", guide: str = "cockpit", standard: str = "icao",
               m1: float = DEFAULT_M1, left: bool = True, units: str = "m",
               both_directions: bool = False, geometry: bool = True,
@@ -115,7 +121,7 @@ def _check_figures(angle_deg: float, radius: float, width: float) -> None:
                            f"(at most {MAX_RADIUS:g} m and {MAX_WIDTH:g} m); check the figures and --units")
 
 
-def _margin(aircraft, standard: str, margin: float | None, k: float) -> tuple[float, dict]:
+def _margin(aircraft: Aircraft, standard: str, margin: float | None, k: float) -> tuple[float, dict]:
     """The gear edge margin in metres and its provenance: the standard's on a curve, or
     ``margin`` given in units of ``k`` metres."""
     if margin is None:
@@ -125,7 +131,7 @@ def _margin(aircraft, standard: str, margin: float | None, k: float) -> tuple[fl
     return margin, {"value": margin, "unit": "m", "provenance": {"rule": "given by the user"}}
 
 
-def _settled_lead(aircraft, guide: str, angle_deg: float, radius: float, width: float, margin: float,
+def _settled_lead(aircraft: Aircraft, guide: str, angle_deg: float, radius: float, width: float, margin: float,
                   m1: float, left: bool) -> float:
     """Length of the turn's straights: long enough for the tangent points and the decay
     of the deviation below what the straight allows (at most 40 datum lengths)."""
@@ -140,7 +146,7 @@ def _settled_lead(aircraft, guide: str, angle_deg: float, radius: float, width: 
     return min(max(need), 40.0 * d)
 
 
-def _aircraft_entry(aircraft, d: float) -> dict:
+def _aircraft_entry(aircraft: Aircraft, d: float) -> dict:
     """The aircraft's figures the calculator's report shows."""
     return {"name": aircraft.name, "datum_length": d,
             "main_gear_width": aircraft.main_gear_width,
@@ -150,7 +156,7 @@ def _aircraft_entry(aircraft, d: float) -> dict:
                           for p, side, x, y in checks.tyre_edges(aircraft, "left")]}
 
 
-def _prove(result: dict, aircraft, sweeps: list, curve, d: float, width: float, margin: float, methods: list,
+def _prove(result: dict, aircraft: Aircraft, sweeps: list, curve: CurveInfo, d: float, width: float, margin: float, methods: list,
            m1: float, both_directions: bool, keep_geometry: bool) -> None:
     """Add the proposals, proved on the curve and on the route, to ``result``."""
     sweep = sweeps[0][1]

@@ -50,6 +50,8 @@ Metres, local coordinates and radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import replace
 
 import numpy as np
@@ -67,6 +69,10 @@ from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.sweep import Sweep
 from dxfturn.rules.criteria import passes, raise_target, short_by
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from dxfturn.motion.sweep import CurveInfo
+
 #: A handbook proposal adding more than this many times the exact fillet's area (or
 #: than this many times :data:`AREA_FLOOR`, when the exact fillet adds less) is outside
 #: its method's validity: its tangents or radius have run away from what the turn needs.
@@ -80,7 +86,7 @@ AREA_FLOOR = 10.0
 # ------------------------------------------------------------------------------------
 
 
-def _icao_proposal(design: CurveDesign, q: dict, method="icao", comp: dict | None = None):
+def _icao_proposal(design: CurveDesign, q: dict, method: str = "icao", comp: dict | None = None) -> FilletProposal:
     notes = list(q.get("notes", []))
     f = design.frame
     if not q["feasible"]:
@@ -110,7 +116,7 @@ def _icao_proposal(design: CurveDesign, q: dict, method="icao", comp: dict | Non
     return design.proposal(method, r, l, l, q, notes, mids_e, mids_x)
 
 
-def _faa_proposal(design: CurveDesign, q: dict):
+def _faa_proposal(design: CurveDesign, q: dict) -> FilletProposal:
     notes = list(q["warnings"])
     if q["L"] is None:
         notes.append("no FAA fillet: the lead-in length is undefined")
@@ -133,7 +139,7 @@ def _faa_proposal(design: CurveDesign, q: dict):
     return design.proposal("faa", q["F"], lead, lead, q, notes)
 
 
-def _exact_proposal(design: CurveDesign, two_way: bool):
+def _exact_proposal(design: CurveDesign, two_way: bool) -> FilletProposal:
     """The exact fillet: concentric arc and tangents hugging the tyre-edge envelope."""
     straight = design.frame.width / 2.0 - design.legs_y
     if straight < design.margin:
@@ -149,7 +155,7 @@ def _exact_proposal(design: CurveDesign, two_way: bool):
                         DESIGN_SAFETY, 0.002)
 
 
-def _exact_design(design: CurveDesign, two_way: bool, m: float):
+def _exact_design(design: CurveDesign, two_way: bool, m: float) -> FilletProposal:
     """One exact design keeping every sampled inner tyre edge ``m`` from the edge."""
     f = design.frame
     pts = design.tracks.points
@@ -171,7 +177,7 @@ def _exact_design(design: CurveDesign, two_way: bool, m: float):
     cap = max(0.0, min(f.entry_len, f.exit_len) - f.width)
     lo = -0.49 * f.a * f.delta   # the tangent may start inside the curve, on the old edge arc
 
-    def ok(r_, le, lx):
+    def ok(r_: float, le: float, lx: float) -> bool:
         return design.fast_margin(design.build(r_, le, lx)[1]) >= m
 
     if not ok(0.0, cap, cap):
@@ -195,7 +201,7 @@ def _exact_design(design: CurveDesign, two_way: bool, m: float):
     return prop
 
 
-def envelope_fill(tracks: Tracks, radius: float, base):
+def envelope_fill(tracks: Tracks, radius: float, base: shapely.Geometry):
     """Pavement for the tyre-edge envelope: the disc union less ``base``, its holes
     paved too (a fillet is one piece of pavement), grown 2 cm and simplified by 1 cm
     (so the polyline still contains the envelope)."""
@@ -222,14 +228,14 @@ def _envelope_proposal(design: CurveDesign, quantities: dict, notes: list, side:
     return prop
 
 
-def _phis(f: TurnFrame, pts) -> np.ndarray:
+def _phis(f: TurnFrame, pts: np.ndarray) -> np.ndarray:
     """Turn angle after the PC of each point (see :meth:`TurnFrame.phi_of`)."""
     rel = pts - f.center
     ang = np.arctan2(rel[:, 1], rel[:, 0])
     return f.sign * wrap_angle(ang - f.theta(f.delta / 2.0)) + f.delta / 2.0
 
 
-def _outer_proposal(design: CurveDesign, outer_runs) -> FilletProposal:
+def _outer_proposal(design: CurveDesign, outer_runs: Sequence[Run]) -> FilletProposal:
     """Outer side of the curve: is widening needed, and if so the envelope polygon.
 
     With the datum point on the guideline the main gear cuts inside the turn, so the
@@ -260,7 +266,7 @@ def _outer_proposal(design: CurveDesign, outer_runs) -> FilletProposal:
 # ------------------------------------------------------------------------------------
 
 
-def matching_curve(sweep: Sweep, other: Sweep, curve):
+def matching_curve(sweep: Sweep, other: Sweep, curve: CurveInfo) -> CurveInfo | None:
     """The curve of ``sweep`` that is ``curve`` of ``other`` (the same route travelled
     the other way, or offset): the one whose middle lies nearest, or None."""
     if not sweep.curves:
@@ -273,7 +279,7 @@ def matching_curve(sweep: Sweep, other: Sweep, curve):
     return sweep.curves[j] if np.hypot(*(mids[j] - mid)) <= reach else None
 
 
-def curve_runs(sweeps, curve, side: str = "inner") -> list[Run]:
+def curve_runs(sweeps: Sequence[tuple[str, Sweep]], curve: CurveInfo, side: str = "inner") -> list[Run]:
     """The runs over which ``curve`` of the first sweep is proved, in every direction.
 
     Parameters
@@ -302,8 +308,8 @@ def curve_runs(sweeps, curve, side: str = "inner") -> list[Run]:
     return runs
 
 
-def propose(sweeps, curve, width: float, margin: float, methods=METHODS, m1: float = DEFAULT_M1,
-            pavement=None, two_way: bool = False, quantities: dict | None = None) -> list[FilletProposal]:
+def propose(sweeps: Sweep | Sequence[tuple[str, Sweep]], curve: CurveInfo, width: float, margin: float, methods: Iterable[str] = METHODS, m1: float = DEFAULT_M1,
+            pavement: shapely.Geometry | None = None, two_way: bool = False, quantities: dict | None = None) -> list[FilletProposal]:
     """Fillet proposals for one curve of a swept route, each proved on the run's motions.
 
     Parameters
@@ -379,7 +385,7 @@ def propose(sweeps, curve, width: float, margin: float, methods=METHODS, m1: flo
     return out
 
 
-def validity(proposals):
+def validity(proposals: list[FilletProposal]) -> None:
     """Take the geometry from handbook proposals that add far more than the exact fillet.
 
     Negative radii and tangents beyond the straights are caught where each method is

@@ -20,6 +20,8 @@ Metres and radians inside (degrees in the returned blocks); core: no DXF, no cli
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 from dxfturn import checks
@@ -28,6 +30,10 @@ from dxfturn.geom.guideline import turn
 from dxfturn.motion.sweep import Sweep
 from dxfturn.checks.steering import STEERING_WARNING_DEG
 from dxfturn.rules import standards
+
+if TYPE_CHECKING:
+    from dxfturn.motion.sweep import CurveInfo
+    from dxfturn.rules.aircraft import Aircraft
 
 #: Reduced margin M1 of the ICAO composite fillet when none is given (metres).
 DEFAULT_M1 = 1.5
@@ -179,7 +185,7 @@ def faa_quantities(d: float, wheelbase: float, radius: float, width: float, gear
             "A_t_deg": math.degrees(a_t), "steady_state": d < radius, "warnings": warnings}
 
 
-def tdg_row(aircraft, deflection_deg: float) -> dict | None:
+def tdg_row(aircraft: Aircraft, deflection_deg: float) -> dict | None:
     """The 13A TDG fillet row for the aircraft's TDG, as plain data (or None)."""
     cls = aircraft.classification
     tdg = cls.get("faa_tdg")
@@ -199,7 +205,7 @@ def tdg_row(aircraft, deflection_deg: float) -> dict | None:
     return row
 
 
-def curve_quantities(sweep: Sweep, curve, width: float, margin: float, m1: float = DEFAULT_M1) -> dict:
+def curve_quantities(sweep: Sweep, curve: CurveInfo, width: float, margin: float, m1: float = DEFAULT_M1) -> dict:
     """Every handbook number for one curve, from the exact engine.
 
     Returns

@@ -10,12 +10,17 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 import shapely
 from shapely.geometry import Polygon
 
 from dxfturn.fillets.proof import MarginResult
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 #: Methods understood by :func:`dxfturn.fillets.curve.propose` and
 #: :func:`dxfturn.fillets.calculator.calculate`, in report order.
@@ -131,13 +136,13 @@ class FilletProposal:
         return list(self.pave) if self.existing_given else self.proved
 
 
-def empty_proposal(method: str, quantities: dict, notes, side: str = "inner",
+def empty_proposal(method: str, quantities: dict, notes: Sequence[str], side: str = "inner",
                    verified: bool | None = None) -> FilletProposal:
     """A proposal with no geometry (the method gives no edge here)."""
     return FilletProposal(method, None, Polygon(), Polygon(), quantities, verified, notes=list(notes), side=side)
 
 
-def inapplicable(method: str, quantities: dict, notes, why: str) -> FilletProposal:
+def inapplicable(method: str, quantities: dict, notes: Sequence[str], why: str) -> FilletProposal:
     """A handbook method outside its validity: no geometry, and why."""
     prop = empty_proposal(method, quantities, list(notes) + [f"not applicable: {why}"])
     prop.not_applicable = why
@@ -148,7 +153,7 @@ def inapplicable(method: str, quantities: dict, notes, why: str) -> FilletPropos
 PAVE_CLEARANCE = 0.005
 
 
-def paving(fill, existing) -> list:
+def paving(fill: shapely.Geometry | None, existing: shapely.Geometry) -> list:
     """The pieces of ``fill`` to draw for paving: outside ``existing`` grown by
     :data:`PAVE_CLEARANCE`, pieces under 1 cm2 left out."""
     if fill is None or fill.is_empty:

@@ -11,6 +11,8 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +24,14 @@ from dxfturn.fillets.curve import envelope_fill, matching_curve
 from dxfturn.fillets.proof import DESIGN_SAFETY, MarginResult, Run, Tracks
 from dxfturn.fillets.proposal import paving
 from dxfturn.rules.criteria import raise_target
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from shapely.geometry import Polygon
+    from dxfturn.fillets.proposal import CurveFillets, FilletProposal
+    from dxfturn.model import Violation
+    from dxfturn.motion.sweep import Sweep
+    from dxfturn.rules.aircraft import Aircraft
 
 #: Route-level patches cover a shortfall's stretch and this much either side (metres).
 PATCH_PAD = 5.0
@@ -67,7 +77,7 @@ class RouteProof:
         return float(sum(p.area for p, _ in self.patches))
 
 
-def route_runs(sweeps, start: float = 0.0) -> list[Run]:
+def route_runs(sweeps: Sequence[tuple[str, Sweep]], start: float = 0.0) -> list[Run]:
     """Every direction of the route from its first station (``start`` for the first
     direction: a network movement's history is checked by other movements) to its last,
     both sides."""
@@ -75,7 +85,7 @@ def route_runs(sweeps, start: float = 0.0) -> list[Run]:
             for n, (direction, sw) in enumerate(sweeps)]
 
 
-def serving_curve(sweeps, shortfall):
+def serving_curve(sweeps: Sequence[tuple[str, Sweep]], shortfall: Violation) -> int | None:
     """Index (in the first sweep) of the curve whose fillet serves a shortfall, or None.
 
     The curves of the shortfall's direction whose stretch (from a datum length before
@@ -97,7 +107,7 @@ def serving_curve(sweeps, shortfall):
     return None if m is None else m.index
 
 
-def _route_pavement(sweeps, aircraft, base, fills):
+def _route_pavement(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, base: shapely.Geometry, fills: Sequence[Polygon]) -> shapely.Geometry:
     """The base near the route (see :func:`dxfturn.fillets.proof.window`) united with fills."""
     reach = max(abs(p[3]) for p in checks.gear_points(aircraft))
     pts = np.concatenate([sw.guideline.point(sw.stations) for _, sw in sweeps])
@@ -105,7 +115,7 @@ def _route_pavement(sweeps, aircraft, base, fills):
     return shapely.union_all([local, *fills]) if fills else local
 
 
-def prove_route(sweeps, aircraft, margin: float, base, fills, method: str = "", start: float = 0.0) -> RouteProof:
+def prove_route(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry, fills: Sequence[Polygon], method: str = "", start: float = 0.0) -> RouteProof:
     """Prove ``fills`` together on the whole route (see :class:`RouteProof`).
 
     Parameters
@@ -122,7 +132,7 @@ def prove_route(sweeps, aircraft, margin: float, base, fills, method: str = "", 
                       [(s, serving_curve(sweeps, s)) for s in short])
 
 
-def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof, start: float = 0.0) -> list:
+def route_patches(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry, fills: Sequence[Polygon], rp: RouteProof, start: float = 0.0) -> list:
     """Envelope patches where ``rp`` falls short on a curve's stretch.
 
     Each patch is the envelope of the short tyre edge's track (its stretch and
@@ -164,7 +174,7 @@ def route_patches(sweeps, aircraft, margin: float, base, fills, rp: RouteProof, 
     return patches
 
 
-def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base, start: float = 0.0,
+def design_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircraft: Aircraft, margin: float, base: shapely.Geometry, start: float = 0.0,
                  disjoint: bool = True) -> dict:
     """Prove every method's fillets together on the route, and make the exact set verify.
 
@@ -225,7 +235,7 @@ def design_route(sweeps, curve_fillets: dict, aircraft, margin: float, base, sta
     return out
 
 
-def disjoint_pave(props):
+def disjoint_pave(props: Sequence[FilletProposal]) -> None:
     """Make the pieces drawn for one method's proposals disjoint and un-nested.
 
     A piece drawn over or inside another on the same layer would be nested in it, and
@@ -244,7 +254,7 @@ def disjoint_pave(props):
         owner.pave.append(g)
 
 
-def _exact_inner(cf):
+def _exact_inner(cf: CurveFillets | None) -> FilletProposal | None:
     for p in getattr(cf, "proposals", ()):
         if p.method == "exact" and p.side == "inner":
             return p
