@@ -22,6 +22,8 @@ Rules (paper millimetres, times N for metres in the plan):
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import replace
 
@@ -33,6 +35,9 @@ from dxfturn.analysis.paper import (DASH_PERIOD, DEFAULT_PLOT_SCALE, DETAIL, ENV
                                     TEXT_HEIGHT, PlotScale)
 from dxfturn.errors import DxfturnError
 from dxfturn.present.features import Feature
+
+if TYPE_CHECKING:
+    from collections.abc import Iterator, Sequence
 
 #: Labels whose spots lie within this many text heights of each other are merged.
 MERGE_HEIGHTS = 3.0
@@ -46,7 +51,7 @@ CHAR_WIDTH = 0.75
 DESCENDER = 0.4
 
 
-def parse_plot_scale(text) -> float:
+def parse_plot_scale(text: str | float) -> float:
     """N of a plot scale given as ``1:N``, ``N`` or a number.
 
     Raises
@@ -118,7 +123,7 @@ def merge_labels(labels: list[Feature], height: float) -> list[Feature]:
     return out
 
 
-def _candidates(anchor, w, h, step):
+def _candidates(anchor: Sequence[float], w: float, h: float, step: float) -> Iterator[tuple[float, float]]:
     """Lower-left corners of boxes around ``anchor``, nearest first: eight directions
     at growing distances, each box touching its direction's ray with its near corner."""
     for k in (1, 2, 4, 7, 11, 16, 24, 36, 52):
@@ -134,7 +139,7 @@ def _candidates(anchor, w, h, step):
 class _Board:
     """The boxes of the labels placed so far and the drawn lines labels should not cross."""
 
-    def __init__(self, others: list[Feature], height: float):
+    def __init__(self, others: list[Feature], height: float) -> None:
         lines = []
         for f in others:
             if f.kind == "polyline" and f.points is not None and len(f.points) >= 2:

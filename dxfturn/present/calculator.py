@@ -65,7 +65,7 @@ def calculator_entry(result: dict) -> dict:
     return _plain(out)
 
 
-def _plain(obj):
+def _plain(obj: object) -> object:
     if isinstance(obj, dict):
         return {k: (v if k.startswith("_") else _plain(v)) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -77,7 +77,7 @@ def _plain(obj):
     return obj
 
 
-def _fmt(v, nd=2):
+def _fmt(v: object, nd: int = 2) -> str:
     """A table cell."""
     if v is None:
         return "-"

@@ -13,6 +13,8 @@ name come in as arguments (the caller loads them with :mod:`dxfturn.io.templates
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -27,6 +29,9 @@ from dxfturn.motion.sweep import Sweep
 from dxfturn.present.features import BlockDef, Feature
 from dxfturn.present.wording import counted, violations_text
 from dxfturn.units import DrawingLengths
+
+if TYPE_CHECKING:
+    from dxfturn.model import Route
 
 
 def symbol_block(settings: Settings, symbol: dict, name: str) -> BlockDef:
@@ -70,7 +75,7 @@ def text_height(settings: Settings) -> float:
     return settings.paper.text_height
 
 
-def label_text(route, settings: Settings, direction: str, version: str, fmt: DrawingLengths) -> str:
+def label_text(route: Route, settings: Settings, direction: str, version: str, fmt: DrawingLengths) -> str:
     """What the label at the start of a route says: version, aircraft, route, guidance, margins."""
     ac = settings.aircraft
     guide = "cockpit over centerline" if settings.guide == "cockpit" else "nose gear over centerline"
@@ -169,7 +174,7 @@ def drawn_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geom
     return shapely.simplify(closed, paper.thinning, preserve_topology=True)
 
 
-def drawn_stretch(route, sw: Sweep) -> tuple[float, float]:
+def drawn_stretch(route: Route, sw: Sweep) -> tuple[float, float]:
     """Stations over which a route's tracks are drawn.
 
     A whole route as drawn; a network movement from where it is checked to the end of

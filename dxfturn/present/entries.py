@@ -19,9 +19,17 @@ from dxfturn.present.wording import verdict
 
 if TYPE_CHECKING:
     from dxfturn.analysis.analysis import RouteResult, Settings
+    from collections.abc import Collection
+    from dxfturn.analysis.analysis import DirectionResult
+    from dxfturn.fillets.proof import MarginResult
+    from dxfturn.fillets.proposal import Correction, CurveFillets, FilletProposal
+    from dxfturn.fillets.route import RouteProof
+    from dxfturn.geom.segments import Segment
+    from dxfturn.model import Route
+    from dxfturn.motion.sweep import CurveInfo
 
 
-def edge_entry(edge, scale: Scale):
+def edge_entry(edge: Sequence[Segment] | None, scale: Scale) -> list[dict] | None:
     """An edge as plain data: lines, counter-clockwise arcs (degrees) and polylines."""
     if not edge:
         return None
@@ -39,7 +47,7 @@ def edge_entry(edge, scale: Scale):
     return out
 
 
-def correction_text(corr, scale: Scale) -> str:
+def correction_text(corr: Correction, scale: Scale) -> str:
     """What a designer reads of a correction."""
     p = corr.params
     if corr.kind == "longer tangents":
@@ -50,7 +58,7 @@ def correction_text(corr, scale: Scale) -> str:
     return text + f"; added area {scale.area_text(corr.added_area, 1)}"
 
 
-def correction_entry(corr, scale: Scale) -> dict:
+def correction_entry(corr: Correction, scale: Scale) -> dict:
     """The smallest change that verifies, in drawing units, with its description."""
     out = {"kind": corr.kind, **quantities(corr.params, scale),
            "min_margin": scale.length(corr.min_margin), "verified": corr.verified,
@@ -60,14 +68,14 @@ def correction_entry(corr, scale: Scale) -> dict:
     return out
 
 
-def margin_at_entry(m, scale: Scale):
+def margin_at_entry(m: MarginResult | None, scale: Scale) -> dict | None:
     if m is None:
         return None
     x, y = scale.xy(*m.point)
     return {"station": scale.length(m.station), "x": x, "y": y, "leg": m.leg, "direction": m.direction}
 
 
-def proposal_entry(p, scale: Scale) -> dict:
+def proposal_entry(p: FilletProposal, scale: Scale) -> dict:
     """One fillet proposal: its quantities (flat) and its proof, in drawing units."""
     d = quantities({k: v for k, v in p.quantities.items() if k != "tdg_table"}, scale)
     d.update({
@@ -89,7 +97,7 @@ def proposal_entry(p, scale: Scale) -> dict:
     return d
 
 
-def fillet_entry(cf, scale: Scale) -> dict:
+def fillet_entry(cf: CurveFillets, scale: Scale) -> dict:
     """A curve's ``fillet`` object: width used, then per method its quantities and proof."""
     out = {"taxiway_width": scale.length(cf.width), "taxiway_width_source": cf.width_source,
            "design_radius": next((scale.length(p.quantities["design_radius"]) for p in cf.proposals
@@ -104,14 +112,14 @@ def fillet_entry(cf, scale: Scale) -> dict:
     return out
 
 
-def route_proof_entry(rp, scale: Scale, curve_ids=None, drawn=None) -> dict:
+def route_proof_entry(rp: RouteProof, scale: Scale, curve_ids=None, drawn: Collection[int] | None = None) -> dict:
     """One method's route-level proof (see :class:`dxfturn.fillets.route.RouteProof`).
 
     ``drawn``: the curves where the method drew a fillet; a shortfall on another
     curve's stretch (the method not applicable there, or nothing needed) is not
     ``served_by_a_fillet``. None: every curve named counts.
     """
-    def short(s, c):
+    def short(s: Violation, c: int | None) -> dict:
         x, y = scale.xy(s.x, s.y)
         return {"direction": s.direction, "part": s.part, "side": s.side,
                 "station_start": scale.length(s.station_start), "station_end": scale.length(s.station_end),
@@ -131,7 +139,7 @@ def route_proof_entry(rp, scale: Scale, curve_ids=None, drawn=None) -> dict:
     return out
 
 
-def curve_entry(c, scale: Scale, fillets=None) -> dict:
+def curve_entry(c: CurveInfo, scale: Scale, fillets: CurveFillets | None = None) -> dict:
     """One curve of a route: the figures of issue 2 (lambda_max as ICAO defines it)."""
     return {
         "fillet": None if fillets is None else fillet_entry(fillets, scale),
@@ -161,7 +169,7 @@ def minima_entry(minima: dict, scale: Scale) -> dict | None:
     if not minima:
         return None
 
-    def one(m):
+    def one(m: dict) -> dict:
         x, y = scale.xy(m["x"], m["y"]) if m.get("x") is not None else (None, None)
         out = {"value": scale.length(m.get("value")), "station": scale.length(m.get("station")),
                "x": x, "y": y, "required": scale.length(m.get("required"))}
@@ -201,7 +209,7 @@ def violation_entry(v: Violation, scale: Scale) -> dict:
     }
 
 
-def entry_id(route, direction: str) -> str:
+def entry_id(route: Route, direction: str) -> str:
     """A route entry's id: the route's, with ``-REV`` for the reversed direction."""
     return route.id if direction == "FWD" else f"{route.id}-REV"
 
@@ -261,7 +269,7 @@ def route_entry(result: RouteResult, settings: Settings, scale: Scale,
     return out
 
 
-def _drawn_curves(dr, method) -> set:
+def _drawn_curves(dr: DirectionResult, method: str) -> set:
     """The curves of a direction where ``method`` drew a fillet (it applies and adds pavement)."""
     return {i for i, cf in dr.fillets.items()
             for p in cf.proposals if p.method == method and p.applies and p.drawn}

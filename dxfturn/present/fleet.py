@@ -5,12 +5,17 @@ out (:func:`fleet_summary`).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dxfturn.present.lines import (PASSING_ROWS, aircraft_warning_lines, closing_lines, fillet_overview,
                                    layers_read_lines, reading_lines, route_detail, verdict_table)
 from collections.abc import Sequence
 
 from dxfturn.present.verdicts import RunVerdict
 from dxfturn.present.wording import counted, fixed, verdict, verdict_word
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 
 def fleet_report(reports: list[dict], verdicts: Sequence[RunVerdict]) -> dict:
@@ -46,9 +51,9 @@ def fleet_report(reports: list[dict], verdicts: Sequence[RunVerdict]) -> dict:
     return out
 
 
-def _critical(routes) -> dict:
+def _critical(routes: Sequence[dict]) -> dict:
     """Per route and check, per curve and quantity: the aircraft that governs."""
-    def worst(items, key, low=True):
+    def worst(items: Iterable[tuple[str, dict | None]], key: str, low: bool = True) -> dict | None:
         items = [(a, v) for a, v in items if v is not None and v.get(key) is not None]
         if not items:
             return None

@@ -11,7 +11,7 @@ from dxfturn.present.wording import (counted, fixed, proof_word, verdict_line, v
                                      violations_total)
 
 
-def _fillet_lines(c, u) -> list[str]:
+def _fillet_lines(c: dict, u: str) -> list[str]:
     f = c.get("fillet")
     if not f:
         return []
@@ -42,7 +42,7 @@ def _fillet_lines(c, u) -> list[str]:
     return out
 
 
-def _route_proof_lines(proofs, u) -> list[str]:
+def _route_proof_lines(proofs: dict | None, u: str) -> list[str]:
     """Each method's fillets proved together over the route (see fillet.RouteProof)."""
     if not proofs:
         return []
@@ -162,7 +162,7 @@ def route_detail(report: dict, u: str) -> list[str]:
     return lines
 
 
-def _worst(entry, u) -> str:
+def _worst(entry: dict | None, u: str) -> str:
     """A minimum as 'value unit at station (part)', or '-'."""
     if not entry or entry.get("value") is None:
         return "-"

@@ -16,10 +16,11 @@ from dxfturn.present.scale import Scale, deg
 if TYPE_CHECKING:
     from dxfturn.analysis.analysis import CurveGroup, RouteResult
     from dxfturn.motion.network import Network
+    from dxfturn.io.read.document import Drawing
 
 
 def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult],
-                  groups: Sequence[CurveGroup] = (), drawing=None) -> dict:
+                  groups: Sequence[CurveGroup] = (), drawing: Drawing | None = None) -> dict:
     """The ``network`` object: counts, snaps, kinks, dead ends, and violations by place.
 
     ``routes`` are the routes read (movements among them), ``results`` their route

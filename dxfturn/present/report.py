@@ -14,6 +14,8 @@ names stay importable from here.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import datetime
 import hashlib
 
@@ -31,9 +33,15 @@ from dxfturn.present.verdicts import RunVerdict, run_verdict  # noqa: F401
 from dxfturn.present.wording import verdict, verdict_line  # noqa: F401
 from dxfturn.rules.criteria import TOLERANCE
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from pathlib import Path
+    from dxfturn.analysis.analysis import RouteResult, Settings
+    from dxfturn.io.read.document import Drawing
 
-def build_report(*, version, drawing, output, settings, results, warnings, layer_template,
-                 incomplete=()) -> dict:
+
+def build_report(*, version: str, drawing: Drawing, output: str | Path | None, settings: Settings, results: Sequence[RouteResult], warnings: Sequence[str], layer_template: str,
+                 incomplete: Sequence[str] = ()) -> dict:
     """The whole JSON report of a run.
 
     ``incomplete`` gives the reasons why the run could not check everything; with any,
@@ -97,7 +105,7 @@ def build_report(*, version, drawing, output, settings, results, warnings, layer
     }
 
 
-def _sha256(path) -> str | None:
+def _sha256(path: str | Path) -> str | None:
     """The input drawing's checksum, so that a report names the exact file it judged."""
     try:
         h = hashlib.sha256()

@@ -7,11 +7,17 @@ its keys.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
 
 from dxfturn.units import DrawingLengths
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.io.read.document import Drawing
 
 
 class Scale(DrawingLengths):
@@ -20,19 +26,19 @@ class Scale(DrawingLengths):
     Without a drawing (the fillet calculator) coordinates stay as they are.
     """
 
-    def __init__(self, drawing=None, metres_per_unit: float = 1.0, units: str = "m"):
+    def __init__(self, drawing: Drawing | None = None, metres_per_unit: float = 1.0, units: str = "m") -> None:
         if drawing is not None:
             metres_per_unit, units = drawing.metres_per_unit, drawing.units
         super().__init__(metres_per_unit, units)
         self.drawing = drawing
 
-    def xy(self, x, y):
+    def xy(self, x: float, y: float) -> tuple[float, float]:
         if self.drawing is None:
             return round(float(x) * self.per_metre, 6), round(float(y) * self.per_metre, 6)
         p = self.drawing.to_drawing(np.array([[x, y]]))[0]
         return round(float(p[0]), 6), round(float(p[1]), 6)
 
-    def coords(self, pts):
+    def coords(self, pts: np.ndarray | Sequence[Sequence[float]]) -> list[list[float]]:
         return [list(self.xy(x, y)) for x, y in np.asarray(pts, float).reshape(-1, 2)]
 
 

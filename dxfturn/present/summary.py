@@ -61,7 +61,7 @@ def summary(report: dict, verbose: bool = False) -> str:
     return "\n".join(lines)
 
 
-def _contexts(report) -> str:
+def _contexts(report: dict) -> str:
     """Which context (and wingtip clearance) the routes were checked in."""
     u = report["units"]
     used = {}
