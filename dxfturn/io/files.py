@@ -8,6 +8,8 @@ never half of one, and a planted link or a device node is never written through.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import contextvars
 import json
 import os
@@ -18,6 +20,10 @@ import time
 from pathlib import Path
 
 from dxfturn.errors import DxfturnError
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from types import TracebackType
 
 
 def check_target(path: Path) -> None:
@@ -54,15 +60,15 @@ class FileSet:
     or rendering failure can.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.staged = []
         self._token = None
 
-    def __enter__(self):
+    def __enter__(self) -> FileSet:
         self._token = _active.set(self)
         return self
 
-    def __exit__(self, kind, exc, tb):
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> bool:
         _active.reset(self._token)
         if kind is None:
             self.commit()
@@ -70,7 +76,7 @@ class FileSet:
             self.discard()
         return False
 
-    def stage(self, path: Path, write) -> None:
+    def stage(self, path: Path, write: Callable[[str], object]) -> None:
         self.staged.append((_staged(path, write), path))
 
     def commit(self) -> None:
@@ -88,7 +94,7 @@ class FileSet:
         self.staged = []
 
 
-def replace_atomically(path, write) -> None:
+def replace_atomically(path: str | Path, write: Callable[[str], object]) -> None:
     """Write ``path`` through ``write(tmp_path)`` and an atomic rename (inside a
     :class:`FileSet`, at the end of the set).
 
@@ -147,7 +153,7 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def _staged(path: Path, write) -> str:
+def _staged(path: Path, write: Callable[[str], object]) -> str:
     """``path``'s new content under a temporary name beside it, flushed, with its mode."""
     check_target(path)
     try:

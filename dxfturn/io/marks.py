@@ -15,7 +15,12 @@ included. What a designer draws on a marked layer carries no XDATA and is not ou
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ezdxf.lldxf.const import DXFValueError
+
+if TYPE_CHECKING:
+    from ezdxf.entities import DXFEntity, Layer
 
 #: Application name of the XDATA that marks what dxfturn wrote.
 APP = "DXFTURN"
@@ -25,7 +30,7 @@ MARK = "dxfturn:"
 XDATA = [(1070, 1)]
 
 
-def has_marker(obj) -> bool:
+def has_marker(obj: DXFEntity) -> bool:
     """True when a layer or entity carries dxfturn's XDATA."""
     try:
         return obj.has_xdata(APP)
@@ -33,7 +38,7 @@ def has_marker(obj) -> bool:
         return False
 
 
-def _described(layer) -> bool:
+def _described(layer: Layer) -> bool:
     """True for a layer whose description says dxfturn made it."""
     try:
         return (layer.description or "").startswith(MARK)
@@ -42,7 +47,7 @@ def _described(layer) -> bool:
         return False
 
 
-def is_ours(obj) -> bool:
+def is_ours(obj: DXFEntity) -> bool:
     """True for a layer or entity that dxfturn wrote.
 
     Parameters
@@ -59,11 +64,11 @@ def is_ours(obj) -> bool:
     return has_marker(obj) or _described(obj)
 
 
-def is_legacy(layer) -> bool:
+def is_legacy(layer: Layer) -> bool:
     """True for a layer made by a dxfturn before the XDATA marker: described, not marked."""
     return _described(layer) and not has_marker(layer)
 
 
-def mark(obj) -> None:
+def mark(obj: DXFEntity) -> None:
     """Mark a layer or entity as dxfturn's (the drawing must know :data:`APP`)."""
     obj.set_xdata(APP, XDATA)

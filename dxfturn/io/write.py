@@ -27,6 +27,8 @@ How it reads in CAD (sizes from :class:`dxfturn.present.annotation.PlotScale`):
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from pathlib import Path
 
@@ -42,13 +44,22 @@ from dxfturn.geom.segments import Arc, Line
 from dxfturn.io.marks import APP, MARK, is_legacy, is_ours, mark
 from dxfturn.io.templates import BUILTIN, LayerTemplate, load_template, symbol_block_name
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from ezdxf.document import Drawing as Document
+    from ezdxf.entities import LWPolyline, Polyline
+    from ezdxf.layouts import BaseLayout
+    from dxfturn.geom.segments import Segment
+    from dxfturn.io.read.document import Drawing
+    from dxfturn.io.templates import LayerStyle
+
 #: Linetypes the templates use, defined when the drawing lacks them.
 LINETYPES = {
     "DASHED": ("Dashed __ __ __", [0.75, 0.5, -0.25]),
     "CENTER": ("Center ____ _ ____", [2.0, 1.25, -0.25, 0.25, -0.25]),
 }
 
-def output_layer_names(aircraft: str, templates=()) -> set[str]:
+def output_layer_names(aircraft: str, templates: Iterable[LayerTemplate] = ()) -> set[str]:
     """Every layer name dxfturn writes for one aircraft, in the built-in templates and
     any others given, for both directions (upper case)."""
     names = set()
@@ -64,7 +75,7 @@ def legend_block_name(aircraft: str) -> str:
     return symbol_block_name(aircraft) + "_LEGEND"
 
 
-def remove_previous_output(doc, aircraft: str, templates=(), warnings: list | None = None) -> int:
+def remove_previous_output(doc: Document, aircraft: str, templates: Iterable[LayerTemplate] = (), warnings: list | None = None) -> int:
     """Delete what an earlier dxfturn run added for this aircraft.
 
     Layers of other aircraft stay, so that several aircraft can be compared in one
@@ -108,7 +119,7 @@ def remove_previous_output(doc, aircraft: str, templates=(), warnings: list | No
     return removed
 
 
-def _ensure_linetypes(doc):
+def _ensure_linetypes(doc: Document) -> None:
     for name, (desc, pattern) in LINETYPES.items():
         if name not in doc.linetypes:
             doc.linetypes.add(name, pattern=pattern, description=desc)
@@ -134,7 +145,7 @@ class Writer:
         Sizes text, dashes and the legend (default 1:1000).
     """
 
-    def __init__(self, drawing, template: LayerTemplate, paper: PlotScale | None = None):
+    def __init__(self, drawing: Drawing, template: LayerTemplate, paper: PlotScale | None = None) -> None:
         self.drawing = drawing
         self.doc = drawing.doc
         self.msp = self.doc.modelspace()
@@ -153,7 +164,7 @@ class Writer:
         self.decimals: int | None = None
 
     # -- coordinates ---------------------------------------------------------------
-    def xy(self, pts, pad: float = 0.0):
+    def xy(self, pts: np.ndarray | Sequence[Sequence[float]], pad: float = 0.0) -> np.ndarray:
         """Local metres to drawing units (rounded for a thinned feature, see :meth:`add`);
         grows the extents of what was drawn by ``pad`` drawing units around the points."""
         out = self.drawing.to_drawing(np.atleast_2d(np.asarray(pts, dtype=float)))
@@ -165,7 +176,7 @@ class Writer:
         return out
 
     # -- layers and blocks -----------------------------------------------------------
-    def layer(self, key, aircraft, direction):
+    def layer(self, key: str, aircraft: str, direction: str) -> tuple[str, LayerStyle]:
         name, style = self.template.layer(key, aircraft, direction)
         if name not in self.doc.layers:
             ly = self.doc.layers.add(name, color=style.color)
@@ -194,7 +205,7 @@ class Writer:
             self._ltscales[layer] = scale
         return self._ltscales[layer]
 
-    def define_block(self, block: BlockDef):
+    def define_block(self, block: BlockDef) -> None:
         if block.name in self.doc.blocks:
             self.doc.blocks.delete_block(block.name, safe=False)
         blk = self.doc.blocks.new(block.name)
@@ -205,13 +216,13 @@ class Writer:
                            dxfattribs={"layer": "0", "color": color})
 
     # -- entities ----------------------------------------------------------------------
-    def _polyline(self, layout, pts, closed, attribs):
+    def _polyline(self, layout: BaseLayout, pts: Iterable[Sequence[float]], closed: bool, attribs: dict) -> LWPolyline | Polyline:
         pts = [tuple(p) for p in pts]
         if self.r12:
             return layout.add_polyline2d(pts, close=closed, dxfattribs=attribs)
         return layout.add_lwpolyline(pts, close=closed, dxfattribs=attribs)
 
-    def add(self, f: Feature):
+    def add(self, f: Feature) -> None:
         layer, style = self.layer(f.key, f.aircraft, f.direction)
         attribs = {"layer": layer}
         if f.severity is not None:
@@ -245,7 +256,7 @@ class Writer:
         else:  # pragma: no cover - programming error
             raise ValueError(f"unknown feature kind {f.kind}")
 
-    def _edge(self, segments, attribs):
+    def _edge(self, segments: Iterable[Segment | np.ndarray], attribs: dict) -> None:
         """An edge as real LINE and ARC entities (polylines for (n, 2) arrays)."""
         for sg in segments:
             if isinstance(sg, Line):
@@ -260,7 +271,7 @@ class Writer:
             else:
                 self._polyline(self.msp, self.xy(sg), False, attribs)
 
-    def _polygon(self, f, attribs, style):
+    def _polygon(self, f: Feature, attribs: dict, style: LayerStyle) -> None:
         polys = [g for g in getattr(f.geometry, "geoms", [f.geometry]) if isinstance(g, shapely.Polygon) and not g.is_empty]
         hatched = f.hatch and not self.r12
         for poly in polys:
@@ -288,7 +299,7 @@ class Writer:
         if f.hatch and self.r12 and polys:
             self.warnings.append("R12 drawings cannot hold hatches: areas are drawn as outlines only")
 
-    def _text(self, f, attribs, layout=None, at=None):
+    def _text(self, f: Feature, attribs: dict, layout: BaseLayout | None = None, at: Sequence[float] | None = None) -> None:
         """A text block with its top-left corner at the feature's point."""
         layout = layout if layout is not None else self.msp
         height = f.height * self.scale
@@ -313,7 +324,7 @@ class Writer:
                                                  "attachment_point": 1})
 
     # -- finishing ----------------------------------------------------------------------
-    def legend(self, aircraft: str):
+    def legend(self, aircraft: str) -> None:
         """A legend block beside what was drawn: per layer written for ``aircraft``, a
         sample in the layer's own colour and linetype and its name; inserted on the
         aircraft's legend layer (a fleet's legends side by side)."""
@@ -350,7 +361,7 @@ class Writer:
         self.low = np.minimum(self.low, at - [0.0, depth])
         self.high = np.maximum(self.high, at + [width, 0.0])
 
-    def finish(self):
+    def finish(self) -> None:
         """Mark every entity written, draw the areas behind the rest, set the extents."""
         for e in self.msp:
             if e.dxf.handle not in self._before:
@@ -363,7 +374,7 @@ class Writer:
         set_extents(self.doc, self.low, self.high)
 
 
-def _header_extents(doc):
+def _header_extents(doc: Document) -> tuple[np.ndarray, np.ndarray] | None:
     """The drawing's own $EXTMIN/$EXTMAX when they hold real values, else None."""
     try:
         lo = np.asarray(doc.header.get("$EXTMIN", (1e20, 1e20, 1e20)), dtype=float)[:2]
@@ -375,7 +386,7 @@ def _header_extents(doc):
     return None
 
 
-def set_extents(doc, low, high):
+def set_extents(doc: Document, low: np.ndarray, high: np.ndarray) -> None:
     """Set $EXTMIN/$EXTMAX (and the initial view) to the drawing's own extents grown
     by the box ``low``-``high`` that dxfturn drew (drawing units)."""
     own = _header_extents(doc)
@@ -397,12 +408,12 @@ def set_extents(doc, low, high):
         pass
 
 
-def save_atomic(doc, path: Path):
+def save_atomic(doc: Document, path: Path) -> None:
     """Write ``doc`` to ``path`` safely (:func:`dxfturn.io.files.replace_atomically`)."""
     replace_atomically(path, doc.saveas)
 
 
-def write_output(drawing, features, blocks, template: LayerTemplate, path: Path, aircraft,
+def write_output(drawing: Drawing, features: Iterable[Feature], blocks: Iterable[BlockDef], template: LayerTemplate, path: Path, aircraft: str | Sequence[str],
                  paper: PlotScale | None = None) -> list[str]:
     """Replace earlier dxfturn output for ``aircraft`` (a code, or the codes of a fleet),
     add ``features``, save atomically.

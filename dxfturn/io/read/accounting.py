@@ -7,9 +7,14 @@ types are lines, areas, annotations (counted, never refused) and 3D solids (refu
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass, field
 
 from dxfturn.errors import DrawingError
+
+if TYPE_CHECKING:
+    from collections.abc import Collection
 
 LINEAR_TYPES = {"LINE", "ARC", "LWPOLYLINE", "POLYLINE", "SPLINE", "ELLIPSE"}
 
@@ -60,16 +65,16 @@ class Accounting:
     annotations: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
 
-    def use(self, role: str, handle: str):
+    def use(self, role: str, handle: str) -> None:
         """Count an entity as used (a refusal of it stands)."""
         self._state.setdefault((role, handle), None)
 
-    def refuse(self, role: str, handle: str, layer: str, dxftype: str, why: str):
+    def refuse(self, role: str, handle: str, layer: str, dxftype: str, why: str) -> None:
         """Refuse an entity (this overrides its use)."""
         self._state[(role, handle)] = {"role": role, "layer": layer, "handle": handle, "type": dxftype,
                                        "why": why}
 
-    def annotate(self, role: str, dxftype: str):
+    def annotate(self, role: str, dxftype: str) -> None:
         kinds = self.annotations.setdefault(role, {})
         kinds[dxftype] = kinds.get(dxftype, 0) + 1
 
@@ -84,13 +89,13 @@ class Accounting:
     def refused(self) -> list:
         return [entry for entry in self._state.values() if entry is not None]
 
-    def incomplete(self, ignore_types=()) -> list:
+    def incomplete(self, ignore_types: Collection[str] = ()) -> list:
         """One reason per refused entity whose type is not in ``ignore_types``."""
         ignored = {str(t).upper() for t in ignore_types}
         return [f"{r['role']} {r['type']} {r['handle']} on layer {r['layer']} was not read: {r['why']}"
                 for r in self.refused if r["type"].upper() not in ignored]
 
-    def entry(self, ignore_types=()) -> dict:
+    def entry(self, ignore_types: Collection[str] = ()) -> dict:
         """The report's ``entities`` object: per role, used, refused, annotations and notes."""
         ignored = {str(t).upper() for t in ignore_types}
         used = self.used

@@ -11,6 +11,8 @@
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -24,6 +26,10 @@ from dxfturn.io.read.outlines import collect_outlines
 from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
 from dxfturn.io.marks import is_ours
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from dxfturn.io.read.outlines import Outline
+
 #: An open pavement outline whose ends are closer than this is closed (metres).
 CLOSE_GAP = 1.0
 
@@ -36,12 +42,12 @@ def _dxfturn_layer(drawing: Drawing, name: str) -> bool:
         return False
 
 
-def _refuse_all(drawing: Drawing, role: str, sources, why: str):
+def _refuse_all(drawing: Drawing, role: str, sources: Iterable[Outline], why: str) -> None:
     for o in sources:
         drawing.accounting.refuse(role, o.handle, o.layer, o.dxftype, why)
 
 
-def _rings_of_layers(drawing: Drawing, layers, strict: bool, warnings: list, role: str):
+def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warnings: list, role: str):
     """Closed rings on the layers as polygons (open outlines chained and closed), with labels.
 
     An outline that gives no area is refused (see :class:`Accounting`): on a pavement
@@ -100,7 +106,7 @@ def _rings_of_layers(drawing: Drawing, layers, strict: bool, warnings: list, rol
     return polys, labels
 
 
-def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
+def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Iterable[str] = ()) -> tuple:
     """The paved area of some layers, in local metres.
 
     Parameters
@@ -160,14 +166,14 @@ def read_pavement(drawing: Drawing, layers, exclusion_layers=()) -> tuple:
 SLIVER = 0.04
 
 
-def _close_slivers(area, warnings):
+def _close_slivers(area: shapely.Geometry, warnings: list[str]) -> shapely.Geometry:
     """Morphological closing by SLIVER/2 (mitred, so corners stay where they are)."""
     closed = polygonal(area.buffer(SLIVER / 2, join_style="mitre", mitre_limit=10.0)
                         .buffer(-SLIVER / 2, join_style="mitre", mitre_limit=10.0))
     if closed.is_empty:
         return area
 
-    def count(g):
+    def count(g: shapely.Geometry) -> tuple[int, int]:
         parts = list(getattr(g, "geoms", [g]))
         return len(parts), sum(len(p.interiors) for p in parts)
 

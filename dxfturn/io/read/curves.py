@@ -10,6 +10,8 @@ that no designer drew (absurd bulges, millions of vertices) raise
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 
 import numpy as np
@@ -21,6 +23,11 @@ from dxfturn.geom.chain import JOIN_EPS
 from dxfturn.geom.segments import Arc, Curve, Line, arc_points, bulge_arc
 from dxfturn.io.read.accounting import Refused
 from dxfturn.io.read.document import Drawing
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+    from ezdxf.entities import Arc as DXFArc, Circle, DXFGraphic, Ellipse, LWPolyline, Polyline, Spline
+    from ezdxf.math import OCS
 
 #: Chord error allowed when arcs and curves are flattened to polygons (metres).
 FLATTEN_TOL = 0.01
@@ -50,7 +57,7 @@ class Plane:
     arcs to elliptic arcs, which become sampled curves.
     """
 
-    def __init__(self, ocs, elevation: float, d: Drawing):
+    def __init__(self, ocs: OCS, elevation: float, d: Drawing) -> None:
         uz = Vec3(ocs.uz)
         self.d = d
         self.flat = abs(abs(uz.z) - 1.0) <= 1e-9
@@ -60,10 +67,10 @@ class Plane:
         self.offset = np.array([uz.x, uz.y], dtype=float) * float(elevation)
 
     @classmethod
-    def of(cls, entity, d: Drawing, elevation: float = 0.0) -> "Plane":
+    def of(cls, entity: DXFGraphic, d: Drawing, elevation: float = 0.0) -> "Plane":
         return cls(entity.ocs(), elevation, d)
 
-    def points(self, xy) -> np.ndarray:
+    def points(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """OCS points (n, 2) to local metres (n, 2)."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         if self.flat:
@@ -71,14 +78,14 @@ class Plane:
             return self.d.to_local(xy * np.array([self.sign, 1.0]))
         return self.d.to_local(xy @ self.A.T + self.offset)
 
-    def vectors(self, v) -> np.ndarray:
+    def vectors(self, v: np.ndarray) -> np.ndarray:
         """OCS vectors (n, 2) to local metres (n, 2)."""
         v = np.asarray(v, dtype=float).reshape(-1, 2)
         if self.flat:
             return v * np.array([self.sign, 1.0]) * self.d.metres_per_unit
         return (v @ self.A.T) * self.d.metres_per_unit
 
-    def arc(self, centre, radius: float, start: float, sweep: float) -> Arc | Curve:
+    def arc(self, centre: Sequence[float], radius: float, start: float, sweep: float) -> Arc | Curve:
         """An OCS circular arc (radians, ``sweep`` signed, + counter-clockwise in the OCS)."""
         if self.flat:
             c = self.points([centre])[0]
@@ -86,7 +93,7 @@ class Plane:
             return Arc((float(c[0]), float(c[1])), radius * self.d.metres_per_unit, a0, self.sign * sweep)
         centre = np.asarray(centre, dtype=float)
 
-        def evaluate(t):
+        def evaluate(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             ang = start + sweep * t
             cs, sn = np.cos(ang)[:, None], np.sin(ang)[:, None]
             p = centre + radius * np.hstack([cs, sn])
@@ -96,7 +103,7 @@ class Plane:
 
         return sample_curve(evaluate, 0.0, 1.0)
 
-    def polyline(self, xy, bulges, closed: bool) -> list:
+    def polyline(self, xy: np.ndarray | Sequence[Sequence[float]], bulges: Sequence[float], closed: bool) -> list:
         """Lines and exact arcs (sampled curves when tilted) of an OCS polyline."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         local = self.points(xy)
@@ -122,7 +129,7 @@ class Plane:
         return segments
 
 
-def _polyline_segments(entity, d: Drawing) -> tuple[list, bool]:
+def _polyline_segments(entity: LWPolyline | Polyline, d: Drawing) -> tuple[list, bool]:
     """Segments (local metres) and closed flag of a LWPOLYLINE or 2D POLYLINE."""
     if entity.dxftype() == "LWPOLYLINE":
         raw = list(entity.get_points("xyb"))
@@ -166,7 +173,7 @@ def check_size(n: int) -> None:
                       "simplify it in CAD (AutoCAD: PEDIT, Decurve, or OVERKILL)")
 
 
-def _arc_segment(entity, d: Drawing, full: bool = False) -> Arc | Curve:
+def _arc_segment(entity: DXFArc | Circle, d: Drawing, full: bool = False) -> Arc | Curve:
     """An ARC (or, with ``full``, a CIRCLE) as an exact Arc in local metres."""
     plane = Plane.of(entity, d)
     c = Vec3(entity.dxf.center)
@@ -180,7 +187,7 @@ def _arc_segment(entity, d: Drawing, full: bool = False) -> Arc | Curve:
     return plane.arc((c.x, c.y), float(entity.dxf.radius), a0, sweep)
 
 
-def sample_curve(evaluate, t0: float, t1: float) -> Curve:
+def sample_curve(evaluate: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]], t0: float, t1: float) -> Curve:
     """A Curve from a parametric curve given as ``evaluate(t) -> (r, r', r'')``.
 
     ``evaluate`` takes an array of parameters and returns three (n, 2) arrays in local
@@ -207,7 +214,7 @@ def sample_curve(evaluate, t0: float, t1: float) -> Curve:
     return Curve.from_derivatives(*evaluate(np.linspace(t0, t1, n + 1)))
 
 
-def _spline_curve(entity, d: Drawing) -> tuple[Curve, bool]:
+def _spline_curve(entity: Spline, d: Drawing) -> tuple[Curve, bool]:
     """A SPLINE as a densely sampled Curve in local metres, and its closed flag."""
     tool = entity.construction_tool()
     knots = tool.knots()
@@ -215,7 +222,7 @@ def _spline_curve(entity, d: Drawing) -> tuple[Curve, bool]:
     order = min(2, tool.degree)
     mpu = d.metres_per_unit
 
-    def evaluate(t):
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         rows = list(tool.derivatives(t, n=order))
         p = d.to_local([(r[0].x, r[0].y) for r in rows])
         d1 = np.array([(r[1].x, r[1].y) for r in rows]) * mpu
@@ -227,7 +234,7 @@ def _spline_curve(entity, d: Drawing) -> tuple[Curve, bool]:
     return curve, closed
 
 
-def _ellipse_curve(entity, d: Drawing) -> tuple[Curve, bool]:
+def _ellipse_curve(entity: Ellipse, d: Drawing) -> tuple[Curve, bool]:
     """An ELLIPSE (arc) as a densely sampled Curve in local metres, and its closed flag."""
     major = Vec3(entity.dxf.major_axis)
     uz = Vec3(entity.dxf.get("extrusion", (0, 0, 1))).normalize()
@@ -242,14 +249,14 @@ def _ellipse_curve(entity, d: Drawing) -> tuple[Curve, bool]:
         t1 += 2.0 * math.pi
     closed = abs((t1 - t0) - 2.0 * math.pi) < 1e-9
 
-    def evaluate(t):
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         c, s = np.cos(t)[:, None], np.sin(t)[:, None]
         return centre + a * c + b * s, -a * s + b * c, -a * c - b * s
 
     return sample_curve(evaluate, t0, t1), closed
 
 
-def entity_segments(entity, d: Drawing) -> tuple[list, bool, bool] | None:
+def entity_segments(entity: DXFGraphic, d: Drawing) -> tuple[list, bool, bool] | None:
     """Segments (local metres), closed flag and chainable flag of one linear entity.
 
     Returns ``None`` for entity types that are not linear.

@@ -27,7 +27,7 @@ import warnings as pywarnings
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
 
@@ -38,6 +38,10 @@ from ezdxf import recover as ezrecover
 from dxfturn.errors import DrawingError
 from dxfturn.io.read.accounting import GEOMETRIC_TYPES, Accounting, Refused, describe
 from dxfturn.units import UNITS, parse_units, unit_for_code
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable, Sequence
+    from ezdxf.entities import DXFEntity
 
 #: A coordinate farther than this from the map grid's origin cannot be a place on the
 #: Earth in any projection (metres): such an entity is refused, not read.
@@ -80,7 +84,7 @@ class Drawing:
     analysed_layers: set = field(default_factory=set)   # lower case, every role (see focus)
     _used: dict | None = field(default=None, repr=False, compare=False)
 
-    def to_local(self, xy) -> np.ndarray:
+    def to_local(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """Drawing coordinates (..., 2 or 3) to local metres (..., 2).
 
         Raises
@@ -92,7 +96,7 @@ class Drawing:
         check_coordinates(xy, self.metres_per_unit)
         return (xy - np.asarray(self.origin, float)) * self.metres_per_unit
 
-    def to_drawing(self, xy) -> np.ndarray:
+    def to_drawing(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """Local metres (..., 2) back to drawing coordinates (..., 2)."""
         xy = np.asarray(xy, dtype=float)[..., :2]
         return xy / self.metres_per_unit + np.asarray(self.origin, float)
@@ -115,7 +119,7 @@ class Drawing:
         return self._used
 
 
-def layer_of(entity) -> str:
+def layer_of(entity: DXFEntity) -> str:
     """An entity's layer; ``"0"`` for one that has none (a table record left in ENTITIES
     by damage)."""
     try:
@@ -124,7 +128,7 @@ def layer_of(entity) -> str:
         return "0"
 
 
-def check_coordinates(xy, metres_per_unit: float = 1.0) -> None:
+def check_coordinates(xy: np.ndarray, metres_per_unit: float = 1.0) -> None:
     """Raise :class:`Refused` unless every coordinate is finite and on the Earth."""
     xy = np.asarray(xy, dtype=float)
     if xy.size == 0:
@@ -137,7 +141,7 @@ def check_coordinates(xy, metres_per_unit: float = 1.0) -> None:
                       "delete the entity or move it where it belongs")
 
 
-def open_drawing(path, units: str | None = None, require_units: bool = False, progress=None) -> Drawing:
+def open_drawing(path: str | Path, units: str | None = None, require_units: bool = False, progress: Callable[[str], None] | None = None) -> Drawing:
     """Open a DXF file for reading routes, pavement and obstacles.
 
     Parameters
@@ -206,7 +210,7 @@ def open_drawing(path, units: str | None = None, require_units: bool = False, pr
     return drawing
 
 
-def _units_text(code) -> str:
+def _units_text(code: int | None) -> str:
     if code in (0, None):
         return "0, unitless" if code == 0 else "missing"
     return f"{code}, which is no unit code (0 to 24)"
@@ -216,7 +220,7 @@ def _units_text(code) -> str:
 LARGE_FILE = 20_000_000
 
 
-def _read_document(path: Path, progress=None):
+def _read_document(path: Path, progress: Callable[[str], None] | None = None):
     """Read with ezdxf, falling back to ezdxf.recover; (doc, recovered, warnings, incomplete)."""
     try:
         exists, is_file, is_dir = path.exists(), path.is_file(), path.is_dir()
@@ -294,7 +298,7 @@ def _where(path: Path, exc: BaseException) -> str:
     return f" in the {section} section, near line {target}" if section else f" near line {target}"
 
 
-def entity_centres(entities, metres_per_unit: float) -> Iterator[tuple[object, np.ndarray]]:
+def entity_centres(entities: Iterable[DXFEntity], metres_per_unit: float) -> Iterator[tuple[object, np.ndarray]]:
     """(entity, centre) of the entities with a finite, earthly bounding box."""
     for e in entities:
         try:
@@ -311,7 +315,7 @@ def entity_centres(entities, metres_per_unit: float) -> Iterator[tuple[object, n
             yield e, c
 
 
-def choose_origin(drawing: Drawing, entities) -> tuple:
+def choose_origin(drawing: Drawing, entities: Iterable[DXFEntity]) -> tuple:
     """The median of the entities' centres, rounded (see module docstring).
 
     A median, not the centre of the extents: one stray entity far away must not move
@@ -330,7 +334,7 @@ def choose_origin(drawing: Drawing, entities) -> tuple:
     return tuple(out)
 
 
-def layer_summary(drawing: Drawing, types, limit: int = 10) -> str:
+def layer_summary(drawing: Drawing, types: Iterable[str], limit: int = 10) -> str:
     """The layers holding most entities of some types, for error messages."""
     counts = Counter(layer_of(e) for e in drawing.doc.modelspace() if e.dxftype() in types)
     if not counts:

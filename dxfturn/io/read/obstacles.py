@@ -1,6 +1,8 @@
 """Obstacles: one shapely geometry per entity on the obstacle layers, in local metres."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from collections import defaultdict
 from dataclasses import dataclass
 
@@ -10,6 +12,9 @@ import shapely
 from dxfturn.io.read.document import Drawing
 from dxfturn.io.read.outlines import Outline, collect_outlines
 from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 @dataclass
 class Obstacle:
@@ -62,7 +67,7 @@ def _obstacle_of(o: Outline, warnings: list) -> Obstacle:
     return Obstacle(o.handle, o.layer, kind, geom, o.dxftype, o.heights)
 
 
-def read_obstacles(drawing: Drawing, layers) -> list[Obstacle]:
+def read_obstacles(drawing: Drawing, layers: Iterable[str]) -> list[Obstacle]:
     """Obstacles on some layers, in local metres.
 
     A layer missing from the drawing is not an error (the result is empty and the

@@ -10,6 +10,8 @@ entity (one per boundary path of a hatch), or refuses the entity with the reason
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -27,11 +29,16 @@ from dxfturn.io.read.document import ABSURD_COORDINATE, Drawing, check_coordinat
 from dxfturn.io.read.rings import polygonal, ring_polygon
 from dxfturn.io.read.walk import WIDTH_ROLES, Item, Walker
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from ezdxf.entities import DXFGraphic, Hatch, LWPolyline, MPolygon, Polyline
+    from ezdxf.entities.boundary_paths import EllipseEdge, SplineEdge
+
 _FLATTEN = ("flatten it to 2D outlines in your CAD program (AutoCAD: FLATSHOT, or EXPLODE down to "
             "polylines) on the same layer")
 
 
-def _hatch_boundaries(hatch, d: Drawing) -> list:
+def _hatch_boundaries(hatch: Hatch | MPolygon, d: Drawing) -> list:
     """Segments (local metres) of each boundary path of a HATCH or MPOLYGON.
 
     Edge paths are read here rather than through ezdxf's virtual entities: edges are
@@ -69,7 +76,7 @@ def _hatch_boundaries(hatch, d: Drawing) -> list:
     return out
 
 
-def _ocs_ellipse(plane: Plane, edge) -> Curve:
+def _ocs_ellipse(plane: Plane, edge: EllipseEdge) -> Curve:
     centre = np.array(tuple(edge.center)[:2], float)
     a = np.array(tuple(edge.major_axis)[:2], float)
     b = np.array([-a[1], a[0]]) * float(edge.ratio)
@@ -77,20 +84,20 @@ def _ocs_ellipse(plane: Plane, edge) -> Curve:
     while t1 <= t0 + 1e-12:
         t1 += 2.0 * math.pi
 
-    def evaluate(t):
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         c, s = np.cos(t)[:, None], np.sin(t)[:, None]
         return plane.points(centre + a * c + b * s), plane.vectors(-a * s + b * c), plane.vectors(-a * c - b * s)
 
     return sample_curve(evaluate, t0, t1)
 
 
-def _ocs_spline(plane: Plane, edge) -> Curve:
+def _ocs_spline(plane: Plane, edge: SplineEdge) -> Curve:
     tool = BSpline([Vec3(p) for p in edge.control_points], order=edge.degree + 1,
                    knots=list(edge.knot_values) or None, weights=list(edge.weights) or None)
     knots = tool.knots()
     order = min(2, tool.degree)
 
-    def evaluate(t):
+    def evaluate(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         rows = list(tool.derivatives(t, n=order))
         p = plane.points([(r[0].x, r[0].y) for r in rows])
         d1 = plane.vectors([(r[1].x, r[1].y) for r in rows])
@@ -112,11 +119,11 @@ class Outline:
     heights: object = None   # vertex heights of 3D entities (metres), kept for height checks
 
 
-def _is_mesh(e) -> bool:
+def _is_mesh(e: DXFGraphic) -> bool:
     return e.dxftype() == "POLYLINE" and (e.is_polygon_mesh or e.is_poly_face_mesh)
 
 
-def _faces_area(faces, d: Drawing):
+def _faces_area(faces: Iterable[Sequence[Sequence[float]]], d: Drawing) -> shapely.Geometry:
     """The plan area of 3D faces (lists of WCS points): the union of their projections.
 
     Faces seen edge-on from above (walls) have no plan area; a body of walls only is
@@ -175,7 +182,7 @@ def _entity_outlines(item: Item, d: Drawing, group: int, widths: bool = False) -
     """
     e, kind = item.entity, item.entity.dxftype()
 
-    def outline(points, closed, **kw):
+    def outline(points: np.ndarray, closed: bool, **kw) -> Outline:
         return Outline(points, closed, item.handle, item.layer, kind, **kw)
 
     if kind in ("HATCH", "MPOLYGON"):
@@ -225,7 +232,7 @@ def _entity_outlines(item: Item, d: Drawing, group: int, widths: bool = False) -
     return [outline(pts, closed, heights=heights)]
 
 
-def _half_width(e, d: Drawing) -> float:
+def _half_width(e: LWPolyline | Polyline, d: Drawing) -> float:
     """Half the largest width of a LWPOLYLINE or 2D POLYLINE (metres; 0 when drawn without).
 
     A width of a block's content is already scaled by its INSERT (ezdxf transforms
@@ -250,7 +257,7 @@ def _half_width(e, d: Drawing) -> float:
     return 0.5 * max(widths) * d.metres_per_unit
 
 
-def _wide_area(points: np.ndarray, closed: bool, half: float):
+def _wide_area(points: np.ndarray, closed: bool, half: float) -> shapely.Geometry:
     """The plan area of a polyline drawn ``2 * half`` wide around its centre line ``points``.
 
     Ends are square and joints mitred, as CAD draws a wide polyline; a closed one
@@ -269,7 +276,7 @@ def _wide_area(points: np.ndarray, closed: bool, half: float):
     return polygonal(band)
 
 
-def _first_point(e, d: Drawing) -> np.ndarray:
+def _first_point(e: DXFGraphic, d: Drawing) -> np.ndarray:
     """The place of an entity without length (a zero-length LINE, a one-vertex polyline)."""
     kind = e.dxftype()
     if kind == "LINE":
@@ -291,7 +298,7 @@ def _first_point(e, d: Drawing) -> np.ndarray:
 _POINT_ROLES = ("obstacle",)
 
 
-def collect_outlines(drawing: Drawing, layers, warnings: list, role: str) -> list:
+def collect_outlines(drawing: Drawing, layers: Iterable[str], warnings: list, role: str) -> list:
     """The outlines of the entities on some layers; each entity used, counted or refused."""
     acc = drawing.accounting
     outlines = []

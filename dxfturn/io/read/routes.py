@@ -9,6 +9,8 @@
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass
 
@@ -25,6 +27,9 @@ from dxfturn.io.read.document import Drawing, check_coordinates, layer_summary
 from dxfturn.io.read.walk import Walker
 from dxfturn.model import Route
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
 
 @dataclass
 class _Piece:
@@ -37,15 +42,15 @@ class _Piece:
     closed: bool
 
     @property
-    def start(self):
+    def start(self) -> np.ndarray:
         return np.asarray(self.segments[0].start, float)
 
     @property
-    def end(self):
+    def end(self) -> np.ndarray:
         return np.asarray(self.segments[-1].end, float)
 
 
-def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float | None = None) -> list[Route]:
+def read_routes(drawing: Drawing, layers: Iterable[str], handles: Iterable[str] | None = None, chain_tolerance: float | None = None) -> list[Route]:
     """Read the centerlines on some layers as guidelines.
 
     Parameters
@@ -92,11 +97,11 @@ def read_routes(drawing: Drawing, layers, handles=None, chain_tolerance: float |
     return _select(routes, handles, layers) if handles else routes
 
 
-def _select(routes: list[Route], handles, layers: list) -> list[Route]:
+def _select(routes: list[Route], handles: Iterable[str], layers: list) -> list[Route]:
     """The routes containing one of ``handles`` (see :func:`read_routes`)."""
     wanted = [str(h).upper() for h in handles]
 
-    def matches(route, h):
+    def matches(route: Route, h: str) -> bool:
         return any(x.upper() == h or x.upper().startswith(h + ":") or x.upper().startswith(h + "#")
                    for x in route.handles)
 
@@ -139,7 +144,7 @@ def _route_pieces(drawing: Drawing, layers: list, warnings: list) -> list[_Piece
     return pieces
 
 
-def _check_segments(segments: list):
+def _check_segments(segments: list) -> None:
     """Raise :class:`Refused` unless every segment has finite, earthly geometry."""
     for sg in segments:
         pts = sg.xy if isinstance(sg, Curve) else np.array([sg.start, sg.end])

@@ -12,7 +12,7 @@ analysed layers and reports the ones far from the rest.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
 
@@ -20,6 +20,10 @@ from ezdxf.math.transformtools import OCSTransform
 
 from dxfturn.io.read.accounting import ANNOTATION_TYPES, describe
 from dxfturn.io.read.document import Drawing, choose_origin, entity_centres, layer_of
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable
+    from ezdxf.entities import DXFEntity, Insert
 
 #: Block nesting deeper than this is taken as a cycle in the block definitions.
 MAX_BLOCK_DEPTH = 16
@@ -63,7 +67,7 @@ class Walker:
     that cannot be expanded, is refused when it holds content of interest.
     """
 
-    def __init__(self, drawing: Drawing, layers, warnings: list, role: str | None = None):
+    def __init__(self, drawing: Drawing, layers: Iterable[str], warnings: list, role: str | None = None) -> None:
         self.doc = drawing.doc
         self.wanted = {str(name).lower() for name in layers}
         self.warnings = warnings
@@ -78,18 +82,18 @@ class Walker:
             yield from self._visit(entity, layer_of(entity), self._handle(entity), 0, None)
 
     @staticmethod
-    def _handle(entity) -> str:
+    def _handle(entity: DXFEntity) -> str:
         handle = entity.dxf.get("handle")
         if handle:
             return str(handle)
         source = entity.source_of_copy
         return str(source.dxf.get("handle", "?")) if source is not None else "?"
 
-    def refuse(self, handle, layer, dxftype, why):
+    def refuse(self, handle: str, layer: str, dxftype: str, why: str) -> None:
         if self.role is not None:
             self.acc.refuse(self.role, handle, layer, dxftype, why)
 
-    def _visit(self, entity, layer, handle, depth, claim):
+    def _visit(self, entity: DXFEntity, layer: str, handle: str, depth: int, claim: str | None) -> Iterator[Item]:
         if entity.dxftype() == "INSERT":
             yield from self._expand(entity, layer, handle, depth, claim)
             return
@@ -107,7 +111,7 @@ class Walker:
                             f"it is drawn on layer {layer} inside a block reference on layer {claim}; put it on "
                             f"layer 0 or {claim} inside the block, or name {layer} as a {self.role} layer too")
 
-    def _expand(self, insert, layer, handle, depth, claim):
+    def _expand(self, insert: Insert, layer: str, handle: str, depth: int, claim: str | None) -> Iterator[Item]:
         name = insert.dxf.get("name", "")
         inside = self._layers_in_block(name, set())
         own = layer.lower() in self.wanted
@@ -123,7 +127,7 @@ class Walker:
                                  "its contents were not read")
             return
 
-        def skipped(entity, reason):
+        def skipped(entity: DXFEntity, reason: str) -> None:
             sub_layer = layer_of(entity)
             sub_layer = layer if sub_layer == "0" else sub_layer
             if sub_layer.lower() in self.wanted or claim is not None:
@@ -146,7 +150,7 @@ class Walker:
                         "fix or explode the block")
             self.warnings.append(f"block reference {handle} ({name!r}) could not be read: {describe(exc)}")
 
-    def _refuse_unscalable_widths(self, insert, prefix, layer, claim):
+    def _refuse_unscalable_widths(self, insert: Insert, prefix: str, layer: str, claim: str | None) -> None:
         """Refuse the wide polylines with arcs that ``insert`` scales unevenly.
 
         ezdxf explodes such a polyline into lines and elliptic arcs, which have no
@@ -190,7 +194,7 @@ class Walker:
         return found
 
 
-def focus(drawing: Drawing, layers, progress=None) -> list[str]:
+def focus(drawing: Drawing, layers: Iterable[str], progress: Callable[[str], None] | None = None) -> list[str]:
     """Set the local origin from the entities on the analysed layers; report far-away ones.
 
     The origin is the rounded median of the centres of the entities on ``layers``
