@@ -9,10 +9,9 @@ Where fork is not available the pieces run one after the other.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import multiprocessing
 import os
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable
@@ -33,7 +32,8 @@ def available_jobs(jobs: int | None) -> int:
     return max(1, int(jobs))
 
 
-def map_jobs(fn: Callable[[Any], Any], items: Iterable, jobs: int = 1, progress: Callable[[int, int], None] | None = None) -> list:
+def map_jobs(fn: Callable[[Any], Any], items: Iterable, jobs: int = 1,
+             progress: Callable[[int, int], None] | None = None) -> list:
     """``[fn(x) for x in items]`` on up to ``jobs`` processes.
 
     Parameters

@@ -12,8 +12,9 @@ import math
 from dxfturn.errors import DxfturnError
 
 
-def finite_number(name: str, value: object, low: float | None = None, inclusive: bool = True, high: float | None = None, *,
-                  magnitude: tuple[float, float] | None = None, fix: str | None = None) -> float | None:
+def finite_number(name: str, value: object, low: float | None = None, inclusive: bool = True,
+                  high: float | None = None, *, magnitude: tuple[float, float] | None = None,
+                  fix: str | None = None) -> float | None:
     """Check one value and return it as a float.
 
     Parameters

@@ -47,10 +47,13 @@ def _level(module: str) -> int | None:
     return LEVEL.get(parts[1]) if len(parts) > 1 and parts[0] == "dxfturn" else None
 
 
-def _imports(tree):
-    """(line, module imported, inside a function?) for every import of the tree."""
+def _imports(tree, annotations=True):
+    """(line, module imported, inside a function?) for every import of the tree;
+    without ``annotations``, those under ``if TYPE_CHECKING:`` (never run) left out."""
     def visit(node, inner):
         for child in ast.iter_child_nodes(node):
+            if not annotations and isinstance(child, ast.If) and ast.unparse(child.test) == "TYPE_CHECKING":
+                continue
             nested = inner or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef))
             if isinstance(child, ast.Import):
                 for a in child.names:
@@ -76,7 +79,8 @@ def test_imports_go_one_way():
     back = []
     for module, _, tree in MODULES:
         mine = _level(module)
-        for line, target, _ in _imports(tree):
+        # annotation-only imports (under TYPE_CHECKING) may name any layer: they never run
+        for line, target, _ in _imports(tree, annotations=False):
             theirs = _level(target)
             if mine is not None and theirs is not None and theirs > mine:
                 back.append(f"{module}:{line} imports {target}")

@@ -6,9 +6,8 @@ Contract: :func:`analyse_network` returns the movements' :class:`RouteResult` an
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -76,7 +75,9 @@ def curve_groups(results: Sequence[RouteResult]) -> list[CurveGroup]:
     return groups
 
 
-def analyse_network(routes: Sequence[Route], settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (), progress: Callable[[str], None] | None = None, jobs: int | None = 1) -> tuple:
+def analyse_network(routes: Sequence[Route], settings: Settings,
+                    pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (),
+                    progress: Callable[[str], None] | None = None, jobs: int | None = 1) -> tuple:
     """Network movements: each swept and checked, then the fillets designed once per
     curve against every movement over it, and each movement's fillets proved together.
 

@@ -6,10 +6,9 @@ returns a :class:`RouteResult`; it draws nothing.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.widths import taxiway_band, taxiway_width_for
@@ -74,7 +73,9 @@ def guideline_for(route: Route, settings: Settings, direction: str) -> tuple[Gui
     return centerline, centerline.offset(settings.guide_offset)
 
 
-def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (), progress: Callable[[str], None] | None = None) -> RouteResult:
+def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None,
+                  obstacles: Sequence[Obstacle] = (),
+                  progress: Callable[[str], None] | None = None) -> RouteResult:
     """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
 
     Parameters
@@ -132,7 +133,8 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
 
 
 
-def curve_fillets(sweeps: Sequence[tuple[str, Sweep]], settings: Settings, pavement: shapely.Geometry | None = None, progress: Callable[[str], None] | None = None) -> dict:
+def curve_fillets(sweeps: Sequence[tuple[str, Sweep]], settings: Settings,
+                  pavement: shapely.Geometry | None = None, progress: Callable[[str], None] | None = None) -> dict:
     """Fillet proposals for every curve of the first sweep that has a radius."""
     sw = sweeps[0][1]
     two_way = settings.two_way or len(settings.directions) > 1

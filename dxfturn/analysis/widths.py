@@ -6,9 +6,8 @@ drawing's pavement measured across the centerline, or the standard);
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -41,7 +40,8 @@ def taxiway_band(sw: Sweep, settings: Settings) -> shapely.Geometry:
 MAX_MEASURED_WIDTH = 60.0
 
 
-def taxiway_width_for(sw: Sweep, curve: CurveInfo, settings: Settings, pavement: shapely.Geometry | None) -> tuple[float, str]:
+def taxiway_width_for(sw: Sweep, curve: CurveInfo, settings: Settings,
+                      pavement: shapely.Geometry | None) -> tuple[float, str]:
     """Taxiway width X for a curve's fillets, and where it came from.
 
     ``--taxiway-width`` first; else the narrowest paved width across the centerline at

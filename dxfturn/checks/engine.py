@@ -45,12 +45,12 @@ from dxfturn.geom.vectors import unit
 from dxfturn.rules.criteria import TOLERANCE
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
     from dxfturn.checks.gear import _GearProblem
     from dxfturn.checks.obstacles import _ObstacleProblem
     from dxfturn.checks.steering import _SteeringProblem
     from dxfturn.geom.guideline import Guideline
     from dxfturn.motion.kinematics import Motion
-    from collections.abc import Sequence
 
 #: Minima are found to this tolerance (metres for distances).
 TOL_VALUE = 1e-3
@@ -117,7 +117,7 @@ class _Kinematic:
 # --------------------------------------------------------------------------- engine
 
 
-def _refine(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray, group: np.ndarray, tol_value: float, refine_min: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True):
     """Branch and bound on sampled channels (see the module docstring).
 
     Parameters
@@ -198,7 +198,8 @@ def _refine(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, ch: np.
     return ch, s, f, gap
 
 
-def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray, n_channels: int) -> tuple[list[tuple[float, float] | None], list[tuple[int, float, float, float, float]]]:
+def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray,
+               n_channels: int) -> tuple[list[tuple[float, float] | None], list[tuple[int, float, float, float, float]]]:
     """Per channel minimum and violation runs of refined samples.
 
     Returns
@@ -234,13 +235,15 @@ def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, re
     return minima, runs
 
 
-def _initial(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, n_channels: int, stations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _initial(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, n_channels: int,
+             stations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     ch = np.repeat(np.arange(n_channels), len(stations))
     s = np.tile(stations, n_channels)
     return ch, s, problem.values(ch, s), np.zeros(len(s), bool)
 
 
-def _required(value: float | Mapping[str, float] | None, parts: Sequence[str], default: float = -np.inf) -> np.ndarray:
+def _required(value: float | Mapping[str, float] | None, parts: Sequence[str],
+              default: float = -np.inf) -> np.ndarray:
     """Threshold per channel from a number, a {part: value} mapping, or None."""
     out = []
     for part in parts:

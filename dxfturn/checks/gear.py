@@ -87,10 +87,12 @@ class _GearProblem:
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return self.index.signed_distance(self.positions(ch, s))
 
-    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                    fb: np.ndarray) -> np.ndarray:
         return 0.5 * (fa + fb - (sb - sa) * self.kin.speed(self.r[ch]))
 
-    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                   fb: np.ndarray) -> np.ndarray:
         pa, pb = self.positions(ch, sa), self.positions(ch, sb)
         e = self.kin.deviation(sa, sb, self.r[ch])
         lb = 0.5 * (fa + fb - np.hypot(*(pb - pa).T)) - e
@@ -103,8 +105,12 @@ class _GearProblem:
 
 
 
-def gear_margins(motion: Motion, aircraft: Aircraft, pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex, margin: float | Mapping[str, float] | None = None, station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP,
-                 stations: np.ndarray | None = None, points: Sequence[tuple[str, str, float, float]] | None = None) -> tuple[dict, list[Violation], list[str]]:
+def gear_margins(motion: Motion, aircraft: Aircraft,
+                 pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex,
+                 margin: float | Mapping[str, float] | None = None,
+                 station_range: tuple[float, float] | None = None, step: float = 1.0,
+                 max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
+                 points: Sequence[tuple[str, str, float, float]] | None = None) -> tuple[dict, list[Violation], list[str]]:
     """Pavement-edge margin of every gear tyre edge point along the route.
 
     Parameters

@@ -18,9 +18,6 @@ if TYPE_CHECKING:
     from collections.abc import Iterable, Iterator, Sequence
     from dxfturn.checks.parts import Part
     from dxfturn.io.read.obstacles import Obstacle
-    from dxfturn.motion.kinematics import Motion
-    from dxfturn.rules.aircraft import Aircraft
-    from collections.abc import Mapping
 
 #: Obstacles within clearance + this distance of a part are measured for it (metres).
 SEARCH_EXTRA = 10.0
@@ -33,7 +30,8 @@ def _place(u: np.ndarray, e: np.ndarray, n: np.ndarray, pts: np.ndarray) -> np.n
 
 
 class _ObstacleProblem:
-    def __init__(self, kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, pair_part: np.ndarray, pair_obs: np.ndarray) -> None:
+    def __init__(self, kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, pair_part: np.ndarray,
+                 pair_obs: np.ndarray) -> None:
         self.kin, self.parts, self.geoms = kin, parts, geoms
         self.pair_part, self.pair_obs = pair_part, pair_obs
         self.speed = np.array([kin.speed(p.r_max) for p in parts])
@@ -53,10 +51,12 @@ class _ObstacleProblem:
                 out[m] = np.minimum(out[m], shapely.distance(polys, obs))
         return out
 
-    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                    fb: np.ndarray) -> np.ndarray:
         return 0.5 * (fa + fb - (sb - sa) * self.speed[self.pair_part[ch]])
 
-    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                   fb: np.ndarray) -> np.ndarray:
         out = np.full(len(ch), -np.inf)
         ua, ea, na = self.kin.frames(sa)
         ub, eb, nb = self.kin.frames(sb)
@@ -100,7 +100,8 @@ def _obstacle_items(obstacles: Iterable[Obstacle | shapely.Geometry]) -> tuple[n
     return np.asarray(geoms, dtype=object), handles
 
 
-def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray, req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray,
+                    req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(part index, obstacle index, station index) of every sample where an obstacle
     may come within a part's required clearance plus ``search_extra``, each block of
     such samples padded by one sample on each side; None when none comes near.
@@ -131,8 +132,8 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
     return tuple(np.concatenate(a) for a in (pair_part, pair_obs, key_station))
 
 
-def obstacle_clearances(motion: Motion, aircraft: Aircraft, obstacles: Iterable[Obstacle | shapely.Geometry], clearance: float | Mapping[str, float] | None = None, station_range: tuple[float, float] | None = None, step: float = 1.0,
-                        max_step: float | None = MAX_STEP, stations: np.ndarray | None = None, search_extra: float = SEARCH_EXTRA, parts: Sequence[Part] | None = None) -> tuple[dict, list[Violation], list[str]]:
+def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
+                        max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None):
     """Clearance from each part of the moving plan outline to the obstacles.
 
     Parameters

@@ -1,9 +1,8 @@
 """The aircraft's plan outline cut into the parts whose obstacle clearance is reported."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -53,7 +52,8 @@ class Part:
         return f"{self.name} {self.side}".strip()
 
 
-def aircraft_parts(aircraft: Aircraft, wingtip_fraction: float = WINGTIP_FRACTION, stabiliser_fraction: float = STABILISER_FRACTION) -> list[Part]:
+def aircraft_parts(aircraft: Aircraft, wingtip_fraction: float = WINGTIP_FRACTION,
+                   stabiliser_fraction: float = STABILISER_FRACTION) -> list[Part]:
     """Cut the aircraft's plan outline into the parts whose clearance is reported.
 
     Parameters

@@ -1,9 +1,8 @@
 """All checks of one route, and the tracks that show where each violation is."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,9 +18,9 @@ if TYPE_CHECKING:
     import shapely
     from dxfturn.geom.pavement import PavementIndex
     from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Violation
     from dxfturn.motion.kinematics import Motion
     from dxfturn.rules.aircraft import Aircraft
-    from dxfturn.model import Violation
 
 
 
@@ -57,8 +56,13 @@ class CheckResult:
 # --------------------------------------------------------------------------- the route
 
 
-def check_route(motion: Motion, aircraft: Aircraft, pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex | None = None, obstacles: Iterable[Obstacle | shapely.Geometry] = (), margin: float | Mapping[str, float] | None = None, clearance: float | Mapping[str, float] | None = None,
-                station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP, search_extra: float = SEARCH_EXTRA) -> CheckResult:
+def check_route(motion: Motion, aircraft: Aircraft,
+                pavement: shapely.Geometry | Sequence[shapely.Geometry] | PavementIndex | None = None,
+                obstacles: Iterable[Obstacle | shapely.Geometry] = (),
+                margin: float | Mapping[str, float] | None = None,
+                clearance: float | Mapping[str, float] | None = None,
+                station_range: tuple[float, float] | None = None, step: float = 1.0,
+                max_step: float | None = MAX_STEP, search_extra: float = SEARCH_EXTRA) -> CheckResult:
     """All checks of one route: gear margins, obstacle clearance, steering.
 
     Parameters

@@ -1,9 +1,8 @@
 """Nose-wheel steering against the aircraft's limit and the FAA 50 degree warning."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,13 +34,15 @@ class _SteeringProblem:
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w)))
 
-    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                    fb: np.ndarray) -> np.ndarray:
         seg, _ = self.kin.motion.guideline.locate(0.5 * (sa + sb))
         rate = self.gain * (self.kin.kmax[seg] + 1.0 / self.kin.d) * self.kin.slack[seg]
         return 0.5 * (fa + fb - (sb - sa) * rate)
 
 
-def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[float, float] | None = None, step: float = 1.0, max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
+def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[float, float] | None = None,
+                    step: float = 1.0, max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
                     warning_deg: float = STEERING_WARNING_DEG) -> tuple[dict, list[Violation], list[str]]:
     """Nose-wheel steering angle against the aircraft limit and the 50 degree warning.
 

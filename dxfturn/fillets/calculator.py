@@ -156,8 +156,8 @@ def _aircraft_entry(aircraft: Aircraft, d: float) -> dict:
                           for p, side, x, y in checks.tyre_edges(aircraft, "left")]}
 
 
-def _prove(result: dict, aircraft: Aircraft, sweeps: list, curve: CurveInfo, d: float, width: float, margin: float, methods: list,
-           m1: float, both_directions: bool, keep_geometry: bool) -> None:
+def _prove(result: dict, aircraft: Aircraft, sweeps: list, curve: CurveInfo, d: float, width: float, margin: float,
+           methods: list, m1: float, both_directions: bool, keep_geometry: bool) -> None:
     """Add the proposals, proved on the curve and on the route, to ``result``."""
     sweep = sweeps[0][1]
     props = propose(sweeps, curve, width, margin, methods, m1, None, both_directions, result["quantities"])

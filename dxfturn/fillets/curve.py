@@ -50,9 +50,8 @@ Metres, local coordinates and radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -308,8 +307,9 @@ def curve_runs(sweeps: Sequence[tuple[str, Sweep]], curve: CurveInfo, side: str 
     return runs
 
 
-def propose(sweeps: Sweep | Sequence[tuple[str, Sweep]], curve: CurveInfo, width: float, margin: float, methods: Iterable[str] = METHODS, m1: float = DEFAULT_M1,
-            pavement: shapely.Geometry | None = None, two_way: bool = False, quantities: dict | None = None) -> list[FilletProposal]:
+def propose(sweeps: Sweep | Sequence[tuple[str, Sweep]], curve: CurveInfo, width: float, margin: float,
+            methods: Iterable[str] = METHODS, m1: float = DEFAULT_M1, pavement: shapely.Geometry | None = None,
+            two_way: bool = False, quantities: dict | None = None) -> list[FilletProposal]:
     """Fillet proposals for one curve of a swept route, each proved on the run's motions.
 
     Parameters

@@ -10,10 +10,9 @@ Metres, local coordinates and radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import copy
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -50,7 +49,8 @@ class CurveDesign:
         Length the reference taxiway's straights run on beyond the drawn ones.
     """
 
-    def __init__(self, frame: TurnFrame, runs: Sequence[Run], aircraft: Aircraft, margin: float, existing: shapely.Geometry | None = None, extension: float = 0.0,
+    def __init__(self, frame: TurnFrame, runs: Sequence[Run], aircraft: Aircraft, margin: float,
+                 existing: shapely.Geometry | None = None, extension: float = 0.0,
                  room: tuple[float, float] = (math.inf, math.inf)) -> None:
         self.frame = frame
         self.room = room
@@ -87,7 +87,8 @@ class CurveDesign:
     def legs_y(self) -> float:
         return max(abs(p[3]) for p in checks.tyre_edges(self.aircraft))
 
-    def build(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]] = (), mids_exit: Sequence[tuple[float, float]] = ()) -> tuple[list[Segment], Polygon, list[str]]:
+    def build(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]] = (),
+              mids_exit: Sequence[tuple[float, float]] = ()) -> tuple[list[Segment], Polygon, list[str]]:
         """(edge segments, fill polygon, notes) of an arc-and-tangent edge."""
         f = self.frame
         before = [f.edge_point("entry", l_entry)] + [f.edge_point("entry", l, dep) for l, dep in mids_entry]
@@ -128,8 +129,9 @@ class CurveDesign:
                                              passes(res.min_margin, self.margin), res.min_margin, res,
                                              notes=list(notes)))
 
-    def proposal(self, method: str, r: float, l_entry: float, l_exit: float, quantities: dict, notes: Sequence[str], mids_entry: Sequence[tuple[float, float]] = (), mids_exit: Sequence[tuple[float, float]] = (),
-                 correct: bool = True) -> FilletProposal:
+    def proposal(self, method: str, r: float, l_entry: float, l_exit: float, quantities: dict,
+                 notes: Sequence[str], mids_entry: Sequence[tuple[float, float]] = (),
+                 mids_exit: Sequence[tuple[float, float]] = (), correct: bool = True) -> FilletProposal:
         try:
             segments, fill, edge_notes = self.build(r, l_entry, l_exit, mids_entry, mids_exit)
         except DxfturnError as exc:
@@ -148,7 +150,8 @@ class CurveDesign:
                     prop.notes.append("no correction of r or l verifies: see the exact fillet")
         return prop
 
-    def correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]], mids_exit: Sequence[tuple[float, float]]) -> Correction | None:
+    def correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]],
+                   mids_exit: Sequence[tuple[float, float]]) -> Correction | None:
         """Smallest verifying change: longer tangents (all distances scaled) or smaller r.
 
         The bisections use the fast sampled check; the winner is then proved, and if the
@@ -164,7 +167,8 @@ class CurveDesign:
         return raise_target(lambda target: self._correction(r, l_entry, l_exit, mids_entry, mids_exit, target),
                             shortfall, self.margin - TOLERANCE + 0.002, 0.001)
 
-    def _correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]], mids_exit: Sequence[tuple[float, float]], target: float) -> Correction | None:
+    def _correction(self, r: float, l_entry: float, l_exit: float, mids_entry: Sequence[tuple[float, float]],
+                    mids_exit: Sequence[tuple[float, float]], target: float) -> Correction | None:
         f = self.frame
         options = []
         cap = max(0.0, min(f.exit_len, f.entry_len) - f.width)

@@ -20,9 +20,8 @@ Metres and radians inside (degrees in the returned blocks); core: no DXF, no cli
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 from dxfturn import checks
 from dxfturn.errors import DxfturnError

@@ -23,9 +23,8 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -128,7 +127,8 @@ def measure(runs: Iterable[Run], aircraft: Aircraft, pavement: shapely.Geometry 
     return best
 
 
-def shortfalls(runs: Iterable[Run], aircraft: Aircraft, pavement: shapely.Geometry | PavementIndex, margin: float) -> tuple[MarginResult, list]:
+def shortfalls(runs: Iterable[Run], aircraft: Aircraft, pavement: shapely.Geometry | PavementIndex,
+               margin: float) -> tuple[MarginResult, list]:
     """Every gear point the route check judges (main and nose gear, both sides) over the
     runs: the smallest margin and each stretch that fails ``margin``, as the check's own
     :class:`dxfturn.model.Violation` with its run's ``direction``.
@@ -160,7 +160,8 @@ class Tracks:
         Body points; default each run's :func:`dxfturn.checks.gear.tyre_edges` (its side).
     """
 
-    def __init__(self, runs: Iterable[Run], aircraft: Aircraft, points: Sequence[tuple] | None = None, spacing: float = FAST_SPACING) -> None:
+    def __init__(self, runs: Iterable[Run], aircraft: Aircraft, points: Sequence[tuple] | None = None,
+                 spacing: float = FAST_SPACING) -> None:
         self.tracks = []
         for run in runs:
             pts = checks.tyre_edges(aircraft, run.side) if points is None else points

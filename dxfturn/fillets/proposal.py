@@ -10,9 +10,8 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import shapely
 from shapely.geometry import Polygon

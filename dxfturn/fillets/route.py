@@ -11,9 +11,8 @@ Metres, local coordinates; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -107,7 +106,8 @@ def serving_curve(sweeps: Sequence[tuple[str, Sweep]], shortfall: Violation) -> 
     return None if m is None else m.index
 
 
-def _route_pavement(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, base: shapely.Geometry, fills: Sequence[Polygon]) -> shapely.Geometry:
+def _route_pavement(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, base: shapely.Geometry,
+                    fills: Sequence[Polygon]) -> shapely.Geometry:
     """The base near the route (see :func:`dxfturn.fillets.proof.window`) united with fills."""
     reach = max(abs(p[3]) for p in checks.gear_points(aircraft))
     pts = np.concatenate([sw.guideline.point(sw.stations) for _, sw in sweeps])
@@ -115,7 +115,8 @@ def _route_pavement(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, bas
     return shapely.union_all([local, *fills]) if fills else local
 
 
-def prove_route(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry, fills: Sequence[Polygon], method: str = "", start: float = 0.0) -> RouteProof:
+def prove_route(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry,
+                fills: Sequence[Polygon], method: str = "", start: float = 0.0) -> RouteProof:
     """Prove ``fills`` together on the whole route (see :class:`RouteProof`).
 
     Parameters
@@ -132,7 +133,8 @@ def prove_route(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin:
                       [(s, serving_curve(sweeps, s)) for s in short])
 
 
-def route_patches(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry, fills: Sequence[Polygon], rp: RouteProof, start: float = 0.0) -> list:
+def route_patches(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margin: float, base: shapely.Geometry,
+                  fills: Sequence[Polygon], rp: RouteProof, start: float = 0.0) -> list:
     """Envelope patches where ``rp`` falls short on a curve's stretch.
 
     Each patch is the envelope of the short tyre edge's track (its stretch and
@@ -174,8 +176,8 @@ def route_patches(sweeps: Sequence[tuple[str, Sweep]], aircraft: Aircraft, margi
     return patches
 
 
-def design_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircraft: Aircraft, margin: float, base: shapely.Geometry, start: float = 0.0,
-                 disjoint: bool = True) -> dict:
+def design_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircraft: Aircraft, margin: float,
+                 base: shapely.Geometry, start: float = 0.0, disjoint: bool = True) -> dict:
     """Prove every method's fillets together on the route, and make the exact set verify.
 
     Parameters

@@ -16,10 +16,9 @@ Metres, local coordinates, radians; core: no DXF, no click.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -286,7 +285,8 @@ class TurnFrame:
         return added if not added.is_empty else Polygon()
 
 
-def frame_from_curve(guideline: Guideline, curve: CurveInfo, width: float, centerline: Guideline | None = None, entry_straight: float = 0.0) -> TurnFrame | None:
+def frame_from_curve(guideline: Guideline, curve: CurveInfo, width: float, centerline: Guideline | None = None,
+                     entry_straight: float = 0.0) -> TurnFrame | None:
     """The :class:`TurnFrame` of a sweep curve that is one circular arc, else ``None``.
 
     The taxiway edges are offsets of the *centerline*: when the guideline is an offset
@@ -313,7 +313,8 @@ def frame_from_curve(guideline: Guideline, curve: CurveInfo, width: float, cente
                      arc.deflection, float(width), entry_len, exit_len)
 
 
-def fitted_frame(guideline: Guideline, curve: CurveInfo, width: float, entry_straight: float = 0.0) -> TurnFrame | None:
+def fitted_frame(guideline: Guideline, curve: CurveInfo, width: float,
+                 entry_straight: float = 0.0) -> TurnFrame | None:
     """An idealised arc-between-straights for a curve drawn otherwise (several arcs,
     short chords, a spline), so that the fillet constructions apply to real drawings.
 

@@ -13,18 +13,17 @@ Pure plane geometry in local metres (numpy and :mod:`dxfturn.geom.segments`, no 
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from collections import defaultdict
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dxfturn.geom.segments import Line
 
 if TYPE_CHECKING:
-    from dxfturn.geom.segments import Segment
     from collections.abc import Sequence
+    from dxfturn.geom.segments import Segment
 
 #: Default tolerance for joining piece ends into a chain (metres).
 CHAIN_TOL = 0.01

@@ -6,9 +6,8 @@ trusting the sampling grid: the result does not depend on the output step.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,7 +17,8 @@ if TYPE_CHECKING:
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 
 
-def golden_max(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, tol: float = 1e-4) -> tuple[float, float]:
+def golden_max(f: Callable[[np.ndarray], np.ndarray], a: float, b: float,
+               tol: float = 1e-4) -> tuple[float, float]:
     """Maximise a scalar function on [a, b] by golden-section search.
 
     The reference search, one station per evaluation; :func:`grid_max` finds the same
@@ -83,7 +83,8 @@ def grid_max(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, tol: flo
         a, b = xs[max(i - 1, 0)], xs[min(i + 1, GRID)]
 
 
-def refine_max(f: Callable[[np.ndarray], np.ndarray], stations: np.ndarray, values: np.ndarray | None = None, tol: float = 1e-4) -> tuple[float, float]:
+def refine_max(f: Callable[[np.ndarray], np.ndarray], stations: np.ndarray, values: np.ndarray | None = None,
+               tol: float = 1e-4) -> tuple[float, float]:
     """Global maximum of ``f`` over a sampled range, refined around the best sample.
 
     Parameters

@@ -8,10 +8,9 @@ DEVELOPERS.md); nothing here knows about DXF.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -172,7 +171,8 @@ class Guideline:
                 pieces.append(Line(tuple(p1), tuple(p1 + far * unit(h1))))
         return pieces
 
-    def distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None, extend: bool = False) -> np.ndarray:
+    def distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None,
+                 extend: bool = False) -> np.ndarray:
         """Distance from points to the guideline (segments ``first`` to ``last`` only).
 
         ``first`` and ``last`` are segment indices, or arrays of one per point (each
@@ -184,13 +184,15 @@ class Guideline:
         """
         return self._nearest_piece(np.atleast_2d(pts), first, last, extend)[2]
 
-    def signed_distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None, extend: bool = False) -> np.ndarray:
+    def signed_distance(self, pts: np.ndarray, first: int | np.ndarray = 0, last: int | np.ndarray | None = None,
+                        extend: bool = False) -> np.ndarray:
         """:meth:`distance`, positive left of the guideline and negative right of it
         (the side of the nearest segment)."""
         pts = np.atleast_2d(np.asarray(pts, float))
         return _signed(pts, *self._nearest_piece(pts, first, last, extend))
 
-    def _nearest_piece(self, pts: np.ndarray, first: int | np.ndarray, last: int | np.ndarray | None, extend: bool) -> tuple[list[Segment], np.ndarray, np.ndarray]:
+    def _nearest_piece(self, pts: np.ndarray, first: int | np.ndarray, last: int | np.ndarray | None,
+                       extend: bool) -> tuple[list[Segment], np.ndarray, np.ndarray]:
         """(pieces, index of the nearest piece, its distance) for each point.
 
         The pieces are the segments (0 to n - 1) and the two straight extensions (n and

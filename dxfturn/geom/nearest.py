@@ -142,7 +142,8 @@ class _PieceIndex:
             out[m] = self.pieces[k].distance(pts[i[m]])
         return out
 
-    def nearest(self, pts: np.ndarray, allowed: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def nearest(self, pts: np.ndarray,
+                allowed: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """(index of the nearest allowed piece, its distance) for each point.
 
         ``allowed`` is a function of (point indices, piece indices) giving which pairs

@@ -7,14 +7,17 @@ Metres and local coordinates; nothing here knows about DXF.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.stations import even_stations
 from dxfturn.geom.vectors import TAU, left_normal, unit
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
 
 class Segment:
@@ -357,7 +360,8 @@ class Curve(Segment):
 
 
 
-def arc_points(center: Sequence[float] | np.ndarray, radius: float, a0: float, a1: float, sagitta: float, outside: bool = False) -> np.ndarray:
+def arc_points(center: Sequence[float] | np.ndarray, radius: float, a0: float, a1: float, sagitta: float,
+               outside: bool = False) -> np.ndarray:
     """Polyline of the arc from polar angle ``a0`` to ``a1`` (signed), chord error <= ``sagitta``.
 
     The chords are inscribed (they cut inside the circle) unless ``outside``, which

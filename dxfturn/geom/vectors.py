@@ -4,9 +4,8 @@ Radians, metres; vectorised with numpy.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -43,7 +42,8 @@ def left_normal(angle: float | np.ndarray) -> np.ndarray:
 
 
 
-def line_intersection(p: Sequence[float] | np.ndarray, u: Sequence[float] | np.ndarray, q: Sequence[float] | np.ndarray, v: Sequence[float] | np.ndarray) -> np.ndarray | None:
+def line_intersection(p: Sequence[float] | np.ndarray, u: Sequence[float] | np.ndarray,
+                      q: Sequence[float] | np.ndarray, v: Sequence[float] | np.ndarray) -> np.ndarray | None:
     """Intersection of the lines ``p + s u`` and ``q + t v``; None when parallel."""
     p, u, q, v = (np.asarray(a, float) for a in (p, u, q, v))
     den = u[0] * v[1] - u[1] * v[0]

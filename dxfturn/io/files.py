@@ -8,8 +8,6 @@ never half of one, and a planted link or a device node is never written through.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import contextvars
 import json
 import os
@@ -18,6 +16,7 @@ import stat
 import tempfile
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from dxfturn.errors import DxfturnError
 
@@ -68,7 +67,8 @@ class FileSet:
         self._token = _active.set(self)
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> bool:
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> bool:
         _active.reset(self._token)
         if kind is None:
             self.commit()

@@ -27,10 +27,9 @@ How it reads in CAD (sizes from :class:`dxfturn.present.annotation.PlotScale`):
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -75,7 +74,8 @@ def legend_block_name(aircraft: str) -> str:
     return symbol_block_name(aircraft) + "_LEGEND"
 
 
-def remove_previous_output(doc: Document, aircraft: str, templates: Iterable[LayerTemplate] = (), warnings: list | None = None) -> int:
+def remove_previous_output(doc: Document, aircraft: str, templates: Iterable[LayerTemplate] = (),
+                           warnings: list | None = None) -> int:
     """Delete what an earlier dxfturn run added for this aircraft.
 
     Layers of other aircraft stay, so that several aircraft can be compared in one
@@ -216,7 +216,8 @@ class Writer:
                            dxfattribs={"layer": "0", "color": color})
 
     # -- entities ----------------------------------------------------------------------
-    def _polyline(self, layout: BaseLayout, pts: Iterable[Sequence[float]], closed: bool, attribs: dict) -> LWPolyline | Polyline:
+    def _polyline(self, layout: BaseLayout, pts: Iterable[Sequence[float]], closed: bool,
+                  attribs: dict) -> LWPolyline | Polyline:
         pts = [tuple(p) for p in pts]
         if self.r12:
             return layout.add_polyline2d(pts, close=closed, dxfattribs=attribs)
@@ -299,7 +300,8 @@ class Writer:
         if f.hatch and self.r12 and polys:
             self.warnings.append("R12 drawings cannot hold hatches: areas are drawn as outlines only")
 
-    def _text(self, f: Feature, attribs: dict, layout: BaseLayout | None = None, at: Sequence[float] | None = None) -> None:
+    def _text(self, f: Feature, attribs: dict, layout: BaseLayout | None = None,
+              at: Sequence[float] | None = None) -> None:
         """A text block with its top-left corner at the feature's point."""
         layout = layout if layout is not None else self.msp
         height = f.height * self.scale
@@ -413,7 +415,8 @@ def save_atomic(doc: Document, path: Path) -> None:
     replace_atomically(path, doc.saveas)
 
 
-def write_output(drawing: Drawing, features: Iterable[Feature], blocks: Iterable[BlockDef], template: LayerTemplate, path: Path, aircraft: str | Sequence[str],
+def write_output(drawing: Drawing, features: Iterable[Feature], blocks: Iterable[BlockDef],
+                 template: LayerTemplate, path: Path, aircraft: str | Sequence[str],
                  paper: PlotScale | None = None) -> list[str]:
     """Replace earlier dxfturn output for ``aircraft`` (a code, or the codes of a fleet),
     add ``features``, save atomically.

@@ -95,7 +95,8 @@ def _rate(beta: float | np.ndarray, kappa: float | np.ndarray, d: float) -> floa
     return kappa - np.sin(beta) / d
 
 
-def _rk4_step(curve: Curve, s0: float | np.ndarray, beta0: float | np.ndarray, h: float | np.ndarray, d: float) -> float | np.ndarray:
+def _rk4_step(curve: Curve, s0: float | np.ndarray, beta0: float | np.ndarray, h: float | np.ndarray,
+              d: float) -> float | np.ndarray:
     """One classical RK4 step of length ``h`` (vectorised) from station ``s0``."""
     k_mid = curve.curvature(s0 + h / 2.0)
     k1 = _rate(beta0, curve.curvature(s0), d)

@@ -10,9 +10,8 @@ stations where the heading turns fast).
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,7 +27,8 @@ MAX_TURN = math.radians(2.0)
 _KINK_EPS = 1e-7
 
 
-def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[float, float] | None = None, max_step: float | None = 1.0) -> np.ndarray:
+def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[float, float] | None = None,
+                    max_step: float | None = 1.0) -> np.ndarray:
     """Stations to measure a motion at: spacing <= step (and <= max_step), <= 2 deg turn.
 
     The one sampler behind every measurement (checks, proofs, per-curve maxima, the

@@ -6,10 +6,9 @@ drawn. Maxima (deviation, steering) are refined between samples.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -208,8 +207,10 @@ class Sweep:
         The drawn centerline, for deviations when the guideline is an offset of it.
     """
 
-    def __init__(self, guideline: Guideline, aircraft: Aircraft, guide: str = "cockpit", step: float = 1.0, margin: float | Mapping[str, float] | None = None,
-                 clearance: float | Mapping[str, float] | None = None, centerline: Guideline | None = None, beta0: float = 0.0) -> None:
+    def __init__(self, guideline: Guideline, aircraft: Aircraft, guide: str = "cockpit", step: float = 1.0,
+                 margin: float | Mapping[str, float] | None = None,
+                 clearance: float | Mapping[str, float] | None = None, centerline: Guideline | None = None,
+                 beta0: float = 0.0) -> None:
         self.guideline = guideline
         self.centerline = centerline or guideline
         self.aircraft = aircraft
@@ -291,7 +292,8 @@ class Sweep:
         return np.degrees(self.motion.nose_steering(s, self.wheelbase))
 
     # -- tracks -------------------------------------------------------------------
-    def track(self, x: float | np.ndarray, y: float | np.ndarray, stations: np.ndarray | None = None) -> np.ndarray:
+    def track(self, x: float | np.ndarray, y: float | np.ndarray,
+              stations: np.ndarray | None = None) -> np.ndarray:
         """Drawing positions of body point (x, y) at the drawing stations."""
         return self.motion.body_points(self.stations if stations is None else stations, x, y)
 

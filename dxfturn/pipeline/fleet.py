@@ -7,12 +7,16 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from dxfturn.errors import DxfturnError
 from dxfturn.rules.aircraft import Aircraft, find_aircraft
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
 
-def fleet_aircraft(aircraft) -> list:
+
+def fleet_aircraft(aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft]) -> list:
     """The aircraft of a run: one (an Aircraft, a code, a name or a TOML file), several
     (a list, or codes separated by commas: ``"A320,B744,A388"``), or a fleet file
     (``fleet.toml`` with ``aircraft = ["A320", "B744", ...]``)."""

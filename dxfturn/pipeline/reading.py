@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 import shapely
@@ -21,6 +21,11 @@ from dxfturn.io.templates import LayerTemplate
 from dxfturn.motion import network
 from dxfturn.pipeline.options import Options, check_sizes
 from dxfturn.rules.standards import default_standard
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.io.read.document import Drawing
+    from dxfturn.io.read.obstacles import Obstacle
 
 
 @dataclass(frozen=True)
@@ -108,7 +113,7 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
                    tuple(warnings), tuple(incomplete), drawing.accounting, near)
 
 
-def _centerlines_over_islands(drawing, routes: list, pavement) -> list[str]:
+def _centerlines_over_islands(drawing: Drawing, routes: list, pavement: shapely.Geometry) -> list[str]:
     """Warnings for centerlines that run over unpaved ground inside the pavement.
 
     A hole in the pavement (an exclusion outline, or a ring nested in another) under a
@@ -133,7 +138,7 @@ def _centerlines_over_islands(drawing, routes: list, pavement) -> list[str]:
     return out
 
 
-def _role_layers(drawing, template, opt: Options) -> dict:
+def _role_layers(drawing: Drawing, template: LayerTemplate, opt: Options) -> dict:
     """The layers read for each role: those given, else the template's defaults present."""
     return {"centerline": _layers(drawing, opt.centerline_layers, template.input["centerline"]),
             "pavement": _layers(drawing, opt.pavement_layers, template.input["pavement"], keep_missing=False),
@@ -142,7 +147,8 @@ def _role_layers(drawing, template, opt: Options) -> dict:
             "obstacles": _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)}
 
 
-def _layers(drawing, given, defaults, keep_missing=True):
+def _layers(drawing: Drawing, given: Sequence[str] | None, defaults: Sequence[str],
+            keep_missing: bool = True) -> list[str]:
     """The layers to read: those given, else the template's defaults present in the drawing."""
     if given:
         return list(given)
@@ -151,7 +157,9 @@ def _layers(drawing, given, defaults, keep_missing=True):
     return chosen or (list(defaults) if keep_missing else [])
 
 
-def _pavement_and_obstacles(drawing, template, opt: Options, warnings, read: dict, incomplete: list, roles: dict):
+def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Options, warnings: list[str],
+                            read: dict, incomplete: list,
+                            roles: dict) -> tuple[PavementIndex | None, list[Obstacle]]:
     """Existing pavement (as a dxfturn.geom.PavementIndex) and obstacles, or None / [] with a warning;
     the layers read for each role go into ``read``, and a check left without its input
     into ``incomplete``."""

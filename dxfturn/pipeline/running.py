@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import fields, replace
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -30,9 +30,15 @@ from dxfturn.present.annotation import place_labels
 from dxfturn.rules.aircraft import aircraft_for_run
 from dxfturn.units import DrawingLengths, to_units
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.io.read.document import Drawing
+    from dxfturn.rules.aircraft import Aircraft
 
-def run(source: str | Path, aircraft, options: Options | None = None,
-        progress: Callable[[str], None] | None = None, **kw) -> Result | FleetResult:
+
+def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft],
+        options: Options | None = None, progress: Callable[[str], None] | None = None,
+        **kw) -> Result | FleetResult:
     """Analyse a drawing: read it, sweep every route, check, propose and prove fillets.
 
     Parameters
@@ -64,7 +70,7 @@ def run(source: str | Path, aircraft, options: Options | None = None,
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
     reading = read(source, opt, template, say)
 
-    def one(n: int, ac, aircraft_notes: list, o: Options = opt) -> Result:
+    def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
         return _analyse(ac, aircraft_notes, o, reading, tell)
 
@@ -81,7 +87,8 @@ def run(source: str | Path, aircraft, options: Options | None = None,
                         for r in light])
 
 
-def _analyse(ac, aircraft_notes: list, opt: Options, reading: Reading, say: Callable[[str], None]) -> Result:
+def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
+             say: Callable[[str], None]) -> Result:
     """One aircraft's analysis of a drawing already read."""
     drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
     k = drawing.metres_per_unit
@@ -132,7 +139,7 @@ def _check_work(found: list, settings: analysis.Settings, k: float, units: str) 
                            f"{total / settings.snapshot_every:.3g} aircraft snapshots; give a larger spacing")
 
 
-def _movements(net: network.Network, opt: Options, d: float, drawing) -> list[Route]:
+def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing) -> list[Route]:
     """Network movements as routes to analyse (see :mod:`dxfturn.motion.network`), for
     an aircraft whose datum is ``d`` metres ahead of its main gear."""
     if opt.path:

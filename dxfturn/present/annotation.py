@@ -22,10 +22,9 @@ Rules (paper millimetres, times N for metres in the plan):
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely

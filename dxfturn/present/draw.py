@@ -13,9 +13,8 @@ name come in as arguments (the caller loads them with :mod:`dxfturn.io.templates
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely

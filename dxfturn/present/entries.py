@@ -18,9 +18,8 @@ from dxfturn.present.scale import Scale, deg, quantities
 from dxfturn.present.wording import verdict
 
 if TYPE_CHECKING:
-    from dxfturn.analysis.analysis import RouteResult, Settings
     from collections.abc import Collection
-    from dxfturn.analysis.analysis import DirectionResult
+    from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
     from dxfturn.fillets.proof import MarginResult
     from dxfturn.fillets.proposal import Correction, CurveFillets, FilletProposal
     from dxfturn.fillets.route import RouteProof

@@ -15,8 +15,8 @@ from dxfturn.present.scale import Scale, deg
 
 if TYPE_CHECKING:
     from dxfturn.analysis.analysis import CurveGroup, RouteResult
-    from dxfturn.motion.network import Network
     from dxfturn.io.read.document import Drawing
+    from dxfturn.motion.network import Network
 
 
 def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult],

@@ -14,10 +14,9 @@ names stay importable from here.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import datetime
 import hashlib
+from typing import TYPE_CHECKING
 
 from dxfturn.present.calculator import calculator_entry, calculator_table  # noqa: F401  (re-exported)
 from dxfturn.present.entries import (correction_entry, correction_text, curve_entry, edge_entry, entry_id,  # noqa: F401
@@ -40,7 +39,8 @@ if TYPE_CHECKING:
     from dxfturn.io.read.document import Drawing
 
 
-def build_report(*, version: str, drawing: Drawing, output: str | Path | None, settings: Settings, results: Sequence[RouteResult], warnings: Sequence[str], layer_template: str,
+def build_report(*, version: str, drawing: Drawing, output: str | Path | None, settings: Settings,
+                 results: Sequence[RouteResult], warnings: Sequence[str], layer_template: str,
                  incomplete: Sequence[str] = ()) -> dict:
     """The whole JSON report of a run.
 

@@ -11,7 +11,7 @@ from dxfturn.regress.expected import expected_from_report
 from dxfturn.regress.recorded import as_tuples
 
 
-def load_cases(path, root) -> dict:
+def load_cases(path: str | Path, root: str | Path) -> dict:
     """A TOML file of cases, one table each: ``drawing`` (path from ``root``),
     ``aircraft`` and ``options`` (:class:`dxfturn.pipeline.Options` fields).
 

@@ -65,8 +65,14 @@ import json
 import math
 from dataclasses import fields
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from dxfturn.resources import aircraft_dir
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from dxfturn.pipeline.options import Options
+    from dxfturn.rules.aircraft import Aircraft
 
 SCHEMA = 1
 #: Tolerances in metres (areas in m2, angles in degrees); see the module docstring.
@@ -117,21 +123,22 @@ class _Rounder:
         self.digits = {kind: max(0, math.ceil(-math.log10(tol[kind] / 10.0)))
                        for kind in ("length", "station", "area", "angle_deg")}
 
-    def __call__(self, key, value):
+    def __call__(self, key: str, value: object) -> object:
         if not is_number(value) or kind_of(key) == "count":
             return value
         if not math.isfinite(value):
             return None
         return round(float(value), self.digits[kind_of(key)])
 
-    def pick(self, entry: dict | None, keys) -> dict:
+    def pick(self, entry: dict | None, keys: Iterable[str]) -> dict:
         entry = entry or {}
         return {k: self(k, entry[k]) for k in keys if k in entry}
 
 
 # -- what a designer signs off on -----------------------------------------------------
 
-def expected_from_report(report: dict, options, aircraft) -> dict:
+def expected_from_report(report: dict, options: Options | dict | None,
+                         aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft]) -> dict:
     """The expected file's content for a run.
 
     Parameters
@@ -237,7 +244,7 @@ def _proposal(p: dict, rnd: _Rounder) -> dict:
     return out
 
 
-def _aircraft_file(aircraft) -> str | None:
+def _aircraft_file(aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft]) -> str | None:
     """The aircraft file when it is not one of the library's (which its code finds)."""
     if isinstance(aircraft, (list, tuple)):
         aircraft = aircraft[0] if len(aircraft) == 1 else None
@@ -251,7 +258,7 @@ def _aircraft_file(aircraft) -> str | None:
     return None if path.parent == aircraft_dir().resolve() else str(path)
 
 
-def _recorded_options(options) -> dict:
+def _recorded_options(options: Options | dict | None) -> dict:
     from dxfturn.pipeline import Options
 
     given = dict(options) if isinstance(options, dict) else vars(options or Options())

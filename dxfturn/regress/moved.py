@@ -93,12 +93,13 @@ class Place:
     station: float | None = None
     name: str = ""
 
-    def at(self, key, station=None) -> "Place":
+    def at(self, key: str, station: float | None = None) -> "Place":
         """One key deeper (and at its own station, when it has one)."""
         return Place(self.route, f"{self.path}: {key}" if self.path else str(key), self.tol,
                      self.station if station is None else station, self.name)
 
-    def moved(self, was, now, change="moved", tolerance=None, unit="") -> Moved:
+    def moved(self, was: object, now: object, change: str = "moved", tolerance: float | None = None,
+              unit: str = "") -> Moved:
         return Moved(self.route, self.path, was, now, change, self.station, tolerance, unit, self.name)
 
 
@@ -107,7 +108,7 @@ def _label(collection: str, key: str) -> str:
     return f"{prefix}{key}"
 
 
-def _diff(was: dict, now: dict, place: Place, moves: list):
+def _diff(was: dict, now: dict, place: Place, moves: list) -> None:
     for key in was:
         if key in INFORMATION:
             continue
@@ -123,7 +124,7 @@ def _diff(was: dict, now: dict, place: Place, moves: list):
             _diff_value(key, was[key], now[key], place, moves)
 
 
-def _diff_value(key, a, b, place: Place, moves: list):
+def _diff_value(key: str, a: object, b: object, place: Place, moves: list) -> None:
     if is_number(a) and is_number(b):
         kind = kind_of(key)
         limit = 0.0 if kind == "count" else float(place.tol.get(kind, 0.0))
@@ -136,7 +137,7 @@ def _diff_value(key, a, b, place: Place, moves: list):
         moves.append(place.at(key).moved(a, b))
 
 
-def _diff_collection(collection: str, was: dict, now: dict, place: Place, moves: list):
+def _diff_collection(collection: str, was: dict, now: dict, place: Place, moves: list) -> None:
     for key in list(was) + [k for k in now if k not in was]:
         a, b = was.get(key), now.get(key)
         entry = a if a is not None else b
@@ -154,7 +155,7 @@ def _diff_collection(collection: str, was: dict, now: dict, place: Place, moves:
             _diff(a, b, sub, moves)
 
 
-def _brief(entry) -> str:
+def _brief(entry: object) -> str:
     text = as_text(entry)
     return text if len(text) <= 160 else text[:157] + "..."
 

@@ -69,7 +69,7 @@ OPTION_KINDS = {
 }
 
 
-def _check_option(name: str, value) -> None:
+def _check_option(name: str, value: object) -> None:
     """One recorded option of the right JSON type; raises :class:`Malformed`."""
     kind, at = OPTION_KINDS[name], key_path("inputs.options", name)
     if kind.endswith("?"):
@@ -114,6 +114,6 @@ def as_tuples(v: object) -> object:
     return tuple(as_tuples(x) for x in v) if isinstance(v, list) else v
 
 
-def same_value(a, b) -> bool:
+def same_value(a: object, b: object) -> bool:
     """Two option values alike once tuples and lists are one (the file holds lists)."""
     return plain(a) == plain(b)

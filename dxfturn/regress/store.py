@@ -18,7 +18,7 @@ from dxfturn.regress.recorded import run_inputs
 from dxfturn.regress.structure import Malformed, check_file
 
 
-def save_expected(expected: dict, path) -> None:
+def save_expected(expected: dict, path: str | Path) -> None:
     """Write an expected file atomically (:func:`dxfturn.io.files.replace_atomically`)."""
     text = json.dumps(expected, indent=1, sort_keys=True, allow_nan=False) + "\n"
     try:
@@ -27,7 +27,7 @@ def save_expected(expected: dict, path) -> None:
         raise DxfturnError(f"cannot write the expected file: {exc}") from None
 
 
-def load_expected(path) -> dict:
+def load_expected(path: str | Path) -> dict:
     """Read an expected file, checking its schema and its whole structure.
 
     ``results`` must hold ``units``, ``verdict`` and ``routes`` (each route its

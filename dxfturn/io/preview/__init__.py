@@ -37,6 +37,7 @@ The drawing's +Y is drawn up; a DXF does not say where north is, so no north arr
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from dxfturn.errors import DxfturnError
 from dxfturn.io.files import replace_atomically
@@ -47,6 +48,9 @@ from dxfturn.io.preview.sheet import (DASHES, LINETYPES, PAGE_SIZE, STYLES, VIOL
                                       rgb, scale_length)
 from dxfturn.io.preview.underlay import underlay  # noqa: F401 - the API
 
+if TYPE_CHECKING:
+    from dxfturn.pipeline.result import FleetResult, Result
+
 #: Resolution of PNG pages (dots per inch).
 DPI = 200
 #: Inset pages written when the caller does not say.
@@ -54,7 +58,8 @@ DEFAULT_PAGES = 6
 FORMATS = ("png", "svg", "pdf")
 
 
-def render(result, path, pages: int = DEFAULT_PAGES, page_size=PAGE_SIZE, dpi: int = DPI) -> tuple:
+def render(result: Result | FleetResult, path: str | Path, pages: int = DEFAULT_PAGES,
+           page_size: tuple[float, float] = PAGE_SIZE, dpi: int = DPI) -> tuple:
     """Draw the preview of ``result``: the overview and up to ``pages`` inset pages.
 
     Parameters

@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -27,6 +28,12 @@ from dxfturn.present.draw import violation_text
 from dxfturn.present.entries import worst_value
 from dxfturn.present.scale import Scale
 from dxfturn.units import DrawingLengths
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+    from dxfturn.analysis.route import DirectionResult, RouteResult
+    from dxfturn.io.read.document import Drawing
+    from dxfturn.pipeline.result import FleetResult, Result
 
 #: How fillet methods are named in captions and in the legend.
 FILLET_NAMES = {"icao": "ICAO fillet", "icao-composite": "ICAO composite fillet", "faa": "FAA fillet",
@@ -71,7 +78,7 @@ class Place:
     same: tuple = ()
 
 
-def page_paths(path, n: int) -> list[Path]:
+def page_paths(path: str | Path, n: int) -> list[Path]:
     """The files a preview of ``n`` inset pages writes: one PDF, or the overview and
     ``NAME-1.EXT`` ... ``NAME-n.EXT`` beside it."""
     path = Path(path)
@@ -80,7 +87,7 @@ def page_paths(path, n: int) -> list[Path]:
     return [path] + [path.with_name(f"{path.stem}-{i}{path.suffix}") for i in range(1, n + 1)]
 
 
-def places(result) -> list[Place]:
+def places(result: Result | FleetResult) -> list[Place]:
     """Every place worth a look, numbered: violation places worst first, then the
     curves with fillet proposals, largest added area first.
 
@@ -122,8 +129,8 @@ def _violation_places(runs: list, fmt: DrawingLengths) -> list[Place]:
     return found
 
 
-def _violation_place(v: Violation, routes: list[str], rr, dr, span: float, code: str, scale: Scale,
-                     fmt: DrawingLengths) -> Place:
+def _violation_place(v: Violation, routes: list[str], rr: RouteResult, dr: DirectionResult, span: float, code: str,
+                     scale: Scale, fmt: DrawingLengths) -> Place:
     """The numbered place of a violation place whose worst violation is ``v`` (of
     direction ``dr`` of route result ``rr``): its frame, caption and shortfall."""
     steering = v.kind == "steering"
@@ -164,7 +171,7 @@ def _fillet_places(runs: list, fmt: DrawingLengths) -> list[Place]:
     return curves
 
 
-def report_entry(files, every, pages: int, drawing) -> dict:
+def report_entry(files: Sequence[str | Path], every: Iterable[Place], pages: int, drawing: Drawing) -> dict:
     """The report's ``preview`` object: the files written and every numbered place
     (drawing coordinates), with the page showing it when it has one."""
     files = [str(f) for f in files]
@@ -181,7 +188,7 @@ def report_entry(files, every, pages: int, drawing) -> dict:
     return {"files": files, "places": out}
 
 
-def each_run(result) -> list:
+def each_run(result: Result | FleetResult) -> list:
     """The runs of a result: one, or each aircraft's of a fleet."""
     return list(getattr(result, "results", None) or [result])
 
@@ -200,14 +207,14 @@ def _routes(runs: list) -> Iterator[tuple]:
             yield rr, span, code
 
 
-def _frame(pts, span: float) -> tuple:
+def _frame(pts: np.ndarray, span: float) -> tuple:
     """A window around some points: padded by a wingspan, at least 2.5 wingspans wide."""
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     c, half = (lo + hi) / 2, np.maximum((hi - lo) / 2 + span, 1.25 * span)
     return (*(c - half), *(c + half))
 
 
-def overview_frame(result) -> tuple:
+def overview_frame(result: Result | FleetResult) -> tuple:
     """Local-metre window around the analysed routes, padded for the wingtip tracks."""
     runs = each_run(result)
     pts = np.concatenate([r.guideline.point(r.guideline.drawing_stations(10.0)) for r in runs[0].found])

@@ -14,6 +14,7 @@ import datetime
 import math
 import textwrap
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -24,6 +25,15 @@ from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_fr
 from dxfturn.io.preview.underlay import underlay
 from dxfturn.present.draw import fillet_key
 from dxfturn.present.wording import counted, violations_text
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable, Sequence
+    from matplotlib.collections import LineCollection, PathCollection
+    from matplotlib.path import Path as MplPath
+    from matplotlib.typing import ColorType
+    from dxfturn.geom.segments import Segment
+    from dxfturn.pipeline.result import FleetResult, Result
+    from dxfturn.present.features import Feature
 
 #: A4 landscape, inches.
 PAGE_SIZE = (11.69, 8.27)
@@ -84,7 +94,7 @@ class Sheet:
     bar and caption change from page to page.
     """
 
-    def __init__(self, result, page_size):
+    def __init__(self, result: Result | FleetResult, page_size: tuple[float, float]) -> None:
         import matplotlib.pyplot as plt
 
         self.result = result
@@ -111,17 +121,18 @@ class Sheet:
         self.focus = None
 
     # -- drawing ---------------------------------------------------------------------
-    def xy(self, pts):
+    def xy(self, pts: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         return self.drawing.to_drawing(np.asarray(pts, float).reshape(-1, 2))
 
-    def draw(self, every):
+    def draw(self, every: Sequence[Place]) -> None:
         """Add every artist: the input underneath, dxfturn's features, the places."""
         self._input()
         self._features()
         self._places(every)
         self._legend()
 
-    def _lines(self, lines, colour, width, style="-", z=1, label=None, alpha=1.0):
+    def _lines(self, lines: Sequence[np.ndarray], colour: ColorType, width: float, style: str = "-", z: float = 1,
+               label: str | None = None, alpha: float = 1.0) -> LineCollection | None:
         from matplotlib.collections import LineCollection
 
         lines = [ln for ln in lines if len(ln) >= 2]
@@ -134,7 +145,8 @@ class Sheet:
             self.legend_entries.append((label, coll))
         return coll
 
-    def _areas(self, polygons, face, edge, width, z, label=None):
+    def _areas(self, polygons: Iterable[shapely.Geometry], face: ColorType, edge: ColorType, width: float,
+               z: float, label: str | None = None) -> PathCollection | None:
         from matplotlib.collections import PathCollection
 
         paths = [_path(self.xy, p) for g in polygons for p in shapely.get_parts(g)
@@ -147,7 +159,7 @@ class Sheet:
             self.legend_entries.append((label, coll))
         return coll
 
-    def _input(self):
+    def _input(self) -> None:
         r = self.first
         if r.pavement is not None:
             self._areas([r.pavement], PAVEMENT_FILL, PAVEMENT_EDGE, 0.4, 0, "pavement (as read)")
@@ -170,7 +182,7 @@ class Sheet:
         centerlines = [self.xy(rt.guideline.point(rt.guideline.drawing_stations(2.0))) for rt in r.found]
         self._lines(centerlines, CENTERLINE, 0.5, style="center", z=1.5, label="centerlines analysed")
 
-    def _features(self):
+    def _features(self) -> None:
         tmpl = self.first.template
         lines, areas = {}, {}
         for f in (f for run in self.runs for f in run.features):
@@ -203,7 +215,7 @@ class Sheet:
                 colour = (0.35, 0.35, 0.35)
             self._lines(segs, colour, width, style, z, label)
 
-    def _symbol(self, f):
+    def _symbol(self, f: Feature) -> list[np.ndarray]:
         """The aircraft symbol's polylines placed at a snapshot."""
         block = next((b for run in self.runs for b in run.blocks if b.name == f.block), None)
         if block is None:
@@ -218,7 +230,7 @@ class Sheet:
             out.append(self.xy(pts @ rot + f.points[0]))
         return out
 
-    def _places(self, every):
+    def _places(self, every: Sequence[Place]) -> None:
         """Markers in points (the same size on every page and at every scale), numbered."""
         viol = [p for p in every if p.kind == "violation"]
         if viol:
@@ -237,7 +249,7 @@ class Sheet:
                                  annotation_clip=True)
             self.numbers.append((p, t))
 
-    def _legend(self):
+    def _legend(self) -> None:
         from matplotlib.lines import Line2D
         from matplotlib.patches import Patch
         from matplotlib.collections import PathCollection
@@ -268,7 +280,7 @@ class Sheet:
                                   wrap=True)
 
     # -- pages --------------------------------------------------------------------------
-    def _window(self, frame):
+    def _window(self, frame: tuple[float, float, float, float]) -> None:
         """Show a local-metre window, grown to the map's aspect, and its scale bar."""
         lo = self.xy(frame[:2])[0]
         hi = self.xy(frame[2:])[0]
@@ -281,7 +293,7 @@ class Sheet:
         self._scalebar()
         self._dodge_numbers()
 
-    def _dodge_numbers(self):
+    def _dodge_numbers(self) -> None:
         """Put each place number beside its marker where it covers no earlier number
         (trying eight directions, then further out), in page points."""
         taken = []
@@ -311,7 +323,7 @@ class Sheet:
             t.set_verticalalignment("bottom" if best[0][1] > 0 else ("top" if best[0][1] < 0 else "center"))
             taken.append(best[1])
 
-    def _scalebar(self):
+    def _scalebar(self) -> None:
         """A bar of four alternate black and white parts, of a round length in drawing units."""
         from matplotlib.patches import Rectangle
 
@@ -341,7 +353,7 @@ class Sheet:
         self.scalebar = parts + [label, zero]
         self.scale = (length, unit)
 
-    def _title(self, text):
+    def _title(self, text: str) -> None:
         aircraft = ", ".join(f"{run.settings.aircraft.code} {run.settings.aircraft.name}" for run in self.runs)
         verdict = violations_text(self.result.failed)
         viol = sum(1 for p, _ in self.numbers if p.kind == "violation")
@@ -350,7 +362,7 @@ class Sheet:
         self.title.set_text(f"{Path(self.drawing.path).name}  |  {aircraft}  |  {verdict}  |  "
                             f"{datetime.date.today().isoformat()}{text}")
 
-    def _focus_on(self, place):
+    def _focus_on(self, place: Place | None) -> None:
         """Ring the place an inset page is about (nothing on the overview)."""
         if self.focus is not None:
             self.focus.remove()
@@ -361,7 +373,7 @@ class Sheet:
             self.focus = self.ax.scatter([x], [y], s=(34 * self.k) ** 2, facecolors="none", edgecolors=[colour],
                                          linewidths=1.2 * self.k, linestyles="dashed", zorder=19)
 
-    def overview(self, _place=None):
+    def overview(self, _place: Place | None = None) -> None:
         self._focus_on(None)
         self._window(overview_frame(self.result))
         self._title("")
@@ -372,7 +384,7 @@ class Sheet:
         self.side.set_text("")
         self.page = "overview"
 
-    def inset(self, place: Place):
+    def inset(self, place: Place) -> None:
         self._focus_on(place)
         self._window(place.frame)
         self._title(f"  |  place {place.number}")
@@ -384,14 +396,14 @@ def _wrap(text: str, width: int) -> str:
     return "\n   ".join(textwrap.wrap(text, width))
 
 
-def _flatten(segment):
+def _flatten(segment: Segment | np.ndarray) -> np.ndarray:
     """A Line/Arc edge segment, or an (n, 2) polyline, as points every metre or so."""
     if isinstance(segment, np.ndarray):
         return segment
     return segment.point(even_stations(0.0, segment.length, 1.0))
 
 
-def _path(xy, polygon):
+def _path(xy: Callable[[np.ndarray], np.ndarray], polygon: shapely.Polygon) -> MplPath:
     """A shapely polygon (with holes) as one matplotlib path, in drawing coordinates."""
     from matplotlib.path import Path as MplPath
 

@@ -4,12 +4,19 @@ Which layers are dxfturn's is :func:`dxfturn.io.marks.is_ours`; ezdxf is loaded 
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from dxfturn.io.marks import is_ours
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from ezdxf.entities import DXFGraphic
+    from dxfturn.io.read.document import Drawing
 
-def underlay(drawing, tol: float, max_entities: int = 200_000) -> list:
+
+def underlay(drawing: Drawing, tol: float, max_entities: int = 200_000) -> list:
     """The input drawing's lines as polylines in drawing coordinates (dxfturn's own
     layers left out), curves flattened to ``tol`` drawing units, block references
     exploded; at most ``max_entities`` of them."""
@@ -19,7 +26,7 @@ def underlay(drawing, tol: float, max_entities: int = 200_000) -> list:
     ours = {layer.dxf.name.upper() for layer in doc.layers if is_ours(layer)}
     out = []
 
-    def add(entities, depth):
+    def add(entities: Iterable[DXFGraphic], depth: int) -> None:
         for e in entities:
             if len(out) > max_entities:
                 return

@@ -7,9 +7,8 @@ types are lines, areas, annotations (counted, never refused) and 3D solids (refu
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from dxfturn.errors import DrawingError
 

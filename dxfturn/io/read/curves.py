@@ -10,9 +10,8 @@ that no designer drew (absurd bulges, millions of vertices) raise
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -187,7 +186,8 @@ def _arc_segment(entity: DXFArc | Circle, d: Drawing, full: bool = False) -> Arc
     return plane.arc((c.x, c.y), float(entity.dxf.radius), a0, sweep)
 
 
-def sample_curve(evaluate: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]], t0: float, t1: float) -> Curve:
+def sample_curve(evaluate: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]], t0: float,
+                 t1: float) -> Curve:
     """A Curve from a parametric curve given as ``evaluate(t) -> (r, r', r'')``.
 
     ``evaluate`` takes an array of parameters and returns three (n, 2) arrays in local

@@ -141,7 +141,8 @@ def check_coordinates(xy: np.ndarray, metres_per_unit: float = 1.0) -> None:
                       "delete the entity or move it where it belongs")
 
 
-def open_drawing(path: str | Path, units: str | None = None, require_units: bool = False, progress: Callable[[str], None] | None = None) -> Drawing:
+def open_drawing(path: str | Path, units: str | None = None, require_units: bool = False,
+                 progress: Callable[[str], None] | None = None) -> Drawing:
     """Open a DXF file for reading routes, pavement and obstacles.
 
     Parameters

@@ -1,10 +1,9 @@
 """Obstacles: one shapely geometry per entity on the obstacle layers, in local metres."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from collections import defaultdict
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely

@@ -10,10 +10,9 @@ entity (one per boundary path of a hatch), or refuses the entity with the reason
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely

@@ -9,10 +9,9 @@
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -50,7 +49,8 @@ class _Piece:
         return np.asarray(self.segments[-1].end, float)
 
 
-def read_routes(drawing: Drawing, layers: Iterable[str], handles: Iterable[str] | None = None, chain_tolerance: float | None = None) -> list[Route]:
+def read_routes(drawing: Drawing, layers: Iterable[str], handles: Iterable[str] | None = None,
+                chain_tolerance: float | None = None) -> list[Route]:
     """Read the centerlines on some layers as guidelines.
 
     Parameters
