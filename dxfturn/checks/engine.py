@@ -52,6 +52,11 @@ if TYPE_CHECKING:
     from dxfturn.geom.guideline import Guideline
     from dxfturn.motion.kinematics import Motion
 
+    #: A sampled check (see :func:`_refine`).
+    Problem = _GearProblem | _ObstacleProblem | _SteeringProblem
+    #: Samples of channels: channel, station, value and clear-interval flag of each.
+    Samples = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
 #: Minima are found to this tolerance (metres for distances).
 TOL_VALUE = 1e-3
 #: Same for steering angles (degrees).
@@ -117,7 +122,8 @@ class _Kinematic:
 # --------------------------------------------------------------------------- engine
 
 
-def _refine(problem, ch, s, f, gap, required, group, tol_value, refine_min=True):
+def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray,
+            group: np.ndarray, tol_value: float, refine_min: bool = True) -> Samples:
     """Branch and bound on sampled channels (see the module docstring).
 
     Parameters
@@ -235,8 +241,7 @@ def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, re
     return minima, runs
 
 
-def _initial(problem: _GearProblem | _ObstacleProblem | _SteeringProblem, n_channels: int,
-             stations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _initial(problem: Problem, n_channels: int, stations: np.ndarray) -> Samples:
     ch = np.repeat(np.arange(n_channels), len(stations))
     s = np.tile(stations, n_channels)
     return ch, s, problem.values(ch, s), np.zeros(len(s), bool)

@@ -111,7 +111,7 @@ def fleet_summary(report: dict, verbose: bool = False) -> str:
     crit = report["critical"]
     lines += ["", f"{'route':<14} {'critical for gear margin':<34} {'critical for obstacle clearance':<34}"]
     for rid, c in list(crit["routes"].items())[:PASSING_ROWS if not verbose else None]:
-        def cell(x):
+        def cell(x: dict | None) -> str:
             return "-" if not x else f"{x['aircraft']} {fixed(x['value'])} {u}"
         lines.append(f"{rid[:14]:<14} {cell(c['gear_edge_margin']):<34} {cell(c['obstacle_clearance']):<34}")
     if crit["curves"]:

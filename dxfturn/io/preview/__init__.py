@@ -105,7 +105,7 @@ def render(result: Result | FleetResult, path: str | Path, pages: int = DEFAULT_
         if fmt == "pdf":
             from matplotlib.backends.backend_pdf import PdfPages
 
-            def write_pdf(tmp):
+            def write_pdf(tmp: str) -> None:
                 with PdfPages(tmp) as pdf:
                     for page, place in jobs:
                         page(place)

@@ -30,7 +30,7 @@ from dxfturn.io.read.walk import WIDTH_ROLES, Item, Walker
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Sequence
-    from ezdxf.entities import DXFGraphic, Hatch, LWPolyline, MPolygon, Polyline
+    from ezdxf.entities import DXFGraphic, Hatch, LWPolyline, MLine, MPolygon, Polyline, Region
     from ezdxf.entities.boundary_paths import EllipseEdge, SplineEdge
 
 _FLATTEN = ("flatten it to 2D outlines in your CAD program (AutoCAD: FLATSHOT, or EXPLODE down to "
@@ -147,7 +147,7 @@ def _faces_area(faces: Iterable[Sequence[Sequence[float]]], d: Drawing) -> shape
     raise Refused("it has no faces")
 
 
-def _region_faces(e):
+def _region_faces(e: Region) -> list[list[Sequence[float]]]:
     from ezdxf.acis import api as acis
 
     try:
@@ -159,7 +159,7 @@ def _region_faces(e):
     return faces
 
 
-def _mline_area(e, d: Drawing):
+def _mline_area(e: MLine, d: Drawing) -> shapely.Geometry:
     """A multiline's plan area: per segment, the quad between its outermost elements."""
     vertices = list(e.vertices)
     if len(vertices) < 2:
