@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from dxfturn.motion.sweep import CurveInfo
 
 
-def edge_entry(edge: Sequence[Segment] | None, scale: Scale) -> list[dict] | None:
+def edge_entry(edge: Sequence[Segment | np.ndarray] | None, scale: Scale) -> list[dict] | None:
     """An edge as plain data: lines, counter-clockwise arcs (degrees) and polylines."""
     if not edge:
         return None
