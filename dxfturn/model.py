@@ -1,7 +1,9 @@
 """The typed data that flows from the reader through the analysis to the presenters.
 
-A :class:`Route` (what the reader or the network gives the analysis), the
-:class:`Violation` a check finds, and a network movement's :class:`MovementInfo`.
+What the reader or the network gives the analysis (a :class:`Route`, each
+:class:`Obstacle`, a movement's :class:`MovementInfo`), what a check finds (a
+:class:`Violation`), where violations are one place (:class:`ViolationPlace`) and
+a run's verdict (:class:`RunVerdict`).
 Plain dataclasses: nothing here computes, reads or draws.
 """
 from __future__ import annotations
@@ -189,3 +191,75 @@ class Route:
         """Whether the route starts and ends where the network ends (start and end poses count)."""
         mv = self.movement
         return (True, True) if mv is None else (mv.start_dead_end, mv.end_dead_end)
+
+
+@dataclass
+class Obstacle:
+    """An object the aircraft must keep clear of.
+
+    Parameters
+    ----------
+    handle : str
+    layer : str
+    kind : str
+        ``"building"`` for outlines with area (closed outlines, circles, hatches,
+        solids, meshes, regions, multilines, wipeouts, polylines drawn with a
+        width; a Polygon or MultiPolygon),
+        ``"line"`` for open ones (a LineString), ``"point"`` for entities without
+        extent (POINT, a zero-length LINE, a one-vertex polyline: a mast, a light).
+    geometry : shapely.Geometry
+        In local metres.
+    dxftype : str
+        The entity type it came from.
+    heights : numpy.ndarray, optional
+        Vertex heights (metres) of 3D entities (3D polylines, meshes), for height
+        checks; the plan check uses their projection.
+    """
+
+    handle: str
+    layer: str
+    kind: str
+    geometry: object
+    dxftype: str = ""
+    heights: object = None
+
+
+@dataclass
+class ViolationPlace:
+    """One place where violations of one kind, part and side occur.
+
+    Attributes
+    ----------
+    kind, part, side : str
+        What fails there (see :class:`dxfturn.model.Violation`).
+    worst : Violation
+        The worst violation at the place (the first one with the smallest measure).
+    movements : list of str
+        The ids of the movements (route entries) failing there, one per violation, in
+        the order the violations were given.
+    """
+
+    kind: str
+    part: str
+    side: str
+    worst: Violation
+    movements: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class RunVerdict:
+    """The verdict of one run (one aircraft on one drawing).
+
+    Attributes
+    ----------
+    verdict : str
+        ``pass``, ``fail`` or ``incomplete`` (:func:`dxfturn.present.wording.verdict`).
+    failing : tuple of str
+        The ids of the route entries (route and direction) with violations, in order.
+    incomplete : tuple of str
+        Why the run could not check everything.
+    """
+
+    verdict: str
+    failing: tuple[str, ...]
+    incomplete: tuple[str, ...]

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from dxfturn.analysis.route import RouteResult
     from dxfturn.fillets.proposal import FilletProposal
     from dxfturn.geom.pavement import PavementIndex
-    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Obstacle
     from dxfturn.model import Route
     from dxfturn.motion.sweep import CurveInfo
 

@@ -22,31 +22,8 @@ on, so another rule would change fillets.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
 
-from dxfturn.model import Violation
-
-
-@dataclass
-class ViolationPlace:
-    """One place where violations of one kind, part and side occur.
-
-    Attributes
-    ----------
-    kind, part, side : str
-        What fails there (see :class:`dxfturn.model.Violation`).
-    worst : Violation
-        The worst violation at the place (the first one with the smallest measure).
-    movements : list of str
-        The ids of the movements (route entries) failing there, one per violation, in
-        the order the violations were given.
-    """
-
-    kind: str
-    part: str
-    side: str
-    worst: Violation
-    movements: list[str] = field(default_factory=list)
+from dxfturn.model import Violation, ViolationPlace
 
 
 def _same(x: float, y: float) -> tuple[float, float]:

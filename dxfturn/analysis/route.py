@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     import shapely
     from dxfturn.geom.guideline import Guideline
     from dxfturn.geom.pavement import PavementIndex
-    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Obstacle
     from dxfturn.model import Route, Violation
 
 

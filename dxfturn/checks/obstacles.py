@@ -17,7 +17,7 @@ from dxfturn.model import Violation
 if TYPE_CHECKING:
     from collections.abc import Iterable, Iterator, Sequence
     from dxfturn.checks.parts import Part
-    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Obstacle
 
 #: Obstacles within clearance + this distance of a part are measured for it (metres).
 SEARCH_EXTRA = 10.0

@@ -17,7 +17,7 @@ if TYPE_CHECKING:
     from collections.abc import Iterable, Mapping, Sequence
     import shapely
     from dxfturn.geom.pavement import PavementIndex
-    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Obstacle
     from dxfturn.model import Violation
     from dxfturn.motion.kinematics import Motion
     from dxfturn.rules.aircraft import Aircraft

@@ -25,7 +25,7 @@ from dxfturn.rules.standards import default_standard
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from dxfturn.io.read.document import Drawing
-    from dxfturn.io.read.obstacles import Obstacle
+    from dxfturn.model import Obstacle
 
 
 @dataclass(frozen=True)

@@ -7,33 +7,14 @@ report says of a run, and what a fleet's report combines, without reading a repo
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from dxfturn.present.entries import entry_id
+from dxfturn.model import RunVerdict
 from dxfturn.present.wording import verdict
 
 if TYPE_CHECKING:
     from dxfturn.analysis.analysis import RouteResult
-
-
-@dataclass(frozen=True)
-class RunVerdict:
-    """The verdict of one run (one aircraft on one drawing).
-
-    Attributes
-    ----------
-    verdict : str
-        ``pass``, ``fail`` or ``incomplete`` (:func:`dxfturn.present.wording.verdict`).
-    failing : tuple of str
-        The ids of the route entries (route and direction) with violations, in order.
-    incomplete : tuple of str
-        Why the run could not check everything.
-    """
-
-    verdict: str
-    failing: tuple[str, ...]
-    incomplete: tuple[str, ...]
 
 
 def run_verdict(results: Sequence[RouteResult], incomplete: Sequence[str] = ()) -> RunVerdict:

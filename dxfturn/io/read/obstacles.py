@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 from collections import defaultdict
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -11,40 +10,10 @@ import shapely
 from dxfturn.io.read.document import Drawing
 from dxfturn.io.read.outlines import Outline, collect_outlines
 from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+from dxfturn.model import Obstacle
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
-
-@dataclass
-class Obstacle:
-    """An object the aircraft must keep clear of.
-
-    Parameters
-    ----------
-    handle : str
-    layer : str
-    kind : str
-        ``"building"`` for outlines with area (closed outlines, circles, hatches,
-        solids, meshes, regions, multilines, wipeouts, polylines drawn with a
-        width; a Polygon or MultiPolygon),
-        ``"line"`` for open ones (a LineString), ``"point"`` for entities without
-        extent (POINT, a zero-length LINE, a one-vertex polyline: a mast, a light).
-    geometry : shapely.Geometry
-        In local metres.
-    dxftype : str
-        The entity type it came from.
-    heights : numpy.ndarray, optional
-        Vertex heights (metres) of 3D entities (3D polylines, meshes), for height
-        checks; the plan check uses their projection.
-    """
-
-    handle: str
-    layer: str
-    kind: str
-    geometry: object
-    dxftype: str = ""
-    heights: object = None
-
 
 def _obstacle_of(o: Outline, warnings: list) -> Obstacle:
     """One obstacle from one outline; an outline without area is kept as its line or point."""
