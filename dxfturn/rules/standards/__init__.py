@@ -16,17 +16,8 @@ The numbers live in ``dxfturn/rules/standards.toml``, each table with a ``status
 status), so that a report can say which row of which edition supplied each number and
 how sure it is.
 
-Standards understood by the look-ups:
-
-``"icao"`` (alias ``"icao-2018"``)
-    ICAO Annex 14, 8th edition (2018) onward: code letter by wingspan only, width and
-    wheel-to-edge clearance by outer main gear wheel span (OMGWS). The default.
-``"icao-2013"`` (alias ``"icao-older"``)
-    Annex 14 editions up to 2016: code letter by the more demanding of wingspan and
-    OMGWS, width and clearance by letter with wheelbase and OMGWS conditions.
-``"faa"``
-    FAA AC 150/5300-13A/13B: ADG by wingspan and tail height, TDG by main gear width
-    and cockpit-to-main-gear distance.
+The standards understood by the look-ups, and their aliases, are listed in
+:mod:`dxfturn.rules.standards.names`.
 
 All inputs and outputs are metres unless a name ends in ``_ft``. The aircraft argument
 of the look-ups is a :class:`dxfturn.rules.aircraft.Aircraft`, named in annotations
