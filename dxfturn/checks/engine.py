@@ -42,7 +42,7 @@ import numpy as np
 
 from dxfturn.geom.segments import Arc, Curve, Line
 from dxfturn.geom.vectors import unit
-from dxfturn.rules.criteria import TOLERANCE
+from dxfturn.rules.criteria import passes
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -231,7 +231,7 @@ def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, re
         edges = np.diff(np.concatenate([[0], below.astype(int), [0]]))
         for r0, r1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1):
             # a run that never goes deeper than the tolerance meets the requirement
-            if fc[r0 : r1 + 1].min() >= required[c] - TOLERANCE:
+            if passes(fc[r0 : r1 + 1].min(), required[c]):
                 continue
             # each end is the middle of its crossing bracket (or the range end)
             st = sc[r0] if r0 == 0 or gc[r0 - 1] else 0.5 * (sc[r0 - 1] + sc[r0])

@@ -15,9 +15,10 @@ import numpy as np
 
 from dxfturn.cli.helpers import fail
 from dxfturn.cli.options import option, options
-from dxfturn.fillets.fillet import METHODS, calculate
+from dxfturn.fillets.calculator import calculate
+from dxfturn.fillets.proposal import METHODS
 from dxfturn.fillets.handbook import DEFAULT_M1
-from dxfturn.present.report import calculator_entry, calculator_table
+from dxfturn.present.calculator import calculator_entry, calculator_table
 from dxfturn.rules.aircraft import find_aircraft
 from dxfturn.rules.standards import default_standard
 from dxfturn.units import parse_units

@@ -27,7 +27,7 @@ from typing import Any, Callable
 import click
 
 from dxfturn.cli.helpers import fail
-from dxfturn.fillets.fillet import METHODS
+from dxfturn.fillets.proposal import METHODS
 from dxfturn.present.annotation import DETAIL
 from dxfturn.regress.recorded import GUIDES
 from dxfturn.rules.standards import CONTEXTS, STANDARDS

@@ -18,7 +18,7 @@ from dxfturn.cli.helpers import (EXIT_USAGE, EXIT_VIOLATIONS, Status, expected_t
                                  output_paths)
 from dxfturn.cli.options import RUN_OPTIONS, options, to_options
 from dxfturn.present.lines import summary_lines
-from dxfturn.present.report import summary
+from dxfturn.present.summary import summary
 from dxfturn.present.wording import counted, verdict_line
 from dxfturn.regress.expected import expected_from_report
 from dxfturn.regress.store import save_expected as save

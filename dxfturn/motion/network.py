@@ -178,7 +178,7 @@ def _touching(routes: Sequence[Route], snap: float) -> list[tuple[int, float, np
 
 
 def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
-    """The network of some centerlines (:class:`dxfturn.io.read.dxfread.Route`, local metres).
+    """The network of some centerlines (:class:`dxfturn.model.Route`, local metres).
 
     Parameters
     ----------

@@ -18,7 +18,7 @@ from dxfturn.errors import DxfturnError
 from dxfturn.rules.aircraft import Aircraft
 from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.motion.network import MAX_KINK, SNAP as DEFAULT_SNAP
-from dxfturn.fillets.fillet import METHODS
+from dxfturn.fillets.proposal import METHODS
 from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale, parse_plot_scale
 from dxfturn.units import to_metres
 from dxfturn.values import finite_number

@@ -16,7 +16,11 @@ import shapely
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.pavement import PavementIndex
-from dxfturn.io.read import dxfread
+from dxfturn.io.read.areas import read_pavement
+from dxfturn.io.read.document import open_drawing
+from dxfturn.io.read.obstacles import read_obstacles
+from dxfturn.io.read.routes import near_misses, read_routes
+from dxfturn.io.read.walk import focus
 from dxfturn.io.templates import LayerTemplate
 from dxfturn.motion import network
 from dxfturn.pipeline.options import Options, check_sizes
@@ -34,7 +38,7 @@ class Reading:
 
     Attributes
     ----------
-    drawing : dxfread.Drawing
+    drawing : dxfturn.io.read.document.Drawing
     template : LayerTemplate
     standard, standard_reason : str
         The rule for the default margins, and why (given, or the drawing's units).
@@ -74,12 +78,12 @@ class Reading:
 
 def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callable[[str], None]) -> Reading:
     """Open ``source`` and read what ``opt`` asks, once for every aircraft of the run."""
-    drawing = dxfread.open_drawing(Path(source), units=opt.units, progress=say)
+    drawing = open_drawing(Path(source), units=opt.units, progress=say)
     k = drawing.metres_per_unit
     standard, standard_why = default_standard(opt.standard, drawing.units)
     check_sizes(opt, k, drawing.units)
     roles = _role_layers(drawing, template, opt)
-    far = dxfread.focus(drawing, [n for names in roles.values() for n in names], progress=say)
+    far = focus(drawing, [n for names in roles.values() for n in names], progress=say)
 
     layers = roles["centerline"]
     net = None
@@ -87,13 +91,13 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
     if opt.network is False and routed:
         raise DxfturnError("--path, --from and --to follow the network; leave out --pieces")
     if opt.network is not False:
-        every = dxfread.read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
+        every = read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance)
         net = network.build(every, opt.in_metres(k).snap, opt.max_kink)
         if not (opt.network or routed or net.meets()):
             net = None
     pieces = None
     if net is None:
-        pieces = dxfread.read_routes(drawing, layers, handles=list(opt.routes) or None,
+        pieces = read_routes(drawing, layers, handles=list(opt.routes) or None,
                                      chain_tolerance=opt.chain_tolerance)
     warnings, incomplete = list(far), []
     read = {"centerline": layers}
@@ -108,7 +112,7 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
         near = [{"route": r, "other": None, "gap_m": round(g, 4), "x": float(p[0]), "y": float(p[1])}
                 for p, g, r in net.near_misses]
     else:
-        near = dxfread.near_misses(pieces)
+        near = near_misses(pieces)
     return Reading(drawing, template, standard, standard_why, roles, read, net, pieces, pavement, obstacles,
                    tuple(warnings), tuple(incomplete), drawing.accounting, near)
 
@@ -168,7 +172,7 @@ def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Opti
     if pave_layers:
         holes = roles["exclusion"]
         read["exclusion"] = holes
-        geom, w = dxfread.read_pavement(drawing, pave_layers, holes)
+        geom, w = read_pavement(drawing, pave_layers, holes)
         warnings += w
         pavement = PavementIndex(geom)
     else:
@@ -204,7 +208,7 @@ def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Opti
             incomplete.append(why)
         return pavement, []
     read["obstacles"] = obs_layers
-    obstacles = dxfread.read_obstacles(drawing, obs_layers) if obs_layers else []
+    obstacles = read_obstacles(drawing, obs_layers) if obs_layers else []
     refused = [r for r in drawing.accounting.refused if r["role"] == "obstacle"]
     if not obstacles:
         # nothing to clear was read (none drawn, or all refused or ignored): the wingtip

@@ -13,7 +13,10 @@ import numpy as np
 
 from dxfturn import __version__
 from dxfturn.analysis.settings import Settings
-from dxfturn.present.report import build_report, fleet_report, network_entry, run_verdict
+from dxfturn.present.fleet import fleet_report
+from dxfturn.present.network import network_entry
+from dxfturn.present.report import build_report
+from dxfturn.present.verdicts import run_verdict
 
 
 @dataclass

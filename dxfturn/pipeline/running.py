@@ -14,7 +14,9 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 
 from dxfturn import __version__
-from dxfturn.analysis import analysis
+from dxfturn.analysis.network import analyse_network
+from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.settings import Settings
 from dxfturn.errors import DxfturnError
 from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
@@ -102,19 +104,19 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     fmt = DrawingLengths(k, drawing.units)
     results, features, groups = [], [], []
     if net is not None:
-        if analysis.Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
+        if Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
             warnings.append("network movements cover both directions of travel: --reverse and "
                             "--both-directions do not apply (--pieces analyses polylines that way)")
-        results, groups = analysis.analyse_network(found, settings, pavement, obstacles, progress=say,
+        results, groups = analyse_network(found, settings, pavement, obstacles, progress=say,
                                                    jobs=opt.jobs)
     elif opt.jobs == 1:
         for n, route in enumerate(found):
             where = f"route {route.id} ({n + 1} of {len(found)})"
             say(f"{where}: sweeping and checking")
-            results.append(analysis.analyse_route(route, settings, pavement, obstacles,
+            results.append(analyse_route(route, settings, pavement, obstacles,
                                                   progress=lambda msg, where=where: say(f"{where}: {msg}")))
     else:
-        results = map_jobs(lambda route: analysis.analyse_route(route, settings, pavement, obstacles), found,
+        results = map_jobs(lambda route: analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
     block = symbol_block_name(settings.aircraft_code)
     for res in results:
@@ -127,7 +129,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                   list(reading.near_misses), tuple(opt.ignore_types))
 
 
-def _check_work(found: list, settings: analysis.Settings, k: float, units: str) -> None:
+def _check_work(found: list, settings: Settings, k: float, units: str) -> None:
     """Refuse a step or snapshot spacing that would draw more than can be meant."""
     total = sum(r.guideline.length for r in found) * len(settings.directions)
     if total / settings.step > 2.0e6:

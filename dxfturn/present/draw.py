@@ -19,7 +19,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
-from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
+from dxfturn.analysis.route import DirectionResult, RouteResult
+from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.paper import PlotScale
 from dxfturn.checks.route import violation_tracks
 from dxfturn.geom.stations import even_stations
@@ -196,7 +197,7 @@ def drawn_stretch(route: Route, sw: Sweep) -> tuple[float, float]:
 def violation_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths,
                        tol: float = DRAWING_TOLERANCE) -> list[Feature]:
     """The offending stretch of each track, a marker and a label at each worst point
-    (labels at one place are merged and placed by :func:`dxfturn.annotation.place_labels`)."""
+    (labels at one place are merged and placed by :func:`dxfturn.present.annotation.place_labels`)."""
     feats = []
     tracks = violation_tracks(dr.sweep.motion, dr.checks.violations)
     for v, track in zip(dr.checks.violations, tracks):

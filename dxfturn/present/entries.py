@@ -19,7 +19,8 @@ from dxfturn.present.wording import verdict
 
 if TYPE_CHECKING:
     from collections.abc import Collection
-    from dxfturn.analysis.analysis import DirectionResult, RouteResult, Settings
+    from dxfturn.analysis.route import DirectionResult, RouteResult
+    from dxfturn.analysis.settings import Settings
     from dxfturn.fillets.proof import MarginResult
     from dxfturn.fillets.proposal import Correction, CurveFillets, FilletProposal
     from dxfturn.fillets.route import RouteProof

@@ -14,7 +14,8 @@ from dxfturn.present.entries import entry_id, worst_value
 from dxfturn.present.scale import Scale, deg
 
 if TYPE_CHECKING:
-    from dxfturn.analysis.analysis import CurveGroup, RouteResult
+    from dxfturn.analysis.network import CurveGroup
+    from dxfturn.analysis.route import RouteResult
     from dxfturn.io.read.document import Drawing
     from dxfturn.motion.network import Network
 

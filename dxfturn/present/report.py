@@ -1,4 +1,4 @@
-"""The JSON report of a run, and writing it.
+"""The JSON report of a run (written to a file by :func:`dxfturn.io.files.write_report`).
 
 Plain data in, plain data out. Lengths in the report are in the drawing's units
 (``units``, ``metres_per_unit``), areas in square drawing units, angles in
@@ -35,7 +35,8 @@ from dxfturn.rules.criteria import TOLERANCE
 if TYPE_CHECKING:
     from collections.abc import Sequence
     from pathlib import Path
-    from dxfturn.analysis.analysis import RouteResult, Settings
+    from dxfturn.analysis.route import RouteResult
+    from dxfturn.analysis.settings import Settings
     from dxfturn.io.read.document import Drawing
 
 

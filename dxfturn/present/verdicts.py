@@ -14,7 +14,7 @@ from dxfturn.model import RunVerdict
 from dxfturn.present.wording import verdict
 
 if TYPE_CHECKING:
-    from dxfturn.analysis.analysis import RouteResult
+    from dxfturn.analysis.route import RouteResult
 
 
 def run_verdict(results: Sequence[RouteResult], incomplete: Sequence[str] = ()) -> RunVerdict:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import fields
 
 from dxfturn.errors import DxfturnError
-from dxfturn.fillets.fillet import METHODS
+from dxfturn.fillets.proposal import METHODS
 from dxfturn.present.annotation import DETAIL
 from dxfturn.regress.expected import plain
 from dxfturn.regress.structure import Malformed, finite, key_path, shown, typed

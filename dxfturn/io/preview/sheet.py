@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
-from dxfturn.fillets.fillet import METHODS
+from dxfturn.fillets.proposal import METHODS
 from dxfturn.geom.stations import even_stations
 from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_frame
 from dxfturn.io.preview.underlay import underlay
@@ -46,7 +46,7 @@ CENTERLINE = "#8a7a00"
 VIOLATION = "#e00000"
 
 #: How each output layer is drawn: legend text, line width (points at A4), drawing
-#: order. Fillet layers are added from :data:`dxfturn.fillet.METHODS`. Colours and line
+#: order. Fillet layers are added from :data:`dxfturn.fillets.proposal.METHODS`. Colours and line
 #: styles are the layer template's (:data:`LINETYPES`).
 STYLES = {
     "envelope": ("swept envelope", 0.3, 2),
