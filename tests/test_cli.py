@@ -372,3 +372,24 @@ def test_in_place_keeps_a_backup_and_respects_read_only(turn_dxf):
     now = turn_dxf.read_bytes()
     res = invoke(turn_dxf, "-a", "B744", "--in-place", fillets=False)
     assert res.exit_code == 2 and "read-only" in res.output and turn_dxf.read_bytes() == now
+
+
+def test_exclusion_layer_none_drops_the_templates_exclusion_layers(tmp_path):
+    """``--exclusion-layer none`` reads no exclusion layer, knowingly: the template's
+    PAVEMENT_HOLES is not read, the run is not incomplete for it and says so, while
+    ``--exclusion-layer ""`` (a layer that does not exist) leaves the run incomplete,
+    and ``none`` beside another name is refused."""
+    src = REPO / "samples" / "santorini.dxf"
+    res = invoke(src, "--aircraft", "A320", "-o", tmp_path / "a.dxf", "--exclusion-layer", "none", fillets=False)
+    assert res.exit_code == 0, res.output
+    rep = json.loads((tmp_path / "a.json").read_text())
+    assert rep["layers_read"]["exclusion"] == []
+    assert not any("exclusion" in why for why in rep["incomplete_reasons"])
+    assert any(w.startswith("--exclusion-layer none: no exclusion layer read") for w in rep["warnings"])
+
+    res = invoke(src, "--aircraft", "A320", "-o", tmp_path / "b.dxf", "--exclusion-layer", "", fillets=False)
+    assert any("exclusion layer" in why for why in json.loads((tmp_path / "b.json").read_text())["incomplete_reasons"])
+
+    res = invoke(src, "--aircraft", "A320", "-o", tmp_path / "c.dxf", "--exclusion-layer", "none",
+                 "--exclusion-layer", "PAVEMENT_HOLES", fillets=False)
+    assert res.exit_code == 2 and "give it alone" in res.output

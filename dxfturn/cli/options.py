@@ -104,7 +104,8 @@ _register("routes", "--route", "routes", multiple=True, metavar="HANDLE",
 _register("centerline_layer", "--centerline-layer", multiple=True,
           help="Layer(s) holding the centerlines (default from --layers).")
 _register("pavement_layer", "--pavement-layer", multiple=True, help="Layer(s) holding the pavement outlines.")
-_register("exclusion_layer", "--exclusion-layer", multiple=True, help="Layer(s) holding unpaved islands.")
+_register("exclusion_layer", "--exclusion-layer", multiple=True,
+          help="Layer(s) holding unpaved islands; none: read no exclusion layer, not even the template's.")
 _register("obstacle_layer", "--obstacle-layer", multiple=True, help="Layer(s) holding obstacles.")
 _register("no_obstacles", "--no-obstacles", is_flag=True,
           help="The drawing has no obstacles near the routes: read none and leave the wingtip clearance "

@@ -24,6 +24,11 @@ from dxfturn.units import to_metres
 from dxfturn.values import finite_number
 
 
+#: The layer name that means "no layer" for ``--exclusion-layer`` (a drawing's own layer
+#: called NONE cannot be chosen as the exclusion layer; rename it or use a template).
+NO_LAYER = "none"
+
+
 @dataclass
 class Options:
     """What to read and how to analyse it; lengths in the drawing's units.
@@ -117,6 +122,16 @@ class Options:
             raise DxfturnError(f"--jobs {self.jobs!r}: give a whole number of processes, 0 for every core")
         if not self.max_kink < 90.0:
             raise DxfturnError(f"--max-kink {self.max_kink:g}: give an angle below 90 degrees")
+        named = [str(n).strip().lower() for n in self.exclusion_layers]
+        if NO_LAYER in named and len(named) > 1:
+            raise DxfturnError(f"--exclusion-layer {NO_LAYER} reads no exclusion layer: give it alone, or name "
+                               "the layers to read without it")
+
+    @property
+    def no_exclusions(self) -> bool:
+        """``--exclusion-layer none``: no exclusion layer is read, not even the template's
+        defaults, and knowingly so (the run is not incomplete for it)."""
+        return [str(n).strip().lower() for n in self.exclusion_layers] == [NO_LAYER]
 
     def methods(self, standard: str = "icao") -> tuple:
         """The fillet methods to propose, ``default`` resolved for ``standard``."""

@@ -23,7 +23,7 @@ from dxfturn.io.read.routes import near_misses, read_routes
 from dxfturn.io.read.walk import focus
 from dxfturn.io.templates import LayerTemplate
 from dxfturn.motion import network
-from dxfturn.pipeline.options import Options, check_sizes
+from dxfturn.pipeline.options import NO_LAYER, Options, check_sizes
 from dxfturn.rules.standards import default_standard
 
 if TYPE_CHECKING:
@@ -143,11 +143,13 @@ def _centerlines_over_islands(drawing: Drawing, routes: list, pavement: shapely.
 
 
 def _role_layers(drawing: Drawing, template: LayerTemplate, opt: Options) -> dict:
-    """The layers read for each role: those given, else the template's defaults present."""
+    """The layers read for each role: those given, else the template's defaults present
+    (none for the exclusion role under ``--exclusion-layer none``)."""
     return {"centerline": _layers(drawing, opt.centerline_layers, template.input["centerline"]),
             "pavement": _layers(drawing, opt.pavement_layers, template.input["pavement"], keep_missing=False),
-            "exclusion": _layers(drawing, opt.exclusion_layers, template.input.get("exclusion", []),
-                                 keep_missing=False),
+            "exclusion": [] if opt.no_exclusions else _layers(drawing, opt.exclusion_layers,
+                                                              template.input.get("exclusion", []),
+                                                              keep_missing=False),
             "obstacles": _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)}
 
 
@@ -169,6 +171,10 @@ def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Opti
     into ``incomplete``."""
     pave_layers = roles["pavement"]
     read["pavement"], read["exclusion"] = pave_layers, []
+    if opt.no_exclusions:
+        warnings.append(f"--exclusion-layer {NO_LAYER}: no exclusion layer read (the template's "
+                        f"{', '.join(template.input.get('exclusion', [])) or 'none'} included); rings nested in "
+                        "the pavement are holes by the nesting rule only")
     if pave_layers:
         holes = roles["exclusion"]
         read["exclusion"] = holes
@@ -185,7 +191,8 @@ def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Opti
     # should hold was not checked (centerlines included: a route may be missing)
     for what, given, lost in (("centerline", opt.centerline_layers, "the routes drawn on it"),
                               ("pavement", opt.pavement_layers, "the gear margins to that pavement"),
-                              ("exclusion", opt.exclusion_layers, "the islands they should hold (counted as paved)"),
+                              ("exclusion", () if opt.no_exclusions else opt.exclusion_layers,
+                               "the islands they should hold (counted as paved)"),
                               ("obstacle", opt.obstacle_layers, "the wingtip clearance to what they should hold")):
         missing = [n for n in given if n.upper() not in drawing.used_layers()]
         if missing:
