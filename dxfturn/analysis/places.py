@@ -12,8 +12,9 @@ Violations in (the typed :class:`dxfturn.model.Violation`, each with the id of t
 movement it belongs to), places out; nothing here formats or rounds for a report
 beyond the grid itself.
 
-The preview numbers these places too (:func:`dxfturn.io.preview.places.places`, with
-the report's grid and worst), so that it shows exactly the places the report counts.
+The preview numbers these places too, through the report's own call
+(:func:`dxfturn.present.network.reported_places`), so that it shows exactly the
+places the report counts.
 One other grouping is not this one: the network's curve groups
 (:func:`dxfturn.analysis.analysis.curve_groups`) join curves whose middles are within
 2 m and keep that rule: a group decides which movement's curve the fillets are designed

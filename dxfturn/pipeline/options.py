@@ -122,7 +122,7 @@ class Options:
             raise DxfturnError(f"--jobs {self.jobs!r}: give a whole number of processes, 0 for every core")
         if not self.max_kink < 90.0:
             raise DxfturnError(f"--max-kink {self.max_kink:g}: give an angle below 90 degrees")
-        named = [str(n).strip().lower() for n in self.exclusion_layers]
+        named = self._exclusion_names()
         if NO_LAYER in named and len(named) > 1:
             raise DxfturnError(f"--exclusion-layer {NO_LAYER} reads no exclusion layer: give it alone, or name "
                                "the layers to read without it")
@@ -131,7 +131,11 @@ class Options:
     def no_exclusions(self) -> bool:
         """``--exclusion-layer none``: no exclusion layer is read, not even the template's
         defaults, and knowingly so (the run is not incomplete for it)."""
-        return [str(n).strip().lower() for n in self.exclusion_layers] == [NO_LAYER]
+        return self._exclusion_names() == [NO_LAYER]
+
+    def _exclusion_names(self) -> list[str]:
+        """The ``--exclusion-layer`` names as compared with :data:`NO_LAYER`."""
+        return [str(n).strip().lower() for n in self.exclusion_layers]
 
     def methods(self, standard: str = "icao") -> tuple:
         """The fillet methods to propose, ``default`` resolved for ``standard``."""

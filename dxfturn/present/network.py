@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from dxfturn.analysis.network import CurveGroup
     from dxfturn.analysis.route import RouteResult
     from dxfturn.io.read.document import Drawing
+    from dxfturn.model import Violation
     from dxfturn.motion.network import Network
 
 
@@ -32,8 +33,7 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
     scale = Scale(drawing)
     found = [(entry_id(r.route, dr.direction), v) for r in results for dr in r.directions
              for v in dr.checks.violations]
-    # the grid and the worst as the report gives them (drawing coordinates, rounded values)
-    places = violation_places(found, scale.xy, lambda v: worst_value(v, scale))
+    places = reported_places(found, scale)
     mv = {r.id: r.movement for r in routes if r.movement is not None}
     return {
         **net.counts(),
@@ -48,6 +48,14 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
         "violation_places": [violation_place_entry(p, scale) for p in places],
         "curves": [curve_group_entry(g, scale) for g in groups],
     }
+
+
+def reported_places(found: Sequence[tuple[str, Violation]], scale: Scale) -> list[ViolationPlace]:
+    """The violation places as the report gives them: the one rule
+    (:func:`dxfturn.analysis.places.violation_places`) on the grid of the drawing's
+    coordinates, the worst by the value as reported (rounded), so that the report and
+    the preview count and pick the same places."""
+    return violation_places(found, scale.xy, lambda v: worst_value(v, scale))
 
 
 def violation_place_entry(p: ViolationPlace, scale: Scale) -> dict:

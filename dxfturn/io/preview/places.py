@@ -1,8 +1,8 @@
 """The places of a preview: what is worth a look, numbered, and how they are reported.
 
 A **place** is a violation place or a curve with fillet proposals. Violation places are
-the report's (:func:`dxfturn.analysis.places.violation_places`, with the grid and the
-worst as the report's network entry gives them): several routes, movements or
+the report's (:func:`dxfturn.present.network.reported_places`, the one rule with the
+grid and the worst as the report gives them): several routes, movements or
 directions failing the same way at one spot are one place, so the preview numbers
 exactly the places the report and the terminal count; each aircraft of a fleet has its
 own places, as it has its own report. Only the order and the captions are the
@@ -22,10 +22,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
-from dxfturn.analysis.places import violation_places
 from dxfturn.model import Violation
 from dxfturn.present.draw import violation_text
-from dxfturn.present.entries import worst_value
+from dxfturn.present.network import reported_places
 from dxfturn.present.scale import Scale
 from dxfturn.units import DrawingLengths
 
@@ -121,9 +120,7 @@ def _violation_places(runs: list, fmt: DrawingLengths) -> list[Place]:
                 for v in dr.violations:
                     where[id(v)] = (rr, dr)
                     found_here.append((rr.route.id, v))
-        # the grid and the worst as the report's network entry gives them
-        # (dxfturn.present.network.network_entry): drawing coordinates, reported values
-        for vp in violation_places(found_here, scale.xy, lambda v: worst_value(v, scale)):
+        for vp in reported_places(found_here, scale):
             rr, dr = where[id(vp.worst)]
             found.append(_violation_place(vp.worst, vp.movements, rr, dr, span, code, scale, fmt))
     return found
