@@ -98,7 +98,7 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
     pieces = None
     if net is None:
         pieces = read_routes(drawing, layers, handles=list(opt.routes) or None,
-                                     chain_tolerance=opt.chain_tolerance)
+                             chain_tolerance=opt.chain_tolerance)
     warnings, incomplete = list(far), []
     read = {"centerline": layers}
     pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read, incomplete, roles)

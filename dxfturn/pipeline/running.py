@@ -107,14 +107,13 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
         if Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
             warnings.append("network movements cover both directions of travel: --reverse and "
                             "--both-directions do not apply (--pieces analyses polylines that way)")
-        results, groups = analyse_network(found, settings, pavement, obstacles, progress=say,
-                                                   jobs=opt.jobs)
+        results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
     elif opt.jobs == 1:
         for n, route in enumerate(found):
             where = f"route {route.id} ({n + 1} of {len(found)})"
             say(f"{where}: sweeping and checking")
             results.append(analyse_route(route, settings, pavement, obstacles,
-                                                  progress=lambda msg, where=where: say(f"{where}: {msg}")))
+                                         progress=lambda msg, where=where: say(f"{where}: {msg}")))
     else:
         results = map_jobs(lambda route: analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
