@@ -37,18 +37,27 @@ def route(rid, segs, handle=None):
 
 
 def test_t_junction_with_lead_in_and_gap():
-    """Main taxiway along x; a side taxiway ending 2 cm short of it (perpendicular, a kink)."""
+    """Main taxiway along x; a side taxiway ending 2 cm short of it (perpendicular, a corner)."""
     main = route("A", [line((0, 0), (400, 0))])
     side = route("B", [line((200, 150), (200, 0.02))])
     net = network.build([main, side])
     c = net.counts()
     assert c["edges"] == 3 and c["dead_ends"] == 3 and c["junctions"] == 1
     assert any(abs(g - 0.02) < 1e-9 for _, g, _ in net.snaps)
-    # a 90 degree corner cannot be driven: reported where a curve may have been meant
-    assert net.kinks and all(abs(k[3] - 90.0) < 1e-6 for k in net.kinks)
-    # straight through the node along the main taxiway, both ways; nothing onto B
-    passes = [(a[0], b[0]) for a, b in net.states.edges()]
-    assert len(passes) == 2
+    # a 90 degree corner drawn without an arc: turned both ways from B onto A and from A onto B
+    assert len(net.corners) == 4 and all(abs(k[3] - 90.0) < 1e-6 for k in net.corners)
+    passes = [(a, b) for a, b, data in net.states.edges(data=True) if not data.get("corner")]
+    assert len(passes) == 2         # straight through along the main taxiway, both ways
+    # an aircraft turning at R 30 m: every corner's arc fits its legs, tangent to both
+    driven = network.for_radius(net, 30.0)
+    assert not driven.kinks and len(driven.joints) == 4
+    for (a, b), j in driven.joints.items():
+        g = network.chain(driven, [a, b])
+        assert not g.kinks                     # direction continuous, no step anywhere
+        assert abs(j.radius - 30.0) < 1e-12 and abs(abs(j.turn) - math.pi / 2) < 1e-9
+    # too large a radius for the 150 m side leg: not driven, listed with why
+    wide = network.for_radius(net, 200.0)
+    assert len(wide.kinks) == 4 and all("needs" in k[4] for k in wide.kinks)
 
 
 def test_crossing_and_y():

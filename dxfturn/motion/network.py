@@ -10,12 +10,23 @@ Network (:func:`build`)
     end or its interior) and where two centerlines cross; *edges* are the centerlines
     split at the nodes. Ends within ``snap`` of nothing are *dead ends*; every snap
     longer than 1 cm is reported, and so is every end left dangling within 1 m of
-    another centerline. Ends snapped to one node are joined as they are (the guided
-    point steps over the gap, a few centimetres; the steering law sees only headings).
+    another centerline.
 Drivable
     An aircraft goes from edge to edge through a node when the heading changes by less
-    than ``max_kink`` there. A larger change cannot be driven (the aircraft would pivot
-    on the spot): it is listed as a *kink* where a designer may have meant a curve.
+    than ``max_kink`` there. A larger change, up to :data:`MAX_CORNER`, where one of the
+    two lines ends (the in-edge has no other way on, or the out-edge no other way in), is
+    a *corner* drawn without an arc (a vertex of one centerline, where the network also
+    splits it, or a line ending on another at an angle): a pilot turns there, and the turn analysed
+    is the arc tangent to both legs of the radius the aircraft needs
+    (:func:`for_radius`, :mod:`dxfturn.rules.corners`). A corner is not made where the
+    drawing has its own curve for the same movement (a drivable path from within
+    :data:`ALTERNATIVE_REACH` before the corner to within it after). A corner whose arc
+    does not fit its legs cannot be driven: it is a *kink*, and what it leaves unchecked
+    is said.
+Joints
+    Consecutive pieces of a path are joined exactly (:mod:`dxfturn.geom.joints`): a
+    corner by its arc, a snapped gap by a straight piece where the ends are collinear and
+    by a biarc tangent to both otherwise, so that the guided point never steps.
 Movements (:func:`movements`)
     Every drivable pair (in-edge, out-edge) at every node, in both directions of travel,
     except the reverse of the same edge. Each is swept with its real history: extended
@@ -35,7 +46,7 @@ local coordinates; core: no DXF, no click.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import networkx as nx
@@ -44,18 +55,24 @@ import shapely
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.joints import fit_corner
 from dxfturn.geom.nearmiss import NEAR_MISS, end_neighbours, sampled_lines
 from dxfturn.geom.vectors import wrap_angle
-from dxfturn.motion.kinematics import Motion
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable, Sequence
+    from collections.abc import Sequence
     from dxfturn.model import Route
 
 #: Ends closer than this to another centerline meet it (metres).
 SNAP = 0.5
 #: Heading changes below this can be driven straight through a node (degrees).
 MAX_KINK = 3.0
+#: Heading changes up to this at a node are corners a pilot turns (degrees); a sharper
+#: one (two lines meeting at less than 45 degrees) is no movement a drawing means.
+MAX_CORNER = 135.0
+#: A drawn path between points this far before and after a corner makes the same
+#: movement: no corner is analysed there (metres).
+ALTERNATIVE_REACH = 150.0
 #: Snaps longer than this are reported (metres).
 REPORT_SNAP = 0.01
 #: The upstream state has converged when a longer history moves U by less than this (m).
@@ -115,9 +132,15 @@ class Network:
     edges: dict
     states: nx.DiGraph
     snaps: list = field(default_factory=list)       # (node id, gap m, route ids)
-    kinks: list = field(default_factory=list)       # (node id, in edge, out edge, degrees)
+    kinks: list = field(default_factory=list)       # (node id, in edge, out edge, degrees, why)
     near_misses: list = field(default_factory=list)  # (xy, gap m, route, other route)
     crossings: int = 0
+    snap: float = SNAP
+    #: corner passages: (node id, in state, out state, degrees)
+    corners: list = field(default_factory=list)
+    #: for one radius (:func:`for_radius`): the joint of each corner passage that fits
+    joints: dict = field(default_factory=dict)
+    radius: float | None = None
 
     def meets(self) -> bool:
         """Some node joins two different centerlines (the drawing is a network)."""
@@ -130,9 +153,10 @@ class Network:
     def counts(self) -> dict:
         dead = sum(1 for n in self.nodes.values() if n.kind == "dead end")
         return {"nodes": len(self.nodes), "edges": len(self.edges),
-                "junctions": sum(1 for n in self.nodes.values() if n.degree >= 2 and n.kind != "dead end"),
+                "junctions": sum(1 for n in self.nodes.values() if n.degree >= 2 and n.kind not in ("dead end", "corner")),
                 "crossings": self.crossings, "dead_ends": dead,
-                "snaps": len([s for s in self.snaps if s[1] > REPORT_SNAP]), "kinks": len(self.kinks)}
+                "snaps": len([s for s in self.snaps if s[1] > REPORT_SNAP]), "kinks": len(self.kinks),
+                "corners": len(self.corners)}
 
     # -- travelling -----------------------------------------------------------------
     def guideline(self, state: tuple[str, bool]) -> Guideline:
@@ -191,6 +215,11 @@ def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KIN
     if not (snap >= 0 and math.isfinite(snap)) or not (0 < max_kink < 90):
         raise DxfturnError("--snap must be a length >= 0 and --max-kink an angle between 0 and 90 degrees")
     points = _touching(routes, snap)
+    # a vertex drawn without an arc is a corner: split there, so that it is turned as one
+    for i, r in enumerate(routes):
+        for k in r.guideline.kinks:
+            if abs(k.angle) >= math.radians(max_kink):
+                points.append((i, k.station, r.guideline.point(np.array([k.station]))[0], "corner", 0.0))
     # cluster split points into nodes: connected components of "within snap"
     xy = np.array([p[2] for p in points]) if points else np.zeros((0, 2))
     near = nx.Graph()
@@ -207,8 +236,10 @@ def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KIN
     for n, members in enumerate(groups.values()):
         kinds = {points[k][3] for k in members}
         pos = np.mean([points[k][2] for k in members], axis=0)
-        nodes[n] = Node(n, pos, "crossing" if kinds == {"cross"} else "junction")
-        crossings += kinds == {"cross"}
+        # a vertex drawn without an arc at a crossing or junction is one of its passages
+        kind = "corner" if kinds == {"corner"} else "crossing" if kinds - {"corner"} == {"cross"} else "junction"
+        nodes[n] = Node(n, pos, kind)
+        crossings += kind == "crossing"
         gap = max([points[k][4] for k in members] + [float(np.max(np.hypot(*(xy[members] - pos).T)))])
         snaps.append((n, gap, sorted({routes[points[k][0]].id for k in members})))
         for k in members:
@@ -246,23 +277,23 @@ def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KIN
     for nd in nodes.values():
         if nd.degree == 1 and nd.kind != "crossing":
             nd.kind = "dead end"
-    net = Network(nodes, edges, nx.DiGraph(), snaps, [], misses, crossings)
+    net = Network(nodes, edges, nx.DiGraph(), snaps, [], misses, crossings, snap)
     _link(net, math.radians(max_kink))
     return net
 
 
 def _link(net: Network, max_kink: float) -> None:
-    """The drivable passages between states, and the kinks."""
+    """The drivable passages between states, and the corners."""
     by_node = {}
     for e in net.edges.values():
         net.states.add_node((e.id, True), length=e.guideline.length)
         net.states.add_node((e.id, False), length=e.guideline.length)
         by_node.setdefault(e.end, []).append((e.id, True))      # arrives at its end going forward
         by_node.setdefault(e.start, []).append((e.id, False))   # arrives at its start going back
+    candidates = []
     for n, arriving in by_node.items():
         for a in arriving:
             h_in = net.heads(a)[1]
-            turns = []
             for b in arriving:
                 if b == a:                       # leaving back along the same edge
                     continue
@@ -270,274 +301,64 @@ def _link(net: Network, max_kink: float) -> None:
                 turn = abs(float(wrap_angle(net.heads(out)[0] - h_in)))
                 if turn < max_kink:
                     net.states.add_edge(a, out, node=n, turn=turn)
-                else:
-                    turns.append((turn, out))
-            # an edge that arrives and can go nowhere, though the node has other edges:
-            # a corner the designer may have meant as a curve
-            if turns and not net.states.out_degree(a):
-                turn, out = min(turns)
-                if turn < math.radians(135.0):
-                    net.kinks.append((n, a[0], out[0], math.degrees(turn)))
+                elif turn <= math.radians(MAX_CORNER):
+                    candidates.append((n, a, out, turn))
+    # a corner only where a line ends at it (the in-edge can go nowhere else, or the
+    # out-edge has no other way in) and the drawing has no curve of its own for the turn
+    drawn = net.states.copy()
+    for n, a, out, turn in candidates:
+        ends = drawn.out_degree(a) == 0 or drawn.in_degree(out) == 0
+        if ends and not _drawn_alternative(drawn, net, a, out):
+            net.states.add_edge(a, out, node=n, turn=turn, corner=True)
+            net.corners.append((n, a, out, math.degrees(turn)))
 
 
-# ------------------------------------------------------------------------------------
-# movements
-# ------------------------------------------------------------------------------------
+def _drawn_alternative(drawn: nx.DiGraph, net: Network, a: tuple, out: tuple) -> bool:
+    """A drawn curve for the movement the corner would make: a drivable path (without
+    corners) from ``a`` or a state within ALTERNATIVE_REACH upstream of it onto ``out``'s
+    centerline within ALTERNATIVE_REACH downstream of the corner."""
+    def near(state: tuple, back: bool) -> set:
+        found, frontier = {state}, [(state, 0.0)]
+        while frontier:
+            cur, dist = frontier.pop()
+            if dist >= ALTERNATIVE_REACH:
+                continue
+            for nxt in (drawn.predecessors(cur) if back else drawn.successors(cur)):
+                if nxt not in found:
+                    found.add(nxt)
+                    frontier.append((nxt, dist + drawn.nodes[nxt]["length"]))
+        return found
+
+    route = net.edges[out[0]].route
+    after = {s for s in near(out, False) if net.edges[s[0]].route == route}
+    length = lambda u, v, attr: drawn.nodes[v]["length"]  # noqa: E731
+    for start in near(a, True):
+        reach = nx.single_source_dijkstra_path_length(drawn, start, cutoff=2.5 * ALTERNATIVE_REACH, weight=length)
+        if any(s in after for s in reach if s != start):
+            return True
+    return False
 
 
-@dataclass
-class Movement:
-    """One drivable movement through a node, with its history.
+def for_radius(net: Network, radius: float) -> Network:
+    """The network as an aircraft turning corners at ``radius`` drives it.
 
-    Attributes
-    ----------
-    id : str
-    node : int
-        The junction node.
-    states : list of (edge id, forward)
-        The path, upstream history first.
-    into, out : int
-        Indexes in ``states`` of the in-edge and the out-edge.
-    guideline : Guideline
-        The chained path.
-    check_from : float
-        Station from which the movement is checked: the in-edge's start (the history
-        before it only sets the state), or 0 from a dead end.
-    junction_station : float
-        Station of the node on the path.
-    start_dead_end, end_dead_end : bool
-    notes : list of str
-        The kinds of movement (``centerline``, ``junction``, ``path``) and remarks.
-    draw_to : float
-        Station up to which its tracks are drawn: the end of its own edges (what follows
-        is the next movement's), so that every edge's tracks are drawn once a direction.
+    Each corner passage gets its arc (:func:`dxfturn.geom.joints.corner_arc`); one whose
+    arc does not fit its legs is removed from the drivable states and listed in
+    ``kinks`` with why. The network itself is left as it is (every aircraft of a fleet
+    derives its own).
     """
-
-    id: str
-    node: int
-    states: list
-    into: int
-    out: int
-    guideline: Guideline
-    check_from: float
-    junction_station: float
-    start_dead_end: bool
-    end_dead_end: bool
-    notes: list = field(default_factory=list)
-    draw_to: float = math.inf
-
-    def handles(self, net: Network) -> list:
-        out = []
-        for eid, _ in self.states:
-            for h in net.edges[eid].handles:
-                if not out or out[-1] != h:
-                    out.append(h)
-        return out
+    states = net.states.copy()
+    joints, kinks = {}, []
+    for n, a, out, turn in net.corners:
+        joint, why = fit_corner(net.guideline(a).segments, net.guideline(out).segments, radius, reach=net.snap)
+        if joint is None:
+            states.remove_edge(a, out)
+            kinks.append((n, a[0], out[0], turn, why))
+        else:
+            joints[(a, out)] = joint
+    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
 
 
-def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
-    """The guideline of a path of states, their segments end to end."""
-    segs = []
-    for s in states:
-        segs += net.guideline(s).segments
-    return Guideline(segs)
-
-
-def _walk(net: Network, state: tuple[str, bool], length: float, back: bool) -> list[tuple[str, bool]]:
-    """States along the straightest drivable path from ``state``, about ``length`` long
-    (fewer at a dead end), nearest first: before it (``back``) or after it."""
-    out, cur, total = [], state, 0.0
-    seen = {state}
-    while total < length:
-        nxt = [p for p in (net.states.predecessors(cur) if back else net.states.successors(cur)) if p not in seen]
-        if not nxt:
-            break
-        here = cur
-        cur = min(nxt, key=lambda p: net.states.edges[(p, here) if back else (here, p)]["turn"])
-        out.append(cur)
-        seen.add(cur)
-        total += net.states.nodes[cur]["length"]
-    return out
-
-
-def _upstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
-    return _walk(net, state, length, back=True)
-
-
-def _downstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
-    return _walk(net, state, length, back=False)
-
-
-def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: float) -> float:
-    """Steering angle at the end of an upstream path started aligned at its start."""
-    if not states_before:
-        return 0.0
-    g = chain(net, states_before)
-    return float(Motion(g, d).beta(np.array([g.length]))[0])
-
-
-def _history(net: Network, state: tuple[str, bool], d: float) -> tuple[list[tuple[str, bool]], bool]:
-    """Upstream states long enough for the state at ``state``'s start to converge."""
-    length = 10.0 * d
-    for _ in range(8):
-        up = _upstream(net, state, length)
-        longer = _upstream(net, state, length + 10.0 * d)
-        if len(longer) == len(up):              # a dead end: the whole history
-            return up[::-1], True
-        b0 = _start_state(up[::-1], net, d)
-        b1 = _start_state(longer[::-1], net, d)
-        if d * abs(math.sin(b1 - b0)) < STATE_TOL:
-            return up[::-1], False
-        length *= 2.0
-    return up[::-1], False
-
-
-def movements(net: Network, d: float, reach: float | None = None) -> list[Movement]:
-    """The movements that cover the network (see the module docstring).
-
-    Two kinds: every centerline as drawn, travelled both ways with the history of its
-    straightest approach (this checks every edge with a real approach, and draws each
-    edge's full-length tracks once per direction); and every drivable passage from one
-    centerline onto another (the junction movements), with their histories.
-
-    Parameters
-    ----------
-    d : float
-        The aircraft's datum length (sets how long histories must be).
-    reach : float, optional
-        How far past the out-edge's start a movement is followed at least; default 30 d
-        (a curve's swing-out decays well within it; the sweep's curve table says where).
-    """
-    reach = 30.0 * d if reach is None else reach
-    out, seen = [], {}
-
-    def add(kind: str, node: int | None, body: list[tuple[str, bool]], into: int, out_i: int) -> None:
-        found_h = _histories(net, body[0], d)
-        for hist, dead in found_h:
-            after = _downstream(net, body[-1], reach - sum(net.states.nodes[s]["length"] for s in body[out_i:]))
-            states = hist + body + after
-            lengths = [net.states.nodes[s]["length"] for s in states]
-            la = sum(lengths[:len(hist)])
-            end_dead = not [s for s in net.states.successors(states[-1]) if s not in states]
-            check = 0.0 if (dead and not hist) else la
-            key = (tuple(states), round(check, 6))
-            if key in seen:             # the same path checked from the same station
-                seen[key].notes.append(kind)
-                continue
-            mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, chain(net, states),
-                          check, sum(lengths[:len(hist) + out_i]), dead and not hist, end_dead, [kind],
-                          draw_to=sum(lengths[:len(hist) + len(body)]))
-            if len(found_h) > 1:
-                mv.notes.append("one of several upstream paths that change the state at the junction by more "
-                                f"than {HISTORY_TOL * 100:g} cm" if hist is not found_h[0][0] else
-                                "the straightest of several upstream paths")
-            seen[key] = mv
-            out.append(mv)
-
-    by_route = {}
-    for e in net.edges.values():
-        by_route.setdefault(e.route, []).append(e)
-    for rid, edges in by_route.items():
-        edges.sort(key=lambda e: e.stations[0])
-        for forward in (True, False):
-            body = [(e.id, forward) for e in (edges if forward else edges[::-1])]
-            add("centerline", None, body, 0, 0)
-    for a, b, data in net.states.edges(data=True):
-        if net.edges[a[0]].route != net.edges[b[0]].route:
-            add("junction", data["node"], [a, b], 0, 1)
-    return out
-
-
-def _histories(net: Network, state: tuple[str, bool], d: float) -> list[tuple[list[tuple[str, bool]], bool]]:
-    """The upstream histories of ``state`` to analyse: the straightest one, and each other
-    first predecessor whose history changes the state at ``state``'s start by > 1 cm."""
-    hist, dead = _history(net, state, d)
-    found = [(hist, dead)]
-    preds = list(net.states.predecessors(state))
-    if len(preds) > 1:
-        base = _start_state(hist, net, d)
-        for p in preds:
-            if hist and p == hist[-1]:
-                continue
-            h2, dead2 = _history(net, p, d)
-            h2 = h2 + [p]
-            if d * abs(math.sin(_start_state(h2, net, d) - base)) > HISTORY_TOL:
-                found.append((h2, dead2))
-    return found
-
-
-def path_movement(net: Network, states: Sequence[tuple[str, bool]], d: float, name: str = "P1") -> Movement:
-    """One movement along given states (a ``--path`` or ``--from``/``--to`` route), with
-    the history of its first state."""
-    hist, dead = _history(net, states[0], d)
-    lengths = [net.states.nodes[s]["length"] for s in hist + states]
-    la = sum(lengths[:len(hist)])
-    end_dead = not list(net.states.successors(states[-1]))
-    return Movement(name, None, hist + list(states), len(hist), len(hist) + len(states) - 1,
-                    chain(net, hist + list(states)), 0.0 if (dead and not hist) else la, la,
-                    dead and not hist, end_dead, ["path"])
-
-
-def path_states(net: Network, handles: Sequence[str]) -> list:
-    """The shortest drivable states through the entities with these handles, in that
-    order (each leg the shortest drivable path on to the next entity's edges)."""
-    wanted = [str(h).upper() for h in handles]
-    cand = [{(e.id, fw) for e in net.edges.values() if h in [x.upper() for x in e.handles] for fw in (True, False)}
-            for h in wanted]
-    missing = [h for h, c in zip(wanted, cand) if not c]
-    if missing:
-        raise DxfturnError(f"--path: no centerline entity with handle {', '.join(missing)}")
-
-    def length(states: Sequence[tuple[str, bool]]) -> float:
-        return sum(net.states.nodes[s]["length"] for s in states)
-
-    best = None
-    for start in cand[0]:
-        states = [start]
-        for nxt in cand[1:]:
-            if states[-1] in nxt:
-                continue
-            legs = []
-            for goal in nxt:
-                try:
-                    legs.append(nx.shortest_path(net.states, states[-1], goal,
-                                                 weight=lambda u, v, a: net.states.nodes[v]["length"]))
-                except nx.NetworkXNoPath:
-                    pass
-            if not legs:
-                states = None
-                break
-            states += min(legs, key=length)[1:]
-        if states is not None and (best is None or length(states) < length(best)):
-            best = states
-    if best is None:
-        raise DxfturnError(f"--path {','.join(handles)}: no drivable path through those entities in that order "
-                           "(check the kinks and gaps the network report lists)")
-    return best
-
-
-def nearest_state(net: Network, xy: Sequence[float] | np.ndarray) -> tuple:
-    """The state (forward) of the edge nearest a point, and the station on it."""
-    p = np.asarray(xy, float)
-    best = min(net.edges.values(), key=lambda e: e.guideline.project(p)[1])
-    return (best.id, True), best.guideline.project(p)[0]
-
-
-def shortest_states(net: Network, a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> list:
-    """The shortest drivable path of states from the point ``a`` to the point ``b``."""
-    (ea, _), _ = nearest_state(net, a)
-    (eb, _), _ = nearest_state(net, b)
-    best = None
-    for fa in (True, False):
-        for fb in (True, False):
-            try:
-                p = nx.shortest_path(net.states, (ea, fa), (eb, fb),
-                                     weight=lambda u, v, attr: net.states.nodes[v]["length"])
-            except nx.NetworkXNoPath:
-                continue
-            length = sum(net.states.nodes[s]["length"] for s in p)
-            if best is None or length < best[0]:
-                best = (length, p)
-    if best is None:
-        raise DxfturnError("--from/--to: no drivable path between those points")
-    return best[1]
+# the movements live in their own module; their names stay reachable from here
+from dxfturn.motion.movements import (Movement, Undrivable, chain, joined, movements, nearest_state,  # noqa: E402,F401
+                                      path_movement, path_states, shortest_states, start_node)

@@ -30,6 +30,7 @@ from dxfturn.pipeline.result import FleetResult, Result
 from dxfturn.present import draw
 from dxfturn.present.annotation import place_labels
 from dxfturn.rules.aircraft import aircraft_for_run
+from dxfturn.rules.corners import corner_radius
 from dxfturn.units import DrawingLengths, to_units
 
 if TYPE_CHECKING:
@@ -95,7 +96,14 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
     k = drawing.metres_per_unit
     # the movements depend on the datum only; the settings are then built once, for them
-    found = _movements(net, opt, ac.datum_length(opt.guide), drawing) if net is not None else reading.pieces
+    incomplete = list(reading.incomplete)
+    if net is not None:
+        radius, why = corner_radius(ac, reading.standard, opt.guide)
+        net = network.for_radius(net, radius)
+        found = _movements(net, opt, ac.datum_length(opt.guide), drawing)
+        incomplete += corner_gaps(net, drawing, why)
+    else:
+        found = reading.pieces
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
                             reading.template.input.get("context", {}), found, network=net is not None)
     _check_work(found, settings, k, drawing.units)
@@ -123,7 +131,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)
     return Result(drawing, settings, results, features, [symbol], warnings,
-                  reading.template, reading.layers, found, net, groups, list(reading.incomplete),
+                  reading.template, reading.layers, found, net, groups, incomplete,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types))
 
@@ -165,6 +173,19 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing) -
         r.movement_info = movement_info(net, mv)
         routes.append(r)
     return routes
+
+
+def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:
+    """Why the run is incomplete at corners it could not turn: one reason per corner
+    (or path) whose arc does not fit, in drawing coordinates."""
+    k = drawing.metres_per_unit
+    out = []
+    for n, a, b, turn, reason in net.kinks:
+        xy = drawing.to_drawing(net.nodes[n].xy[None, :])[0] if n is not None else None
+        where = f"corner at {xy[0]:.1f}, {xy[1]:.1f} ({turn:.0f} deg, {a} -> {b})" if xy is not None else f"path {a} ... {b}"
+        out.append(f"{where} drawn without an arc: {reason}; the R {to_units(net.radius, k):.1f} {drawing.units} "
+                   f"turn ({why}) does not fit, so the movements through it are not analysed")
+    return out
 
 
 def movement_info(net: network.Network, mv: network.Movement) -> MovementInfo:

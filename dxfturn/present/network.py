@@ -6,6 +6,7 @@ drawing's units and coordinates.
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -42,12 +43,30 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
         "near_misses": [{"gap_m": round(g, 4), "route": r,
                          **dict(zip(("x", "y"), scale.xy(*p) if drawing is not None else p))}
                         for p, g, r in net.near_misses],
-        "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2)} for n, a, b, t in net.kinks],
+        "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2), "why": why}
+                  for n, a, b, t, why in net.kinks],
+        "corners": corner_entries(net, scale),
         "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *scale.xy(*n.xy)))) if drawing is not None
                       else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": [violation_place_entry(p, scale) for p in places],
         "curves": [curve_group_entry(g, scale) for g in groups],
     }
+
+
+def corner_entries(net: Network, scale: Scale) -> list[dict]:
+    """The corners drawn without an arc that the movements turn, each once, with the arc
+    analysed there (drawing units and coordinates)."""
+    out, seen = [], set()
+    for (a, b), j in net.joints.items():
+        key = (round(j.vertex[0], 3), round(j.vertex[1], 3))
+        if key in seen:
+            continue
+        seen.add(key)
+        x, y = scale.xy(*j.vertex)
+        out.append({"x": x, "y": y, "turn_deg": deg(math.degrees(abs(j.turn))), "radius": scale.length(j.radius),
+                    "description": f"corner at {x:.1f}, {y:.1f} drawn without an arc: analysed as an "
+                                   f"R {scale.length(j.radius):.1f} {scale.unit} turn"})
+    return out
 
 
 def reported_places(found: Sequence[tuple[str, Violation]], scale: Scale) -> list[ViolationPlace]:

@@ -1,0 +1,303 @@
+"""Joining two pieces of centerline exactly: the corner arc and the tangent bridge.
+
+Where two centerlines meet in a drawing they rarely meet as the aircraft drives them:
+
+* a *corner* is a joint where the direction changes by more than a node's kink limit
+  (a vertex or a junction drawn without an arc). A pilot turns there; the turn
+  analysed is the circular arc of a given radius tangent to both legs
+  (:func:`corner_arc`), the legs trimmed to its tangent points;
+* a *gap* is a joint whose ends do not touch (a snapped end). The guided point must not
+  step across it: :func:`bridge` joins the two pieces by a straight piece where they are
+  collinear, and otherwise by a biarc (two arcs tangent to each other and to both
+  pieces), so that the guided point and its direction move continuously.
+
+Both return a :class:`Joint`: how much to take off the end of the first piece and the
+start of the second, and the pieces that go between. Pure plane geometry in local
+metres (radians, left turns positive); nothing here knows about DXF or aircraft.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from dxfturn.geom.segments import Arc, Line
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.geom.segments import Segment
+from dxfturn.geom.vectors import left_normal, line_intersection, unit, wrap_angle
+
+#: Ends closer than this touch: nothing is bridged (metres).
+TOUCH = 1e-6
+#: Pieces whose directions differ by less than this and that lie on one line within
+#: COLLINEAR_OFFSET are collinear: a straight piece bridges them exactly (radians, metres).
+COLLINEAR_TURN = 1e-4
+COLLINEAR_OFFSET = 1e-3
+#: A bridge between pieces offset sideways by o runs at least this many times o along
+#: the second piece: the biarc's curvature stays below about 4 / (ratio^2 o), so that a
+#: 30 cm offset is taken over 9 m (radii of about 70 m), not in one step.
+BRIDGE_RATIO = 30.0
+
+
+@dataclass(frozen=True)
+class Joint:
+    """How the end of one piece and the start of the next are joined.
+
+    Attributes
+    ----------
+    kind : {"corner", "bridge", "touch"}
+    cut_before : float
+        Length taken off the end of the first piece (negative: the piece is extended
+        along its own line).
+    cut_after : float
+        Length taken off the start of the second piece (negative: extended backwards).
+    between : tuple of Segment
+        The pieces inserted between them (the corner arc, or the bridge).
+    turn : float
+        Signed change of direction across the joint (radians, left positive).
+    vertex : (x, y) or None
+        For a corner: where the two legs' lines meet (the corner as drawn).
+    radius : float or None
+        For a corner: the arc's radius.
+    gap : float
+        Distance between the two pieces' ends as drawn.
+    """
+
+    kind: str
+    cut_before: float
+    cut_after: float
+    between: tuple
+    turn: float
+    vertex: tuple | None = None
+    radius: float | None = None
+    gap: float = 0.0
+
+
+def tangent_length(radius: float, turn: float) -> float:
+    """Distance from a corner's vertex to the tangent points of an arc of ``radius``."""
+    return radius * math.tan(abs(turn) / 2.0)
+
+
+def corner_arc(a: Segment, b: Segment, radius: float, reach: float = 0.0) -> tuple[Joint | None, str]:
+    """The arc of ``radius`` tangent to the leg ``a`` (travelled to its end) and the leg
+    ``b`` (travelled from its start), each a line or an arc.
+
+    The arc's centre lies where the two legs, each offset by ``radius`` to the inside of
+    the turn, meet (lines and circles extended); of those meeting points the one nearest
+    the corner is taken. Its tangent points are the centre's feet on the legs.
+
+    Parameters
+    ----------
+    a, b : Line or Arc
+        The legs: the last piece before the corner and the first after it.
+    radius : float
+    reach : float
+        How far a tangent point may lie beyond ``a``'s end or before ``b``'s start (the
+        snapped gap of a junction drawn with its ends apart).
+
+    Returns
+    -------
+    (Joint or None, str)
+        The joint, or None with why no arc fits (a leg neither line nor arc, parallel
+        legs, a leg shorter than the arc needs).
+    """
+    if not (isinstance(a, (Line, Arc)) and isinstance(b, (Line, Arc))):
+        return None, "a leg of the corner is a free-form curve (only lines and arcs are rounded)"
+    turn = float(wrap_angle(b.start_heading - a.end_heading))
+    if abs(turn) < COLLINEAR_TURN:
+        return None, "the legs are parallel"
+    side = 1.0 if turn > 0 else -1.0
+    corner = (np.asarray(a.end, float) + np.asarray(b.start, float)) / 2.0
+    found = _meets(_offset_leg(a, side * radius), _offset_leg(b, side * radius))
+    if not found:
+        return None, f"no R {radius:.1f} m arc touches both legs"
+    centre = min(found, key=lambda c: float(np.hypot(*(c - corner))))
+    sa, fa = _foot(a, centre)
+    sb, fb = _foot(b, centre)
+    cut_a, cut_b = a.length - sa, sb
+    if cut_a > a.length + 1e-9 or cut_b > b.length + 1e-9 or -cut_a > reach + 1e-9 or -cut_b > reach + 1e-9:
+        return None, (f"an R {radius:.1f} m arc needs {max(cut_a, 0):.1f} m of the leg before the corner and "
+                      f"{max(cut_b, 0):.1f} m of the leg after it; they have {a.length:.1f} m and {b.length:.1f} m")
+    h0 = float(a.heading(np.array([sa]))[0])
+    h1 = float(b.heading(np.array([sb]))[0])
+    sweep = float(wrap_angle(h1 - h0))
+    if sweep * side <= 0.0:           # the tangent points' directions turn the other way
+        return None, f"no R {radius:.1f} m arc turns from one leg onto the other"
+    start = math.atan2(fa[1] - centre[1], fa[0] - centre[0])
+    arc = Arc(tuple(centre), radius, start, sweep)
+    vertex = line_intersection(a.end, unit(a.end_heading), b.start, unit(b.start_heading))
+    return Joint("corner", cut_a, cut_b, (arc,), sweep, tuple(corner if vertex is None else vertex), radius,
+                 float(math.hypot(*np.subtract(b.start, a.end)))), ""
+
+
+def _offset_leg(leg: Segment, e: float) -> tuple:
+    """The leg's line or circle, extended, offset ``e`` to its left: ("line", p, u) or
+    ("circle", centre, radius); None when the offset swallows the circle."""
+    if isinstance(leg, Line):
+        n = left_normal(leg.start_heading)
+        return "line", np.asarray(leg.p0, float) + e * n, unit(leg.start_heading)
+    r = leg.radius - leg.sign * e
+    return ("circle", np.asarray(leg.center, float), r) if r > 1e-9 else None
+
+
+def _meets(f: tuple | None, g: tuple | None) -> list:
+    """Where two offset legs (lines or circles) meet."""
+    if f is None or g is None:
+        return []
+    if f[0] == "circle" and g[0] == "line":
+        f, g = g, f
+    if f[0] == "line" and g[0] == "line":
+        p = line_intersection(f[1], f[2], g[1], g[2])
+        return [] if p is None else [p]
+    if f[0] == "line":
+        rel = f[1] - g[1]
+        bq = float(np.dot(rel, f[2]))
+        disc = bq * bq - (float(np.dot(rel, rel)) - g[2] ** 2)
+        if disc < 0:
+            return []
+        return [f[1] + (-bq + sgn * math.sqrt(disc)) * f[2] for sgn in (1.0, -1.0)]
+    (c0, r0), (c1, r1) = (f[1], f[2]), (g[1], g[2])
+    dist = float(np.hypot(*(c1 - c0)))
+    if dist < 1e-12 or dist > r0 + r1 or dist < abs(r0 - r1):
+        return []
+    x = (dist * dist + r0 * r0 - r1 * r1) / (2.0 * dist)
+    h = math.sqrt(max(r0 * r0 - x * x, 0.0))
+    u = (c1 - c0) / dist
+    n = np.array([-u[1], u[0]])
+    return [c0 + x * u + h * n, c0 + x * u - h * n]
+
+
+def _foot(leg: Segment, p: np.ndarray) -> tuple[float, np.ndarray]:
+    """Station along the leg (extended beyond its ends) of the foot of ``p``, and the foot."""
+    if isinstance(leg, Line):
+        u = unit(leg.start_heading)
+        s = float(np.dot(p - np.asarray(leg.p0, float), u))
+        return s, np.asarray(leg.p0, float) + s * u
+    c = np.asarray(leg.center, float)
+    ang = math.atan2(p[1] - c[1], p[0] - c[0])
+    # angle travelled from the start, wrapped around the arc's middle so that a foot
+    # just before the start or just past the end comes out negative or beyond the length
+    mid = leg.sign * leg.sweep / 2.0
+    rel = float(wrap_angle(leg.sign * (ang - leg.start_angle) - abs(mid))) + abs(mid)
+    return rel * leg.radius, c + leg.radius * unit(ang)
+
+
+def bridge(a_end: np.ndarray, a_heading: float, b) -> Joint:
+    """Join the end of a piece (point ``a_end``, direction ``a_heading``) to the segment
+    ``b`` (travelled from its start) so that position and direction are continuous.
+
+    Collinear pieces get the straight piece between them (exact: what the drawing
+    would hold without the gap). Otherwise the bridge is the biarc from the end to the
+    point of ``b`` that lies :data:`BRIDGE_RATIO` sideways offsets ahead along ``b``
+    (``b`` loses the part before that point), or ``b``'s end if it is shorter.
+    """
+    p0 = np.asarray(a_end, float)
+    q = np.asarray(b.start, float)
+    gap = float(math.hypot(*(q - p0)))
+    turn = float(wrap_angle(b.start_heading - a_heading))
+    if gap <= TOUCH:
+        return Joint("touch", 0.0, 0.0, (), turn)
+    tb = unit(b.start_heading)
+    rel = p0 - q
+    off = abs(float(tb[0] * rel[1] - tb[1] * rel[0]))
+    along = float(np.dot(q - p0, tb))
+    if abs(turn) < COLLINEAR_TURN and off < COLLINEAR_OFFSET and along > 0:
+        return Joint("bridge", 0.0, 0.0, (Line(tuple(p0), tuple(q)),), turn, gap=gap)
+    # the bridge ends ahead of the end it leaves (b may start behind it: ends that overlap)
+    cut = min(b.length, max(0.0, -along) + BRIDGE_RATIO * off)
+    p1 = np.asarray(b.point(np.array([cut]))[0], float)
+    h1 = float(b.heading(np.array([cut]))[0])
+    pieces = biarc(p0, a_heading, p1, h1)
+    if any(isinstance(sg, Arc) and abs(sg.sweep) > math.pi / 4 for sg in pieces):
+        # no gentle bridge within the piece (too short, or turned away): step as drawn
+        return Joint("bridge", 0.0, 0.0, (Line(tuple(p0), tuple(q)),), turn, gap=gap)
+    return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
+
+
+def biarc(p0: np.ndarray, h0: float, p1: np.ndarray, h1: float) -> list:
+    """Two arcs (or lines) from ``p0`` with direction ``h0`` to ``p1`` with direction
+    ``h1``, tangent to each other at their joint; the equal-tangent-length biarc (a
+    straight line from one to the other where the end lies beside the start)."""
+    t0, t1 = unit(h0), unit(h1)
+    v = np.asarray(p1, float) - np.asarray(p0, float)
+    t = t0 + t1
+    den = 2.0 * (1.0 - float(np.dot(t0, t1)))
+    vt, vv = float(np.dot(v, t)), float(np.dot(v, v))
+    if abs(den) < 1e-12:
+        ahead = float(np.dot(v, t1))
+        if ahead <= 1e-9:           # the end point beside the start: no biarc goes forward
+            return [Line(tuple(p0), tuple(p1))]
+        d = vv / (4.0 * ahead)
+    else:
+        d = (-vt + math.sqrt(vt * vt + den * vv)) / den
+    joint = (p0 + d * t0 + p1 - d * t1) / 2.0
+    first = _arc_from(p0, h0, joint)
+    second = _arc_from(p1, h1 + math.pi, joint).reversed()
+    return [first, second]
+
+
+def _arc_from(p: np.ndarray, h: float, q: np.ndarray) -> Line | Arc:
+    """The arc that leaves ``p`` in direction ``h`` and reaches ``q`` (a line if straight)."""
+    n = left_normal(h)
+    w = np.asarray(q, float) - np.asarray(p, float)
+    den = 2.0 * float(np.dot(n, w))
+    if abs(den) < 1e-12 * max(1.0, float(np.dot(w, w))):
+        return Line(tuple(p), tuple(q))
+    r = float(np.dot(w, w)) / den
+    centre = np.asarray(p, float) + r * n
+    a0 = math.atan2(p[1] - centre[1], p[0] - centre[0])
+    a1 = math.atan2(q[1] - centre[1], q[0] - centre[0])
+    sign = 1.0 if r > 0 else -1.0
+    sweep = sign * float(np.mod(sign * (a1 - a0), 2.0 * math.pi))
+    return Arc(tuple(centre), abs(r), a0, sweep)
+
+
+def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: float, reach: float = 0.0,
+               depth: int = 8) -> tuple[Joint | None, str]:
+    """The corner arc between the path ``before`` (travelled to its end) and the path
+    ``after`` (from its start), its tangent points on any of the last and first
+    ``depth`` pieces (a painted line digitised as many short pieces).
+
+    The pairs of pieces are tried nearest the corner first; the first arc whose tangent
+    points lie on its pieces is taken, and the joint cuts everything beyond them.
+    """
+    why = ""
+    order = sorted(((i, j) for i in range(min(depth, len(before))) for j in range(min(depth, len(after)))),
+                   key=lambda ij: (ij[0] + ij[1], ij))
+    for i, j in order:
+        a, b = before[len(before) - 1 - i], after[j]
+        joint, reason = corner_arc(a, b, radius, reach if (i, j) == (0, 0) else 0.0)
+        why = why or reason
+        if joint is None:
+            continue
+        beyond = sum(sg.length for sg in before[len(before) - i:])
+        ahead = sum(sg.length for sg in after[:j])
+        return Joint("corner", joint.cut_before + beyond, joint.cut_after + ahead, joint.between, joint.turn,
+                     joint.vertex, joint.radius, joint.gap), ""
+    return None, why
+
+
+def trim_path(segments: Sequence[Segment], start: float = 0.0, end: float = 0.0) -> list:
+    """The pieces ``segments`` without ``start`` metres at the start and ``end`` at the
+    end (negative: the first or last piece extended along its own line or circle)."""
+    out = list(segments)
+    while out and start > 1e-12:
+        if out[0].length <= start + 1e-12:
+            start -= out.pop(0).length
+            continue
+        out[0] = out[0].sub(start, out[0].length)
+        start = 0.0
+    if out and start < 0:
+        out[0] = out[0].sub(start, out[0].length)
+    while out and end > 1e-12:
+        if out[-1].length <= end + 1e-12:
+            end -= out.pop().length
+            continue
+        out[-1] = out[-1].sub(0.0, out[-1].length - end)
+        end = 0.0
+    if out and end < 0:
+        out[-1] = out[-1].sub(0.0, out[-1].length - end)
+    return out

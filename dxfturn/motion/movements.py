@@ -1,0 +1,373 @@
+"""Movements through a taxiway network: paths of states joined exactly, with their history.
+
+What an aircraft drives through the network of :mod:`dxfturn.motion.network`: every
+centerline as drawn, both ways, and every passage from one centerline onto another, each
+with the upstream history that sets its state (see that module's docstring). A path of
+states becomes one guideline by :func:`joined`: corners take their arcs, snapped gaps
+their bridges (:mod:`dxfturn.geom.joints`). Metres and local coordinates; core: no DXF.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import networkx as nx
+import numpy as np
+
+from dxfturn.errors import DxfturnError
+from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.joints import bridge, trim_path
+from dxfturn.motion.kinematics import Motion
+from dxfturn.motion.network import HISTORY_TOL, STATE_TOL, Network, Node
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+
+
+@dataclass
+class Movement:
+    """One drivable movement through a node, with its history.
+
+    Attributes
+    ----------
+    id : str
+    node : int
+        The junction node.
+    states : list of (edge id, forward)
+        The path, upstream history first.
+    into, out : int
+        Indexes in ``states`` of the in-edge and the out-edge.
+    guideline : Guideline
+        The chained path.
+    check_from : float
+        Station from which the movement is checked: the in-edge's start (the history
+        before it only sets the state), or 0 from a dead end.
+    junction_station : float
+        Station of the node on the path.
+    start_dead_end, end_dead_end : bool
+    notes : list of str
+        The kinds of movement (``centerline``, ``junction``, ``path``) and remarks.
+    draw_to : float
+        Station up to which its tracks are drawn: the end of its own edges (what follows
+        is the next movement's), so that every edge's tracks are drawn once a direction.
+    """
+
+    id: str
+    node: int
+    states: list
+    into: int
+    out: int
+    guideline: Guideline
+    check_from: float
+    junction_station: float
+    start_dead_end: bool
+    end_dead_end: bool
+    notes: list = field(default_factory=list)
+    draw_to: float = math.inf
+
+    def handles(self, net: Network) -> list:
+        out = []
+        for eid, _ in self.states:
+            for h in net.edges[eid].handles:
+                if not out or out[-1] != h:
+                    out.append(h)
+        return out
+
+
+def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
+    """The guideline of a path of states, joined exactly (see :func:`joined`)."""
+    return joined(net, list(states))[0]
+
+
+class Undrivable(DxfturnError):
+    """A path whose joints cannot all be made (two corners closer than their arcs)."""
+
+
+def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline, list[float], list]:
+    """The path of ``states`` as one guideline, its pieces joined exactly.
+
+    A corner passage takes its arc (``net.joints``, from :func:`for_radius`), any other
+    joint whose ends do not touch its bridge (:func:`dxfturn.geom.joints.bridge`).
+
+    Returns
+    -------
+    guideline : Guideline
+    bounds : list of float
+        Station where each state begins (the middle of the joint before it), then the
+        guideline's length.
+    joints : list of Joint
+        The joints made, one per consecutive pair (``touch`` where the ends met).
+
+    Raises
+    ------
+    Undrivable
+        When a joint would take more of a piece than it has.
+    """
+    segs, bounds, made = [], [0.0], []
+    own = list(net.guideline(states[0]).segments)      # the current state's pieces, as trimmed so far
+    for prev, cur in zip(states[:-1], states[1:]):
+        nxt = list(net.guideline(cur).segments)
+        joint = net.joints.get((prev, cur))
+        if joint is None:
+            joint = bridge(own[-1].end, own[-1].end_heading, nxt[0]) if own else bridge(
+                segs[-1].end, segs[-1].end_heading, nxt[0])
+        kept = trim_path(own, 0.0, joint.cut_before)
+        nxt = trim_path(nxt, joint.cut_after, 0.0)
+        if joint.kind == "corner" and (not kept or not nxt):
+            raise Undrivable(f"the corner arcs at both ends of edge {prev[0] if not kept else cur[0]} "
+                             "need more than its length")
+        segs += kept
+        done = sum(sg.length for sg in segs)
+        bounds.append(done + sum(sg.length for sg in joint.between) / 2.0)
+        segs += list(joint.between)
+        own = nxt
+        made.append(joint)
+    segs += own
+    g = Guideline(segs)
+    bounds.append(g.length)
+    return g, bounds, made
+
+
+def _walk(net: Network, state: tuple[str, bool], length: float, back: bool) -> list[tuple[str, bool]]:
+    """States along the straightest drivable path from ``state``, about ``length`` long
+    (fewer at a dead end), nearest first: before it (``back``) or after it."""
+    out, cur, total = [], state, 0.0
+    seen = {state}
+    while total < length:
+        nxt = [p for p in (net.states.predecessors(cur) if back else net.states.successors(cur)) if p not in seen]
+        if not nxt:
+            break
+        here = cur
+        cur = min(nxt, key=lambda p: net.states.edges[(p, here) if back else (here, p)]["turn"])
+        out.append(cur)
+        seen.add(cur)
+        total += net.states.nodes[cur]["length"]
+    return out
+
+
+def _upstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
+    return _walk(net, state, length, back=True)
+
+
+def _downstream(net: Network, state: tuple[str, bool], length: float) -> list[tuple[str, bool]]:
+    return _walk(net, state, length, back=False)
+
+
+def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: float) -> float:
+    """Steering angle at the end of an upstream path started aligned at its start."""
+    if not states_before:
+        return 0.0
+    try:
+        g = chain(net, states_before)
+    except Undrivable:
+        return 0.0
+    return float(Motion(g, d).beta(np.array([g.length]))[0])
+
+
+def _history(net: Network, state: tuple[str, bool], d: float) -> tuple[list[tuple[str, bool]], bool]:
+    """Upstream states long enough for the state at ``state``'s start to converge."""
+    length = 10.0 * d
+    for _ in range(8):
+        up = _upstream(net, state, length)
+        longer = _upstream(net, state, length + 10.0 * d)
+        if len(longer) == len(up):              # a dead end: the whole history
+            return up[::-1], True
+        b0 = _start_state(up[::-1], net, d)
+        b1 = _start_state(longer[::-1], net, d)
+        if d * abs(math.sin(b1 - b0)) < STATE_TOL:
+            return up[::-1], False
+        length *= 2.0
+    return up[::-1], False
+
+
+def movements(net: Network, d: float, reach: float | None = None) -> list[Movement]:
+    """The movements that cover the network (see the module docstring).
+
+    Two kinds: every centerline as drawn, travelled both ways with the history of its
+    straightest approach (this checks every edge with a real approach, and draws each
+    edge's full-length tracks once per direction); and every drivable passage from one
+    centerline onto another (the junction movements), with their histories.
+
+    Parameters
+    ----------
+    d : float
+        The aircraft's datum length (sets how long histories must be).
+    reach : float, optional
+        How far past the out-edge's start a movement is followed at least; default 30 d
+        (a curve's swing-out decays well within it; the sweep's curve table says where).
+    """
+    reach = 30.0 * d if reach is None else reach
+    out, seen = [], {}
+
+    def add(kind: str, node: int | None, body: list[tuple[str, bool]], into: int, out_i: int) -> None:
+        found_h = _histories(net, body[0], d)
+        for hist, dead in found_h:
+            after = _downstream(net, body[-1], reach - sum(net.states.nodes[s]["length"] for s in body[out_i:]))
+            states = hist + body + after
+            try:
+                g, bounds, joints = joined(net, states)
+            except Undrivable as exc:
+                if (node, states[0][0], states[-1][0]) not in {k[:3] for k in net.kinks}:
+                    net.kinks.append((node, states[0][0], states[-1][0], 0.0, str(exc)))
+                continue
+            check = 0.0 if (dead and not hist) else bounds[len(hist)]
+            end_dead = not [s for s in net.states.successors(states[-1]) if s not in states]
+            key = (tuple(states), round(check, 6))
+            if key in seen:             # the same path checked from the same station
+                seen[key].notes.append(kind)
+                continue
+            mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, g,
+                          check, bounds[len(hist) + out_i], dead and not hist, end_dead, [kind],
+                          draw_to=bounds[len(hist) + len(body)])
+            mv.notes += _remarks(net, states, joints, bounds, check, dead and not hist)
+            if len(found_h) > 1:
+                mv.notes.append("one of several upstream paths that change the state at the junction by more "
+                                f"than {HISTORY_TOL * 100:g} cm" if hist is not found_h[0][0] else
+                                "the straightest of several upstream paths")
+            seen[key] = mv
+            out.append(mv)
+
+    by_route = {}
+    for e in net.edges.values():
+        by_route.setdefault(e.route, []).append(e)
+    for rid, edges in by_route.items():
+        edges.sort(key=lambda e: e.stations[0])
+        for forward in (True, False):
+            body = [(e.id, forward) for e in (edges if forward else edges[::-1])]
+            # a centerline is driven as one movement between the corners it cannot turn
+            runs = [[body[0]]]
+            for prev, cur in zip(body[:-1], body[1:]):
+                if net.states.has_edge(prev, cur):
+                    runs[-1].append(cur)
+                else:
+                    runs.append([cur])
+            for run in runs:
+                add("centerline", None, run, 0, 0)
+    for a, b, data in net.states.edges(data=True):
+        if net.edges[a[0]].route != net.edges[b[0]].route:
+            add("junction", data["node"], [a, b], 0, 1)
+    return out
+
+
+def start_node(net: Network, state: tuple[str, bool]) -> Node:
+    """The node a state leaves from."""
+    e = net.edges[state[0]]
+    return net.nodes[e.start if state[1] else e.end]
+
+
+def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence, bounds: Sequence[float],
+             check: float, put_down: bool) -> list[str]:
+    """What a designer reads about a movement's path: where it starts with no approach,
+    the corners it turns (drawing defects, with the radius analysed)."""
+    out = []
+    first = start_node(net, states[0])
+    if put_down and first.kind != "dead end":
+        out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: no "
+                   "drawn path or corner leads into it, so the aircraft is put down aligned there")
+    corners = {(p, c): n for n, p, c, _ in net.corners}
+    for k, j in enumerate(joints):
+        if j.kind == "corner" and bounds[k + 1] >= check - 1e-6:
+            out.append(f"turns at node {corners.get((states[k], states[k + 1]))}, a corner drawn without an arc, "
+                       f"as an R {j.radius:.1f} m arc ({abs(math.degrees(j.turn)):.0f} deg)")
+    return out
+
+
+def _histories(net: Network, state: tuple[str, bool], d: float) -> list[tuple[list[tuple[str, bool]], bool]]:
+    """The upstream histories of ``state`` to analyse: the straightest one, and each other
+    first predecessor whose history changes the state at ``state``'s start by > 1 cm."""
+    hist, dead = _history(net, state, d)
+    found = [(hist, dead)]
+    preds = list(net.states.predecessors(state))
+    if len(preds) > 1:
+        base = _start_state(hist, net, d)
+        for p in preds:
+            if hist and p == hist[-1]:
+                continue
+            h2, dead2 = _history(net, p, d)
+            h2 = h2 + [p]
+            if d * abs(math.sin(_start_state(h2, net, d) - base)) > HISTORY_TOL:
+                found.append((h2, dead2))
+    return found
+
+
+def path_movement(net: Network, states: Sequence[tuple[str, bool]], d: float, name: str = "P1") -> Movement:
+    """One movement along given states (a ``--path`` or ``--from``/``--to`` route), with
+    the history of its first state."""
+    hist, dead = _history(net, states[0], d)
+    path = hist + list(states)
+    try:
+        g, bounds, joints = joined(net, path)
+    except Undrivable as exc:
+        raise DxfturnError(f"the path cannot be driven: {exc}") from None
+    la = bounds[len(hist)]
+    end_dead = not list(net.states.successors(states[-1]))
+    check = 0.0 if (dead and not hist) else la
+    mv = Movement(name, None, path, len(hist), len(path) - 1, g, check, la, dead and not hist, end_dead, ["path"])
+    mv.notes += _remarks(net, path, joints, bounds, check, dead and not hist)
+    return mv
+
+
+def path_states(net: Network, handles: Sequence[str]) -> list:
+    """The shortest drivable states through the entities with these handles, in that
+    order (each leg the shortest drivable path on to the next entity's edges)."""
+    wanted = [str(h).upper() for h in handles]
+    cand = [{(e.id, fw) for e in net.edges.values() if h in [x.upper() for x in e.handles] for fw in (True, False)}
+            for h in wanted]
+    missing = [h for h, c in zip(wanted, cand) if not c]
+    if missing:
+        raise DxfturnError(f"--path: no centerline entity with handle {', '.join(missing)}")
+
+    def length(states: Sequence[tuple[str, bool]]) -> float:
+        return sum(net.states.nodes[s]["length"] for s in states)
+
+    best = None
+    for start in cand[0]:
+        states = [start]
+        for nxt in cand[1:]:
+            if states[-1] in nxt:
+                continue
+            legs = []
+            for goal in nxt:
+                try:
+                    legs.append(nx.shortest_path(net.states, states[-1], goal,
+                                                 weight=lambda u, v, a: net.states.nodes[v]["length"]))
+                except nx.NetworkXNoPath:
+                    pass
+            if not legs:
+                states = None
+                break
+            states += min(legs, key=length)[1:]
+        if states is not None and (best is None or length(states) < length(best)):
+            best = states
+    if best is None:
+        raise DxfturnError(f"--path {','.join(handles)}: no drivable path through those entities in that order "
+                           "(check the kinks and gaps the network report lists)")
+    return best
+
+
+def nearest_state(net: Network, xy: Sequence[float] | np.ndarray) -> tuple:
+    """The state (forward) of the edge nearest a point, and the station on it."""
+    p = np.asarray(xy, float)
+    best = min(net.edges.values(), key=lambda e: e.guideline.project(p)[1])
+    return (best.id, True), best.guideline.project(p)[0]
+
+
+def shortest_states(net: Network, a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> list:
+    """The shortest drivable path of states from the point ``a`` to the point ``b``."""
+    (ea, _), _ = nearest_state(net, a)
+    (eb, _), _ = nearest_state(net, b)
+    best = None
+    for fa in (True, False):
+        for fb in (True, False):
+            try:
+                p = nx.shortest_path(net.states, (ea, fa), (eb, fb),
+                                     weight=lambda u, v, attr: net.states.nodes[v]["length"])
+            except nx.NetworkXNoPath:
+                continue
+            length = sum(net.states.nodes[s]["length"] for s in p)
+            if best is None or length < best[0]:
+                best = (length, p)
+    if best is None:
+        raise DxfturnError("--from/--to: no drivable path between those points")
+    return best[1]
