@@ -48,7 +48,9 @@ class Joint:
 
     Attributes
     ----------
-    kind : {"corner", "bridge", "touch"}
+    kind : {"corner", "bridge", "touch", "step"}
+        ``step``: no exact join was found (ends overlapping on pieces too short for a
+        gentle bridge); the guided point steps across, as the drawing has it.
     cut_before : float
         Length taken off the end of the first piece (negative: the piece is extended
         along its own line).
@@ -212,8 +214,9 @@ def bridge(a_end: np.ndarray, a_heading: float, b) -> Joint:
     h1 = float(b.heading(np.array([cut]))[0])
     pieces = biarc(p0, a_heading, p1, h1)
     if any(isinstance(sg, Arc) and abs(sg.sweep) > math.pi / 4 for sg in pieces):
-        # no gentle bridge within the piece (too short, or turned away): step as drawn
-        return Joint("bridge", 0.0, 0.0, (Line(tuple(p0), tuple(q)),), turn, gap=gap)
+        # no gentle bridge within the piece (too short, or turned away): the guided point
+        # steps across the gap as drawn (a straight piece would point backwards here)
+        return Joint("step", 0.0, 0.0, (), turn, gap=gap)
     return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
 
 
@@ -256,28 +259,41 @@ def _arc_from(p: np.ndarray, h: float, q: np.ndarray) -> Line | Arc:
 
 
 def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: float, reach: float = 0.0,
-               depth: int = 8) -> tuple[Joint | None, str]:
+               span: float | None = None, most: int = 40) -> tuple[Joint | None, str]:
     """The corner arc between the path ``before`` (travelled to its end) and the path
-    ``after`` (from its start), its tangent points on any of the last and first
-    ``depth`` pieces (a painted line digitised as many short pieces).
+    ``after`` (from its start), its tangent points on any piece that starts within
+    ``span`` of the corner on either side (at most ``most`` pieces a side: a painted
+    line digitised as many short pieces, or curling into the corner more tightly than
+    the aircraft turns).
 
-    The pairs of pieces are tried nearest the corner first; the first arc whose tangent
-    points lie on its pieces is taken, and the joint cuts everything beyond them.
+    The pairs of pieces are tried nearest the corner first (by their distance from it
+    along the paths); the first arc whose tangent points lie on its pieces is taken,
+    and the joint cuts everything between them.
     """
+    turn = float(wrap_angle(after[0].start_heading - before[-1].end_heading))
+    span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 20.0) if span is None else span
+    back, ahead = [0.0], [0.0]
+    for sg in reversed(before):
+        if back[-1] > span or len(back) > most:
+            break
+        back.append(back[-1] + sg.length)
+    for sg in after:
+        if ahead[-1] > span or len(ahead) > most:
+            break
+        ahead.append(ahead[-1] + sg.length)
+    order = sorted(((i, j) for i in range(len(back) - 1) for j in range(len(ahead) - 1)),
+                   key=lambda ij: (back[ij[0]] + ahead[ij[1]], ij))
     why = ""
-    order = sorted(((i, j) for i in range(min(depth, len(before))) for j in range(min(depth, len(after)))),
-                   key=lambda ij: (ij[0] + ij[1], ij))
     for i, j in order:
         a, b = before[len(before) - 1 - i], after[j]
         joint, reason = corner_arc(a, b, radius, reach if (i, j) == (0, 0) else 0.0)
-        why = why or reason
         if joint is None:
+            why = why or reason
             continue
-        beyond = sum(sg.length for sg in before[len(before) - i:])
-        ahead = sum(sg.length for sg in after[:j])
-        return Joint("corner", joint.cut_before + beyond, joint.cut_after + ahead, joint.between, joint.turn,
+        return Joint("corner", joint.cut_before + back[i], joint.cut_after + ahead[j], joint.between, joint.turn,
                      joint.vertex, joint.radius, joint.gap), ""
-    return None, why
+    return None, (f"no R {radius:.1f} m arc is tangent to both legs within {span:.0f} m of the corner "
+                  f"(nearest: {why})")
 
 
 def trim_path(segments: Sequence[Segment], start: float = 0.0, end: float = 0.0) -> list:

@@ -9,7 +9,7 @@ their bridges (:mod:`dxfturn.geom.joints`). Metres and local coordinates; core: 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import networkx as nx
@@ -17,7 +17,7 @@ import numpy as np
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline
-from dxfturn.geom.joints import bridge, trim_path
+from dxfturn.geom.joints import bridge, fit_corner
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.network import HISTORY_TOL, STATE_TOL, Network, Node
 
@@ -75,6 +75,30 @@ class Movement:
         return out
 
 
+def for_radius(net: Network, radius: float) -> Network:
+    """The network as an aircraft turning corners at ``radius`` drives it.
+
+    Each corner passage whose arc fits (:func:`dxfturn.geom.joints.fit_corner`) on its
+    straightest approach and exit keeps it (``joints``; :func:`joined` fits it again on
+    each path); one whose arc does not fit is removed from the drivable states and listed
+    in ``kinks`` with why. The network itself is left as it is (every aircraft of a fleet
+    derives its own).
+    """
+    joints, kinks = {}, []
+    for n, a, out, turn in net.corners:
+        reach = 2.0 * radius + 10.0
+        before = [sg for st in _walk(net, a, reach, back=True)[::-1] + [a] for sg in net.guideline(st).segments]
+        after = [sg for st in [out] + _walk(net, out, reach, back=False) for sg in net.guideline(st).segments]
+        joint, why = fit_corner(before, after, radius, reach=net.snap)
+        if joint is None:
+            kinks.append((n, a[0], out[0], turn, why))
+        else:
+            joints[(a, out)] = joint
+    states = net.states.copy()
+    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints])
+    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
+
+
 def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
     """The guideline of a path of states, joined exactly (see :func:`joined`)."""
     return joined(net, list(states))[0]
@@ -87,8 +111,12 @@ class Undrivable(DxfturnError):
 def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline, list[float], list]:
     """The path of ``states`` as one guideline, its pieces joined exactly.
 
-    A corner passage takes its arc (``net.joints``, from :func:`for_radius`), any other
-    joint whose ends do not touch its bridge (:func:`dxfturn.geom.joints.bridge`).
+    The states' pieces are laid end to end (the *raw* path, stations summed over the
+    pieces as drawn). At each corner passage (``net.joints``, see :func:`for_radius`)
+    the corner's arc is fitted on this path (its tangent points may lie on any piece
+    near the corner, across short edges), and every other joint whose ends do not touch
+    gets its bridge (:func:`dxfturn.geom.joints.bridge`); each replaces a stretch of the
+    raw path.
 
     Returns
     -------
@@ -102,31 +130,82 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
     Raises
     ------
     Undrivable
-        When a joint would take more of a piece than it has.
+        When a corner's arc does not fit this path, or two joints overlap.
     """
-    segs, bounds, made = [], [0.0], []
-    own = list(net.guideline(states[0]).segments)      # the current state's pieces, as trimmed so far
-    for prev, cur in zip(states[:-1], states[1:]):
-        nxt = list(net.guideline(cur).segments)
-        joint = net.joints.get((prev, cur))
-        if joint is None:
-            joint = bridge(own[-1].end, own[-1].end_heading, nxt[0]) if own else bridge(
-                segs[-1].end, segs[-1].end_heading, nxt[0])
-        kept = trim_path(own, 0.0, joint.cut_before)
-        nxt = trim_path(nxt, joint.cut_after, 0.0)
-        if joint.kind == "corner" and (not kept or not nxt):
-            raise Undrivable(f"the corner arcs at both ends of edge {prev[0] if not kept else cur[0]} "
-                             "need more than its length")
-        segs += kept
-        done = sum(sg.length for sg in segs)
-        bounds.append(done + sum(sg.length for sg in joint.between) / 2.0)
-        segs += list(joint.between)
-        own = nxt
+    raw, marks = [], [0]
+    for st in states:
+        raw += list(net.guideline(st).segments)
+        marks.append(len(raw))
+    starts = np.concatenate([[0.0], np.cumsum([sg.length for sg in raw])])
+    regions, made = [], []           # (raw from, raw to, pieces between)
+    for k in range(1, len(states)):
+        at = starts[marks[k]]
+        before, after = raw[:marks[k]], raw[marks[k]:]
+        if (states[k - 1], states[k]) in net.joints:
+            joint, why = fit_corner(before, after, net.radius, net.snap)
+            if joint is None:
+                raise Undrivable(f"the corner between edges {states[k - 1][0]} and {states[k][0]}: {why}")
+        else:
+            joint = bridge(before[-1].end, before[-1].end_heading, after[0])
+        between = list(joint.between)
+        # a tangent point in the gap beyond a snapped end: that piece runs on to it
+        if joint.cut_before < 0:
+            last = before[-1]
+            between.insert(0, last.sub(last.length, last.length - joint.cut_before))
+        if joint.cut_after < 0:
+            between.append(after[0].sub(joint.cut_after, 0.0))
+        lo, hi = at - max(joint.cut_before, 0.0), at + max(joint.cut_after, 0.0)
         made.append(joint)
-    segs += own
+        region = (lo, hi, between, joint.kind)
+        # a corner's arc takes in a snapped gap's bridge it overlaps (the arc is tangent to
+        # the pieces it starts and ends on; the gap lies in what it replaces)
+        while regions and lo < regions[-1][1] - 1e-9 and "corner" in (regions[-1][3], joint.kind):
+            if regions[-1][3] == "corner" and joint.kind == "corner":
+                raise Undrivable(f"the corners before and after edge {states[k - 1][0]} need more than its "
+                                 "length for their arcs")
+            if joint.kind != "corner":
+                region = None
+                break
+            regions.pop()
+        if region is not None:
+            if regions and lo < regions[-1][1] - 1e-9:
+                raise Undrivable(f"the joints before and after edge {states[k - 1][0]} overlap")
+            regions.append(region)
+    segs, pos, mids = [], 0.0, []
+    for lo, hi, between, _ in regions:
+        segs += _raw_slice(raw, starts, pos, lo)
+        done = sum(sg.length for sg in segs)
+        mids.append((lo, hi, done, done + sum(sg.length for sg in between)))
+        segs += between
+        pos = hi
+    segs += _raw_slice(raw, starts, pos, starts[-1])
     g = Guideline(segs)
+    bounds = [0.0] + [_mapped(starts[marks[k]], mids) for k in range(1, len(states))] + [g.length]
     bounds.append(g.length)
     return g, bounds, made
+
+
+def _mapped(at: float, mids: Sequence[tuple]) -> float:
+    """Station on the joined path of the raw station ``at``: the middle of the joint that
+    replaced it, or ``at`` less what the joints before it took out."""
+    shift = 0.0
+    for lo, hi, new0, new1 in mids:
+        if lo - 1e-9 <= at <= hi + 1e-9:
+            return (new0 + new1) / 2.0
+        if hi <= at:
+            shift += (hi - lo) - (new1 - new0)
+    return at - shift
+
+
+def _raw_slice(raw: Sequence, starts: np.ndarray, a: float, b: float) -> list:
+    """The pieces of the raw path between raw stations ``a`` and ``b``."""
+    out = []
+    for sg, s0 in zip(raw, starts[:-1]):
+        s1 = s0 + sg.length
+        lo, hi = max(a, s0), min(b, s1)
+        if hi - lo > 1e-9:
+            out.append(sg if (lo - s0 < 1e-12 and s1 - hi < 1e-12) else sg.sub(lo - s0, hi - s0))
+    return out
 
 
 def _walk(net: Network, state: tuple[str, bool], length: float, back: bool) -> list[tuple[str, bool]]:

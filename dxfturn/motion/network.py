@@ -18,7 +18,7 @@ Drivable
     a *corner* drawn without an arc (a vertex of one centerline, where the network also
     splits it, or a line ending on another at an angle): a pilot turns there, and the turn analysed
     is the arc tangent to both legs of the radius the aircraft needs
-    (:func:`for_radius`, :mod:`dxfturn.rules.corners`). A corner is not made where the
+    (:func:`dxfturn.motion.movements.for_radius`, :mod:`dxfturn.rules.corners`). A corner is not made where the
     drawing has its own curve for the same movement (a drivable path from within
     :data:`ALTERNATIVE_REACH` before the corner to within it after). A corner whose arc
     does not fit its legs cannot be driven: it is a *kink*, and what it leaves unchecked
@@ -46,7 +46,7 @@ local coordinates; core: no DXF, no click.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import networkx as nx
@@ -55,7 +55,6 @@ import shapely
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline
-from dxfturn.geom.joints import fit_corner
 from dxfturn.geom.nearmiss import NEAR_MISS, end_neighbours, sampled_lines
 from dxfturn.geom.vectors import wrap_angle
 
@@ -70,6 +69,9 @@ MAX_KINK = 3.0
 #: Heading changes up to this at a node are corners a pilot turns (degrees); a sharper
 #: one (two lines meeting at less than 45 degrees) is no movement a drawing means.
 MAX_CORNER = 135.0
+#: At a line's end, ways on that turn this much more than the least turning one are not
+#: corners (degrees).
+CORNER_CHOICE = 30.0
 #: A drawn path between points this far before and after a corner makes the same
 #: movement: no corner is analysed there (metres).
 ALTERNATIVE_REACH = 150.0
@@ -306,8 +308,17 @@ def _link(net: Network, max_kink: float) -> None:
     # a corner only where a line ends at it (the in-edge can go nowhere else, or the
     # out-edge has no other way in) and the drawing has no curve of its own for the turn
     drawn = net.states.copy()
+    # of the ways on from a line that ends, only the least turning (and those within
+    # CORNER_CHOICE of it: left and right at a T) are turns; a sharper one is the way back
+    # along a fork
+    least_out, least_in = {}, {}
     for n, a, out, turn in candidates:
-        ends = drawn.out_degree(a) == 0 or drawn.in_degree(out) == 0
+        least_out[a] = min(least_out.get(a, math.inf), turn)
+        least_in[out] = min(least_in.get(out, math.inf), turn)
+    choice = math.radians(CORNER_CHOICE)
+    for n, a, out, turn in candidates:
+        ends = (drawn.out_degree(a) == 0 and turn <= least_out[a] + choice) or \
+            (drawn.in_degree(out) == 0 and turn <= least_in[out] + choice)
         if ends and not _drawn_alternative(drawn, net, a, out):
             net.states.add_edge(a, out, node=n, turn=turn, corner=True)
             net.corners.append((n, a, out, math.degrees(turn)))
@@ -339,26 +350,6 @@ def _drawn_alternative(drawn: nx.DiGraph, net: Network, a: tuple, out: tuple) ->
     return False
 
 
-def for_radius(net: Network, radius: float) -> Network:
-    """The network as an aircraft turning corners at ``radius`` drives it.
-
-    Each corner passage gets its arc (:func:`dxfturn.geom.joints.corner_arc`); one whose
-    arc does not fit its legs is removed from the drivable states and listed in
-    ``kinks`` with why. The network itself is left as it is (every aircraft of a fleet
-    derives its own).
-    """
-    states = net.states.copy()
-    joints, kinks = {}, []
-    for n, a, out, turn in net.corners:
-        joint, why = fit_corner(net.guideline(a).segments, net.guideline(out).segments, radius, reach=net.snap)
-        if joint is None:
-            states.remove_edge(a, out)
-            kinks.append((n, a[0], out[0], turn, why))
-        else:
-            joints[(a, out)] = joint
-    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
-
-
 # the movements live in their own module; their names stay reachable from here
-from dxfturn.motion.movements import (Movement, Undrivable, chain, joined, movements, nearest_state,  # noqa: E402,F401
-                                      path_movement, path_states, shortest_states, start_node)
+from dxfturn.motion.movements import (Movement, Undrivable, chain, for_radius, joined, movements,  # noqa: E402,F401
+                                      nearest_state, path_movement, path_states, shortest_states, start_node)
