@@ -263,3 +263,52 @@ class RunVerdict:
     verdict: str
     failing: tuple[str, ...]
     incomplete: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Stand:
+    """An aircraft stand's parking position, read from a stands layer.
+
+    Attributes
+    ----------
+    name : str
+        Its name (the entity's XDATA ``name=...``, a block attribute, else its handle).
+    x, y : float
+        The position, local metres.
+    handle, layer, dxftype : str
+        The entity it was read from (a POINT or an INSERT).
+    heading : float or None
+        The parked heading (degrees, as the drawing gives it), when given.
+    """
+
+    name: str
+    x: float
+    y: float
+    handle: str
+    layer: str
+    dxftype: str = "POINT"
+    heading: float | None = None
+
+
+@dataclass(frozen=True)
+class ContextStretch:
+    """One stretch of a route and the context its wingtip clearance comes from.
+
+    Attributes
+    ----------
+    start, end : float
+        Stations of the stretch (metres along the route's guideline as travelled).
+    context : str
+        :data:`dxfturn.rules.standards.CONTEXTS`.
+    clearance : float
+        The wingtip (obstacle) clearance C required on it (metres).
+    why : str
+        What decided the context ("layer TAXILANE_CL", "lead-in to stand 12 (ends 3 m
+        from its position)", "runway centre line", "--context").
+    """
+
+    start: float
+    end: float
+    context: str
+    clearance: float
+    why: str

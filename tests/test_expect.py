@@ -365,7 +365,7 @@ def test_sections_of_the_wrong_type_are_refused(expected, tmp_path):
     ("fillets", "bogus", "inputs.options.fillets"),
     ("fillets", ["exact", "bogus"], "inputs.options.fillets[1]"),
     ("standard", "iso", "inputs.options.standard"),
-    ("context", "runway", "inputs.options.context"),
+    ("context", "hangar", "inputs.options.context"),
     ("margin", math.nan, "inputs.options.margin is nan"),
     ("margin", -2, "--margin"),
     ("two_way", "yes", "inputs.options.two_way"),

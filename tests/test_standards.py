@@ -96,7 +96,7 @@ def test_wingtip_clearance_by_context():
     assert lane.value == pytest.approx(0.1 * a.wingspan + 10 * FT)
     assert st.wingtip_clearance(a, "faa", taxilane=True).value == lane.value
     with pytest.raises(DxfturnError, match="not one of"):
-        st.wingtip_clearance(a, context="runway")
+        st.wingtip_clearance(a, context="hangar")
 
 
 def test_estimated_inputs_are_noted():

@@ -36,6 +36,7 @@ class DirectionResult:
     notes: list = field(default_factory=list)
     fillets: dict = field(default_factory=dict)     # curve index -> CurveFillets
     fillet_refs: dict = field(default_factory=dict)  # curve index -> route designing its fillets
+    stretches: tuple = ()   # ContextStretch: each checked stretch's context and clearance
 
     @property
     def max_nose_steering(self) -> tuple[float, float]:
@@ -101,8 +102,11 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
                    settings.clearance, centerline=centerline)
         # a network movement's history before its first own edge only sets the state
         start = route.check_from if direction == "FWD" else 0.0
+        # each stretch is checked with the clearance of its own context (Settings.stretches)
+        stretches = settings.stretches(route, direction)
         res = check_route(sw.motion, ac, pavement, obstacles, settings.margin, settings.clearance,
-                          station_range=(start, sw.guideline.length) if start > 0 else None, step=settings.step)
+                          station_range=(start, sw.guideline.length) if start > 0 else None, step=settings.step,
+                          clearance_stretches=[(p.start, p.end, p.clearance) for p in stretches])
         notes = merge_unreached(res.notes)
         dead = route.dead_ends
         ends = [v for v in res.violations if v.kind == "pavement"
@@ -118,7 +122,7 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
         if sw.motion.numeric_error > 0:
             notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
                          f"{math.degrees(sw.motion.numeric_error):.1e} deg")
-        out.append(DirectionResult(direction, sw, res, notes))
+        out.append(DirectionResult(direction, sw, res, notes, stretches=stretches))
     result = RouteResult(route, out, settings=settings)
     if settings.fillets:
         geom = getattr(pavement, "geometry", pavement)

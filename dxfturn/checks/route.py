@@ -62,7 +62,8 @@ def check_route(motion: Motion, aircraft: Aircraft,
                 margin: float | Mapping[str, float] | None = None,
                 clearance: float | Mapping[str, float] | None = None,
                 station_range: tuple[float, float] | None = None, step: float = 1.0,
-                max_step: float | None = MAX_STEP, search_extra: float = SEARCH_EXTRA) -> CheckResult:
+                max_step: float | None = MAX_STEP, search_extra: float = SEARCH_EXTRA,
+                clearance_stretches: Sequence[tuple[float, float, float]] | None = None) -> CheckResult:
     """All checks of one route: gear margins, obstacle clearance, steering.
 
     Parameters
@@ -85,6 +86,10 @@ def check_route(motion: Motion, aircraft: Aircraft,
         Cap on the sampling step.
     search_extra : float
         See :func:`obstacle_clearances`.
+    clearance_stretches : sequence of (start, end, clearance), optional
+        The obstacle clearance C required on each stretch of stations (a route over
+        several contexts): each stretch is checked with its own C (it replaces
+        ``clearance``), and a violation carries the C of the stretch where it is.
 
     Returns
     -------
@@ -99,7 +104,14 @@ def check_route(motion: Motion, aircraft: Aircraft,
     else:
         res.notes.append("no pavement given: gear margins not checked")
     obstacles = list(obstacles or ())
-    if obstacles:
+    if obstacles and clearance_stretches and len(clearance_stretches) > 1:
+        res.min_obstacle_clearance, v, n = _stretched_clearances(motion, aircraft, obstacles, clearance_stretches,
+                                                                 stations, search_extra)
+        res.violations += v
+        res.notes += n
+    elif obstacles:
+        if clearance_stretches:
+            clearance = clearance_stretches[0][2]
         res.min_obstacle_clearance, v, n = obstacle_clearances(motion, aircraft, obstacles, clearance,
                                                                stations=stations, search_extra=search_extra)
         res.violations += v
@@ -111,6 +123,55 @@ def check_route(motion: Motion, aircraft: Aircraft,
     res.notes += n
     res.violations.sort(key=lambda v: (v.station_start, v.kind, v.part, v.side))
     return res
+
+
+def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
+                          stretches: Sequence[tuple[float, float, float]], stations: np.ndarray,
+                          search_extra: float) -> tuple[dict, list, list]:
+    """Obstacle clearances checked stretch by stretch, each with its own required C.
+
+    Each stretch is refined on its own samples (the run's stations inside it, and its
+    two ends), so a violation's stretch and worst point are those of the stretch where
+    it is. Per part the minimum kept is the one closest to (or furthest below) its own
+    requirement: the value less the required C, then the value.
+    """
+    out, violations, notes = {}, [], []
+    for a, b, c in stretches:
+        inside = stations[(stations >= a) & (stations <= b)]
+        st = np.concatenate([[a] if not len(inside) or inside[0] > a else [], inside,
+                             [b] if not len(inside) or inside[-1] < b else []])
+        if b - a <= 1e-9:
+            continue
+        minima, v, n = obstacle_clearances(motion, aircraft, obstacles, c, stations=st, search_extra=search_extra)
+        violations += v
+        notes += [x for x in n if x not in notes and not x.startswith("no obstacle within ")]
+        for label, m in minima.items():
+            if label == "overall":
+                continue
+            old = out.get(label)
+            if old is None or _tighter(m, old):
+                out[label] = m
+    for label, m in out.items():
+        if m.get("value") is None:
+            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {label}")
+    found = [(k, m) for k, m in out.items() if m.get("value") is not None]
+    if found:
+        k, m = min(found, key=lambda km: _slack(km[1]))
+        out["overall"] = dict(m, label=k)
+    return out, violations, notes
+
+
+def _slack(m: dict) -> tuple[float, float]:
+    """How far a minimum is above its requirement, then its value (for the ordering)."""
+    req = m.get("required")
+    return (m["value"] - (req if req is not None else 0.0), m["value"])
+
+
+def _tighter(m: dict, old: dict) -> bool:
+    """``m`` is a part's more critical minimum than ``old``."""
+    if m.get("value") is None:
+        return False
+    return old.get("value") is None or _slack(m) < _slack(old)
 
 
 def violation_tracks(motion: Motion, violations: Iterable[Violation], step: float = 0.5) -> list[np.ndarray]:

@@ -107,6 +107,9 @@ _register("pavement_layer", "--pavement-layer", multiple=True, help="Layer(s) ho
 _register("exclusion_layer", "--exclusion-layer", multiple=True,
           help="Layer(s) holding unpaved islands; none: read no exclusion layer, not even the template's.")
 _register("obstacle_layer", "--obstacle-layer", multiple=True, help="Layer(s) holding obstacles.")
+_register("stand_layer", "--stand-layer", multiple=True,
+          help="Layer(s) whose POINTs and INSERTs are stand positions: a centerline ending at one is a lead-in, "
+               "checked with the stand clearance (default from --layers: STANDS).")
 _register("no_obstacles", "--no-obstacles", is_flag=True,
           help="The drawing has no obstacles near the routes: read none and leave the wingtip clearance "
                "check out knowingly (without it, a run that finds no obstacles is incomplete).")
@@ -206,6 +209,7 @@ def options(*names: str, **overrides: dict) -> Callable:
 #: ``run``'s options in the order its ``--help`` lists them (after the INPUT argument).
 RUN_OPTIONS = ("aircraft_name", "fleet", "output", "in_place", "report", "preview", "preview_pages", "routes",
                "centerline_layer", "pavement_layer", "exclusion_layer", "obstacle_layer", "no_obstacles",
+               "stand_layer",
                "layer_template", "guide", "guide_offset", "reverse", "both_directions", "step", "snapshot_every",
                "no_envelope", "plot_scale", "detail", "units", "chain_tolerance", "standard", "context", "margin",
                "wingtip_clearance", "fillet_method", "taxiway_width", "two_way", "m1", "network", "snap",
@@ -239,6 +243,7 @@ def _directions(reverse: bool, both_directions: bool) -> tuple[str, ...]:
 FIELDS = {"aircraft_name": "aircraft", "layer_template": "layers", "centerline_layer": "centerline_layers",
           "pavement_layer": "pavement_layers", "exclusion_layer": "exclusion_layers",
           "obstacle_layer": "obstacle_layers", "reverse": "directions", "both_directions": "directions",
+          "stand_layer": "stand_layers",
           "no_envelope": "envelope", "fillet_method": "fillets"}
 
 #: How a parameter's value becomes its field's value, where it is not the same value.

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Settings
+from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, ContextSites, Settings
 from dxfturn.errors import DxfturnError
 from dxfturn.rules.aircraft import Aircraft
 from dxfturn.fillets.handbook import DEFAULT_M1
@@ -39,6 +39,9 @@ class Options:
         Layer template: ``default``, ``ncs`` or a TOML file.
     centerline_layers, pavement_layers, exclusion_layers, obstacle_layers : tuple of str
         Input layers; empty takes the template's defaults present in the drawing.
+    stand_layers : tuple of str
+        Layers whose POINTs and INSERTs are stand positions (``--stand-layer``); empty
+        takes the template's ``stands`` layers present in the drawing.
     routes : tuple of str
         Only the routes holding these entity handles.
     units : str, optional
@@ -77,6 +80,7 @@ class Options:
     pavement_layers: tuple = ()
     exclusion_layers: tuple = ()
     obstacle_layers: tuple = ()
+    stand_layers: tuple = ()
     routes: tuple = ()
     units: str | None = None
     chain_tolerance: float | None = None
@@ -161,7 +165,7 @@ class Options:
                        taxiway_width=to_metres(self.taxiway_width, k), m1=or_default(self.m1, DEFAULT_M1))
 
     def settings(self, k: float, aircraft: Aircraft, standard: str, standard_reason: str, layer_contexts: dict,
-                 routes: Sequence, network: bool = False) -> Settings:
+                 routes: Sequence, network: bool = False, sites: ContextSites | None = None) -> Settings:
         """The analysis settings these options ask for one aircraft, built once.
 
         Parameters
@@ -177,6 +181,9 @@ class Options:
         network : bool
             The routes are network movements: they cover both directions of travel,
             each swept as it goes (``FWD`` only).
+        sites : ContextSites, optional
+            Stands, buildings and the network the contexts are read from besides the
+            layers (:attr:`dxfturn.pipeline.reading.Reading.sites`).
         """
         m = self.in_metres(k)
         return Settings.resolve(
@@ -187,7 +194,7 @@ class Options:
             snapshot_every=m.snapshot_every, envelope=self.envelope, fillets=self.methods(standard),
             taxiway_width=m.taxiway_width, two_way=self.two_way, m1=m.m1, context=self.context or "taxiway",
             layer_contexts=layer_contexts, context_given=self.context is not None,
-            plot_scale=parse_plot_scale(self.plot_scale), detail=self.detail)
+            plot_scale=parse_plot_scale(self.plot_scale), detail=self.detail, sites=sites)
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,14 @@ from typing import TYPE_CHECKING, Any, Callable
 import numpy as np
 import shapely
 
+from dxfturn.analysis.settings import ContextSites
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.io.read.areas import read_pavement
 from dxfturn.io.read.document import open_drawing
 from dxfturn.io.read.obstacles import read_obstacles
 from dxfturn.io.read.routes import near_misses, read_routes
+from dxfturn.io.read.stands import read_stands
 from dxfturn.io.read.walk import focus
 from dxfturn.io.templates import LayerTemplate
 from dxfturn.motion import network
@@ -58,6 +60,9 @@ class Reading:
         What the reader used and refused.
     near_misses : list of dict
         Centerline ends close to another centerline without meeting it (local metres).
+    sites : ContextSites
+        The stand positions, the buildings and the network that the contexts are read
+        from besides the layers (:func:`dxfturn.analysis.settings.edge_contexts`).
     """
 
     drawing: Any
@@ -74,6 +79,7 @@ class Reading:
     incomplete: tuple = ()
     accounting: Any = None
     near_misses: list = field(default_factory=list)
+    sites: ContextSites = field(default_factory=ContextSites)
 
 
 def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callable[[str], None]) -> Reading:
@@ -113,8 +119,32 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
                 for p, g, r in net.near_misses]
     else:
         near = near_misses(pieces)
+    sites = _sites(drawing, opt, roles, read, net, obstacles, warnings)
     return Reading(drawing, template, standard, standard_why, roles, read, net, pieces, pavement, obstacles,
-                   tuple(warnings), tuple(incomplete), drawing.accounting, near)
+                   tuple(warnings), tuple(incomplete), drawing.accounting, near, sites)
+
+
+def _sites(drawing: Drawing, opt: Options, roles: dict, read: dict, net: Any, obstacles: list,
+           warnings: list) -> ContextSites:
+    """The stand positions on the stands layers and the buildings among the obstacles:
+    where the contexts come from besides the layers (a --stand-layer the drawing does
+    not have is said; the geometric contexts only ever ease the stand's own clearance,
+    so a missing stands layer leaves the run complete, checked by the layers)."""
+    layers = roles["stands"]
+    stands, counts = read_stands(drawing, layers)
+    present = [n for n in layers if n.upper() in drawing.used_layers()]
+    if present:
+        read["stands"] = present
+    missing = [n for n in opt.stand_layers if n.upper() not in drawing.used_layers()]
+    if missing:
+        warnings.append(f"stands layer{'s' * (len(missing) > 1)} {', '.join(missing)} not in the drawing (or "
+                        "empty): no stand position read from it, its lead-ins take their layer's context")
+    elif layers and not stands:
+        warnings.append(f"no stand position (POINT or INSERT) on {', '.join(layers)}: lead-ins are found at "
+                        "buildings only")
+    areas = [o.geometry for o in obstacles if o.kind == "building"]
+    buildings = shapely.union_all(areas) if areas else None
+    return ContextSites(tuple(stands), buildings, net, tuple(present), counts)
 
 
 def _centerlines_over_islands(drawing: Drawing, routes: list, pavement: shapely.Geometry) -> list[str]:
@@ -150,7 +180,8 @@ def _role_layers(drawing: Drawing, template: LayerTemplate, opt: Options) -> dic
             "exclusion": [] if opt.no_exclusions else _layers(drawing, opt.exclusion_layers,
                                                               template.input.get("exclusion", []),
                                                               keep_missing=False),
-            "obstacles": _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False)}
+            "obstacles": _layers(drawing, opt.obstacle_layers, template.input["obstacles"], keep_missing=False),
+            "stands": _layers(drawing, opt.stand_layers, template.input.get("stands", []), keep_missing=False)}
 
 
 def _layers(drawing: Drawing, given: Sequence[str] | None, defaults: Sequence[str],

@@ -97,7 +97,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     # the movements depend on the datum only; the settings are then built once, for them
     found = _movements(net, opt, ac.datum_length(opt.guide), drawing) if net is not None else reading.pieces
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
-                            reading.template.input.get("context", {}), found, network=net is not None)
+                            reading.template.input.get("context", {}), found, network=net is not None,
+                            sites=reading.sites)
     _check_work(found, settings, k, drawing.units)
     warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 

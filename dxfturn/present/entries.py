@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from dxfturn.fillets.proposal import Correction, CurveFillets, FilletProposal
     from dxfturn.fillets.route import RouteProof
     from dxfturn.geom.segments import Segment
-    from dxfturn.model import Route
+    from dxfturn.model import ContextStretch, Route
     from dxfturn.motion.sweep import CurveInfo
 
 
@@ -209,6 +209,12 @@ def violation_entry(v: Violation, scale: Scale) -> dict:
     }
 
 
+def context_stretch_entry(p: ContextStretch, scale: Scale) -> dict:
+    """One stretch of a route: from-to station, its context, its wingtip clearance and why."""
+    return {"from_station": scale.length(p.start), "to_station": scale.length(p.end), "context": p.context,
+            "wingtip_clearance": scale.length(p.clearance), "why": p.why}
+
+
 def entry_id(route: Route, direction: str) -> str:
     """A route entry's id: the route's, with ``-REV`` for the reversed direction."""
     return route.id if direction == "FWD" else f"{route.id}-REV"
@@ -240,6 +246,7 @@ def route_entry(result: RouteResult, settings: Settings, scale: Scale,
             "context": here.context,
             "context_from": here.context_reason,
             "wingtip_clearance": scale.length(here.clearance),
+            "context_stretches": [context_stretch_entry(p, scale) for p in dr.stretches],
             "steering_limit_deg": settings.aircraft.max_steering_angle,
             "steering_limit_exceeded": [
                 {"station_start": scale.length(a), "station_end": scale.length(b)} for a, b in dr.steering_exceeded

@@ -119,6 +119,17 @@ def closing_lines(report: dict) -> list[str]:
     return [f"warning: {w}" for w in report["warnings"]] + [verdict_line(report)]
 
 
+def context_lines(stretches: list | None, u: str) -> list[str]:
+    """A route's stretches: from-to station, context, wingtip clearance and why."""
+    if not stretches:
+        return []
+    lines = ["  context by stretch (station, context, wingtip clearance, why):"]
+    for p in stretches:
+        lines.append(f"    {fixed(p['from_station'], 1)}-{fixed(p['to_station'], 1)} {u}: {p['context']}, "
+                     f"C {fixed(p['wingtip_clearance'])} {u} ({p['why']})")
+    return lines
+
+
 def route_detail(report: dict, u: str) -> list[str]:
     """Per route: its curves and fillets, route proofs, minima, violations and notes."""
     lines = []
@@ -126,6 +137,7 @@ def route_detail(report: dict, u: str) -> list[str]:
         lines.append("")
         lines.append(f"route {r['id']} (handle {r['handle']}, layer {r['layer']}): length {fixed(r['length'], 1)} {u}, "
                      f"max nose steering {fixed(r['max_nose_steering_deg'], 1)} deg")
+        lines += context_lines(r.get("context_stretches"), u)
         if r["curves"]:
             lines.append(f"  {'curve':>5} {'station':>16} {'radius':>8} {'defl':>6} {'lambda_max':>10} "
                          f"{'beta_end':>8} {'steer':>6}")

@@ -47,7 +47,23 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
                       else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": [violation_place_entry(p, scale) for p in places],
         "curves": [curve_group_entry(g, scale) for g in groups],
+        **({"stands": stands} if (stands := stands_entry(results, scale, drawing)) else {}),
     }
+
+
+def stands_entry(results: Sequence[RouteResult], scale: Scale, drawing: Drawing | None = None) -> list[dict]:
+    """The stand positions read, each with the lead-in found to it (the edge, and how far
+    from the position it ends) or None: what the stand contexts came from."""
+    settings = next((r.settings for r in results if r.settings is not None), None)
+    if settings is None:
+        return []
+    out = []
+    for st, edge, dist in settings.stands:
+        xy = scale.xy(st.x, st.y)
+        out.append({"name": st.name, "handle": st.handle, "layer": st.layer, "type": st.dxftype,
+                    "x": xy[0], "y": xy[1], "heading": st.heading, "lead_in": edge,
+                    "lead_in_ends_from_position": None if dist is None else scale.length(dist)})
+    return out
 
 
 def reported_places(found: Sequence[tuple[str, Violation]], scale: Scale) -> list[ViolationPlace]:

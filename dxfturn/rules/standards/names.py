@@ -69,8 +69,9 @@ def normalise_standard(standard: str) -> str:
         ) from None
 
 
-#: Where an aircraft moves, which sets the wingtip-to-object requirement (``--context``).
-CONTEXTS = ("taxiway", "apron-taxiway", "stand-taxilane", "stand")
+#: Where an aircraft moves, which sets the wingtip-to-object requirement (``--context``);
+#: ``runway`` is an aircraft taxiing on a runway centre line (see the wingtip rule).
+CONTEXTS = ("taxiway", "apron-taxiway", "stand-taxilane", "stand", "runway")
 
 
 def normalise_context(context: str) -> str:

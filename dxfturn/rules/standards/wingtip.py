@@ -28,7 +28,7 @@ def wingtip_clearance(aircraft: Aircraft, standard: str = "icao", context: str =
     ----------
     aircraft : Aircraft
     standard : {"icao", "icao-2013", "faa"}
-    context : {"taxiway", "apron-taxiway", "stand-taxilane", "stand"}
+    context : {"taxiway", "apron-taxiway", "stand-taxilane", "stand", "runway"}
         Where the aircraft moves.
     taxilane : bool
         Old spelling of ``context="stand-taxilane"``.
@@ -51,6 +51,11 @@ def wingtip_clearance(aircraft: Aircraft, standard: str = "icao", context: str =
     FAA: 0.2 x wingspan + 10 ft on taxiways (apron taxiways included), 0.1 x wingspan
     + 10 ft on taxilanes [unverified]. The reference gives no FAA value for a stand:
     the taxilane rule is applied there, and the provenance says so.
+
+    Runway: the reference gives no wingtip rule for an aircraft taxiing on a runway;
+    the taxiway rule (ICAO: Table 3-1's taxiway column, ``runway_to_object_from`` in
+    the tables; FAA: the taxiway factor), the most demanding one documented, is
+    applied, and the provenance says so.
     """
     ctx = normalise_context("stand-taxilane" if taxilane else context)
     std = normalise_standard(standard)
@@ -69,12 +74,15 @@ def _faa_wingtip(aircraft: Aircraft, ctx: str) -> StandardValue:
     if aircraft.wingspan is None:
         raise DxfturnError(f"aircraft {aircraft.name!r} has no wingspan: the FAA wingtip clearance needs it")
     data = tables()["faa"]["wingtip_clearance"]
-    kind = "taxiway" if ctx in ("taxiway", "apron-taxiway") else "taxilane"
+    runway = data.get("runway_from", "taxiway") if ctx == "runway" else None
+    kind = runway or ("taxiway" if ctx in ("taxiway", "apron-taxiway") else "taxilane")
     rule = data[kind]
     value = rule["factor"] * aircraft.wingspan + rule["constant_ft"] * FT
     notes = estimated_notes(aircraft, ("wingspan",))
     if ctx == "stand":
         notes.append("no FAA stand clearance in the reference: the taxilane rule is applied on the stand")
+    if runway:
+        notes.append(f"no FAA wingtip rule for runways in the reference: the {kind} rule is applied on the runway")
     return StandardValue(
         value,
         "m",
@@ -100,7 +108,10 @@ def _icao_separation_wingtip(aircraft: Aircraft, std: str, ctx: str) -> Standard
     letter_sv = letter_for(aircraft, std)
     letter = letter_sv.value
     old = tables()["icao_2013"]
-    column = "taxiway_to_object" if ctx in ("taxiway", "apron-taxiway") else "taxilane_to_object"
+    if ctx == "runway":
+        column = old.get("runway_to_object_from", "taxiway_to_object")
+    else:
+        column = "taxiway_to_object" if ctx in ("taxiway", "apron-taxiway") else "taxilane_to_object"
     row = next((r for r in old[column] if r["letter"] == letter), None)
     if row is None:
         raise DxfturnError(f"aircraft {aircraft.name!r}: no Table 3-1 separation for code letter {letter}; "
@@ -111,6 +122,8 @@ def _icao_separation_wingtip(aircraft: Aircraft, std: str, ctx: str) -> Standard
             else "aircraft stand taxilane centre line to object")
     notes = estimated_notes(aircraft, ("wingspan",))
     notes.append("Table 3-1 of the 7th edition and earlier: the 8th edition's separations are not used")
+    if ctx == "runway":
+        notes.append(old.get("runway_note", "no wingtip rule for runways in the reference: the taxiway rule is applied"))
     status = "unverified" if letter_sv.provenance.status == "unverified" else old["status"]
     return StandardValue(
         value,
