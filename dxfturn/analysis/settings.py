@@ -505,31 +505,40 @@ def edge_contexts(sites: ContextSites, routes: Sequence[Route], depth: float, la
     return {e.key: (e.guideline.length, tuple(table[e.key])) for e in edges}, listed
 
 
+def _line(g: Any) -> shapely.LineString:
+    """A guideline as a shapely line (its drawing stations, 1 m apart)."""
+    return shapely.LineString(g.point(g.drawing_stations(1.0)))
+
+
 def _taxilanes(edges: Sequence[_Edge], table: dict, leads: dict, layer_contexts: dict, depth: float) -> None:
     """Give the stand-taxilane context to the parts of the centerlines lead-ins branch
     from that lie within ``depth`` of a lead-in (``table`` is changed in place)."""
-    branch = {}   # node -> labels of the lead-ins branching there
+    branch = {}   # node -> the lead-ins branching there
     for e, k, label in leads.values():
         if e.whole:
-            branch.setdefault(e.ends[1 - k][2], []).append(label)
+            branch.setdefault(e.ends[1 - k][2], []).append((e, label))
     if not branch:
         return
-    serving = {}  # centerline -> labels of the stands it serves
+    serving = {}  # centerline -> {lead-in key: (lead-in, label)} of the lead-ins branching off it
     for e in edges:
         if e.key in leads:
             continue
         for _, _, node in e.ends:
-            if node in branch:
-                serving.setdefault(e.centerline, set()).update(branch[node])
-    area = shapely.union_all([shapely.LineString(e.guideline.point(e.guideline.drawing_stations(1.0)))
-                              .buffer(depth) for e, _, _ in leads.values() if e.whole])
+            for lead, label in branch.get(node, ()):
+                serving.setdefault(e.centerline, {})[lead.key] = (lead, label)
+    areas = {}    # centerline -> (the points within depth of its own lead-ins, [(one's, label)])
     for e in edges:
         if e.centerline not in serving or e.key in leads or str(e.layer).upper() in layer_contexts:
             continue
+        if e.centerline not in areas:
+            near = [(_line(lead.guideline).buffer(depth), label) for lead, label in serving[e.centerline].values()]
+            areas[e.centerline] = (shapely.union_all([b for b, _ in near]), near)
+        area, near = areas[e.centerline]
         inside = _inside(e.guideline, area)
         if not inside:
             continue
-        names = sorted(serving[e.centerline])
+        line = _line(e.guideline)
+        names = sorted({label for b, label in near if b.intersects(line)})
         why = (f"taxilane serving {', '.join(names[:4])}{' and more' if len(names) > 4 else ''} "
                f"(lead-ins branch off it; within {depth:.1f} m of one)")
         base = table[e.key][0]
