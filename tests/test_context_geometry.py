@@ -119,6 +119,12 @@ def test_a_dead_end_by_a_building_is_a_stand_and_context_overrides_it(tmp_path):
 def test_each_stretch_is_checked_with_its_own_clearance(tmp_path):
     rep = run(stand_drawing(tmp_path))
     routes = rep["routes"]
+    # the stretches cover every route from where it is checked to its end, one after another
+    for r in routes:
+        parts = r["context_stretches"]
+        assert parts[0]["from_station"] == pytest.approx(r["movement"]["checked_from_station"], abs=1e-6)
+        assert parts[-1]["to_station"] == pytest.approx(r["length"], abs=1e-6)
+        assert all(a["to_station"] == pytest.approx(b["from_station"], abs=1e-6) for a, b in zip(parts, parts[1:]))
     # a movement from the taxilane's west end into the lead-in: taxiway, stand taxilane, stand
     into = [r for r in routes if [s["context"] for s in r["context_stretches"]][:1] == ["taxiway"]
             and r["context_stretches"][-1]["context"] == "stand"]
@@ -150,7 +156,8 @@ def test_each_stretch_is_checked_with_its_own_clearance(tmp_path):
 
 def test_stretches_show_under_verbose(tmp_path):
     path = stand_drawing(tmp_path)
-    res = invoke("run", path, "--aircraft", "A320", "-v", "--report", tmp_path / "r.json", fillets=False)
+    res = invoke("run", path, "--aircraft", "A320", "-v", "--stand-layer", "STANDS", "--report", tmp_path / "r.json",
+                 fillets=False)
     assert res.exit_code == 0, res.output
     assert "context by stretch" in res.output and "lead-in to stand Stand 12" in res.output
     rep = json.loads((tmp_path / "r.json").read_text())
@@ -176,3 +183,14 @@ def test_a_runway_centre_line_gets_the_runway_context(tmp_path):
     assert any("no wingtip rule for runways" in n for n in src["notes"])
     faa = standards.wingtip_clearance(A320, "faa", "runway")
     assert faa.value == pytest.approx(standards.wingtip_clearance(A320, "faa", "taxiway").value)
+
+
+def test_read_as_pieces_only_the_stand_itself_is_known(tmp_path):
+    rep = run(stand_drawing(tmp_path), network=False)
+    lead = [r for r in rep["routes"] if r["handle"] and any(s["context"] == "stand" for s in r["context_stretches"])]
+    assert len(lead) == 1
+    parts = lead[0]["context_stretches"]
+    # the lead-in polyline (97.1 m): taxiway up to the aircraft's length before its end, then the stand
+    assert [p["context"] for p in parts] == ["taxiway", "stand"]
+    assert parts[1]["to_station"] - parts[1]["from_station"] == pytest.approx(A320.length, abs=1e-6)
+    assert parts[1]["why"].startswith("stand Stand 12 itself")

@@ -266,17 +266,19 @@ class Settings:
             raw = [(0.0, hi, ctx, why)]
         if direction != "FWD":
             raw = [(hi - b, hi - a, c, w) for a, b, c, w in reversed(raw)]
-        out = []
-        for a, b, c, w in raw:
-            a, b = max(a, lo), min(b, hi)
-            if b - a <= 1e-9:
-                continue
-            if out and out[-1].context == c and out[-1].why == w and abs(out[-1].end - a) < 1e-6:
-                out[-1] = replace(out[-1], end=b)
-            else:
-                out.append(ContextStretch(a, b, c, self.clearance_in(c)[0], w))
+        # every station checked lies in one stretch: a gap (none is expected) takes the
+        # route's layer context, so that no part of the route goes unchecked
+        ctx, why = self._layer_context(route)
+        out, at = [], lo
+        for a, b, c, w in sorted(raw, key=lambda t: t[0]) + [(hi, hi, ctx, why)]:
+            a, b = max(a, lo, at), min(b, hi)
+            if a > at + 1e-6:
+                out = _joined(out, ContextStretch(at, a, ctx, self.clearance_in(ctx)[0], why))
+            if b - a > 1e-9:
+                out = _joined(out, ContextStretch(a, b, c, self.clearance_in(c)[0], w))
+                at = b
+            at = max(at, a)
         if not out:
-            ctx, why = self._layer_context(route)
             out = [ContextStretch(lo, max(lo, hi), ctx, self.clearance_in(ctx)[0], why)]
         return tuple(out)
 
@@ -356,6 +358,14 @@ class Settings:
 # - everything else takes its layer's context (the template's, else the default).
 
 
+def _joined(out: list, p: ContextStretch) -> list:
+    """``out`` with the stretch ``p`` appended, merged into the last one when they continue
+    each other in the same context for the same reason."""
+    if out and out[-1].context == p.context and out[-1].why == p.why and abs(out[-1].end - p.start) < 1e-6:
+        return out[:-1] + [replace(out[-1], end=p.end)]
+    return out + [p]
+
+
 def stand_depth(aircraft: Aircraft) -> float:
     """The stand's depth D: the aircraft's overall length (its wingspan when the
     aircraft file gives no length)."""
@@ -424,8 +434,9 @@ def _lead_in(e: _Edge, stands: Sequence[Stand], buildings: Any, depth: float, la
     return k, label, st, dist
 
 
-def _lead_in_items(e: _Edge, k: int, label: str, dist: float | None, depth: float) -> list:
-    """The stand stretches of a lead-in whose dead end is its end ``k`` (0 start, 1 end)."""
+def _lead_in_items(e: _Edge, k: int, label: str, dist: float | None, depth: float, layer: tuple) -> list:
+    """The stand stretches of a lead-in whose dead end is its end ``k`` (0 start, 1 end);
+    on a piece (no branch node known) the rest keeps ``layer``, its (context, why)."""
     length = e.guideline.length
     where = "" if dist is None else f" (ends {dist:.1f} m from its position)"
     if label.startswith("a stand at a building"):
@@ -435,8 +446,8 @@ def _lead_in_items(e: _Edge, k: int, label: str, dist: float | None, depth: floa
     stand_part = (cut, length) if k == 1 else (0.0, cut)
     lead_part = (0.0, cut) if k == 1 else (cut, length)
     items = [(*stand_part, "stand", itself)]
-    if e.whole and lead_part[1] - lead_part[0] > 1e-9:
-        items.append((*lead_part, "stand", f"lead-in to {label}{where}"))
+    if lead_part[1] - lead_part[0] > 1e-9:
+        items.append((*lead_part, "stand", f"lead-in to {label}{where}") if e.whole else (*lead_part, *layer))
     return sorted(items)
 
 
@@ -494,7 +505,7 @@ def edge_contexts(sites: ContextSites, routes: Sequence[Route], depth: float, la
         lead = _lead_in(e, stands, sites.buildings, depth, named)
         if lead is not None:
             k, label, st, dist = lead
-            table[e.key] = _lead_in_items(e, k, label, dist, depth)
+            table[e.key] = _lead_in_items(e, k, label, dist, depth, (named or default, f"layer {e.layer}"))
             leads[e.key] = (e, k, label)
             if st is not None and (st.handle not in found or dist < found[st.handle][2]):
                 found[st.handle] = (st, e.key, dist)
