@@ -156,7 +156,7 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
             notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {label}")
     found = [(k, m) for k, m in out.items() if m.get("value") is not None]
     if found:
-        k, m = min(found, key=lambda km: _slack(km[1]))
+        k, m = min(found, key=lambda km: (*_slack(km[1]), km[0]))
         out["overall"] = dict(m, label=k)
     return out, violations, notes
 
