@@ -105,7 +105,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     else:
         found = reading.pieces
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
-                            reading.template.input.get("context", {}), found, network=net is not None)
+                            reading.template.input.get("context", {}), found, network=net is not None,
+                            sites=reading.sites)
     _check_work(found, settings, k, drawing.units)
     warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 
