@@ -106,6 +106,9 @@ _register("centerline_layer", "--centerline-layer", multiple=True,
 _register("pavement_layer", "--pavement-layer", multiple=True, help="Layer(s) holding the pavement outlines.")
 _register("exclusion_layer", "--exclusion-layer", multiple=True,
           help="Layer(s) holding unpaved islands; none: read no exclusion layer, not even the template's.")
+_register("close_gaps", "--close-gaps", type=float, metavar="W",
+          help="Unpaved gaps narrower than W between pavement pieces are closed and listed, never read as "
+               "edges (default 0.25 m, about half a jet's main tyre; 0 closes none).")
 _register("obstacle_layer", "--obstacle-layer", multiple=True, help="Layer(s) holding obstacles.")
 _register("no_obstacles", "--no-obstacles", is_flag=True,
           help="The drawing has no obstacles near the routes: read none and leave the wingtip clearance "
@@ -205,7 +208,7 @@ def options(*names: str, **overrides: dict) -> Callable:
 
 #: ``run``'s options in the order its ``--help`` lists them (after the INPUT argument).
 RUN_OPTIONS = ("aircraft_name", "fleet", "output", "in_place", "report", "preview", "preview_pages", "routes",
-               "centerline_layer", "pavement_layer", "exclusion_layer", "obstacle_layer", "no_obstacles",
+               "centerline_layer", "pavement_layer", "exclusion_layer", "close_gaps", "obstacle_layer", "no_obstacles",
                "layer_template", "guide", "guide_offset", "reverse", "both_directions", "step", "snapshot_every",
                "no_envelope", "plot_scale", "detail", "units", "chain_tolerance", "standard", "context", "margin",
                "wingtip_clearance", "fillet_method", "taxiway_width", "two_way", "m1", "network", "snap",

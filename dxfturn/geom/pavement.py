@@ -1,11 +1,12 @@
-"""Signed distance to the edge of a paved region, indexed for many points.
+"""Signed distance to the edge of a paved region, indexed for many points; and the
+closing of the cracks between pavement pieces that no designer means as edges.
 
 Positive inside the pavement, negative outside; local metres.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
-
 
 import numpy as np
 import shapely
@@ -113,3 +114,97 @@ def _pavement_geometry(pavement: shapely.Geometry | Iterable[shapely.Geometry] |
         if merged.geom_type != "Polygon" else merged
 
 
+
+
+# --------------------------------------------------------------------------- closing gaps
+
+#: Default of ``--close-gaps`` (metres): unpaved gaps narrower than this between
+#: pavement pieces are closed. A gap that narrow is never an edge a designer means. It
+#: is about half the width of one main-gear tyre of the jets dxfturn checks (A320
+#: 46x17R20 and B737-800 H44.5x16.5-21: 0.42-0.43 m; B747-400 H49x19-22: 0.48 m; A380
+#: 1400x530R23: 0.53 m), so a tyre over such a gap stands on pavement on both sides of it.
+#: It is a sixth of the smallest gear-edge margin of the standards (M = 1.5 m, code A):
+#: unpaved ground that a wheel must keep metres away from is never drawn a hand wide
+#: inside the pavement. And it is wider than the cracks real drawings show where pieces
+#: were drawn edge to edge without snapping (4-20 cm, digitised from imagery).
+DEFAULT_CLOSE_GAPS = 0.25
+#: Pieces of a closing thinner than this everywhere are round-off of the two offsets
+#: along edges that did not move, not gaps (metres).
+ROUND_OFF = 0.0005
+#: The offsets of a closing join their edges with mitres up to this ratio: a straight
+#: edge offset out and back lands on itself, and a corner on its corner.
+MITRE_LIMIT = 10.0
+
+
+@dataclass(frozen=True)
+class ClosedGap:
+    """One gap between pavement pieces closed by :func:`close_gaps` (local metres).
+
+    Attributes
+    ----------
+    x, y : float
+        A point inside the pavement added (on the gap).
+    width : float
+        The widest the gap is: the diameter of the largest circle inside the added piece.
+    area : float
+        The pavement added (m2).
+    """
+
+    x: float
+    y: float
+    width: float
+    area: float
+
+
+def close_gaps(area: shapely.Geometry, width: float) -> tuple[shapely.Geometry, list[ClosedGap]]:
+    """Close every unpaved gap narrower than ``width`` inside or between pavement pieces.
+
+    A morphological closing, offset out by ``width / 2`` and back with mitred joins: where
+    unpaved ground is narrower than ``width`` (a crack between two pieces, a thin hole,
+    a narrow notch, the tip of a sharp unpaved wedge) the two offsets fill it, and
+    elsewhere an edge offset out and back lands on itself (to the round-off of the
+    offsets, far below a micrometre), never inside the area as read, which the result
+    covers. A gap ``width`` wide or wider stays open (its two edges meet in a line when
+    offset: a piece of the closing as wide as ``width``, to :data:`ROUND_OFF`, is not
+    added). Pieces of the closing thinner than :data:`ROUND_OFF` everywhere are
+    round-off along edges that did not move: they are not listed.
+
+    Parameters
+    ----------
+    area : shapely Polygon or MultiPolygon
+        The pavement, local metres.
+    width : float
+        Gaps narrower than this are closed (metres); 0 closes none.
+
+    Returns
+    -------
+    (shapely.Polygon or shapely.MultiPolygon, list of ClosedGap)
+        The pavement with the gaps closed, and the gaps, largest first.
+    """
+    if width <= 0 or area.is_empty:
+        return area, []
+    half = width / 2.0
+    closed = area.buffer(half, join_style="mitre", mitre_limit=MITRE_LIMIT).buffer(
+        -half, join_style="mitre", mitre_limit=MITRE_LIMIT)
+    gaps, wide = [], []
+    for piece in shapely.get_parts(closed.difference(area)):
+        if not isinstance(piece, shapely.Polygon) or piece.buffer(-ROUND_OFF).is_empty:
+            continue        # round-off of the two offsets along an edge that did not move
+        # the search's tolerance is a tenth of a millimetre, whatever the piece's size
+        across = 2.0 * float(shapely.maximum_inscribed_circle(piece, tolerance=1e-4).length)
+        if across >= width - ROUND_OFF:
+            wide.append(piece)  # a gap W wide: its offset edges meet in a line, it is not narrower
+            continue
+        at = piece.representative_point()
+        gaps.append(ClosedGap(float(at.x), float(at.y), across, float(piece.area)))
+    if not gaps:
+        return area, []
+    gaps.sort(key=lambda g: -g.area)
+    # the closing's own outline, not its pieces laid on the area: a piece laid on the
+    # area meets it to round-off only, and leaves a crack a nanometre wide that the
+    # distance to the edge would find; the union with the area keeps what the offsets
+    # round (a corner sharper than the mitre limit) where it was drawn
+    kept = closed.difference(shapely.union_all(wide)) if wide else closed
+    merged = shapely.union_all([area, kept])
+    parts = [p for p in shapely.get_parts(merged) if isinstance(p, shapely.Polygon) and not p.is_empty]
+    return (parts[0] if len(parts) == 1 else shapely.MultiPolygon(parts)), gaps

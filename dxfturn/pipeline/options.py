@@ -6,7 +6,8 @@ refuses what cannot be meant, and :func:`check_sizes` what the drawing's units m
 absurd. The defaults of the length options are in metres, whatever the drawing's units,
 and each is written once where its idea lives: step and snapshot spacing in
 :mod:`dxfturn.analysis.settings`, snap and max kink in :mod:`dxfturn.motion.network`, M1
-in :mod:`dxfturn.fillets.handbook`, the plot scale in :mod:`dxfturn.present.annotation`.
+in :mod:`dxfturn.fillets.handbook`, the plot scale in :mod:`dxfturn.present.annotation`,
+the pavement gaps closed in :mod:`dxfturn.geom.pavement`.
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, Sett
 from dxfturn.errors import DxfturnError
 from dxfturn.rules.aircraft import Aircraft
 from dxfturn.fillets.handbook import DEFAULT_M1
+from dxfturn.geom.pavement import DEFAULT_CLOSE_GAPS
 from dxfturn.motion.network import MAX_KINK, SNAP as DEFAULT_SNAP
 from dxfturn.fillets.proposal import METHODS
 from dxfturn.present.annotation import DEFAULT_PLOT_SCALE, PlotScale, parse_plot_scale
@@ -45,6 +47,9 @@ class Options:
         Drawing units when ``$INSUNITS`` is missing or wrong.
     chain_tolerance : float, optional
         Largest gap closed when joining LINE/ARC chains (metres).
+    close_gaps : float, optional
+        Unpaved gaps narrower than this between pavement pieces are closed and listed;
+        None: :data:`dxfturn.geom.pavement.DEFAULT_CLOSE_GAPS` metres; 0 closes none.
     guide, guide_offset, step, snapshot_every, envelope :
         See :class:`dxfturn.analysis.Settings`.
     directions : tuple of {"FWD", "REV"}
@@ -80,6 +85,7 @@ class Options:
     routes: tuple = ()
     units: str | None = None
     chain_tolerance: float | None = None
+    close_gaps: float | None = None
     guide: str = "cockpit"
     guide_offset: float = 0.0
     step: float | None = None
@@ -112,6 +118,7 @@ class Options:
                   ("--margin", self.margin, 0.0, False), ("--wingtip-clearance", self.wingtip_clearance, 0.0, False),
                   ("--taxiway-width", self.taxiway_width, 0.0, False), ("--m1", self.m1, 0.0, False),
                   ("--chain-tolerance", self.chain_tolerance, 0.0, True), ("--snap", self.snap, 0.0, True),
+                  ("--close-gaps", self.close_gaps, 0.0, True),
                   ("--guide-offset", self.guide_offset, None, True)]
         for name, value, low, inclusive in checks:
             finite_number(name, value, low, inclusive)
@@ -158,7 +165,8 @@ class Options:
                        snapshot_every=or_default(self.snapshot_every, DEFAULT_SNAPSHOT_EVERY),
                        snap=or_default(self.snap, DEFAULT_SNAP), margin=to_metres(self.margin, k),
                        clearance=to_metres(self.wingtip_clearance, k),
-                       taxiway_width=to_metres(self.taxiway_width, k), m1=or_default(self.m1, DEFAULT_M1))
+                       taxiway_width=to_metres(self.taxiway_width, k), m1=or_default(self.m1, DEFAULT_M1),
+                       close_gaps=or_default(self.close_gaps, DEFAULT_CLOSE_GAPS))
 
     def settings(self, k: float, aircraft: Aircraft, standard: str, standard_reason: str, layer_contexts: dict,
                  routes: Sequence, network: bool = False) -> Settings:
@@ -202,13 +210,15 @@ class Lengths:
     clearance: float | None
     taxiway_width: float | None
     m1: float
+    close_gaps: float
 
 
 #: Largest values (metres) the length options can mean; beyond them a unit is wrong.
 SIZE_LIMITS = {"--step": ("step", 1000.0), "--snapshot-every": ("snapshot_every", 1.0e5),
                "--margin": ("margin", 100.0), "--wingtip-clearance": ("wingtip_clearance", 500.0),
                "--taxiway-width": ("taxiway_width", 500.0), "--m1": ("m1", 100.0),
-               "--guide-offset": ("guide_offset", 100.0), "--snap": ("snap", 50.0)}
+               "--guide-offset": ("guide_offset", 100.0), "--snap": ("snap", 50.0),
+               "--close-gaps": ("close_gaps", 5.0)}
 
 
 def check_sizes(opt: Options, k: float, units: str) -> None:

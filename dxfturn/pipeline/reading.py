@@ -101,7 +101,12 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
                              chain_tolerance=opt.chain_tolerance)
     warnings, incomplete = list(far), []
     read = {"centerline": layers}
-    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read, incomplete, roles)
+    # every centerline decides which nested pavement outlines are paved, whichever
+    # routes the run analyses (--route narrows the routes, not the drawing's meaning)
+    drawn = every if opt.network is not False else (
+        pieces if not opt.routes else read_routes(drawing, layers, chain_tolerance=opt.chain_tolerance))
+    pavement, obstacles = _pavement_and_obstacles(drawing, template, opt, warnings, read, incomplete, roles,
+                                                  _lines(drawn))
     if pavement is not None:
         warnings += _centerlines_over_islands(drawing, every if net is not None else pieces, pavement.geometry)
     # what the reading could not use: a refused entity (not of an --ignore-type type)
@@ -117,12 +122,18 @@ def read(source: str | Path, opt: Options, template: LayerTemplate, say: Callabl
                    tuple(warnings), tuple(incomplete), drawing.accounting, near)
 
 
+def _lines(routes: Sequence) -> list[shapely.LineString]:
+    """The routes' centerlines as lines (local metres), for the pavement's nesting rule."""
+    return [shapely.LineString(r.guideline.point(r.guideline.drawing_stations(2.0))) for r in routes or []]
+
+
 def _centerlines_over_islands(drawing: Drawing, routes: list, pavement: shapely.Geometry) -> list[str]:
     """Warnings for centerlines that run over unpaved ground inside the pavement.
 
-    A hole in the pavement (an exclusion outline, or a ring nested in another) under a
-    centerline is where the gear checks will fail; it is usually an apron or a building
-    footprint drawn on an exclusion layer, so the warning names where, to be looked at.
+    A hole in the pavement under a centerline (an exclusion outline, a hatch island; a
+    ring nested in another is paved when a centerline runs over it) is where the gear
+    checks will fail; it is usually an apron or a building footprint drawn on an
+    exclusion layer, so the warning names where, to be looked at.
     """
     holes = [shapely.Polygon(ring) for poly in shapely.get_parts(pavement) for ring in poly.interiors]
     if not holes or not routes:
@@ -138,7 +149,7 @@ def _centerlines_over_islands(drawing: Drawing, routes: list, pavement: shapely.
                 x, y = drawing.to_drawing(np.array([[c.x, c.y]]))[0]
                 out.append(f"centerline {r.id} (handle {r.handle}) runs {over:.0f} m over unpaved ground inside "
                            f"the pavement: a hole of {holes[i].area:.0f} m2 around ({x:.1f}, {y:.1f}); if that area "
-                           "is paved, take its outline off the exclusion layer (or out of the pavement's nesting)")
+                           "is paved, take its outline off the exclusion layer (or, for a hatch island, out of the hatch)")
     return out
 
 
@@ -164,21 +175,23 @@ def _layers(drawing: Drawing, given: Sequence[str] | None, defaults: Sequence[st
 
 
 def _pavement_and_obstacles(drawing: Drawing, template: LayerTemplate, opt: Options, warnings: list[str],
-                            read: dict, incomplete: list,
-                            roles: dict) -> tuple[PavementIndex | None, list[Obstacle]]:
+                            read: dict, incomplete: list, roles: dict, centerlines: Sequence[shapely.LineString] = (),
+                            ) -> tuple[PavementIndex | None, list[Obstacle]]:
     """Existing pavement (as a dxfturn.geom.PavementIndex) and obstacles, or None / [] with a warning;
     the layers read for each role go into ``read``, and a check left without its input
-    into ``incomplete``."""
+    into ``incomplete``. ``centerlines`` (local metres) decide which nested pavement
+    outlines are paved."""
     pave_layers = roles["pavement"]
     read["pavement"], read["exclusion"] = pave_layers, []
     if opt.no_exclusions:
         warnings.append(f"--exclusion-layer {NO_LAYER}: no exclusion layer read (the template's "
                         f"{', '.join(template.input.get('exclusion', [])) or 'none'} included); rings nested in "
-                        "the pavement are holes by the nesting rule only")
+                        "the pavement are holes by the nesting rule unless a centerline runs over them")
     if pave_layers:
         holes = roles["exclusion"]
         read["exclusion"] = holes
-        geom, w = read_pavement(drawing, pave_layers, holes)
+        geom, w = read_pavement(drawing, pave_layers, holes, centerlines,
+                                opt.in_metres(drawing.metres_per_unit).close_gaps)
         warnings += w
         pavement = PavementIndex(geom)
     else:

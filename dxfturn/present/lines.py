@@ -87,6 +87,35 @@ def reading_lines(report: dict, limit: int = 10) -> list[str]:
             lines.append(f"  ... {len(refused) - limit} more in the report")
     if not report.get("network"):
         lines += [near_miss_line(m, report["units"]) for m in report.get("near_misses", [])[:limit]]
+    return lines + pavement_lines(report, limit)
+
+
+def pavement_lines(report: dict, limit: int = 10) -> list[str]:
+    """Summary lines of the pavement as read: every gap closed between pavement pieces
+    (where, how wide, the area added) and the rule that decided each nested outline."""
+    u = report["units"]
+    pave = (report.get("entities") or {}).get("pavement") or {}
+    gaps, nested = pave.get("closed_gaps") or [], pave.get("nesting") or []
+    lines = []
+    if gaps:
+        width = pave.get("close_gaps")
+        under = f" narrower than {fixed(width)} {u}" if width is not None else ""
+        lines.append(f"pavement gaps closed{under} (--close-gaps): {len(gaps)}, "
+                     f"{fixed(sum(g['area'] for g in gaps))} {u}2 added")
+        for g in gaps[:limit]:
+            lines.append(f"  gap at ({g['x']:.2f}, {g['y']:.2f}): up to {fixed(g['width'], 3)} {u} wide, "
+                         f"{fixed(g['area'], 3)} {u}2 added")
+        if len(gaps) > limit:
+            lines.append(f"  ... {len(gaps) - limit} more in the report (entities.pavement.closed_gaps)")
+    if nested:
+        paved = sum(1 for n in nested if n["paved"])
+        lines.append(f"pavement outlines nested in another: {len(nested)} ({paved} paved, {len(nested) - paved} holes)")
+        for n in nested[:limit]:
+            over = f", {fixed(n['centerline_over'], 1)} {u} of centerline over it" if n["centerline_over"] else ""
+            lines.append(f"  {n['outline']} at ({n['x']:.2f}, {n['y']:.2f}), {fixed(n['area'], 0)} {u}2: "
+                         f"{n['why']}{over}")
+        if len(nested) > limit:
+            lines.append(f"  ... {len(nested) - limit} more in the report (entities.pavement.nesting)")
     return lines
 
 

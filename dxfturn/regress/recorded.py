@@ -61,7 +61,7 @@ OPTION_KINDS = {
     "context": "context?", "fillets": "fillets", "directions": "directions",
     "centerline_layers": "texts", "pavement_layers": "texts", "exclusion_layers": "texts",
     "obstacle_layers": "texts", "routes": "texts", "path": "texts", "ignore_types": "texts",
-    "step": "number?", "snapshot_every": "number?", "guide_offset": "number", "snap": "number?",
+    "step": "number?", "snapshot_every": "number?", "guide_offset": "number", "snap": "number?", "close_gaps": "number?",
     "max_kink": "number", "chain_tolerance": "number?", "margin": "number?", "wingtip_clearance": "number?",
     "taxiway_width": "number?", "m1": "number?", "plot_scale": "scale",
     "envelope": "flag", "two_way": "flag", "no_obstacles": "flag", "network": "flag?",

@@ -58,11 +58,24 @@ class Accounting:
     notes : list of (str, str)
         ``(role, text)``: things done to entities that the designer should know
         (block content claimed for the role of its INSERT's layer).
+    close_gaps : float or None
+        The width below which the pavement's gaps were closed (drawing units).
+    closed_gaps : list of dict
+        The pavement's gaps closed (``--close-gaps``): ``x``, ``y`` (drawing
+        coordinates, a point on the gap), ``width`` (the widest it is) and ``area`` (the
+        pavement added), in drawing units.
+    nesting : list of dict
+        Per pavement outline nested in another of its layer: ``outline``, ``x``, ``y``,
+        ``area``, ``paved``, ``rule`` (:data:`dxfturn.io.read.rings.RULES`), ``why`` and
+        ``centerline_over`` (the length of centerline inside it), in drawing units.
     """
 
     _state: dict = field(default_factory=dict, repr=False)
     annotations: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    close_gaps: float | None = None
+    closed_gaps: list = field(default_factory=list)
+    nesting: list = field(default_factory=list)
 
     def use(self, role: str, handle: str) -> None:
         """Count an entity as used (a refusal of it stands)."""
@@ -95,7 +108,8 @@ class Accounting:
                 for r in self.refused if r["type"].upper() not in ignored]
 
     def entry(self, ignore_types: Collection[str] = ()) -> dict:
-        """The report's ``entities`` object: per role, used, refused, annotations and notes."""
+        """The report's ``entities`` object: per role, used, refused, annotations and notes;
+        for the pavement also the gaps closed and the nesting decisions."""
         ignored = {str(t).upper() for t in ignore_types}
         used = self.used
         out = {}
@@ -104,6 +118,8 @@ class Accounting:
             out[role] = {"used": used[role], "refused": refused,
                          "annotations": dict(self.annotations.get(role, {})),
                          "notes": [text for r, text in self.notes if r == role]}
+        out["pavement"].update(close_gaps=self.close_gaps, closed_gaps=[dict(g) for g in self.closed_gaps],
+                               nesting=[dict(n) for n in self.nesting])
         return out
 
 

@@ -1,13 +1,23 @@
-"""The paved area: pavement outlines nested per layer, united, exclusions subtracted.
+"""The paved area: pavement outlines nested per layer, united, gaps closed, exclusions
+subtracted.
 
 * **Pavement nesting.** The closed boundaries of each pavement layer are nested
-  together (:func:`dxfturn.io.read.rings.even_odd`). The layers then unite: pavement
-  on another layer (a fillet drawn over an apron, say) adds pavement, it never cuts a
-  hole. Holes drawn on a layer of their own belong on an exclusion layer, which is
-  subtracted.
+  together (:func:`dxfturn.io.read.rings.nest`): an outline inside another is a hole,
+  unless a centerline runs over it (a pad drawn on an apron: paved), and stays one
+  when it is an island of its own hatch or is covered by an exclusion area. The layers
+  then unite: pavement on another layer (a fillet drawn over an apron, say) adds
+  pavement, it never cuts a hole. Holes drawn on a layer of their own belong on an
+  exclusion layer, which is subtracted.
+* **Gaps.** Unpaved gaps narrower than ``--close-gaps`` in the pavement are closed
+  (:func:`dxfturn.geom.pavement.close_gaps`) after the exclusions are subtracted: a
+  crack between two pieces, and as much a sliver of an exclusion outline narrower than
+  that (what is left of an island trimmed back by hand), is no edge a designer means.
 * **Open outlines.** Open outlines chain into rings; a pavement ring open by less than
   CLOSE_GAP is closed with a warning, an island (exclusion) must close within the
   chaining tolerance.
+
+Every closed gap and every nesting decision is recorded in ``drawing.accounting`` (in
+drawing coordinates and units), for the report and the summary.
 """
 from __future__ import annotations
 
@@ -19,15 +29,18 @@ import shapely
 
 from dxfturn.errors import DrawingError
 from dxfturn.geom.chain import CHAIN_TOL, JOIN_EPS, chain_pieces
+from dxfturn.geom.pavement import DEFAULT_CLOSE_GAPS, close_gaps
 from dxfturn.io.read.accounting import AREA_TYPES
 from dxfturn.io.read.document import Drawing, layer_summary
 from dxfturn.io.read.outlines import collect_outlines
-from dxfturn.io.read.rings import even_odd, polygonal, ring_polygon
+from dxfturn.io.read.rings import even_odd, nest, polygonal, ring_polygon
 from dxfturn.io.marks import is_ours
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable
+    from collections.abc import Iterable, Sequence
+    from dxfturn.geom.pavement import ClosedGap
     from dxfturn.io.read.outlines import Outline
+    from dxfturn.io.read.rings import Nesting
 
 #: An open pavement outline whose ends are closer than this is closed (metres).
 CLOSE_GAP = 1.0
@@ -47,7 +60,9 @@ def _refuse_all(drawing: Drawing, role: str, sources: Iterable[Outline], why: st
 
 
 def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warnings: list, role: str):
-    """Closed rings on the layers as polygons (open outlines chained and closed), with labels.
+    """Closed rings on the layers as polygons (open outlines chained and closed), with
+    labels and, per polygon, its hatch (:attr:`Outline.group` of a HATCH or MPOLYGON
+    boundary, -1 for every other entity).
 
     An outline that gives no area is refused (see :class:`Accounting`): on a pavement
     layer an open outline whose ends are over CLOSE_GAP apart, on an exclusion layer
@@ -63,6 +78,7 @@ def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warn
         if not o.closed and len(o.points) == 1:
             _refuse_all(drawing, role, [o], f"it has no length, so no area to read as {role}")
     rings = [(o.points, f"{o.dxftype} {o.handle} on layer {o.layer}", o.dxftype, [o]) for o in closed]
+    hatch = {id(o): o.group for o in closed if o.dxftype in ("HATCH", "MPOLYGON")}
     if open_:
         starts = np.array([o.points[0] for o in open_])
         ends = np.array([o.points[-1] for o in open_])
@@ -81,7 +97,7 @@ def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warn
                 what = "island" if role == "exclusion" else "outline"
                 _refuse_all(drawing, role, sources, f"the open {what} {label} has its ends {gap:.3g} m apart; "
                             "close it in CAD (PEDIT, Close)")
-    polys, labels = [], []
+    polys, labels, groups = [], [], []
     for pts, label, kind, sources in rings:
         # a SOLID or 3DFACE drawn in ring order shows as a bow-tie in CAD too: take
         # the two triangles CAD fills rather than refuse the drawing
@@ -92,6 +108,7 @@ def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warn
         for part in shapely.get_parts(poly):
             polys.append(part)
             labels.append(label)
+            groups.append(hatch.get(id(sources[0]), -1) if len(sources) == 1 else -1)
     for o in outlines:
         if o.area is None:
             continue
@@ -102,10 +119,12 @@ def _rings_of_layers(drawing: Drawing, layers: Iterable[str], strict: bool, warn
         for part in parts:
             polys.append(part)
             labels.append(label)
-    return polys, labels
+            groups.append(-1)
+    return polys, labels, groups
 
 
-def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Iterable[str] = ()) -> tuple:
+def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Iterable[str] = (),
+                  centerlines: Sequence[shapely.Geometry] = (), gaps: float = DEFAULT_CLOSE_GAPS) -> tuple:
     """The paved area of some layers, in local metres.
 
     Parameters
@@ -116,11 +135,18 @@ def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Ite
         LINE/ARC outlines that chain into closed loops).
     exclusion_layers : list of str
         Layers whose areas are not paved (subtracted from the result).
+    centerlines : sequence of shapely LineString
+        Every centerline of the drawing (local metres): an outline nested in another is
+        paved when one runs over it (:func:`dxfturn.io.read.rings.nest`).
+    gaps : float
+        Unpaved gaps narrower than this between pavement pieces are closed (metres,
+        ``--close-gaps``; 0 closes none).
 
     Returns
     -------
     (shapely.Polygon or shapely.MultiPolygon, list of str)
-        The area and the warnings of the reading.
+        The area and the warnings of the reading. The gaps closed and the nested
+        outlines' decisions go to ``drawing.accounting``.
 
     Raises
     ------
@@ -129,10 +155,22 @@ def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Ite
         paved is found.
     """
     warnings: list = []
+    exclusion_layers = list(exclusion_layers)
+    cut = None
+    if exclusion_layers:
+        holes, hole_labels, _ = _rings_of_layers(drawing, exclusion_layers, True, warnings, "exclusion")
+        cut = even_odd(holes, hole_labels, warnings)
+        if cut is None or cut.is_empty:
+            warnings.append(f"no closed outline on the exclusion layer(s) {', '.join(exclusion_layers)}")
+            cut = None
     # each layer's outlines nest among themselves; layers unite (pavement drawn on
     # another layer, e.g. a fillet, never cuts a hole)
-    areas = [even_odd(*_rings_of_layers(drawing, [layer], True, warnings, "pavement"), warnings)
-             for layer in layers]
+    areas, decisions = [], []
+    for layer in layers:
+        polys, labels, groups = _rings_of_layers(drawing, [layer], True, warnings, "pavement")
+        got, decided = nest(polys, labels, warnings, groups, centerlines, cut)
+        areas.append(got)
+        decisions += decided
     areas = [a for a in areas if a is not None and not a.is_empty]
     area = shapely.union_all(areas) if areas else None
     if area is None or area.is_empty:
@@ -142,42 +180,43 @@ def read_pavement(drawing: Drawing, layers: Iterable[str], exclusion_layers: Ite
             "give the right one with --pavement-layer"
             + (f" ({'; '.join(warnings[:3])})" if warnings else "")
         )
-    exclusion_layers = list(exclusion_layers)
-    if exclusion_layers:
-        holes, hole_labels = _rings_of_layers(drawing, exclusion_layers, True, warnings, "exclusion")
-        cut = even_odd(holes, hole_labels, warnings)
-        if cut is None or cut.is_empty:
-            warnings.append(f"no closed outline on the exclusion layer(s) {', '.join(exclusion_layers)}")
-        else:
-            area = area.difference(cut)
-            if area.is_empty:
-                raise DrawingError(
-                    f"the exclusion layer(s) {', '.join(exclusion_layers)} cover all the pavement of "
-                    f"{', '.join(layers)}; check the layer names"
-                )
-    area = _close_slivers(polygonal(area), warnings)
-    return area, warnings
+    if cut is not None:
+        area = area.difference(cut)
+        if area.is_empty:
+            raise DrawingError(
+                f"the exclusion layer(s) {', '.join(exclusion_layers)} cover all the pavement of "
+                f"{', '.join(layers)}; check the layer names"
+            )
+    area, closed = close_gaps(polygonal(area), gaps)
+    _record(drawing, closed, decisions, gaps, warnings)
+    return polygonal(area), warnings
 
 
-#: Gaps narrower than this between pavement pieces (and holes that thin) are closed:
-#: pieces drawn edge to edge in CAD rarely meet exactly, and a 1 cm sliver between two
-#: pieces of pavement is not a pavement edge a tyre must keep clear of.
-SLIVER = 0.04
+#: The default width below which gaps between pavement pieces are closed (metres); the
+#: name of the old fixed 4 cm width, kept for its import path (``--close-gaps`` sets it).
+SLIVER = DEFAULT_CLOSE_GAPS
 
 
-def _close_slivers(area: shapely.Geometry, warnings: list[str]) -> shapely.Geometry:
-    """Morphological closing by SLIVER/2 (mitred, so corners stay where they are)."""
-    closed = polygonal(area.buffer(SLIVER / 2, join_style="mitre", mitre_limit=10.0)
-                        .buffer(-SLIVER / 2, join_style="mitre", mitre_limit=10.0))
-    if closed.is_empty:
-        return area
+def _record(drawing: Drawing, closed: list[ClosedGap], decisions: list[Nesting], width: float,
+            warnings: list[str]) -> None:
+    """The gaps closed and the nesting decisions, in drawing coordinates and units, in
+    ``drawing.accounting``; one warning for the gaps."""
+    k = drawing.metres_per_unit
+    drawing.accounting.close_gaps = round(width / k, 6)
 
-    def count(g: shapely.Geometry) -> tuple[int, int]:
-        parts = list(getattr(g, "geoms", [g]))
-        return len(parts), sum(len(p.interiors) for p in parts)
+    def at(x: float, y: float) -> dict:
+        px, py = drawing.to_drawing(np.array([x, y]))
+        return {"x": round(float(px), 3), "y": round(float(py), 3)}
 
-    before, after = count(area), count(closed)
-    if after != before:
-        warnings.append(f"closed gaps narrower than {SLIVER * 100:g} cm between pavement pieces "
-                        f"({before[0]} pieces with {before[1]} holes became {after[0]} with {after[1]})")
-    return closed
+    for g in closed:
+        drawing.accounting.closed_gaps.append({**at(g.x, g.y), "width": round(g.width / k, 4),
+                                               "area": round(g.area / k**2, 4)})
+    for n in decisions:
+        drawing.accounting.nesting.append({"outline": n.label, **at(n.x, n.y), "area": round(n.area / k**2, 2),
+                                           "paved": n.paved, "rule": n.rule, "why": n.why,
+                                           "centerline_over": round(n.over / k, 2)})
+    if closed:
+        warnings.append(f"closed {len(closed)} gap{'s' * (len(closed) != 1)} narrower than {width:g} m between "
+                        f"pavement pieces (--close-gaps), {sum(g.area for g in closed):.3g} m2 added, the widest "
+                        f"{max(g.width for g in closed) * 100:.3g} cm; each is listed in the report's "
+                        "entities.pavement.closed_gaps")
