@@ -265,3 +265,21 @@ def test_krakows_merged_layer_reads_as_its_pieces_and_holes():
     pieces, _ = read_pavement(d2, ["PAVEMENT"], ["PAVEMENT_HOLES"], centerlines=lines)
     assert merged.symmetric_difference(pieces).area < 0.005 * pieces.area
     assert nested and all(not n["paved"] for n in nested)
+
+
+def test_every_centerline_decides_the_nesting_whatever_the_run_analyses(tmp_path):
+    """--route narrows the routes analysed, not what the drawing means: a pad under a
+    centerline that is not analysed is still paved."""
+    doc, msp = new_drawing(layers=("TWY_CL", "PAVEMENT"))
+    mine = msp.add_lwpolyline([(0, 0), (200, 0)], dxfattribs={"layer": "TWY_CL"})
+    msp.add_lwpolyline([(0, 60), (200, 60)], dxfattribs={"layer": "TWY_CL"})
+    _box(msp, -50, -30, 250, 90)
+    _box(msp, 50, 50, 100, 70)                        # a pad under the other centerline only
+    path = save(tmp_path, doc)
+    out = tmp_path / "o.dxf"
+    res = invoke(path, "--aircraft", "A320", "--no-obstacles", "--pieces", "--route", mine.dxf.handle, "-o", out,
+                 fillets=False)
+    assert res.exit_code == 0, res.output
+    rep = json.loads(out.with_suffix(".json").read_text())
+    assert len(rep["routes"]) == 1
+    assert [n["rule"] for n in rep["entities"]["pavement"]["nesting"]] == ["centerline"]
