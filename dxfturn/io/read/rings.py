@@ -216,12 +216,16 @@ def nest(polys: list, labels: list, warnings: list, groups: Sequence[int] = (),
         else:
             rule[j] = "nesting"
         boundary[j] = rule[j] != "centerline"
+    inside = defaultdict(list)
+    for j in kept:
+        for i in covers[j]:
+            inside[i].append(j)
     pieces = []
     for i in kept:
         if not (boundary[i] and depth[i] % 2 == 0) and rule.get(i) != "centerline":
             continue
         level = depth[i] if boundary[i] else depth[i] - 1       # the paved level it belongs to
-        holes = [polys[j] for j in kept if boundary[j] and depth[j] == level + 1 and i in covers[j]]
+        holes = [polys[j] for j in inside[i] if boundary[j] and depth[j] == level + 1]
         pieces.append(polys[i].difference(shapely.union_all(holes)) if holes else polys[i])
     out = []
     for j in sorted(rule):
