@@ -62,7 +62,7 @@ from dxfturn.fillets import handbook
 from dxfturn.fillets.design import CurveDesign, bisect
 from dxfturn.fillets.handbook import DEFAULT_M1
 from dxfturn.fillets.proof import DESIGN_SAFETY, Run, Tracks
-from dxfturn.fillets.proposal import METHODS, FilletProposal, empty_proposal, inapplicable
+from dxfturn.fillets.proposal import METHODS, FilletProposal, empty_proposal, inapplicable, polygons
 from dxfturn.fillets.turnframe import TurnFrame, frame_from_curve
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.sweep import Sweep
@@ -205,7 +205,7 @@ def envelope_fill(tracks: Tracks, radius: float, base: shapely.Geometry):
     paved too (a fillet is one piece of pavement), grown 2 cm and simplified by 1 cm
     (so the polyline still contains the envelope)."""
     need = tracks.envelope(radius).difference(base)
-    polys = [Polygon(g.exterior) for g in shapely.get_parts(need) if g.geom_type == "Polygon" and g.area > 1e-6]
+    polys = [Polygon(g.exterior) for g in polygons(need) if g.area > 1e-6]
     if not polys:
         return Polygon()
     return shapely.union_all(polys).buffer(0.02).simplify(0.01)

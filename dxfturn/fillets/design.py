@@ -202,9 +202,12 @@ class CurveDesign:
         best = int(np.argmin([a.area for a in added]))
         kind, params, segments, fill = options[best]
         res = self.prove(fill)
+        # drawn like a proposal: the pieces to pave keep clear of the existing outlines
         return Correction(kind, params, segments, fill, added[best], res.min_margin,
                           passes(res.min_margin, self.margin),
-                          [{"kind": o[0], "added_area": float(a.area), **o[1]} for o, a in zip(options, added)])
+                          [{"kind": o[0], "added_area": float(a.area), **o[1]} for o, a in zip(options, added)],
+                          pave=[] if self.existing is None else paving(fill, self.existing),
+                          existing_given=self.existing is not None)
 
 
 def bisect(ok: Callable[[float], bool], lo: float, hi: float, tol: float) -> float:

@@ -41,6 +41,10 @@ class Correction:
     verified : bool
     alternatives : list of dict
         Every option tried: ``kind``, ``added_area`` and its figures.
+    pave : list of Polygon
+        The corrected fill's pieces to be paved (as ``FilletProposal.pave``), when the
+        drawing's pavement was given.
+    existing_given : bool
     """
 
     kind: str
@@ -51,10 +55,17 @@ class Correction:
     min_margin: float
     verified: bool
     alternatives: list = field(default_factory=list)
+    pave: list = field(default_factory=list)
+    existing_given: bool = False
 
     @property
     def added_area(self) -> float:
         return float(self.added.area)
+
+    @property
+    def drawn(self) -> list:
+        """The corrected fill's pieces to be paved (see ``pave``)."""
+        return list(self.pave) if self.existing_given else polygons(self.fill)
 
 
 @dataclass
@@ -127,7 +138,7 @@ class FilletProposal:
     @property
     def proved(self) -> list:
         """The pavement the proofs add to the existing one: the fill and the patches."""
-        return [g for g in shapely.get_parts([self.fill, *self.patches]) if not g.is_empty and g.area > 0]
+        return polygons(self.fill, *self.patches)
 
     @property
     def drawn(self) -> list:
@@ -148,6 +159,22 @@ def inapplicable(method: str, quantities: dict, notes: Sequence[str], why: str) 
     return prop
 
 
+def polygons(*geoms: shapely.Geometry | None) -> list[Polygon]:
+    """Every polygon of ``geoms`` with an area: MultiPolygons and collections exploded
+    (nested ones too), so that no piece of a claim is lost on the way to the user."""
+    out = []
+    for g in geoms:
+        if g is None or g.is_empty:
+            continue
+        for part in shapely.get_parts(g):
+            if part.geom_type == "Polygon":
+                if part.area > 0:
+                    out.append(part)
+            elif part.geom_type in ("MultiPolygon", "GeometryCollection"):
+                out.extend(polygons(part))
+    return out
+
+
 #: Drawn pavement keeps this far from the existing outlines (metres); see ``pave``.
 PAVE_CLEARANCE = 0.005
 
@@ -158,7 +185,7 @@ def paving(fill: shapely.Geometry | None, existing: shapely.Geometry) -> list:
     if fill is None or fill.is_empty:
         return []
     rest = fill.difference(existing.buffer(PAVE_CLEARANCE, quad_segs=4))
-    return [g for g in shapely.get_parts(rest) if g.geom_type == "Polygon" and g.area >= 1e-4]
+    return [g for g in polygons(rest) if g.area >= 1e-4]
 
 
 @dataclass

@@ -21,7 +21,7 @@ from dxfturn import checks
 from dxfturn.fillets import proof
 from dxfturn.fillets.curve import envelope_fill, matching_curve
 from dxfturn.fillets.proof import DESIGN_SAFETY, MarginResult, Run, Tracks
-from dxfturn.fillets.proposal import paving
+from dxfturn.fillets.proposal import paving, polygons
 from dxfturn.rules.criteria import raise_target
 
 if TYPE_CHECKING:
@@ -36,7 +36,6 @@ if TYPE_CHECKING:
 PATCH_PAD = 5.0
 
 
-@dataclass
 @dataclass
 class RouteProof:
     """One method's fillets proved together over the whole route, every direction.
@@ -60,7 +59,12 @@ class RouteProof:
         Exact method: the envelope patches that are part of its set. Handbook methods:
         the route-level correction, proved in ``corrected``.
     corrected : RouteProof or None
-        Handbook methods that fall short: the proof with the patches added.
+        Handbook methods that fall short (or have a curve's correction): the proof of
+        the corrected set, see :func:`correct_route`.
+    curves : list of int
+        In a ``corrected`` proof: the curves whose correction replaced the proposal.
+    pave : list of Polygon
+        In a ``corrected`` proof: the corrected set as drawn, every piece.
     """
 
     method: str
@@ -70,6 +74,8 @@ class RouteProof:
     shortfalls: list = field(default_factory=list)
     patches: list = field(default_factory=list)
     corrected: "RouteProof | None" = None
+    curves: list = field(default_factory=list)
+    pave: list = field(default_factory=list)
 
     @property
     def patch_area(self) -> float:
@@ -186,8 +192,8 @@ def design_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircr
     curve_fillets : dict
         Curve index -> object with ``proposals`` (list of FilletProposal) of the first
         sweep's curves. Updated in place: the exact method's patches join the proposals
-        of the curves they serve, and a proposal is no longer verified while the route
-        falls short on its curve's stretch.
+        of the curves they serve, and a proposal (or its correction) is no longer
+        verified while the route falls short on its curve's stretch.
     base : shapely geometry
         Existing pavement, or the plain taxiway without a drawing.
     start : float
@@ -206,35 +212,96 @@ def design_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircr
     for m in methods:
         fills = [g for cf in curve_fillets.values() for p in cf.proposals if p.method == m for g in p.proved]
         rp = prove_route(sweeps, aircraft, margin, base, fills, m, start)
-        patches = [] if rp.verified else route_patches(sweeps, aircraft, margin, base, fills, rp, start)
-        if patches:
-            after = prove_route(sweeps, aircraft, margin, base, fills + [g for g, _ in patches], m, start)
-            after.patches = patches
-            if m == "exact":
-                # the patches are part of the exact set: they join their curve's proposal
-                for poly, c in patches:
-                    p = _exact_inner(curve_fillets.get(c))
-                    if p is not None:
-                        p.patches.append(poly)
-                        if p.existing_given:
-                            near = proof.window(base, np.asarray(poly.envelope.exterior.coords), 1.0)
-                            p.pave += paving(poly, near)
-                        p.notes.append(f"route-level patch of {poly.area:.1f} m2 (tyre-edge envelope + M) where "
-                                       "this curve's deviation meets another curve's or the route's")
-                rp = after
-            else:
-                rp.patches, rp.corrected = patches, after
+        if m == "exact":
+            patches = [] if rp.verified else route_patches(sweeps, aircraft, margin, base, fills, rp, start)
+            if patches:
+                rp = prove_route(sweeps, aircraft, margin, base, fills + [g for g, _ in patches], m, start)
+                rp.patches = patches
+                _join_patches(curve_fillets, patches, base)
+        else:
+            correct_route(sweeps, curve_fillets, aircraft, margin, base, rp, start)
         if disjoint:
             disjoint_pave([p for cf in curve_fillets.values() for p in cf.proposals if p.method == m])
-        for s, c in rp.shortfalls:
-            for p in getattr(curve_fillets.get(c), "proposals", ()):
-                if p.method == m and p.verified:
-                    p.verified = False
-                    p.notes.append(f"not verified at route level: margin {s.worst:.3f} m < M {margin:g} m "
-                                   f"({s.part} {s.side}, stations {s.station_start:.1f}-{s.station_end:.1f}, "
-                                   f"{s.direction}) with all {m} fillets of the route paved")
+        _not_verified_where_short(curve_fillets, rp, margin)
         out[m] = rp
     return out
+
+
+def _join_patches(curve_fillets: dict, patches: Sequence[tuple[Polygon, int]], base: shapely.Geometry) -> None:
+    """The exact method's patches are part of its set: they join their curve's proposal."""
+    for poly, c in patches:
+        p = _exact_inner(curve_fillets.get(c))
+        if p is None:
+            continue
+        p.patches.append(poly)
+        if p.existing_given:
+            near = proof.window(base, np.asarray(poly.envelope.exterior.coords), 1.0)
+            p.pave += paving(poly, near)
+        p.notes.append(f"route-level patch of {poly.area:.1f} m2 (tyre-edge envelope + M) where "
+                       "this curve's deviation meets another curve's or the route's")
+
+
+def _not_verified_where_short(curve_fillets: dict, rp: RouteProof, margin: float) -> None:
+    """A curve's proposal is not verified while the route falls short on its stretch;
+    nor is a curve's correction while the corrected set falls short there."""
+    for proved, what in ((rp, "fillets"), (rp.corrected, "fillets, corrected,")):
+        for s, c in proved.shortfalls if proved is not None else ():
+            for p in getattr(curve_fillets.get(c), "proposals", ()):
+                if p.method != rp.method:
+                    continue
+                claim = p if proved is rp else p.correction
+                if claim is not None and claim.verified:
+                    claim.verified = False
+                    p.notes.append(f"{'' if proved is rp else 'correction '}not verified at route level: margin "
+                                   f"{s.worst:.3f} m < M {margin:g} m ({s.part} {s.side}, stations "
+                                   f"{s.station_start:.1f}-{s.station_end:.1f}, {s.direction}) with all "
+                                   f"{rp.method} {what} of the route paved")
+
+
+def corrected_fills(curve_fillets: dict, method: str) -> tuple[list, list]:
+    """A handbook method's fills with each verified per-curve correction in its
+    proposal's place, and the indices of the curves corrected."""
+    fills, corrected = [], []
+    for c, cf in curve_fillets.items():
+        for p in cf.proposals:
+            if p.method != method:
+                continue
+            if p.correction is not None and p.correction.verified:
+                fills += polygons(p.correction.fill)
+                corrected.append(c)
+            else:
+                fills += p.proved
+    return fills, corrected
+
+
+def correct_route(sweeps: Sequence[tuple[str, Sweep]], curve_fillets: dict, aircraft: Aircraft, margin: float,
+                  base: shapely.Geometry, rp: RouteProof, start: float = 0.0) -> None:
+    """A handbook method's route correction, set on ``rp`` (``corrected``, ``patches``).
+
+    The corrected set is the method's fills with every verified curve correction in
+    its proposal's place (:func:`corrected_fills`), and envelope patches
+    (:func:`route_patches`) where it still falls short on a curve's stretch; it is
+    proved on the whole route like the fills themselves. Its ``pave`` is the set as
+    drawn, one layer of its own: every piece of it, disjoint, clear of the existing
+    outlines as a proposal's pieces are. None when there is nothing to correct.
+    """
+    fills, curves = corrected_fills(curve_fillets, rp.method)
+    if not curves and rp.verified:
+        return
+    after = prove_route(sweeps, aircraft, margin, base, fills, rp.method, start) if curves else rp
+    patches = [] if after.verified else route_patches(sweeps, aircraft, margin, base, fills, after, start)
+    if not curves and not patches:
+        return
+    if patches:
+        after = prove_route(sweeps, aircraft, margin, base, fills + [g for g, _ in patches], rp.method, start)
+    after.patches, after.curves = patches, curves
+    whole = shapely.union_all(fills + [g for g, _ in patches])
+    given = any(p.existing_given for cf in curve_fillets.values() for p in cf.proposals if p.method == rp.method)
+    if given and not whole.is_empty:
+        after.pave = paving(whole, proof.window(base, np.asarray(whole.envelope.exterior.coords), 1.0))
+    else:
+        after.pave = polygons(whole)
+    rp.patches, rp.corrected = patches, after
 
 
 def disjoint_pave(props: Sequence[FilletProposal]) -> None:
@@ -248,7 +315,7 @@ def disjoint_pave(props: Sequence[FilletProposal]) -> None:
     own = [(p, shapely.union_all(p.pave)) for p in props if p.pave]
     if not own:
         return
-    parts = [g for g in shapely.get_parts(shapely.union_all([u for _, u in own])) if g.geom_type == "Polygon"]
+    parts = polygons(shapely.union_all([u for _, u in own]))
     for p, _ in own:
         p.pave = []
     for g in parts:

@@ -28,6 +28,7 @@ How it reads in CAD (sizes from :class:`dxfturn.present.annotation.PlotScale`):
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -38,7 +39,7 @@ from ezdxf.lldxf.const import DXF12, DXFValueError
 
 from dxfturn.present.annotation import LINE_SPACING, PlotScale, text_box
 from dxfturn.io.files import replace_atomically
-from dxfturn.present.features import BlockDef, Feature
+from dxfturn.present.features import BlockDef, Feature, disjoint_pieces
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.io.marks import APP, MARK, is_legacy, is_ours, mark
 from dxfturn.io.templates import BUILTIN, LayerTemplate, load_template, symbol_block_name
@@ -410,6 +411,28 @@ def set_extents(doc: Document, low: np.ndarray, high: np.ndarray) -> None:
         pass
 
 
+def with_correction_layers(template: LayerTemplate, keys: Iterable[str] = (),
+                           warnings: list | None = None) -> LayerTemplate:
+    """``template`` with a style for every fillet correction layer it lacks.
+
+    A template written before the correction layers existed has no
+    ``fillet_METHOD_correction`` key: the correction is then drawn on a layer of its
+    own all the same, named and styled like the method's layer with ``-CORRECTION``
+    appended (never on the method's layer, where its pieces would nest with the
+    fillets' and become holes). ``warnings`` says so for the ``keys`` drawn.
+    """
+    layers = dict(template.layers)
+    for key, style in template.layers.items():
+        own = key + "_correction"
+        if key.startswith("fillet_") and not key.endswith("_correction") and own not in layers:
+            layers[own] = replace(style, key=own, name=style.name + "-CORRECTION",
+                                  description=f"corrected set of the {style.description}")
+            if warnings is not None and own in keys:
+                warnings.append(f"layer template {template.name!r} has no [layers.{own}]: the corrections "
+                                f"are drawn on {style.name}-CORRECTION, styled like [layers.{key}]")
+    return replace(template, layers=layers) if len(layers) > len(template.layers) else template
+
+
 def save_atomic(doc: Document, path: Path) -> None:
     """Write ``doc`` to ``path`` safely (:func:`dxfturn.io.files.replace_atomically`)."""
     replace_atomically(path, doc.saveas)
@@ -429,6 +452,8 @@ def write_output(drawing: Drawing, features: Iterable[Feature], blocks: Iterable
         Warnings for the designer.
     """
     warnings: list[str] = []
+    features = disjoint_pieces(list(features))
+    template = with_correction_layers(template, {f.key for f in features}, warnings)
     codes = [aircraft] if isinstance(aircraft, str) else list(aircraft)
     for code in codes:
         remove_previous_output(drawing.doc, code, [template], warnings)

@@ -23,6 +23,7 @@ from dxfturn.analysis.route import DirectionResult, RouteResult
 from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.paper import PlotScale
 from dxfturn.checks.route import violation_tracks
+from dxfturn.fillets.proposal import polygons
 from dxfturn.geom.stations import even_stations
 from dxfturn.model import Violation
 from dxfturn.motion.sweep import Sweep
@@ -31,6 +32,7 @@ from dxfturn.present.wording import counted, violations_text
 from dxfturn.units import DrawingLengths
 
 if TYPE_CHECKING:
+    from dxfturn.fillets.proposal import FilletProposal
     from dxfturn.model import Route
 
 
@@ -162,6 +164,8 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         feats.append(Feature("violations", "text", code, dr.direction, anchor=p0,
                              height=1.5 * h, severity="violation" if n_fail else ("warning" if n_warn else "pass"),
                              text=f"{result.route.id} {'as drawn' if dr.direction == 'FWD' else 'reversed'}: {verdict}"))
+    if result.directions:
+        feats += correction_features(result, code, h, fmt)
     return feats
 
 
@@ -217,6 +221,45 @@ def fillet_key(method: str) -> str:
     return "fillet_" + method.replace("-", "_")
 
 
+def correction_key(method: str) -> str:
+    """Layer template key of a handbook method's corrections (the corrected set)."""
+    return fillet_key(method) + "_correction"
+
+
+def proof_text(verified: bool | None, margin: float | None, fmt: DrawingLengths) -> str:
+    """A claim's proof as a label says it: verified or not, and its smallest margin."""
+    out = {True: "verified", False: "NOT verified", None: "not proved"}[verified]
+    return out if margin is None else out + f", min margin {fmt.text(margin)}"
+
+
+def correction_features(result: RouteResult, code: str, h: float, fmt: DrawingLengths) -> list[Feature]:
+    """Each handbook method's route correction, whole, on its correction layer.
+
+    The corrected set (the method's fillets, the verified curve corrections in their
+    proposals' place, the envelope patches) is drawn piece by piece as it is proved:
+    pave this layer alone and the route's check passes when the label says verified.
+    """
+    feats = []
+    direction = result.directions[0].direction
+    for method, rp in result.proofs.items():
+        cor = rp.corrected
+        if cor is None or not cor.pave:
+            continue
+        key = correction_key(method)
+        for poly in cor.pave:
+            feats.append(Feature(key, "polygon", code, direction, geometry=poly, hatch=True, pave=True,
+                                 name=f"{method} corrected set pavement"))
+        patches = len(polygons(*(g for g, _ in rp.patches)))
+        what = ([f"curve{'s' * (len(cor.curves) > 1)} {', '.join(str(c + 1) for c in cor.curves)} corrected"]
+                if cor.curves else []) + ([f"{patches} envelope patch{'es' * (patches != 1)}"] if patches else [])
+        where = np.asarray(max(cor.pave, key=lambda g: g.area).representative_point().coords)[0]
+        feats.append(Feature(key, "text", code, direction, anchor=where, height=0.8 * h, text=(
+            f"{method} fillets corrected over route {result.route.id} ({', '.join(what)}): "
+            f"{proof_text(cor.verified, cor.min_margin, fmt)}; pave this layer's "
+            f"{counted(len(cor.pave), 'piece')}, {fmt.area_text(sum(g.area for g in cor.pave))}")))
+    return feats
+
+
 def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths) -> list[Feature]:
     """Each fillet proposal: its new pavement edge (lines and arcs), the pavement it adds
     hatched (exactly what was proved: pave it and the proof holds), and a label saying
@@ -240,19 +283,42 @@ def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLength
                 feats.append(Feature(key, "edge", code, dr.direction, geometry=p.edge,
                                      name=f"{p.method} fillet edge ({p.side} side)"))
             for poly in drawn:
-                feats.append(Feature(key, "polygon", code, dr.direction, geometry=poly, hatch=True,
+                feats.append(Feature(key, "polygon", code, dr.direction, geometry=poly, hatch=True, pave=True,
                                      name=f"{p.method} fillet pavement"))
+            feats += curve_correction_features(p, index, code, dr.direction, h, fmt)
             q = p.quantities
             size = (f"r {fmt.text(q.get('r'))}, l {fmt.text(q.get('l'))}" if p.method.startswith("icao") else
                     f"F {fmt.text(q.get('F'))}, L {fmt.text(q.get('L'))}" if p.method == "faa" else
                     f"r {fmt.text(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
             if p.patches:
                 size += f" + {len(p.patches)} route patch{'es' * (len(p.patches) > 1)}"
-            proof = {True: "verified", False: "NOT verified", None: "not proved"}[p.verified]
-            if p.min_margin is not None:
-                proof += f", min margin {fmt.text(p.min_margin)}"
+            proof = proof_text(p.verified, p.min_margin, fmt)
             area = fmt.area_text(p.added_area)
             where = np.asarray(drawn[0].representative_point().coords)[0]
             feats.append(Feature(key, "text", code, dr.direction, anchor=where, height=0.8 * h,
                                  text=f"{p.method} fillet ({p.side}): {size}; {proof}; +{area}"))
     return feats
+
+
+def curve_correction_features(p: FilletProposal, index: int, code: str, direction: str, h: float,
+                              fmt: DrawingLengths) -> list[Feature]:
+    """A curve's correction: its new edge and a label, on the method's correction layer.
+
+    Its pavement is drawn there as part of the route's corrected set
+    (:func:`correction_features`), which is what is proved on the whole route.
+    """
+    corr = p.correction
+    if corr is None or not corr.edge:
+        return []
+    key = correction_key(p.method)
+    feats = [Feature(key, "edge", code, direction, geometry=corr.edge,
+                     name=f"{p.method} corrected fillet edge, curve {index + 1}")]
+    where = np.asarray(corr.fill.representative_point().coords)[0]
+    q = corr.params
+    change = (f"tangents x{q['scale']:.3f}" if corr.kind == "longer tangents" else f"arc r {fmt.text(q['r'])}")
+    feats.append(Feature(key, "text", code, direction, anchor=where, height=0.8 * h,
+                         text=f"{p.method} fillet curve {index + 1} corrected ({change}): "
+                              f"{proof_text(corr.verified, corr.min_margin, fmt)} on the curve; +"
+                              f"{fmt.area_text(corr.added_area)}"))
+    return feats
+

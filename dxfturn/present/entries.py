@@ -15,7 +15,8 @@ import numpy as np
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.model import Violation
 from dxfturn.present.scale import Scale, deg, quantities
-from dxfturn.present.wording import verdict
+from dxfturn.fillets.proposal import polygons
+from dxfturn.present.wording import counted, verdict
 
 if TYPE_CHECKING:
     from collections.abc import Collection
@@ -25,6 +26,7 @@ if TYPE_CHECKING:
     from dxfturn.fillets.proposal import Correction, CurveFillets, FilletProposal
     from dxfturn.fillets.route import RouteProof
     from dxfturn.geom.segments import Segment
+    from shapely.geometry import Polygon
     from dxfturn.model import Route
     from dxfturn.motion.sweep import CurveInfo
 
@@ -47,6 +49,16 @@ def edge_entry(edge: Sequence[Segment | np.ndarray] | None, scale: Scale) -> lis
     return out
 
 
+def piece_entries(polys: Sequence[Polygon], scale: Scale) -> list[dict]:
+    """Pieces of pavement as plain data: each polygon's area, outline and holes.
+
+    Every polygon is listed: a claim's pieces reach the report whole (the core hands
+    over MultiPolygons exploded, :func:`dxfturn.fillets.proposal.polygons`)."""
+    return [{"area": scale.area(g.area), "exterior": scale.coords(np.asarray(g.exterior.coords)),
+             "holes": [scale.coords(np.asarray(r.coords)) for r in g.interiors]}
+            for g in polygons(*polys)]
+
+
 def correction_text(corr: Correction, scale: Scale) -> str:
     """What a designer reads of a correction."""
     p = corr.params
@@ -63,7 +75,8 @@ def correction_entry(corr: Correction, scale: Scale) -> dict:
     out = {"kind": corr.kind, **quantities(corr.params, scale),
            "min_margin": scale.length(corr.min_margin), "verified": corr.verified,
            "added_area": scale.area(corr.added_area), "edge": edge_entry(corr.edge, scale),
-           "alternatives": [quantities(a, scale) for a in corr.alternatives]}
+           "alternatives": [quantities(a, scale) for a in corr.alternatives],
+           "pieces": piece_entries(corr.drawn, scale)}
     out["description"] = correction_text(corr, scale)
     return out
 
@@ -93,6 +106,8 @@ def proposal_entry(p: FilletProposal, scale: Scale) -> dict:
         "correction": None if not p.correction else correction_entry(p.correction, scale),
         "notes": list(p.notes),
         "edge": edge_entry(p.edge, scale),
+        # what is drawn on the method's layer to be paved, every piece
+        "pieces": piece_entries(p.drawn, scale) if p.applies else [],
     })
     return d
 
@@ -131,12 +146,39 @@ def route_proof_entry(rp: RouteProof, scale: Scale, curve_ids=None, drawn: Colle
            "shortfalls": [short(s, c) for s, c in rp.shortfalls],
            "route_patches_area": scale.area(rp.patch_area) if rp.patches else 0.0}
     if rp.corrected is not None:
-        out["correction"] = {"description": f"add {len(rp.patches)} envelope patch(es) of "
-                                            f"{scale.area_text(rp.patch_area, 1)} in all",
-                             "verified": rp.corrected.verified, "min_margin": scale.length(rp.corrected.min_margin),
-                             "patches": [scale.coords(np.asarray(g.exterior.coords)) for g, _ in rp.patches
-                                         if g.geom_type == "Polygon"]}
+        out["correction"] = route_correction_entry(rp, scale)
     return out
+
+
+def route_correction_text(rp: RouteProof, scale: Scale) -> str:
+    """What a designer reads of a route correction: the corrected set and its pieces
+    (the count is of the pieces the report lists and the drawing draws)."""
+    cor = rp.corrected
+    pieces = polygons(*cor.pave)
+    patches = polygons(*(g for g, _ in rp.patches))
+    made = f"the {rp.method} fillets"
+    if cor.curves:
+        which = ", ".join(str(c + 1) for c in cor.curves)
+        made += f" with curve{'s' * (len(cor.curves) > 1)} {which} corrected"
+    if patches:
+        made += (f"{' and' if cor.curves else ''} with {len(patches)} envelope patch{'es' * (len(patches) != 1)} "
+                 f"of {scale.area_text(rp.patch_area, 1)}")
+    return (f"pave the corrected set: {counted(len(pieces), 'piece')} of "
+            f"{scale.area_text(sum(g.area for g in pieces), 1)} in all ({made})")
+
+
+def route_correction_entry(rp: RouteProof, scale: Scale) -> dict:
+    """A handbook method's route correction: the corrected set as drawn (``pieces``, one
+    layer of its own), the curves whose correction it takes and its envelope ``patches``."""
+    cor = rp.corrected
+    return {"description": route_correction_text(rp, scale), "verified": cor.verified,
+            "min_margin": scale.length(cor.min_margin),
+            "shortfalls": [{"station_start": scale.length(s.station_start), "station_end": scale.length(s.station_end),
+                            "worst": scale.length(s.worst), "direction": s.direction, "part": s.part, "side": s.side,
+                            "curve": c} for s, c in cor.shortfalls],
+            "curves_corrected": list(cor.curves),
+            "pieces": piece_entries(cor.pave, scale),
+            "patches": piece_entries([g for g, _ in rp.patches], scale)}
 
 
 def curve_entry(c: CurveInfo, scale: Scale, fillets: CurveFillets | None = None) -> dict:

@@ -7,9 +7,12 @@ drawing.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+import shapely
+
+from dxfturn.fillets.proposal import polygons
 
 
 @dataclass
@@ -36,6 +39,10 @@ class Feature:
         For a ``text``: the spot it labels. Such labels are placed by
         :func:`dxfturn.present.annotation.place_labels` (``points`` then holds the top-left
         corner of the text block) and get a leader to their spot.
+    pave : bool
+        A ``polygon`` that is pavement to be paved (a fillet's, a correction's). The
+        writer draws a layer's pieces disjoint (:func:`disjoint_pieces`): pieces drawn
+        over each other on one layer would nest, and nesting makes holes.
     severity : {"violation", "warning", "pass"} or None
         What a check found, for what shows it (a violation's stretch, marker, label and
         leader; a route's verdict line): the layer template gives each severity its
@@ -60,6 +67,7 @@ class Feature:
     name: str = ""               # what it is, for the designer (stored as XDATA-free comment)
     anchor: np.ndarray | None = None
     outline: bool = True         # a hatched polygon also gets its rings as closed polylines
+    pave: bool = False           # a piece to be paved: a layer's pieces are drawn disjoint
 
     @property
     def layer_id(self) -> tuple:
@@ -77,3 +85,24 @@ class BlockDef:
     name: str
     polylines: list = field(default_factory=list)   # (points (n,2), closed, color)
     circles: list = field(default_factory=list)     # (centre, radius, color)
+
+
+def disjoint_pieces(features: list[Feature]) -> list[Feature]:
+    """``features`` with the pieces to be paved (``pave``) of each layer made disjoint.
+
+    Pieces of one layer that overlap or touch (claims of several routes over one
+    curve) become the parts of their union, each drawn as the first of them was;
+    everything else is kept as it is, in order. Paving the union paves every claim.
+    """
+    groups: dict = {}
+    for f in features:
+        if f.pave and f.kind == "polygon":
+            groups.setdefault(f.layer_id, []).append(f)
+    out = [f for f in features if not (f.pave and f.kind == "polygon")]
+    for group in groups.values():
+        parts = polygons(shapely.union_all([f.geometry for f in group]))
+        if len(parts) == len(group):
+            out += group
+        else:
+            out += [replace(group[0], geometry=g) for g in parts]
+    return out
