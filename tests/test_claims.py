@@ -175,3 +175,19 @@ def test_a_multipolygon_correction_is_listed_whole():
     assert [p["area"] for p in entry["pieces"]] == [16.0, 12.0, 4.0]
     assert entry["description"].startswith("pave the corrected set: 3 pieces of 32.0 m2 in all")
     assert "3 envelope patches of 32.0 m2" in entry["description"]
+
+
+def test_a_template_without_correction_layers_still_draws_them_apart(tmp_path):
+    """A template written before the correction layers: the correction gets a layer of its
+    own all the same (the method's name plus -CORRECTION), and the run says so."""
+    text = (Path(__file__).resolve().parents[1] / "templates" / "layers-default.toml").read_text(encoding="utf-8")
+    old = re.sub(r"\[layers\.fillet_\w+_correction\]\n(?:\w+ = .*\n)*", "", text)
+    assert "_correction]" not in old
+    (tmp_path / "old.toml").write_text(old, encoding="utf-8")
+    src = tmp_path / "turn.dxf"
+    draw_route(src, [("arc", 45.0, math.radians(90))])
+    out = tmp_path / "out.dxf"
+    res = invoke("run", src, "--aircraft", "A320", "--no-obstacles", "--fillet", "icao", "--guide-offset", "2",
+                 "--layers", tmp_path / "old.toml", "-o", out)
+    assert "has no [layers.fillet_icao_correction]" in res.output, res.output
+    assert drawn_rings(out, "DXFTURN-A320-FILLET-ICAO-CORRECTION")

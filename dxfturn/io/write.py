@@ -429,7 +429,7 @@ def with_correction_layers(template: LayerTemplate, keys: Iterable[str] = (),
                                   description=f"corrected set of the {style.description}")
             if warnings is not None and own in keys:
                 warnings.append(f"layer template {template.name!r} has no [layers.{own}]: the corrections "
-                                f"are drawn on {style.name}-CORRECTION, styled like [layers.{key}]")
+                                f"are drawn on the layer {style.name}-CORRECTION, styled like [layers.{key}]")
     return replace(template, layers=layers) if len(layers) > len(template.layers) else template
 
 

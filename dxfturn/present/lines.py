@@ -61,7 +61,7 @@ def _route_proof_lines(proofs: dict | None, u: str) -> list[str]:
             out.append(f"      ... {len(rp['shortfalls']) - 3} more in the report")
         corr = rp.get("correction")
         if corr:
-            out.append(f"      route correction: {corr['description']}: "
+            out.append(f"      route correction (its own layer): {corr['description']}: "
                        f"{'verifies' if corr['verified'] else 'still short'} (min margin {fixed(corr['min_margin'])} {u})")
     return out
 
