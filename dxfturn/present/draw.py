@@ -290,8 +290,9 @@ def fillet_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLength
             size = (f"r {fmt.text(q.get('r'))}, l {fmt.text(q.get('l'))}" if p.method.startswith("icao") else
                     f"F {fmt.text(q.get('F'))}, L {fmt.text(q.get('L'))}" if p.method == "faa" else
                     f"r {fmt.text(q['r'])}" if q.get("r") is not None else "tyre-edge envelope")
-            if p.patches:
-                size += f" + {len(p.patches)} route patch{'es' * (len(p.patches) > 1)}"
+            patches = len(polygons(*p.patches))
+            if patches:
+                size += f" + {patches} route patch{'es' * (patches > 1)}"
             proof = proof_text(p.verified, p.min_margin, fmt)
             area = fmt.area_text(p.added_area)
             where = np.asarray(drawn[0].representative_point().coords)[0]

@@ -102,7 +102,7 @@ def proposal_entry(p: FilletProposal, scale: Scale) -> dict:
         "where_short": None if p.verified is not False else margin_at_entry(p.margin_at, scale),
         "added_area": scale.area(p.added_area) if p.applies else None,
         "missing_area": scale.area(p.missing_area),
-        "route_patches": len(p.patches),
+        "route_patches": len(polygons(*p.patches)),
         "correction": None if not p.correction else correction_entry(p.correction, scale),
         "notes": list(p.notes),
         "edge": edge_entry(p.edge, scale),
