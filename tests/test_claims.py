@@ -71,10 +71,11 @@ def paved_area(rings: list) -> float:
 
 
 def claims(report: dict) -> dict:
-    """Layer key -> the claims made verified that pave it: (what, route min margin, pieces or None).
+    """Layer key -> the claims made verified that pave it: (what, route min margin, curve).
 
-    A curve's claim is proved over the curve's stretch: its margin is not the route's
-    (None), but paving its layer must leave no violation all the same."""
+    A route's claim has the route's margin and no curve; a curve's claim is proved over
+    the curve's stretch: its margin is not the route's (None), and it answers for that
+    curve's stretch only (its index)."""
     out: dict = {}
     for r in report["routes"]:
         for m, rp in (r.get("fillet_proofs") or {}).items():
@@ -83,18 +84,32 @@ def claims(report: dict) -> dict:
             cor = rp.get("correction")
             if cor and cor["verified"]:
                 out.setdefault(correction_key(m), []).append((f"{r['id']} {m} route correction", cor["min_margin"],
-                                                              cor["pieces"]))
+                                                              None))
         for c in r["curves"]:
             for key, p in (c.get("fillet") or {}).items():
                 if not isinstance(p, dict) or "verified" not in p:
                     continue
                 if p["verified"]:
                     out.setdefault(fillet_key(p["method"]), []).append(
-                        (f"{r['id']} curve {c['index'] + 1} {key}", None, None))
+                        (f"{r['id']} curve {c['index'] + 1} {key}", None, c["index"]))
                 if p.get("correction") and p["correction"]["verified"]:
                     out.setdefault(correction_key(p["method"]), []).append(
-                        (f"{r['id']} curve {c['index'] + 1} {key} correction", None, None))
+                        (f"{r['id']} curve {c['index'] + 1} {key} correction", None, c["index"]))
     return out
+
+
+def unserved(report: dict, curves: set) -> list[dict]:
+    """The route proofs' shortfalls that none of ``curves`` serves, with their route."""
+    return [{**s, "route": r["id"]} for r in report["routes"] for rp in (r.get("fillet_proofs") or {}).values()
+            for s in rp["shortfalls"] if s["curve"] not in curves]
+
+
+def covers(shortfall: dict, route: dict, v: dict) -> bool:
+    """A re-run's violation lies within a shortfall of the same route and direction."""
+    rev = shortfall["direction"] == "REV"
+    return (route["id"] == shortfall["route"] + ("-REV" if rev else "")
+            and shortfall["station_start"] - 0.01 <= v["station_start"]
+            and v["station_end"] <= shortfall["station_end"] + 0.01)
 
 
 @pytest.fixture(scope="module", params=sorted(ROUTES))
@@ -147,8 +162,12 @@ def test_paving_what_is_drawn_for_each_verified_claim_passes(designed, tmp_path)
         paved = tmp_path / f"{key}.dxf"
         doc.saveas(paved)
         again = run(paved, tmp_path / f"{key}_out.dxf", options, "--fillet", "none")
+        # a curve's claim answers for its curve: where the route proof finds the route short
+        # on no claiming curve's stretch (another curve's, or the route's own) it may stay
+        # short when only curves claim
+        excused = [] if any(curve is None for _, _, curve in said) else unserved(report, {c for *_, c in said})
         bad = [(r["id"], v["part"], v["side"], v["worst"]) for r in again["routes"] for v in r["violations"]
-               if v["kind"] == "pavement"]
+               if v["kind"] == "pavement" and not any(covers(u, r, v) for u in excused)]
         assert not bad, (key, [w for w, _, _ in said], bad)
         got = min(r["min_gear_edge_margin"]["value"] for r in again["routes"])
         for what, margin, _ in said:
