@@ -271,7 +271,7 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
     and the joint cuts everything between them.
     """
     turn = float(wrap_angle(after[0].start_heading - before[-1].end_heading))
-    span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 20.0) if span is None else span
+    span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 40.0) if span is None else span
     back, ahead = [0.0], [0.0]
     for sg in reversed(before):
         if back[-1] > span or len(back) > most:
