@@ -23,7 +23,7 @@ from conftest import invoke
 DRAWN = ("nose_gear", "main_gear_centre", "main_gear_outer", "main_gear_legs", "wingtip", "stabiliser",
          "gear_margin", "wingtip_clearance", "envelope", "steering", "violations", "fillet_icao",
          "fillet_icao_composite", "fillet_faa", "fillet_exact", "fillet_icao_correction",
-         "fillet_icao_composite_correction", "fillet_faa_correction")
+         "fillet_icao_composite_correction", "fillet_faa_correction", "corner_arcs")
 
 
 @pytest.mark.parametrize("name", sorted(BUILTIN))

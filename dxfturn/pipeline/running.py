@@ -29,6 +29,7 @@ from dxfturn.pipeline.reading import Reading, read
 from dxfturn.pipeline.result import FleetResult, Result
 from dxfturn.present import draw
 from dxfturn.present.annotation import place_labels
+from dxfturn.present.corners import corner_features
 from dxfturn.rules.aircraft import aircraft_for_run
 from dxfturn.rules.corners import corner_radius
 from dxfturn.units import DrawingLengths, to_units
@@ -129,6 +130,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     block = symbol_block_name(settings.aircraft_code)
     for res in results:
         features.extend(draw.features_for(res, settings, __version__, fmt, block))
+    if net is not None:
+        features += corner_features(net, settings.aircraft_code, draw.text_height(settings), fmt)
     features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)
     return Result(drawing, settings, results, features, [symbol], warnings,
@@ -177,15 +180,22 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing) -
 
 
 def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:
-    """Why the run is incomplete at corners it could not turn: one reason per corner
-    (or path) whose arc does not fit, in drawing coordinates."""
+    """Why the run is incomplete at the corners it could not turn: one reason per corner
+    whose arc does not fit (drawing coordinates), and one per cause for the movements
+    whose path cannot be joined, naming their first and last edges."""
     k = drawing.metres_per_unit
-    out = []
+    out, paths = [], {}
     for n, a, b, turn, reason in net.kinks:
-        xy = drawing.to_drawing(net.nodes[n].xy[None, :])[0] if n is not None else None
-        where = f"corner at {xy[0]:.1f}, {xy[1]:.1f} ({turn:.0f} deg, {a} -> {b})" if xy is not None else f"path {a} ... {b}"
-        out.append(f"{where} drawn without an arc: {reason}; the R {to_units(net.radius, k):.1f} {drawing.units} "
-                   f"turn ({why}) does not fit, so the movements through it are not analysed")
+        if turn:
+            xy = drawing.to_drawing(net.nodes[n].xy[None, :])[0]
+            out.append(f"corner at {xy[0]:.1f}, {xy[1]:.1f} ({turn:.0f} deg, {a} -> {b}) drawn without an arc: "
+                       f"the R {to_units(net.radius, k):.1f} {drawing.units} turn ({why}) does not fit ({reason}); "
+                       "the movements through it are not analysed")
+        else:
+            paths.setdefault(reason, []).append(f"{a} ... {b}")
+    for reason, which in paths.items():
+        out.append(f"{len(which)} movement(s) ({', '.join(which[:3])}{', ...' if len(which) > 3 else ''}) not "
+                   f"analysed: {reason}")
     return out
 
 

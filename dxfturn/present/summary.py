@@ -44,11 +44,14 @@ def summary(report: dict, verbose: bool = False) -> str:
     if net:
         lines.append(f"network: {net['nodes']} nodes ({net['junctions']} junctions, {net['crossings']} crossings, "
                      f"{len(net['dead_ends'])} dead ends), {net['edges']} edges, {net['movements']} movements "
-                     f"analysed; {len(net['snaps_over_1cm'])} snaps over 1 cm, {len(net['kinks'])} kinks, "
+                     f"analysed; {len(net['snaps_over_1cm'])} snaps over 1 cm, {len(net.get('corners', []))} "
+                     f"corners drawn without an arc turned, {len(net['kinks'])} not (see why the run is incomplete), "
                      f"{len(net['near_misses'])} near misses; {len(net['violation_places'])} places with violations")
-        for k in net["kinks"][:10]:
-            lines.append(f"  kink at node {k['node']}: {k['from_edge']} -> {k['to_edge']} turns {k['turn_deg']:.1f} deg "
-                         "and cannot be driven; draw a curve if one is meant")
+        corners = net.get("corners", [])
+        for c in corners[:10]:
+            lines.append(f"  {c['description']} ({c['turn_deg']:.0f} deg)")
+        if len(corners) > 10:
+            lines.append(f"  ... {len(corners) - 10} more corners (the report's network.corners; drawn on their layer)")
         for m in net["near_misses"][:10]:
             lines.append(f"  near miss: an end of {m['route']} is {m['gap_m']:.2f} m from another centerline and "
                          "not joined (--snap)")
