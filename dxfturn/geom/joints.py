@@ -36,6 +36,10 @@ TOUCH = 1e-6
 #: COLLINEAR_OFFSET are collinear: a straight piece bridges them exactly (radians, metres).
 COLLINEAR_TURN = 1e-4
 COLLINEAR_OFFSET = 1e-3
+#: A corner turning less than this whose arc does not fit (a chord-digitised curve with a
+#: small jump of direction) is driven as drawn: the steering law's response to a small
+#: kink is a small, smooth deviation, not the pivot of a large one (radians; 15 deg).
+DRIVEN_AS_DRAWN = math.radians(15.0)
 #: A bridge between pieces offset sideways by o runs at least this many times o along
 #: the second piece: the biarc's curvature stays below about 4 / (ratio^2 o), so that a
 #: 30 cm offset is taken over 9 m (radii of about 70 m), not in one step.
@@ -259,12 +263,12 @@ def _arc_from(p: np.ndarray, h: float, q: np.ndarray) -> Line | Arc:
 
 
 def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: float, reach: float = 0.0,
-               span: float | None = None, most: int = 40) -> tuple[Joint | None, str]:
+               span: float | None = None, most: int = 400, tries: int = 4000) -> tuple[Joint | None, str]:
     """The corner arc between the path ``before`` (travelled to its end) and the path
     ``after`` (from its start), its tangent points on any piece that starts within
-    ``span`` of the corner on either side (at most ``most`` pieces a side: a painted
-    line digitised as many short pieces, or curling into the corner more tightly than
-    the aircraft turns).
+    ``span`` of the corner on either side (at most ``most`` pieces a side and ``tries``
+    pairs: a painted line digitised as many short pieces, or curling into the corner
+    more tightly than the aircraft turns).
 
     The pairs of pieces are tried nearest the corner first (by their distance from it
     along the paths); the first arc whose tangent points lie on its pieces is taken,
@@ -281,10 +285,14 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
         if ahead[-1] > span or len(ahead) > most:
             break
         ahead.append(ahead[-1] + sg.length)
-    order = sorted(((i, j) for i in range(len(back) - 1) for j in range(len(ahead) - 1)),
-                   key=lambda ij: (back[ij[0]] + ahead[ij[1]], ij))
+    # the pairs nearest the corner first, at most `tries` of them (a chord-digitised curve
+    # has hundreds of pieces within reach)
+    bi, aj = np.meshgrid(np.arange(len(back) - 1), np.arange(len(ahead) - 1), indexing="ij")
+    dist = np.asarray(back)[:-1][bi] + np.asarray(ahead)[:-1][aj]
+    order = np.argsort(dist, axis=None, kind="stable")[:tries]
     why = ""
-    for i, j in order:
+    for flat in order:
+        i, j = int(bi.flat[flat]), int(aj.flat[flat])
         a, b = before[len(before) - 1 - i], after[j]
         joint, reason = corner_arc(a, b, radius, reach if (i, j) == (0, 0) else 0.0)
         if joint is None:
@@ -316,4 +324,51 @@ def trim_path(segments: Sequence[Segment], start: float = 0.0, end: float = 0.0)
         end = 0.0
     if out and end < 0:
         out[-1] = out[-1].sub(0.0, out[-1].length - end)
+    return out
+
+
+def round_corners(segments: Sequence[Segment], radius: float, min_turn: float,
+                  max_turn: float) -> tuple[list, list, list]:
+    """The pieces of one centerline with each vertex drawn without an arc (a change of
+    direction between ``min_turn`` and ``max_turn``, radians) replaced by its corner arc.
+
+    Returns
+    -------
+    (pieces, joints, unfit)
+        The new pieces; the corner joints made; for each vertex whose arc does not fit
+        (or overlaps the previous one), its (vertex point, turn, why), except those
+        turning less than :data:`DRIVEN_AS_DRAWN`, which stay as drawn.
+    """
+    segs = list(segments)
+    starts = np.concatenate([[0.0], np.cumsum([sg.length for sg in segs])])
+    regions, joints, unfit = [], [], []
+    for i in range(1, len(segs)):
+        turn = float(wrap_angle(segs[i].start_heading - segs[i - 1].end_heading))
+        if not (min_turn <= abs(turn) <= max_turn):
+            continue
+        joint, why = fit_corner(segs[:i], segs[i:], radius)
+        at = starts[i]
+        if joint is not None and regions and at - joint.cut_before < regions[-1][1] - 1e-9:
+            joint, why = None, "its arc overlaps the previous corner's"
+        if joint is None:
+            if abs(turn) > DRIVEN_AS_DRAWN:
+                unfit.append((tuple(segs[i].start), turn, why))
+            continue
+        regions.append((at - joint.cut_before, at + joint.cut_after, list(joint.between)))
+        joints.append(joint)
+    out, pos = [], 0.0
+    for lo, hi, between in regions:
+        out += slice_chain(segs, starts, pos, lo) + between
+        pos = hi
+    out += slice_chain(segs, starts, pos, starts[-1])
+    return out, joints, unfit
+
+
+def slice_chain(segs: Sequence[Segment], starts: np.ndarray, a: float, b: float) -> list:
+    """The pieces of a chain between stations ``a`` and ``b``."""
+    out = []
+    for sg, s0 in zip(segs, starts[:-1]):
+        lo, hi = max(a, s0), min(b, s0 + sg.length)
+        if hi - lo > 1e-9:
+            out.append(sg if (lo - s0 < 1e-12 and s0 + sg.length - hi < 1e-12) else sg.sub(lo - s0, hi - s0))
     return out

@@ -17,12 +17,14 @@ import numpy as np
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline
-from dxfturn.geom.joints import bridge, fit_corner
+from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, slice_chain
+from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.network import HISTORY_TOL, STATE_TOL, Network, Node
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Sequence
+    from dxfturn.geom.joints import Joint
 
 
 @dataclass
@@ -81,7 +83,8 @@ def for_radius(net: Network, radius: float) -> Network:
     Each corner passage whose arc fits (:func:`dxfturn.geom.joints.fit_corner`) on its
     straightest approach and exit keeps it (``joints``; :func:`joined` fits it again on
     each path); one whose arc does not fit is removed from the drivable states and listed
-    in ``kinks`` with why. The network itself is left as it is (every aircraft of a fleet
+    in ``kinks`` with why, unless it turns less than
+    :data:`dxfturn.geom.joints.DRIVEN_AS_DRAWN` (then it is driven as drawn). The network itself is left as it is (every aircraft of a fleet
     derives its own).
     """
     joints, kinks = {}, []
@@ -90,12 +93,13 @@ def for_radius(net: Network, radius: float) -> Network:
         before = [sg for st in _walk(net, a, reach, back=True)[::-1] + [a] for sg in net.guideline(st).segments]
         after = [sg for st in [out] + _walk(net, out, reach, back=False) for sg in net.guideline(st).segments]
         joint, why = fit_corner(before, after, radius, reach=net.snap)
-        if joint is None:
-            kinks.append((n, a[0], out[0], turn, why))
-        else:
+        if joint is not None:
             joints[(a, out)] = joint
+        elif math.radians(turn) > DRIVEN_AS_DRAWN:
+            kinks.append((n, a[0], out[0], turn, why))
     states = net.states.copy()
-    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints])
+    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints
+                              and math.radians(_) > DRIVEN_AS_DRAWN])
     return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
 
 
@@ -124,8 +128,9 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
     bounds : list of float
         Station where each state begins (the middle of the joint before it), then the
         guideline's length.
-    joints : list of Joint
-        The joints made, one per consecutive pair (``touch`` where the ends met).
+    joints : list of (int, Joint)
+        The joints made, each with the index of the state it leads into (the first, for
+        one corner made of two drawn ones); ``touch`` where the ends met.
 
     Raises
     ------
@@ -137,52 +142,69 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
         raw += list(net.guideline(st).segments)
         marks.append(len(raw))
     starts = np.concatenate([[0.0], np.cumsum([sg.length for sg in raw])])
-    regions, made = [], []           # (raw from, raw to, pieces between)
+    regions = []                     # (raw from, raw to, pieces between, kind, first boundary, joint)
     for k in range(1, len(states)):
         at = starts[marks[k]]
         before, after = raw[:marks[k]], raw[marks[k]:]
         if (states[k - 1], states[k]) in net.joints:
             joint, why = fit_corner(before, after, net.radius, net.snap)
-            if joint is None:
+            drawn_turn = abs(float(wrap_angle(after[0].start_heading - before[-1].end_heading)))
+            if joint is None and drawn_turn > DRIVEN_AS_DRAWN:
                 raise Undrivable(f"the corner between edges {states[k - 1][0]} and {states[k][0]}: {why}")
+            joint = joint or bridge(before[-1].end, before[-1].end_heading, after[0])
         else:
             joint = bridge(before[-1].end, before[-1].end_heading, after[0])
-        between = list(joint.between)
-        # a tangent point in the gap beyond a snapped end: that piece runs on to it
-        if joint.cut_before < 0:
-            last = before[-1]
-            between.insert(0, last.sub(last.length, last.length - joint.cut_before))
-        if joint.cut_after < 0:
-            between.append(after[0].sub(joint.cut_after, 0.0))
-        lo, hi = at - max(joint.cut_before, 0.0), at + max(joint.cut_after, 0.0)
-        made.append(joint)
-        region = (lo, hi, between, joint.kind)
+        region = _region(joint, before, after, at, k)
         # a corner's arc takes in a snapped gap's bridge it overlaps (the arc is tangent to
-        # the pieces it starts and ends on; the gap lies in what it replaces)
-        while regions and lo < regions[-1][1] - 1e-9 and "corner" in (regions[-1][3], joint.kind):
-            if regions[-1][3] == "corner" and joint.kind == "corner":
-                raise Undrivable(f"the corners before and after edge {states[k - 1][0]} need more than its "
-                                 "length for their arcs")
-            if joint.kind != "corner":
+        # the pieces it starts and ends on; the gap lies in what it replaces); two corners
+        # whose arcs overlap are one turn, fitted from before the first to after the second
+        while region is not None and regions and region[0] < regions[-1][1] - 1e-9:
+            last = regions[-1]
+            if joint.kind != "corner" and last[3] == "corner":
                 region = None
-                break
-            regions.pop()
-        if region is not None:
-            if regions and lo < regions[-1][1] - 1e-9:
+            elif joint.kind == "corner" and last[3] != "corner":
+                regions.pop()
+            elif joint.kind == "corner":
+                k0 = last[4]
+                joint, why = fit_corner(raw[:marks[k0]], after, net.radius, 0.0)
+                if joint is None:
+                    raise Undrivable(f"the corners at both ends of edge {states[k - 1][0]} are one turn, and "
+                                     f"it cannot be made: {why}")
+                regions.pop()
+                region = _region(joint, raw[:marks[k0]], after, at, k0, start=starts[marks[k0]])
+            else:
                 raise Undrivable(f"the joints before and after edge {states[k - 1][0]} overlap")
+        if region is not None:
             regions.append(region)
     segs, pos, mids = [], 0.0, []
-    for lo, hi, between, _ in regions:
-        segs += _raw_slice(raw, starts, pos, lo)
+    for lo, hi, between, *_ in regions:
+        segs += slice_chain(raw, starts, pos, lo)
         done = sum(sg.length for sg in segs)
         mids.append((lo, hi, done, done + sum(sg.length for sg in between)))
         segs += between
         pos = hi
-    segs += _raw_slice(raw, starts, pos, starts[-1])
+    segs += slice_chain(raw, starts, pos, starts[-1])
     g = Guideline(segs)
     bounds = [0.0] + [_mapped(starts[marks[k]], mids) for k in range(1, len(states))] + [g.length]
-    bounds.append(g.length)
+    made = [(r[4], r[5]) for r in regions]
     return g, bounds, made
+
+
+def _region(joint: Joint, before: Sequence, after: Sequence, at: float, k: int,
+            start: float | None = None) -> tuple:
+    """The stretch of the raw path a joint replaces: (from, to, pieces between, kind, the
+    boundary it starts at, the joint). ``at`` is the raw station of the end of ``after``'s first
+    boundary and ``start`` that of ``before``'s end (the same, unless the joint spans
+    several states)."""
+    start = at if start is None else start
+    between = list(joint.between)
+    # a tangent point in the gap beyond a snapped end: that piece runs on to it
+    if joint.cut_before < 0:
+        last = before[-1]
+        between.insert(0, last.sub(last.length, last.length - joint.cut_before))
+    if joint.cut_after < 0:
+        between.append(after[0].sub(joint.cut_after, 0.0))
+    return (start - max(joint.cut_before, 0.0), at + max(joint.cut_after, 0.0), between, joint.kind, k, joint)
 
 
 def _mapped(at: float, mids: Sequence[tuple]) -> float:
@@ -195,17 +217,6 @@ def _mapped(at: float, mids: Sequence[tuple]) -> float:
         if hi <= at:
             shift += (hi - lo) - (new1 - new0)
     return at - shift
-
-
-def _raw_slice(raw: Sequence, starts: np.ndarray, a: float, b: float) -> list:
-    """The pieces of the raw path between raw stations ``a`` and ``b``."""
-    out = []
-    for sg, s0 in zip(raw, starts[:-1]):
-        s1 = s0 + sg.length
-        lo, hi = max(a, s0), min(b, s1)
-        if hi - lo > 1e-9:
-            out.append(sg if (lo - s0 < 1e-12 and s1 - hi < 1e-12) else sg.sub(lo - s0, hi - s0))
-    return out
 
 
 def _walk(net: Network, state: tuple[str, bool], length: float, back: bool) -> list[tuple[str, bool]]:
@@ -345,9 +356,9 @@ def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence,
         out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: no "
                    "drawn path or corner leads into it, so the aircraft is put down aligned there")
     corners = {(p, c): n for n, p, c, _ in net.corners}
-    for k, j in enumerate(joints):
-        if j.kind == "corner" and bounds[k + 1] >= check - 1e-6:
-            out.append(f"turns at node {corners.get((states[k], states[k + 1]))}, a corner drawn without an arc, "
+    for k, j in joints:
+        if j.kind == "corner" and bounds[k] >= check - 1e-6:
+            out.append(f"turns at node {corners.get((states[k - 1], states[k]))}, a corner drawn without an arc, "
                        f"as an R {j.radius:.1f} m arc ({abs(math.degrees(j.turn)):.0f} deg)")
     return out
 

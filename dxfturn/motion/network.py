@@ -69,6 +69,9 @@ MAX_KINK = 3.0
 #: Heading changes up to this at a node are corners a pilot turns (degrees); a sharper
 #: one (two lines meeting at less than 45 degrees) is no movement a drawing means.
 MAX_CORNER = 135.0
+#: Vertices closer than this are one corner, measured by the change of direction across
+#: it (metres).
+CORNER_WINDOW = 1.0
 #: At a line's end, ways on that turn this much more than the least turning one are not
 #: corners (degrees).
 CORNER_CHOICE = 30.0
@@ -203,6 +206,31 @@ def _touching(routes: Sequence[Route], snap: float) -> list[tuple[int, float, np
     return out
 
 
+def corner_stations(g: Guideline, min_turn: float, window: float = CORNER_WINDOW) -> list[float]:
+    """Stations of a centerline's vertices drawn without an arc, read as a designer means
+    them: the vertices turning ``min_turn`` or more within ``window`` of one another are
+    one corner (at the sharpest
+    of them), and it counts only where the direction a ``window`` before it and after it
+    differs by ``min_turn`` or more (a curl of centimetres turning back on itself is no
+    corner)."""
+    out, group = [], []
+    for k in (k for k in g.kinks if abs(k.angle) >= min_turn):
+        if group and k.station - group[-1].station > window:
+            out.append(group)
+            group = []
+        group.append(k)
+    if group:
+        out.append(group)
+    found = []
+    for grp in out:
+        a = max(grp[0].station - window, 0.0)
+        b = min(grp[-1].station + window, g.length)
+        turn = float(wrap_angle(g.heading(np.array([b]))[0] - g.heading(np.array([a]))[0]))
+        if abs(turn) >= min_turn:
+            found.append(max(grp, key=lambda k: abs(k.angle)).station)
+    return found
+
+
 def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KINK) -> Network:
     """The network of some centerlines (:class:`dxfturn.model.Route`, local metres).
 
@@ -219,9 +247,8 @@ def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KIN
     points = _touching(routes, snap)
     # a vertex drawn without an arc is a corner: split there, so that it is turned as one
     for i, r in enumerate(routes):
-        for k in r.guideline.kinks:
-            if abs(k.angle) >= math.radians(max_kink):
-                points.append((i, k.station, r.guideline.point(np.array([k.station]))[0], "corner", 0.0))
+        for st in corner_stations(r.guideline, math.radians(max_kink)):
+            points.append((i, st, r.guideline.point(np.array([st]))[0], "corner", 0.0))
     # cluster split points into nodes: connected components of "within snap"
     xy = np.array([p[2] for p in points]) if points else np.zeros((0, 2))
     near = nx.Graph()
@@ -269,7 +296,9 @@ def build(routes: Sequence[Route], snap: float = SNAP, max_kink: float = MAX_KIN
             nodes[n] = Node(n, g.point(np.array([g.length]))[0], "dead end")
             merged.append((g.length, n))
         for (a, na), (b, nb) in zip(merged[:-1], merged[1:]):
-            if b - a < 1e-6:
+            # a piece between two points of one node (ends snapped together) is no edge:
+            # a loop of a few centimetres only the snap made
+            if b - a < 1e-6 or (na == nb and b - a <= max(snap, 1e-6)):
                 continue
             eid = f"E{len(edges) + 1}"
             edges[eid] = Edge(eid, g.slice(a, b), r.id, list(r.handles), r.layer, na, nb, (a, b))

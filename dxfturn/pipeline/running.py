@@ -7,6 +7,7 @@ are in the drawing's units; the core works in metres.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
@@ -32,6 +33,8 @@ from dxfturn.present.annotation import place_labels
 from dxfturn.present.corners import corner_features
 from dxfturn.rules.aircraft import aircraft_for_run
 from dxfturn.rules.corners import corner_radius
+from dxfturn.geom.guideline import Guideline
+from dxfturn.geom.joints import round_corners
 from dxfturn.units import DrawingLengths, to_units
 
 if TYPE_CHECKING:
@@ -104,7 +107,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
         found = _movements(net, opt, ac.datum_length(opt.guide), drawing)
         incomplete += corner_gaps(net, drawing, why)
     else:
-        found = reading.pieces
+        found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, incomplete)
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
                             reading.template.input.get("context", {}), found, network=net is not None,
                             sites=reading.sites)
@@ -130,8 +133,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     block = symbol_block_name(settings.aircraft_code)
     for res in results:
         features.extend(draw.features_for(res, settings, __version__, fmt, block))
-    if net is not None:
-        features += corner_features(net, settings.aircraft_code, draw.text_height(settings), fmt)
+    corners = list(net.joints.values()) if net is not None else piece_corners
+    features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)
     features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)
     return Result(drawing, settings, results, features, [symbol], warnings,
@@ -177,6 +180,32 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing) -
         r.movement_info = movement_info(net, mv)
         routes.append(r)
     return routes
+
+
+def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options, drawing: Drawing,
+             incomplete: list) -> tuple[list[Route], list]:
+    """The pieces (``--pieces``) with each vertex drawn without an arc turned as a corner
+    (:func:`dxfturn.geom.joints.round_corners`), the corners made, and a reason added to
+    ``incomplete`` for each piece left out because a corner's arc does not fit."""
+    radius, why = corner_radius(ac, standard, opt.guide)
+    k = drawing.metres_per_unit
+    out, made = [], []
+    for r in pieces:
+        segs, joints, unfit = round_corners(r.guideline.segments, radius, math.radians(opt.max_kink),
+                                            math.radians(network.MAX_CORNER))
+        if unfit:
+            xy = drawing.to_drawing(np.array([unfit[0][0]]))[0]
+            incomplete.append(f"centerline {r.id} not analysed: its corner at {xy[0]:.1f}, {xy[1]:.1f} "
+                              f"({abs(math.degrees(unfit[0][1])):.0f} deg) drawn without an arc cannot be turned "
+                              f"at R {to_units(radius, k):.1f} {drawing.units} ({why}): {unfit[0][2]}")
+            continue
+        if joints:
+            notes = [f"{len(joints)} corner(s) drawn without an arc turned as R {to_units(radius, k):.1f} "
+                     f"{drawing.units} arcs ({why})"]
+            r = replace(r, guideline=Guideline(segs, list(r.guideline.gaps)), warnings=list(r.warnings) + notes)
+        made += joints
+        out.append(r)
+    return out, made
 
 
 def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:

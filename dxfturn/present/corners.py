@@ -14,14 +14,16 @@ import numpy as np
 from dxfturn.present.features import Feature
 
 if TYPE_CHECKING:
-    from dxfturn.motion.network import Network
+    from collections.abc import Iterable
+    from dxfturn.geom.joints import Joint
     from dxfturn.units import DrawingLengths
 
 
-def corner_features(net: Network, code: str, height: float, fmt: DrawingLengths) -> list[Feature]:
-    """The arc of every corner the aircraft turns, once per place, with its label."""
+def corner_features(joints: Iterable[Joint], code: str, height: float, fmt: DrawingLengths) -> list[Feature]:
+    """The arc of every corner the aircraft turns (``Network.joints``, or the corners of
+    the pieces), once per place, with its label."""
     out, seen = [], []
-    for j in net.joints.values():
+    for j in joints:
         arc = j.between[0]
         mid = arc.point(np.array([arc.length / 2.0]))[0]
         if any(np.hypot(*(mid - m)) < 0.01 for m in seen):     # the same arc the other way
