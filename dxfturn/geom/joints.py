@@ -262,9 +262,9 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
                span: float | None = None, most: int = 40) -> tuple[Joint | None, str]:
     """The corner arc between the path ``before`` (travelled to its end) and the path
     ``after`` (from its start), its tangent points on any piece that starts within
-    ``span`` of the corner on either side (at most ``most`` pieces a side: a painted
-    line digitised as many short pieces, or curling into the corner more tightly than
-    the aircraft turns).
+    ``span`` of the corner on either side (at most ``most`` pieces a side, consecutive
+    collinear lines counted as one: a painted line digitised as many short pieces, or
+    curling into the corner more tightly than the aircraft turns).
 
     The pairs of pieces are tried nearest the corner first (by their distance from it
     along the paths); the first arc whose tangent points lie on its pieces is taken,
@@ -272,20 +272,13 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
     """
     turn = float(wrap_angle(after[0].start_heading - before[-1].end_heading))
     span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 40.0) if span is None else span
-    back, ahead = [0.0], [0.0]
-    for sg in reversed(before):
-        if back[-1] > span or len(back) > most:
-            break
-        back.append(back[-1] + sg.length)
-    for sg in after:
-        if ahead[-1] > span or len(ahead) > most:
-            break
-        ahead.append(ahead[-1] + sg.length)
+    near_a, back = _near_pieces(before, span, most, back=True)
+    near_b, ahead = _near_pieces(after, span, most, back=False)
     order = sorted(((i, j) for i in range(len(back) - 1) for j in range(len(ahead) - 1)),
                    key=lambda ij: (back[ij[0]] + ahead[ij[1]], ij))
     why = ""
     for i, j in order:
-        a, b = before[len(before) - 1 - i], after[j]
+        a, b = near_a[i], near_b[j]
         joint, reason = corner_arc(a, b, radius, reach if (i, j) == (0, 0) else 0.0)
         if joint is None:
             why = why or reason
@@ -294,6 +287,40 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
                      joint.vertex, joint.radius, joint.gap), ""
     return None, (f"no R {radius:.1f} m arc is tangent to both legs within {span:.0f} m of the corner "
                   f"(nearest: {why})")
+
+
+def _near_pieces(path: Sequence[Segment], span: float, most: int, back: bool) -> tuple[list, list]:
+    """The pieces of ``path`` nearest its end (``back``) or its start, nearest first, and
+    the distance from the corner at which each begins, then where the last one ends.
+
+    Consecutive collinear lines are taken as one (a line digitised in pieces of a few
+    centimetres would otherwise spend ``most`` pieces within a metre of the corner).
+    """
+    out, dist = [], [0.0]
+    for sg in (reversed(path) if back else path):
+        first, last = (sg, out[-1]) if back and out else (out[-1] if out else None, sg)
+        if first is not None and _collinear(first, last):
+            out[-1] = Line(first.p0, last.p1)
+            dist[-1] += sg.length
+            continue
+        if dist[-1] > span or len(out) >= most:
+            break
+        out.append(sg)
+        dist.append(dist[-1] + sg.length)
+    return out, dist
+
+
+def _collinear(a: Segment, b: Segment) -> bool:
+    """``a`` and then ``b`` are lines that touch and lie on one line (to :data:`TOUCH`)."""
+    if not (isinstance(a, Line) and isinstance(b, Line)):
+        return False
+    if abs(float(wrap_angle(b.start_heading - a.end_heading))) >= COLLINEAR_TURN:
+        return False
+    p0, q, p1 = (np.asarray(v, float) for v in (a.p0, a.p1, b.p1))
+    chord = p1 - p0
+    length = float(np.hypot(*chord))
+    side = abs(float(chord[0] * (q - p0)[1] - chord[1] * (q - p0)[0])) / length if length > 0 else 0.0
+    return float(np.hypot(*np.subtract(b.p0, a.p1))) <= TOUCH and side <= TOUCH
 
 
 def trim_path(segments: Sequence[Segment], start: float = 0.0, end: float = 0.0) -> list:
