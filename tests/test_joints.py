@@ -29,6 +29,7 @@ from conftest import new_drawing, save
 from dxfturn.geom.joints import biarc, bridge, corner_arc, fit_corner, tangent_length
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.geom.vectors import wrap_angle
+from dxfturn.motion.network import start_node
 from dxfturn.rules.aircraft import find_aircraft
 from dxfturn.rules.corners import corner_radius
 
@@ -366,15 +367,12 @@ def test_a_45_cm_collinear_gap_is_the_drawing_without_it(tmp_path, lead_in_numbe
     res = _run(_lead_in(tmp_path, "gap.dxf", gap=0.45), B744)
     assert any(abs(g - 0.45) < 1e-6 for _, g, _ in res.network.snaps)
     _same(_numbers(res), ref)
-    for r in res.routes:
-        g = r.route.guideline
-        assert not g.kinks
-        ends = np.array([sg.end for sg in g.segments[:-1]])
-        starts = np.array([sg.start for sg in g.segments[1:]])
-        assert np.max(np.hypot(*(ends - starts).T)) < 1e-6
+    _guideline_smooth(res)
 
 
 def _guideline_smooth(res) -> None:
+    """Every movement's guideline: no kink (direction continuous to 1e-6 rad, the
+    guideline's own tangent tolerance) and no step (pieces touch to 1e-6 m)."""
     for r in res.routes:
         g = r.route.guideline
         assert not g.kinks, g.kinks
@@ -434,10 +432,10 @@ def test_every_movement_through_a_right_angled_junction_has_its_approach(tmp_pat
     through = leaving = 0
     for r in res.routes:
         mv = r.route.movement
-        first = dxfturn.motion.network.start_node(net, mv.states[0])
+        first = start_node(net, mv.states[0])
         assert first.kind == "dead end", (mv.id, mv.states)
         assert not any("no approach" in n for n in mv.notes), mv.notes
-        if junction.id in {dxfturn.motion.network.start_node(net, s).id for s in mv.states[1:]}:
+        if junction.id in {start_node(net, s).id for s in mv.states[1:]}:
             through += 1
         inn = mv.states[mv.into]
         if net.edges[inn[0]].route == "R2" and inn[1]:
