@@ -310,14 +310,11 @@ def test_a_corner_without_an_arc_is_the_turn_with_the_rules_arc(tmp_path, arc_nu
     assert not res.incomplete
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the default run (no --network) reads a lone polyline as pieces: Network.meets() is "
-    "false without a second centerline (dxfturn/pipeline/reading.py), so its corner is "
-    "checked as drawn and reported as a 90 deg nose steering violation (and a 4.2 m "
-    "nose-gear margin at the vertex)"))
 def test_the_default_run_turns_a_lone_polylines_corner(tmp_path, arc_numbers):
-    """The default run of one polyline with a corner (no other centerline) also turns it."""
-    _same(_numbers(_run(_corner(tmp_path, "one polyline"), network=None)), arc_numbers)
+    """The default run of one polyline with a corner (no other centerline: read as a
+    piece, one direction) also turns it: the same numbers as the arc drawn, that way."""
+    got = _numbers(_run(_corner(tmp_path, "one polyline"), network=None))
+    _same(got, {k: arc_numbers[k] for k in got})
 
 
 def test_the_corner_radius_is_the_rules():
@@ -456,7 +453,7 @@ def test_a_corner_too_short_for_its_arc_makes_the_run_incomplete(tmp_path):
     rep = res.report()
     assert rep["verdict"] == "incomplete" and not res.failed
     reasons = [w for w in res.incomplete if w.startswith("corner at 200.0, 0.0 (90 deg")]
-    assert reasons and all("does not fit, so the movements through it are not analysed" in w for w in reasons)
+    assert reasons and all("does not fit" in w and "the movements through it are not analysed" in w for w in reasons)
     assert any("needs 30.5 m" in w for w in reasons)
     starts = [r.route.movement for r in res.routes
               if any("starts at node" in n and "with no approach" in n for n in r.route.movement.notes)]

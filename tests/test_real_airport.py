@@ -36,7 +36,8 @@ def test_runs_and_reports_every_route(krakow_pieces):
     # 54 polylines: each analysed, or left out with the corner it cannot turn as the reason
     left_out = [w for w in rep["incomplete_reasons"] if w.startswith("centerline R") and "not analysed" in w]
     assert len(rep["routes"]) + len(left_out) == 54 and len(left_out) <= 2
-    assert sum(r["length"] for r in rep["routes"]) == pytest.approx(9100, rel=0.05)
+    # corners turned as arcs are shorter than the vertices they replace
+    assert sum(r["length"] for r in rep["routes"]) == pytest.approx(9100, rel=0.08)
     for r in rep["routes"]:
         assert r["min_gear_edge_margin"] is not None          # pavement was read
         assert r["max_nose_steering_deg"] is not None
