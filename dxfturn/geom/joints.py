@@ -191,37 +191,50 @@ def _foot(leg: Segment, p: np.ndarray) -> tuple[float, np.ndarray]:
     return rel * leg.radius, c + leg.radius * unit(ang)
 
 
-def bridge(a_end: np.ndarray, a_heading: float, b) -> Joint:
-    """Join the end of a piece (point ``a_end``, direction ``a_heading``) to the segment
-    ``b`` (travelled from its start) so that position and direction are continuous.
+def bridge(a_end: np.ndarray, a_heading: float, b: Segment | Sequence[Segment]) -> Joint:
+    """Join the end of a piece (point ``a_end``, direction ``a_heading``) to the path
+    ``b`` (a segment, or the pieces that follow, travelled from the start) so that
+    position and direction are continuous.
 
     Collinear pieces get the straight piece between them (exact: what the drawing
     would hold without the gap). Otherwise the bridge is the biarc from the end to the
-    point of ``b`` that lies :data:`BRIDGE_RATIO` sideways offsets ahead along ``b``
-    (``b`` loses the part before that point), or ``b``'s end if it is shorter.
+    point of ``b`` that lies :data:`BRIDGE_RATIO` sideways offsets ahead along it
+    (across its short first pieces; ``b`` loses the part before that point), or ``b``'s
+    end if it is shorter.
     """
+    path = list(b) if isinstance(b, (list, tuple)) else [b]
+    first = path[0]
     p0 = np.asarray(a_end, float)
-    q = np.asarray(b.start, float)
+    q = np.asarray(first.start, float)
     gap = float(math.hypot(*(q - p0)))
-    turn = float(wrap_angle(b.start_heading - a_heading))
+    turn = float(wrap_angle(first.start_heading - a_heading))
     if gap <= TOUCH:
         return Joint("touch", 0.0, 0.0, (), turn)
-    tb = unit(b.start_heading)
+    tb = unit(first.start_heading)
     rel = p0 - q
     off = abs(float(tb[0] * rel[1] - tb[1] * rel[0]))
     along = float(np.dot(q - p0, tb))
     if abs(turn) < COLLINEAR_TURN and off < COLLINEAR_OFFSET and along > 0:
         return Joint("bridge", 0.0, 0.0, (Line(tuple(p0), tuple(q)),), turn, gap=gap)
     # the bridge ends ahead of the end it leaves (b may start behind it: ends that overlap)
-    cut = min(b.length, max(0.0, -along) + BRIDGE_RATIO * off)
-    p1 = np.asarray(b.point(np.array([cut]))[0], float)
-    h1 = float(b.heading(np.array([cut]))[0])
+    cut = min(sum(sg.length for sg in path), max(0.0, -along) + BRIDGE_RATIO * off)
+    p1, h1 = _along(path, cut)
     pieces = biarc(p0, a_heading, p1, h1)
     if any(isinstance(sg, Arc) and abs(sg.sweep) > math.pi / 4 for sg in pieces):
-        # no gentle bridge within the piece (too short, or turned away): the guided point
+        # no gentle bridge within the path (too short, or turned away): the guided point
         # steps across the gap as drawn (a straight piece would point backwards here)
         return Joint("step", 0.0, 0.0, (), turn, gap=gap)
     return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
+
+
+def _along(path: Sequence[Segment], s: float) -> tuple[np.ndarray, float]:
+    """Point and direction at distance ``s`` along consecutive pieces."""
+    for sg in path:
+        if s <= sg.length or sg is path[-1]:
+            s = min(s, sg.length)
+            return np.asarray(sg.point(np.array([s]))[0], float), float(sg.heading(np.array([s]))[0])
+        s -= sg.length
+    raise ValueError("empty path")
 
 
 def biarc(p0: np.ndarray, h0: float, p1: np.ndarray, h1: float) -> list:

@@ -50,6 +50,8 @@ class Movement:
     start_dead_end, end_dead_end : bool
     notes : list of str
         The kinds of movement (``centerline``, ``junction``, ``path``) and remarks.
+    corners : list of (int, Joint)
+        The corners drawn without an arc it turns where it is checked: node and joint.
     draw_to : float
         Station up to which its tracks are drawn: the end of its own edges (what follows
         is the next movement's), so that every edge's tracks are drawn once a direction.
@@ -67,6 +69,7 @@ class Movement:
     end_dead_end: bool
     notes: list = field(default_factory=list)
     draw_to: float = math.inf
+    corners: list = field(default_factory=list)
 
     def handles(self, net: Network) -> list:
         out = []
@@ -151,16 +154,16 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
             drawn_turn = abs(float(wrap_angle(after[0].start_heading - before[-1].end_heading)))
             if joint is None and drawn_turn > DRIVEN_AS_DRAWN:
                 raise Undrivable(f"the corner between edges {states[k - 1][0]} and {states[k][0]}: {why}")
-            joint = joint or bridge(before[-1].end, before[-1].end_heading, after[0])
+            joint = joint or bridge(before[-1].end, before[-1].end_heading, after[:40])
         else:
-            joint = bridge(before[-1].end, before[-1].end_heading, after[0])
+            joint = bridge(before[-1].end, before[-1].end_heading, after[:40])
         region = _region(joint, before, after, at, k)
         # a corner's arc takes in a snapped gap's bridge it overlaps (the arc is tangent to
         # the pieces it starts and ends on; the gap lies in what it replaces); two corners
         # whose arcs overlap are one turn, fitted from before the first to after the second
         while region is not None and regions and region[0] < regions[-1][1] - 1e-9:
             last = regions[-1]
-            if joint.kind != "corner" and last[3] == "corner":
+            if joint.kind != "corner":       # already inside the corner or bridge before it
                 region = None
             elif joint.kind == "corner" and last[3] != "corner":
                 regions.pop()
@@ -172,8 +175,6 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
                                      f"it cannot be made: {why}")
                 regions.pop()
                 region = _region(joint, raw[:marks[k0]], after, at, k0, start=starts[marks[k0]])
-            else:
-                raise Undrivable(f"the joints before and after edge {states[k - 1][0]} overlap")
         if region is not None:
             regions.append(region)
     segs, pos, mids = [], 0.0, []
@@ -311,6 +312,7 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
                           check, bounds[len(hist) + out_i], dead and not hist, end_dead, [kind],
                           draw_to=bounds[len(hist) + len(body)])
             mv.notes += _remarks(net, states, joints, bounds, check, dead and not hist)
+            mv.corners = turned(net, states, joints, bounds, check)
             if len(found_h) > 1:
                 mv.notes.append("one of several upstream paths that change the state at the junction by more "
                                 f"than {HISTORY_TOL * 100:g} cm" if hist is not found_h[0][0] else
@@ -355,12 +357,18 @@ def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence,
     if put_down and first.kind != "dead end":
         out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: no "
                    "drawn path or corner leads into it, so the aircraft is put down aligned there")
-    corners = {(p, c): n for n, p, c, _ in net.corners}
-    for k, j in joints:
-        if j.kind == "corner" and bounds[k] >= check - 1e-6:
-            out.append(f"turns at node {corners.get((states[k - 1], states[k]))}, a corner drawn without an arc, "
-                       f"as an R {j.radius:.1f} m arc ({abs(math.degrees(j.turn)):.0f} deg)")
+    for n, j in turned(net, states, joints, bounds, check):
+        out.append(f"turns at node {n}, a corner drawn without an arc, as an R {j.radius:.1f} m arc "
+                   f"({abs(math.degrees(j.turn)):.0f} deg)")
     return out
+
+
+def turned(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence, bounds: Sequence[float],
+           check: float) -> list[tuple[int | None, Joint]]:
+    """The corners a path turns from station ``check`` on: (node, joint) each."""
+    corners = {(p, c): n for n, p, c, _ in net.corners}
+    return [(corners.get((states[k - 1], states[k])), j) for k, j in joints
+            if j.kind == "corner" and bounds[k] >= check - 1e-6]
 
 
 def _histories(net: Network, state: tuple[str, bool], d: float) -> list[tuple[list[tuple[str, bool]], bool]]:
@@ -395,6 +403,7 @@ def path_movement(net: Network, states: Sequence[tuple[str, bool]], d: float, na
     check = 0.0 if (dead and not hist) else la
     mv = Movement(name, None, path, len(hist), len(path) - 1, g, check, la, dead and not hist, end_dead, ["path"])
     mv.notes += _remarks(net, path, joints, bounds, check, dead and not hist)
+    mv.corners = turned(net, path, joints, bounds, check)
     return mv
 
 

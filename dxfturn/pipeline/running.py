@@ -133,7 +133,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     block = symbol_block_name(settings.aircraft_code)
     for res in results:
         features.extend(draw.features_for(res, settings, __version__, fmt, block))
-    corners = list(net.joints.values()) if net is not None else piece_corners
+    corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
+        if net is not None else piece_corners
     features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)
     features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)

@@ -45,7 +45,7 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
                         for p, g, r in net.near_misses],
         "kinks": [{"node": n, "from_edge": a, "to_edge": b, "turn_deg": round(t, 2), "why": why}
                   for n, a, b, t, why in net.kinks],
-        "corners": corner_entries(net, scale),
+        "corners": corner_entries(net, list(mv.values()), scale),
         "dead_ends": [dict(zip(("node", "x", "y"), (n.id, *scale.xy(*n.xy)))) if drawing is not None
                       else {"node": n.id} for n in net.nodes.values() if n.kind == "dead end"],
         "violation_places": [violation_place_entry(p, scale) for p in places],
@@ -54,17 +54,20 @@ def network_entry(net: Network, routes: Sequence, results: Sequence[RouteResult]
     }
 
 
-def corner_entries(net: Network, scale: Scale) -> list[dict]:
-    """The corners drawn without an arc that the movements turn, each once, with the arc
-    analysed there (drawing units and coordinates)."""
-    out, seen = [], set()
-    for (a, b), j in net.joints.items():
-        key = (round(j.vertex[0], 3), round(j.vertex[1], 3))
-        if key in seen:
-            continue
-        seen.add(key)
-        x, y = scale.xy(*j.vertex)
-        out.append({"x": x, "y": y, "turn_deg": deg(math.degrees(abs(j.turn))), "radius": scale.length(j.radius),
+def corner_entries(net: Network, movements: Sequence, scale: Scale) -> list[dict]:
+    """The corners drawn without an arc that the analysed movements turn, each once (by
+    node and arc), at the drawn junction, with the arc analysed there (drawing units and
+    coordinates) and the movements turning it."""
+    found = {}
+    for mv in movements:
+        for n, j in mv.corners:
+            key = (n, round(j.radius, 3), round(abs(math.degrees(j.turn))))
+            found.setdefault(key, (n, j, []))[2].append(mv.id)
+    out = []
+    for (n, _, _), (node, j, ids) in sorted(found.items(), key=lambda kv: -abs(kv[1][1].turn)):
+        x, y = scale.xy(*(net.nodes[node].xy if node is not None else j.vertex))
+        out.append({"node": node, "x": x, "y": y, "turn_deg": deg(math.degrees(abs(j.turn))),
+                    "radius": scale.length(j.radius), "movements": ids,
                     "description": f"corner at {x:.1f}, {y:.1f} drawn without an arc: analysed as an "
                                    f"R {scale.length(j.radius):.1f} {scale.unit} turn"})
     return out
