@@ -20,7 +20,7 @@ from dxfturn.geom.guideline import Guideline
 from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, slice_chain
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
-from dxfturn.motion.network import HISTORY_TOL, STATE_TOL, Network, Node
+from dxfturn.motion.network import HISTORY_TOL, MAX_CORNER, STATE_TOL, Network, Node
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Sequence
@@ -170,6 +170,9 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
             elif joint.kind == "corner":
                 k0 = last[4]
                 joint, why = fit_corner(raw[:marks[k0]], after, net.radius, 0.0)
+                if joint is not None and abs(joint.turn) > math.radians(MAX_CORNER):
+                    joint, why = None, (f"together they turn {abs(math.degrees(joint.turn)):.0f} deg, more than "
+                                        f"a corner ({MAX_CORNER:.0f} deg)")
                 if joint is None:
                     raise Undrivable(f"the corners at both ends of edge {states[k - 1][0]} are one turn, and "
                                      f"it cannot be made: {why}")
