@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
+import subprocess
 
 import hypothesis
 import hypothesis.strategies as st
@@ -25,7 +27,8 @@ import pytest
 import shapely
 
 import dxfturn
-from conftest import new_drawing, save
+import ezdxf
+from conftest import invoke, new_drawing, save
 from dxfturn.geom.joints import biarc, bridge, corner_arc, fit_corner, tangent_length
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.geom.vectors import wrap_angle
@@ -461,3 +464,32 @@ def test_a_corner_too_short_for_its_arc_makes_the_run_incomplete(tmp_path):
     for mv in starts:
         assert res.network.edges[mv.states[0][0]].route == "R2" and mv.states[0][1]
         assert any("(200.0, 0.0) with no approach" in n for n in mv.notes)
+
+
+def test_the_corner_arc_is_drawn_on_its_own_layer_and_gdal_reads_it(tmp_path):
+    """The arc analysed at a corner is written on the template's ``corner_arcs`` layer
+    (once, with one label) and an independent reader (GDAL's ogrinfo) sees it there as a
+    line whose end points are the arc's tangent points (to 1 mm: the writer's own arcs
+    are exact, GDAL flattens them)."""
+    src = _corner(tmp_path, "one polyline")
+    out = tmp_path / "out.dxf"
+    res = invoke(src, "-a", "A320", "-o", out, "--network", "--fillet", "none", "--no-envelope", "--no-obstacles")
+    assert res.exit_code == 0, res.output
+    doc = ezdxf.readfile(out)
+    layer = "DXFTURN-A320-CORNER-ARCS"
+    drawn = [e for e in doc.modelspace() if e.dxf.layer == layer]
+    assert {e.dxftype() for e in drawn} >= {"ARC"} or any(e.dxftype() == "LWPOLYLINE" for e in drawn)
+    texts = [e for e in drawn if e.dxftype() in ("TEXT", "MTEXT")]
+    assert len(texts) == 1 and "R 30.5 m" in (texts[0].dxf.text if texts[0].dxftype() == "TEXT" else texts[0].text)
+    exe = shutil.which("ogrinfo")
+    if exe is None:
+        pytest.skip("ogrinfo (gdal-bin) not installed")
+    p = subprocess.run([exe, "-ro", "-q", "-al", str(out), "-where", f"Layer = '{layer}'"], capture_output=True,
+                       text=True)
+    assert p.returncode == 0, p.stderr
+    assert f"Layer (String) = {layer}" in p.stdout and "LINESTRING" in p.stdout
+    t = R_A320 * math.tan(math.radians(45.0))
+    line = next(ln for ln in p.stdout.splitlines() if "LINESTRING" in ln)
+    pts = np.array([[float(v) for v in xyz.split()[:2]] for xyz in line.split("(", 1)[1].rstrip(")").split(",")])
+    ends = sorted(map(tuple, np.round(pts[[0, -1]], 3)))
+    assert np.allclose(ends, sorted([(-t, 0.0), (0.0, t)]), atol=1e-3)

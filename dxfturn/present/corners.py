@@ -19,10 +19,14 @@ if TYPE_CHECKING:
     from dxfturn.units import DrawingLengths
 
 
+#: Corner arcs whose middles lie closer than this many text heights share one label.
+LABEL_APART = 8.0
+
+
 def corner_features(joints: Iterable[Joint], code: str, height: float, fmt: DrawingLengths) -> list[Feature]:
     """The arc of every corner the aircraft turns (``Network.joints``, or the corners of
     the pieces), once per place, with its label."""
-    out, seen = [], []
+    out, seen, labelled = [], [], []
     for j in joints:
         arc = j.between[0]
         mid = arc.point(np.array([arc.length / 2.0]))[0]
@@ -31,6 +35,10 @@ def corner_features(joints: Iterable[Joint], code: str, height: float, fmt: Draw
         seen.append(mid)
         out.append(Feature("corner_arcs", "edge", code, geometry=[arc],
                            name=f"corner drawn without an arc: R {fmt.length(j.radius):g} {fmt.unit} analysed"))
+        # one label for the arcs of a junction (they share the radius): the drawing stays legible
+        if any(np.hypot(*(mid - m)) < LABEL_APART * height for m in labelled):
+            continue
+        labelled.append(mid)
         out.append(Feature("corner_arcs", "text", code, anchor=mid, height=height,
-                           text=f"corner without an arc: R {fmt.length(j.radius):.1f} {fmt.unit} turn analysed"))
+                           text=f"corner R {fmt.length(j.radius):.1f} {fmt.unit}"))
     return out
