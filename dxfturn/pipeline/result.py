@@ -62,6 +62,9 @@ class Result:
     accounting: object = None
     near_misses: list = field(default_factory=list)
     ignore_types: tuple = ()
+    #: the reasons among ``incomplete`` that are parts left out (movements, centerlines):
+    #: they keep the run from passing, not the routes that were analysed in full
+    not_analysed: list = field(default_factory=list)
 
     @property
     def caveats(self) -> list:
@@ -80,7 +83,8 @@ class Result:
         rep = build_report(version=__version__, drawing=self.drawing, output=output, settings=self.settings,
                            results=self.routes, warnings=list(self.warnings) + list(notes),
                            layer_template=self.template.name,
-                           incomplete=self.incomplete)
+                           incomplete=self.incomplete,
+                           every_route=[w for w in self.incomplete if w not in self.not_analysed])
         rep["layers_read"] = {role: list(names) for role, names in self.layers.items()}
         _reading_entries(self, rep)
         if self.network is not None:

@@ -100,14 +100,14 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
     k = drawing.metres_per_unit
     # the movements depend on the datum only; the settings are then built once, for them
-    incomplete = list(reading.incomplete)
+    skipped = []        # what was left out: the run is incomplete, the routes analysed are not
     if net is not None:
         radius, why = corner_radius(ac, reading.standard, opt.guide)
         net = network.for_radius(net, radius)
         found = _movements(net, opt, ac.datum_length(opt.guide), drawing)
-        incomplete += corner_gaps(net, drawing, why)
+        skipped += corner_gaps(net, drawing, why)
     else:
-        found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, incomplete)
+        found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, skipped)
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
                             reading.template.input.get("context", {}), found, network=net is not None,
                             sites=reading.sites)
@@ -139,9 +139,9 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)
     return Result(drawing, settings, results, features, [symbol], warnings,
-                  reading.template, reading.layers, found, net, groups, incomplete,
+                  reading.template, reading.layers, found, net, groups, list(reading.incomplete) + skipped,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
-                  list(reading.near_misses), tuple(opt.ignore_types))
+                  list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped)
 
 
 def _check_work(found: list, settings: Settings, k: float, units: str) -> None:

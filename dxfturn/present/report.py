@@ -42,15 +42,19 @@ if TYPE_CHECKING:
 
 def build_report(*, version: str, drawing: Drawing, output: str | Path | None, settings: Settings,
                  results: Sequence[RouteResult], warnings: Sequence[str], layer_template: str,
-                 incomplete: Sequence[str] = ()) -> dict:
+                 incomplete: Sequence[str] = (), every_route: Sequence[str] | None = None) -> dict:
     """The whole JSON report of a run.
 
     ``incomplete`` gives the reasons why the run could not check everything; with any,
-    no route and not the run can ``pass`` (see :func:`verdict`).
+    the run cannot ``pass`` (see :func:`verdict`). ``every_route`` are those of them
+    that concern every route (what the reading missed; default: all): with any, no route
+    can pass either. A movement left out makes the run incomplete, not the routes
+    analysed in full.
     """
     scale = Scale(drawing)
     ac = settings.aircraft
-    routes = [e for r in results for e in route_entry(r, settings, scale, incomplete)]
+    scope = incomplete if every_route is None else every_route
+    routes = [e for r in results for e in route_entry(r, settings, scale, scope)]
     rv = run_verdict(results, incomplete)
     return {
         "dxfturn_version": version,
