@@ -401,7 +401,10 @@ def test_a_30_cm_lateral_offset_is_bridged_smoothly(tmp_path, lead_in_numbers, s
     "a 30 cm lateral offset bridged over 9 m (BRIDGE_RATIO 30) moves lambda_max and the "
     "worst gear margin of the B744 by 2.4-6.8 cm (forward outside: lambda -5.8 cm, margin "
     "+5.9 cm; forward inside: +6.6 / -6.8 cm; reverse: 2.4-2.5 cm), over the 1 cm of "
-    "issue 17 deliverable 4: the bridge ends where the inner main gear is worst"))
+    "issue 17 deliverable 4. Part of it is the drawing, not the join: here the main line "
+    "itself lies 30 cm off the band it is compared on, so the aircraft that follows it "
+    "rightly ends up to 30 cm nearer one edge; which reference 'the same drawing without "
+    "the gap' is for a sideways offset is left open (issue 17 closing note)"))
 @pytest.mark.parametrize("side", [0.30, -0.30])
 def test_a_30_cm_lateral_offset_moves_the_numbers_less_than_1_cm(tmp_path, lead_in_numbers, side):
     ref, _ = lead_in_numbers
