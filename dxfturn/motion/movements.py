@@ -167,6 +167,9 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
                 region = None
             elif joint.kind == "corner" and last[3] != "corner":
                 regions.pop()
+            elif joint.kind == "corner" and joint.turn * last[5].turn < 0:
+                raise Undrivable(f"the corners at both ends of edge {states[k - 1][0]} turn opposite ways "
+                                 "and their arcs overlap: no pair of arcs fits between them")
             elif joint.kind == "corner":
                 k0 = last[4]
                 joint, why = fit_corner(raw[:marks[k0]], after, net.radius, 0.0)
@@ -358,8 +361,11 @@ def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence,
     out = []
     first = start_node(net, states[0])
     if put_down and first.kind != "dead end":
-        out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: no "
-                   "drawn path or corner leads into it, so the aircraft is put down aligned there")
+        unfit = sorted({k[0] for k in net.kinks if k[2] == states[0][0] and k[0] is not None})
+        why = (f"its approach through the corner at node {', '.join(map(str, unfit))} cannot be turned (the "
+               "run says why)" if unfit else "no drawn path or corner leads into it")
+        out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: {why}, "
+                   "so the aircraft is put down aligned there")
     for n, j in turned(net, states, joints, bounds, check):
         out.append(f"turns at node {n}, a corner drawn without an arc, as an R {j.radius:.1f} m arc "
                    f"({abs(math.degrees(j.turn)):.0f} deg)")

@@ -69,9 +69,17 @@ MAX_KINK = 3.0
 #: Heading changes up to this at a node are corners a pilot turns (degrees); a sharper
 #: one (two lines meeting at less than 45 degrees) is no movement a drawing means.
 MAX_CORNER = 135.0
+#: A line's direction at an end is that of its chord over this length (metres): for an arc
+#: of 15 m ending tangentially it differs from the tangent by 0.5 deg, and it ignores the
+#: centimetre curls that digitised lines often end with.
+END_CHORD = 0.25
 #: Vertices closer than this are one corner, measured by the change of direction across
 #: it (metres).
 CORNER_WINDOW = 1.0
+#: Vertices of one centerline turning at most FACET_TURN degrees each, the same way, within
+#: FACET_SPAN metres of one another are a curve drawn as chords, not corners.
+FACET_TURN = 25.0
+FACET_SPAN = 12.0
 #: At a line's end, ways on that turn this much more than the least turning one are not
 #: corners (degrees).
 CORNER_CHOICE = 30.0
@@ -169,9 +177,13 @@ class Network:
         return e.guideline if state[1] else e.guideline.reversed()
 
     def heads(self, state: tuple[str, bool]) -> tuple[float, float]:
-        """Headings (radians) at the start and the end of a state's travel."""
+        """Headings (radians) at the start and the end of a state's travel, as drawn over
+        its first and last :data:`END_CHORD` (the chord's direction: a curl of a few
+        centimetres at an end does not turn the line)."""
         g = self.guideline(state)
-        return g.segments[0].start_heading, g.segments[-1].end_heading
+        span = min(END_CHORD, g.length)
+        p = g.point(np.array([0.0, span, g.length - span, g.length]))
+        return math.atan2(*(p[1] - p[0])[::-1]), math.atan2(*(p[3] - p[2])[::-1])
 
 
 
@@ -212,7 +224,7 @@ def corner_stations(g: Guideline, min_turn: float, window: float = CORNER_WINDOW
     one corner (at the sharpest
     of them), and it counts only where the direction a ``window`` before it and after it
     differs by ``min_turn`` or more (a curl of centimetres turning back on itself is no
-    corner)."""
+    corner), and not where it is one of the chords of a curve (:data:`FACET_TURN`)."""
     out, group = [], []
     for k in (k for k in g.kinks if abs(k.angle) >= min_turn):
         if group and k.station - group[-1].station > window:
@@ -221,13 +233,23 @@ def corner_stations(g: Guideline, min_turn: float, window: float = CORNER_WINDOW
         group.append(k)
     if group:
         out.append(group)
-    found = []
+    turns = []
     for grp in out:
         a = max(grp[0].station - window, 0.0)
         b = min(grp[-1].station + window, g.length)
         turn = float(wrap_angle(g.heading(np.array([b]))[0] - g.heading(np.array([a]))[0]))
-        if abs(turn) >= min_turn:
-            found.append(max(grp, key=lambda k: abs(k.angle)).station)
+        turns.append((max(grp, key=lambda k: abs(k.angle)).station, turn))
+    found = []
+    for i, (st, turn) in enumerate(turns):
+        if abs(turn) < min_turn:
+            continue
+        # a curve drawn as chords: small turns the same way, vertices a few metres apart;
+        # the aircraft follows it as drawn (each vertex is a small kink), not as corners
+        facet = abs(turn) <= math.radians(FACET_TURN) and any(
+            abs(st2 - st) <= FACET_SPAN and turn * t2 > 0 and abs(t2) <= math.radians(FACET_TURN)
+            for j, (st2, t2) in enumerate(turns) if j != i)
+        if not facet:
+            found.append(st)
     return found
 
 
