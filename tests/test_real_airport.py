@@ -86,3 +86,19 @@ def test_original_drawing_kept(krakow_pieces):
     assert all(got.get(h) == t for h, t in handles.items())
     layers = {ly.dxf.name for ly in after.layers}
     assert {"DXFTURN-B738-FWD-WINGTIP", "DXFTURN-B738-FWD-MAIN-GEAR-OUTER", "DXFTURN-B738-FWD-VIOLATIONS"} <= layers
+
+
+def test_no_artefact_of_a_drawing_without_arcs(krakow_network):
+    """Issue 17 on the real airport: no steering 'violation' at a corner drawn without an
+    arc (they were 146-158 deg), corners listed with the radius turned, and a movement
+    that starts at a junction with no approach says why (the corner it cannot turn)."""
+    rep = krakow_network
+    assert isinstance(rep, dict), rep.output
+    net = rep["network"]
+    assert not [p for p in net["violation_places"] if p["kind"] == "steering"]
+    assert net["corners"] and all("drawn without an arc: analysed as an R" in c["description"]
+                                  for c in net["corners"])
+    for r in rep["routes"]:
+        for note in r["movement"]["also"]:
+            if "with no approach" in note:
+                assert "cannot be turned" in note or "no drawn path or corner leads into it" in note, note
