@@ -75,6 +75,8 @@ def _contexts(report: dict) -> str:
         ctx, c = next(iter(used)) if used else (s.get("context"), s["wingtip_clearance"])
         how = " (--context)" if s.get("context_from") == "--context" else ""
         return f"context {ctx}{how}, wingtip clearance {fixed(c)} {u}"
-    return "contexts by centerline layer: " + ", ".join(
+    # each stretch is checked in its own context (-v lists them); a route counts here
+    # under the most demanding of its stretches
+    return "contexts by stretch (layer, stands, runway; -v lists them), the most demanding per route: " + ", ".join(
         f"{ctx} (wingtip clearance {fixed(c)} {u}) on {counted(len(ids), 'route')}"
         for (ctx, c), ids in used.items())
