@@ -111,6 +111,10 @@ def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
     return joined(net, list(states))[0]
 
 
+#: How a movement's note on a start with no approach begins; the node id follows.
+NO_APPROACH = "starts at node"
+
+
 class Undrivable(DxfturnError):
     """A path whose joints cannot all be made (two corners closer than their arcs)."""
 
@@ -364,8 +368,8 @@ def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence,
         unfit = sorted({k[0] for k in net.kinks if k[2] == states[0][0] and k[0] is not None})
         why = (f"its approach through the corner at node {', '.join(map(str, unfit))} cannot be turned (the "
                "run says why)" if unfit else "no drawn path or corner leads into it")
-        out.append(f"starts at node {first.id} ({first.xy[0]:.1f}, {first.xy[1]:.1f}) with no approach: {why}, "
-                   "so the aircraft is put down aligned there")
+        # the node's coordinates are the drawing's: the pipeline adds them (see NO_APPROACH)
+        out.append(f"{NO_APPROACH} {first.id} with no approach: {why}, so the aircraft is put down aligned there")
     for n, j in turned(net, states, joints, bounds, check):
         out.append(f"turns at node {n}, a corner drawn without an arc, as an R {j.radius:.1f} m arc "
                    f"({abs(math.degrees(j.turn)):.0f} deg)")

@@ -23,6 +23,7 @@ from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
 from dxfturn.model import MovementEdge, MovementInfo
 from dxfturn.motion import network
+from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.parallel import map_jobs
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
@@ -175,6 +176,7 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing) -
             raise DxfturnError(f"--route {', '.join(opt.routes)}: no movement of the network passes that entity")
     routes = []
     for mv in mvs:
+        mv.notes = [_where(note, net, drawing) for note in mv.notes]
         handles = mv.handles(net)
         r = Route(id=mv.id, handle=handles[0], handles=handles, layer=net.edges[mv.states[0][0]].layer,
                   guideline=mv.guideline, movement=mv)
@@ -207,6 +209,15 @@ def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options,
         made += joints
         out.append(r)
     return out, made
+
+
+def _where(note: str, net: network.Network, drawing: Drawing) -> str:
+    """A movement's note on a start with no approach, with its node's drawing coordinates."""
+    if not note.startswith(NO_APPROACH + " "):
+        return note
+    node, rest = note[len(NO_APPROACH) + 1:].split(" ", 1)
+    x, y = drawing.to_drawing(net.nodes[int(node)].xy[None, :])[0]
+    return f"{NO_APPROACH} {node} ({x:.1f}, {y:.1f}) {rest}"
 
 
 def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:
