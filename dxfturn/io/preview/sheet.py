@@ -23,7 +23,7 @@ from dxfturn.fillets.proposal import METHODS
 from dxfturn.geom.stations import even_stations
 from dxfturn.io.preview.places import FILLET_NAMES, Place, each_run, overview_frame
 from dxfturn.io.preview.underlay import underlay
-from dxfturn.present.draw import fillet_key
+from dxfturn.present.draw import correction_key, fillet_key
 from dxfturn.present.wording import counted, violations_text
 
 if TYPE_CHECKING:
@@ -61,6 +61,7 @@ STYLES = {
     "main_gear_outer": ("outer main wheel tracks", 0.9, 6),
     "steering": ("steering limit exceeded", 2.4, 8),
     "violations": ("violation stretch", 2.4, 8),
+    "corner_arcs": ("corner arc analysed", 0.9, 6),
 }
 #: The preview's line style of each template linetype (any other is continuous).
 LINETYPES = {"DASHED": "dashed", "CENTER": "center"}
@@ -196,6 +197,9 @@ class Sheet:
             elif f.kind == "insert":
                 lines.setdefault(group, []).extend(self._symbol(f))
         fillet_styles = {fillet_key(m): (FILLET_NAMES.get(m, m), 1.0, 7) for m in (*METHODS, "outer")}
+        # the corrected sets of the handbook methods: what to pave for each
+        fillet_styles.update({correction_key(m): (f"{FILLET_NAMES.get(m, m)}, corrected", 1.0, 7)
+                              for m in METHODS if m != "exact"})
         styles = {**STYLES, **fillet_styles}
         for key, polys in areas.items():
             base = rgb(tmpl.layers[key].color) if key in tmpl.layers else (0.5, 0.5, 0.5)
