@@ -177,17 +177,20 @@ def test_bridge_of_a_collinear_gap_is_the_straight_piece():
     assert np.allclose(piece.end, (0.45, 0), atol=1e-12) and j.gap == pytest.approx(0.45, abs=1e-12)
 
 
-def test_bridge_of_a_lateral_offset_is_a_biarc_30_offsets_long():
-    """30 cm sideways at a tangential joint: a biarc to the point 9 m (30 offsets) along
-    the second piece, continuous in position and direction (1e-9)."""
-    b = Line((0.0, 0.3), (100.0, 0.3))
+def test_bridge_of_a_lateral_offset_is_a_biarc_300_offsets_long():
+    """30 cm sideways at a tangential joint: a biarc to the point 90 m (300 offsets)
+    along the second piece, continuous in position and direction (1e-9)."""
+    b = Line((0.0, 0.3), (200.0, 0.3))
     j = bridge(np.array([0.0, 0.0]), 0.0, b)
-    assert j.kind == "bridge" and j.cut_after == pytest.approx(9.0, abs=1e-9)
+    assert j.kind == "bridge" and j.cut_after == pytest.approx(90.0, abs=1e-9)
     first, second = j.between
-    assert np.allclose(first.start, (0, 0), atol=1e-9) and np.allclose(second.end, (9.0, 0.3), atol=1e-9)
+    assert np.allclose(first.start, (0, 0), atol=1e-9) and np.allclose(second.end, (90.0, 0.3), atol=1e-9)
     assert _angle_gap(first.start_heading, 0.0) < 1e-9 and _angle_gap(second.end_heading, 0.0) < 1e-9
     assert _angle_gap(first.end_heading, second.start_heading) < 1e-9
-    assert max(abs(1 / sg.radius) for sg in (first, second)) < 4 / (30.0 ** 2 * 0.3)
+    assert max(abs(1 / sg.radius) for sg in (first, second)) < 4 / (300.0 ** 2 * 0.3)
+    # a second piece shorter than that: the bridge runs on across the pieces after it
+    j2 = bridge(np.array([0.0, 0.0]), 0.0, [Line((0.0, 0.3), (5.0, 0.3)), Line((5.0, 0.3), (200.0, 0.3))])
+    assert j2.cut_after == pytest.approx(90.0, abs=1e-9) and np.allclose(j2.between[-1].end, (90.0, 0.3))
 
 
 # -- fit_corner -------------------------------------------------------------------------
@@ -385,30 +388,14 @@ def _guideline_smooth(res) -> None:
 def test_a_30_cm_lateral_offset_is_bridged_smoothly(tmp_path, lead_in_numbers, side):
     """The main taxiway drawn 30 cm to the side of the lead-in's end (outside or inside
     the turn), tangential: the guided point moves smoothly (no step, no kink: a biarc to
-    the point 9 m, 30 offsets, along the taxiway). What is measured against the drawing
-    without the offset: the same verdicts; lambda_max and the worst gear margin within
-    7.5 cm (a quarter of the offset: the path itself moves 30 cm within 9 m of the
-    curve's end, where the inner main gear is worst), nose steering within 0.2 deg.
-    (Stepping across, as before, moved lambda_max by 29 cm.)"""
+    the point 90 m, 300 offsets, along the taxiway) and, against the drawing without the
+    offset, the verdicts are the same, lambda_max and the worst gear margin within 1 cm,
+    nose steering within 0.1 deg (issue 17, deliverable 4). Stepping across, as before,
+    moved lambda_max by 29 cm; a bridge of 30 offsets (9 m) by 2.4-6.8 cm."""
     ref, _ = lead_in_numbers
     res = _run(_lead_in(tmp_path, "side.dxf", side=side), B744)
     _guideline_smooth(res)
-    got = _numbers(res)
-    _same(got, ref, length=0.075, degrees=0.2)
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "a 30 cm lateral offset bridged over 9 m (BRIDGE_RATIO 30) moves lambda_max and the "
-    "worst gear margin of the B744 by 2.4-6.8 cm (forward outside: lambda -5.8 cm, margin "
-    "+5.9 cm; forward inside: +6.6 / -6.8 cm; reverse: 2.4-2.5 cm), over the 1 cm of "
-    "issue 17 deliverable 4. Part of it is the drawing, not the join: here the main line "
-    "itself lies 30 cm off the band it is compared on, so the aircraft that follows it "
-    "rightly ends up to 30 cm nearer one edge; which reference 'the same drawing without "
-    "the gap' is for a sideways offset is left open (issue 17 closing note)"))
-@pytest.mark.parametrize("side", [0.30, -0.30])
-def test_a_30_cm_lateral_offset_moves_the_numbers_less_than_1_cm(tmp_path, lead_in_numbers, side):
-    ref, _ = lead_in_numbers
-    _same(_numbers(_run(_lead_in(tmp_path, "side.dxf", side=side), B744)), ref)
+    _same(_numbers(res), ref)
 
 
 # -- junction starts --------------------------------------------------------------------------

@@ -42,8 +42,10 @@ COLLINEAR_OFFSET = 1e-3
 DRIVEN_AS_DRAWN = math.radians(15.0)
 #: A bridge between pieces offset sideways by o runs at least this many times o along
 #: the second piece: the biarc's curvature stays below about 4 / (ratio^2 o), so that a
-#: 30 cm offset is taken over 9 m (radii of about 70 m), not in one step.
-BRIDGE_RATIO = 30.0
+#: 30 cm offset is taken over 90 m (radii of kilometres): the aircraft drifts across it
+#: as a pilot does across a line drawn a few centimetres off, and the numbers move by
+#: less than 1 cm against the drawing without the offset (tests/test_joints.py).
+BRIDGE_RATIO = 300.0
 
 
 @dataclass(frozen=True)
@@ -191,7 +193,8 @@ def _foot(leg: Segment, p: np.ndarray) -> tuple[float, np.ndarray]:
     return rel * leg.radius, c + leg.radius * unit(ang)
 
 
-def bridge(a_end: np.ndarray, a_heading: float, b: Segment | Sequence[Segment]) -> Joint:
+def bridge(a_end: np.ndarray, a_heading: float, b: Segment | Sequence[Segment],
+           before: Sequence[Segment] = ()) -> Joint:
     """Join the end of a piece (point ``a_end``, direction ``a_heading``) to the path
     ``b`` (a segment, or the pieces that follow, travelled from the start) so that
     position and direction are continuous.
@@ -200,7 +203,9 @@ def bridge(a_end: np.ndarray, a_heading: float, b: Segment | Sequence[Segment]) 
     would hold without the gap). Otherwise the bridge is the biarc from the end to the
     point of ``b`` that lies :data:`BRIDGE_RATIO` sideways offsets ahead along it
     (across its short first pieces; ``b`` loses the part before that point), or ``b``'s
-    end if it is shorter.
+    end if it is shorter. Where ``b`` turns away within that length, the bridge runs as
+    far back along ``before`` (the pieces before the gap, which lose their end) and
+    arrives at ``b``'s start tangent to it.
     """
     path = list(b) if isinstance(b, (list, tuple)) else [b]
     first = path[0]
@@ -217,14 +222,34 @@ def bridge(a_end: np.ndarray, a_heading: float, b: Segment | Sequence[Segment]) 
     if abs(turn) < COLLINEAR_TURN and off < COLLINEAR_OFFSET and along > 0:
         return Joint("bridge", 0.0, 0.0, (Line(tuple(p0), tuple(q)),), turn, gap=gap)
     # the bridge ends ahead of the end it leaves (b may start behind it: ends that overlap)
-    cut = min(sum(sg.length for sg in path), max(0.0, -along) + BRIDGE_RATIO * off)
+    want = BRIDGE_RATIO * off
+    # along the pieces after the gap; where they turn away within that length (a curve
+    # right after it), along the pieces before it, arriving tangent to the first one
+    cut = min(sum(sg.length for sg in path), max(0.0, -along) + want)
     p1, h1 = _along(path, cut)
     pieces = biarc(p0, a_heading, p1, h1)
-    if any(isinstance(sg, Arc) and abs(sg.sweep) > math.pi / 4 for sg in pieces):
-        # no gentle bridge within the path (too short, or turned away): the guided point
-        # steps across the gap as drawn (a straight piece would point backwards here)
-        return Joint("step", 0.0, 0.0, (), turn, gap=gap)
-    return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
+    if _gentle(pieces):
+        return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
+    if before:
+        back = min(sum(sg.length for sg in before), max(0.0, -along) + want)
+        p_back, h_back = _along([sg.reversed() for sg in reversed(before)], back)
+        pieces = biarc(p_back, h_back + math.pi, q, first.start_heading)
+        if _gentle(pieces):
+            return Joint("bridge", back, 0.0, tuple(pieces), turn, gap=gap)
+    for _ in range(4):              # shorter, down to a sixteenth, after the gap
+        cut = max(0.0, -along) + (cut - max(0.0, -along)) / 2.0
+        p1, h1 = _along(path, cut)
+        pieces = biarc(p0, a_heading, p1, h1)
+        if _gentle(pieces):
+            return Joint("bridge", 0.0, cut, tuple(pieces), turn, gap=gap)
+    # no gentle bridge within the path (too short, or turned away): the guided point
+    # steps across the gap as drawn (a straight piece would point backwards here)
+    return Joint("step", 0.0, 0.0, (), turn, gap=gap)
+
+
+def _gentle(pieces: Sequence[Segment]) -> bool:
+    """A bridge that turns at most 45 degrees in each of its arcs."""
+    return not any(isinstance(sg, Arc) and abs(sg.sweep) > math.pi / 4 for sg in pieces)
 
 
 def _along(path: Sequence[Segment], s: float) -> tuple[np.ndarray, float]:

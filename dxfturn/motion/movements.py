@@ -153,24 +153,30 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
     for k in range(1, len(states)):
         at = starts[marks[k]]
         before, after = raw[:marks[k]], raw[marks[k]:]
-        if (states[k - 1], states[k]) in net.joints:
-            joint, why = fit_corner(before, after, net.radius, net.snap)
-            drawn_turn = abs(float(wrap_angle(after[0].start_heading - before[-1].end_heading)))
-            if joint is None and drawn_turn > DRIVEN_AS_DRAWN:
-                raise Undrivable(f"the corner between edges {states[k - 1][0]} and {states[k][0]}: {why}")
-            joint = joint or bridge(before[-1].end, before[-1].end_heading, after[:40])
-        else:
-            joint = bridge(before[-1].end, before[-1].end_heading, after[:40])
+        joint = _joint_at(net, states[k - 1], states[k], before, after)
         region = _region(joint, before, after, at, k)
         # a corner's arc takes in a snapped gap's bridge it overlaps (the arc is tangent to
         # the pieces it starts and ends on; the gap lies in what it replaces); two corners
         # whose arcs overlap are one turn, fitted from before the first to after the second
         while region is not None and regions and region[0] < regions[-1][1] - 1e-9:
             last = regions[-1]
-            if joint.kind != "corner":       # already inside the corner or bridge before it
+            if joint.kind != "corner" and joint.cut_before > 0:
+                # a bridge reaching back into the joint before it: bridged ahead instead
+                joint = bridge(before[-1].end, before[-1].end_heading, after[:40])
+                region = _region(joint, before, after, at, k)
+            elif joint.kind != "corner":     # already inside the corner or bridge before it
                 region = None
             elif joint.kind == "corner" and last[3] != "corner":
+                # a snapped gap's bridge running into a corner's arc: bridged short of the arc
+                # (or taken in whole when the arc starts before the gap)
                 regions.pop()
+                k_b = last[4]
+                at_b = starts[marks[k_b]]
+                short = slice_chain(raw, starts, at_b, region[0]) if region[0] > at_b + 1e-9 else []
+                if short:
+                    end = raw[marks[k_b] - 1]
+                    regions.append(_region(bridge(end.end, end.end_heading, short), raw[:marks[k_b]], short,
+                                           at_b, k_b))
             elif joint.kind == "corner" and joint.turn * last[5].turn < 0:
                 raise Undrivable(f"the corners at both ends of edge {states[k - 1][0]} turn opposite ways "
                                  "and their arcs overlap: no pair of arcs fits between them")
@@ -187,6 +193,27 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
                 region = _region(joint, raw[:marks[k0]], after, at, k0, start=starts[marks[k0]])
         if region is not None:
             regions.append(region)
+    return _assembled(raw, starts, marks, regions)
+
+
+def _joint_at(net: Network, prev: tuple[str, bool], cur: tuple[str, bool], before: Sequence,
+              after: Sequence) -> Joint:
+    """The joint between two states of a path: the corner's arc fitted on this path (a
+    small corner that does not fit is driven as drawn), or the bridge of their gap."""
+    if (prev, cur) in net.joints:
+        joint, why = fit_corner(before, after, net.radius, net.snap)
+        drawn_turn = abs(float(wrap_angle(after[0].start_heading - before[-1].end_heading)))
+        if joint is None and drawn_turn > DRIVEN_AS_DRAWN:
+            raise Undrivable(f"the corner between edges {prev[0]} and {cur[0]}: {why}")
+        if joint is not None:
+            return joint
+    return bridge(before[-1].end, before[-1].end_heading, after[:40], before[-40:])
+
+
+def _assembled(raw: Sequence, starts: np.ndarray, marks: Sequence[int],
+               regions: Sequence[tuple]) -> tuple[Guideline, list[float], list]:
+    """The raw path with each region replaced by its pieces: (guideline, bounds, joints),
+    as :func:`joined` returns them."""
     segs, pos, mids = [], 0.0, []
     for lo, hi, between, *_ in regions:
         segs += slice_chain(raw, starts, pos, lo)
@@ -196,9 +223,8 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
         pos = hi
     segs += slice_chain(raw, starts, pos, starts[-1])
     g = Guideline(segs)
-    bounds = [0.0] + [_mapped(starts[marks[k]], mids) for k in range(1, len(states))] + [g.length]
-    made = [(r[4], r[5]) for r in regions]
-    return g, bounds, made
+    bounds = [0.0] + [_mapped(starts[marks[k]], mids) for k in range(1, len(marks) - 1)] + [g.length]
+    return g, bounds, [(r[4], r[5]) for r in regions]
 
 
 def _region(joint: Joint, before: Sequence, after: Sequence, at: float, k: int,
