@@ -113,12 +113,7 @@ class Guideline:
 
     def slice(self, a: float, b: float) -> "Guideline":
         """The part from station ``a`` to ``b``."""
-        out = []
-        for st, sg in zip(self.starts, self.segments):
-            lo, hi = max(a, st), min(b, st + sg.length)
-            if hi - lo > 1e-9:
-                out.append(sg if (lo - st < 1e-12 and st + sg.length - hi < 1e-12) else sg.sub(lo - st, hi - st))
-        return Guideline(out)
+        return Guideline(slice_chain(self.segments, np.append(self.starts, self.length), a, b))
 
     def reversed(self) -> "Guideline":
         """The same route travelled the other way."""
@@ -222,6 +217,18 @@ class Guideline:
             self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
         return self._nearest.pieces, *self._nearest.nearest(pts, allowed)
 
+
+
+def slice_chain(segs: Sequence[Segment], starts: np.ndarray, a: float, b: float) -> list:
+    """The pieces of a chain between stations ``a`` and ``b``; ``starts`` holds each
+    piece's start station and then the chain's length (the one slicing of a chain:
+    :meth:`Guideline.slice`, the joints of :func:`dxfturn.motion.movements.joined`)."""
+    out = []
+    for sg, s0 in zip(segs, starts[:-1]):
+        lo, hi = max(a, s0), min(b, s0 + sg.length)
+        if hi - lo > 1e-9:
+            out.append(sg if (lo - s0 < 1e-12 and s0 + sg.length - hi < 1e-12) else sg.sub(lo - s0, hi - s0))
+    return out
 
 
 def by_segment(idx: np.ndarray) -> Iterator[tuple[int, slice | np.ndarray]]:

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dxfturn.geom.guideline import slice_chain
 from dxfturn.geom.segments import Arc, Line
 
 if TYPE_CHECKING:
@@ -369,29 +370,6 @@ def _collinear(a: Segment, b: Segment) -> bool:
     return float(np.hypot(*np.subtract(b.p0, a.p1))) <= TOUCH and side <= TOUCH
 
 
-def trim_path(segments: Sequence[Segment], start: float = 0.0, end: float = 0.0) -> list:
-    """The pieces ``segments`` without ``start`` metres at the start and ``end`` at the
-    end (negative: the first or last piece extended along its own line or circle)."""
-    out = list(segments)
-    while out and start > 1e-12:
-        if out[0].length <= start + 1e-12:
-            start -= out.pop(0).length
-            continue
-        out[0] = out[0].sub(start, out[0].length)
-        start = 0.0
-    if out and start < 0:
-        out[0] = out[0].sub(start, out[0].length)
-    while out and end > 1e-12:
-        if out[-1].length <= end + 1e-12:
-            end -= out.pop().length
-            continue
-        out[-1] = out[-1].sub(0.0, out[-1].length - end)
-        end = 0.0
-    if out and end < 0:
-        out[-1] = out[-1].sub(0.0, out[-1].length - end)
-    return out
-
-
 def round_corners(segments: Sequence[Segment], radius: float, min_turn: float,
                   max_turn: float) -> tuple[list, list, list]:
     """The pieces of one centerline with each vertex drawn without an arc (a change of
@@ -427,13 +405,3 @@ def round_corners(segments: Sequence[Segment], radius: float, min_turn: float,
         pos = hi
     out += slice_chain(segs, starts, pos, starts[-1])
     return out, joints, unfit
-
-
-def slice_chain(segs: Sequence[Segment], starts: np.ndarray, a: float, b: float) -> list:
-    """The pieces of a chain between stations ``a`` and ``b``."""
-    out = []
-    for sg, s0 in zip(segs, starts[:-1]):
-        lo, hi = max(a, s0), min(b, s0 + sg.length)
-        if hi - lo > 1e-9:
-            out.append(sg if (lo - s0 < 1e-12 and s0 + sg.length - hi < 1e-12) else sg.sub(lo - s0, hi - s0))
-    return out

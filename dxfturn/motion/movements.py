@@ -16,8 +16,8 @@ import networkx as nx
 import numpy as np
 
 from dxfturn.errors import DxfturnError
-from dxfturn.geom.guideline import Guideline
-from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, slice_chain
+from dxfturn.geom.guideline import Guideline, slice_chain
+from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.network import HISTORY_TOL, MAX_CORNER, STATE_TOL, Network, Node
@@ -111,6 +111,9 @@ def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:
     return joined(net, list(states))[0]
 
 
+#: A gap's bridge runs over at most this many pieces either side of it (a line digitised
+#: in centimetre pieces; the bridge's own length is bounded by BRIDGE_RATIO).
+BRIDGE_PIECES = 40
 #: How a movement's note on a start with no approach begins; the node id follows.
 NO_APPROACH = "starts at node"
 
@@ -162,7 +165,7 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
             last = regions[-1]
             if joint.kind != "corner" and joint.cut_before > 0:
                 # a bridge reaching back into the joint before it: bridged ahead instead
-                joint = bridge(before[-1].end, before[-1].end_heading, after[:40])
+                joint = bridge(before[-1].end, before[-1].end_heading, after[:BRIDGE_PIECES])
                 region = _region(joint, before, after, at, k)
             elif joint.kind != "corner":     # already inside the corner or bridge before it
                 region = None
@@ -207,7 +210,7 @@ def _joint_at(net: Network, prev: tuple[str, bool], cur: tuple[str, bool], befor
             raise Undrivable(f"the corner between edges {prev[0]} and {cur[0]}: {why}")
         if joint is not None:
             return joint
-    return bridge(before[-1].end, before[-1].end_heading, after[:40], before[-40:])
+    return bridge(before[-1].end, before[-1].end_heading, after[:BRIDGE_PIECES], before[-BRIDGE_PIECES:])
 
 
 def _assembled(raw: Sequence, starts: np.ndarray, marks: Sequence[int],
@@ -347,8 +350,8 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
             mv = Movement(f"M{len(out) + 1}", node, states, len(hist) + into, len(hist) + out_i, g,
                           check, bounds[len(hist) + out_i], dead and not hist, end_dead, [kind],
                           draw_to=bounds[len(hist) + len(body)])
-            mv.notes += _remarks(net, states, joints, bounds, check, dead and not hist)
             mv.corners = turned(net, states, joints, bounds, check)
+            mv.notes += _remarks(net, states[0], mv.corners, dead and not hist)
             if len(found_h) > 1:
                 mv.notes.append("one of several upstream paths that change the state at the junction by more "
                                 f"than {HISTORY_TOL * 100:g} cm" if hist is not found_h[0][0] else
@@ -384,19 +387,19 @@ def start_node(net: Network, state: tuple[str, bool]) -> Node:
     return net.nodes[e.start if state[1] else e.end]
 
 
-def _remarks(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence, bounds: Sequence[float],
-             check: float, put_down: bool) -> list[str]:
+def _remarks(net: Network, first_state: tuple[str, bool], corners: Sequence[tuple[int | None, Joint]],
+             put_down: bool) -> list[str]:
     """What a designer reads about a movement's path: where it starts with no approach,
-    the corners it turns (drawing defects, with the radius analysed)."""
+    the corners it turns (:func:`turned`; drawing defects, with the radius analysed)."""
     out = []
-    first = start_node(net, states[0])
+    first = start_node(net, first_state)
     if put_down and first.kind != "dead end":
-        unfit = sorted({k[0] for k in net.kinks if k[2] == states[0][0] and k[0] is not None})
+        unfit = sorted({k[0] for k in net.kinks if k[2] == first_state[0] and k[0] is not None})
         why = (f"its approach through the corner at node {', '.join(map(str, unfit))} cannot be turned (the "
                "run says why)" if unfit else "no drawn path or corner leads into it")
         # the node's coordinates are the drawing's: the pipeline adds them (see NO_APPROACH)
         out.append(f"{NO_APPROACH} {first.id} with no approach: {why}, so the aircraft is put down aligned there")
-    for n, j in turned(net, states, joints, bounds, check):
+    for n, j in corners:
         out.append(f"turns at node {n}, a corner drawn without an arc, as an R {j.radius:.1f} m arc "
                    f"({abs(math.degrees(j.turn)):.0f} deg)")
     return out
@@ -441,8 +444,8 @@ def path_movement(net: Network, states: Sequence[tuple[str, bool]], d: float, na
     end_dead = not list(net.states.successors(states[-1]))
     check = 0.0 if (dead and not hist) else la
     mv = Movement(name, None, path, len(hist), len(path) - 1, g, check, la, dead and not hist, end_dead, ["path"])
-    mv.notes += _remarks(net, path, joints, bounds, check, dead and not hist)
     mv.corners = turned(net, path, joints, bounds, check)
+    mv.notes += _remarks(net, path[0], mv.corners, dead and not hist)
     return mv
 
 

@@ -168,8 +168,7 @@ class Network:
         return {"nodes": len(self.nodes), "edges": len(self.edges),
                 "junctions": sum(1 for n in self.nodes.values() if n.degree >= 2 and n.kind not in ("dead end", "corner")),
                 "crossings": self.crossings, "dead_ends": dead,
-                "snaps": len([s for s in self.snaps if s[1] > REPORT_SNAP]), "kinks": len(self.kinks),
-                "corners": len(self.corners)}
+                "snaps": len([s for s in self.snaps if s[1] > REPORT_SNAP]), "kinks": len(self.kinks)}
 
     # -- travelling -----------------------------------------------------------------
     def guideline(self, state: tuple[str, bool]) -> Guideline:

@@ -38,12 +38,20 @@ def letter_for(aircraft: Aircraft, standard: str) -> StandardValue:
     return sv
 
 
+def _faa_assigned(aircraft: Aircraft, group: str) -> str | None:
+    """The FAA-assigned ``group`` ("adg" or "tdg") of an aircraft's classification; None
+    when it has none, or only one computed from its dimensions."""
+    cls = aircraft.classification
+    assigned = cls.get(f"faa_{group}")
+    if assigned and cls.get(f"faa_{group}_source", "faa") != "computed":
+        return str(assigned)
+    return None
+
+
 def adg_for(aircraft: Aircraft) -> tuple[str, str]:
     """ADG of an aircraft: the FAA-assigned one when present, else computed."""
-    cls = aircraft.classification
-    assigned = cls.get("faa_adg")
-    if assigned and cls.get("faa_adg_source", "faa") != "computed":
-        return str(assigned), "FAA-assigned ADG"
+    if (assigned := _faa_assigned(aircraft, "adg")) is not None:
+        return assigned, "FAA-assigned ADG"
     sv = faa_adg(aircraft.wingspan, aircraft.tail_height)
     if sv.value is None:
         raise DxfturnError(f"aircraft {aircraft.name!r}: ADG cannot be determined ({sv.provenance.row})")
@@ -52,10 +60,8 @@ def adg_for(aircraft: Aircraft) -> tuple[str, str]:
 
 def tdg_for(aircraft: Aircraft) -> tuple[str, str]:
     """TDG of an aircraft: the FAA-assigned one when present, else computed."""
-    cls = aircraft.classification
-    assigned = cls.get("faa_tdg")
-    if assigned and cls.get("faa_tdg_source", "faa") != "computed":
-        return str(assigned), "FAA-assigned TDG"
+    if (assigned := _faa_assigned(aircraft, "tdg")) is not None:
+        return assigned, "FAA-assigned TDG"
     sv = faa_tdg(aircraft.main_gear_width, aircraft.cockpit_to_main_gear)
     return sv.value, f"TDG computed from MGW and CMG ({sv.provenance.row}) [unverified]"
 
