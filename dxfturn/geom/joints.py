@@ -399,9 +399,25 @@ def round_corners(segments: Sequence[Segment], radius: float, min_turn: float,
             continue
         regions.append((at - joint.cut_before, at + joint.cut_after, list(joint.between)))
         joints.append(joint)
-    out, pos = [], 0.0
-    for lo, hi, between in regions:
-        out += slice_chain(segs, starts, pos, lo) + between
+    return replaced(segs, starts, regions)[0], joints, unfit
+
+
+def replaced(segs: Sequence[Segment], starts: np.ndarray, regions: Sequence[tuple]) -> tuple[list, list]:
+    """A chain with stretches replaced: each region ``(from, to, pieces, ...)`` (stations
+    of the chain, in order, apart) by its pieces.
+
+    Returns
+    -------
+    (pieces, where)
+        The new chain, and for each region (from, to, new from, new to): where its
+        replacement lies on the new chain.
+    """
+    out, pos, where = [], 0.0, []
+    for lo, hi, between, *_ in regions:
+        out += slice_chain(segs, starts, pos, lo)
+        done = sum(sg.length for sg in out)
+        where.append((lo, hi, done, done + sum(sg.length for sg in between)))
+        out += between
         pos = hi
     out += slice_chain(segs, starts, pos, starts[-1])
-    return out, joints, unfit
+    return out, where

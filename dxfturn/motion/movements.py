@@ -17,7 +17,7 @@ import numpy as np
 
 from dxfturn.errors import DxfturnError
 from dxfturn.geom.guideline import Guideline, slice_chain
-from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner
+from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, replaced
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.network import HISTORY_TOL, MAX_CORNER, STATE_TOL, Network, Node
@@ -217,14 +217,7 @@ def _assembled(raw: Sequence, starts: np.ndarray, marks: Sequence[int],
                regions: Sequence[tuple]) -> tuple[Guideline, list[float], list]:
     """The raw path with each region replaced by its pieces: (guideline, bounds, joints),
     as :func:`joined` returns them."""
-    segs, pos, mids = [], 0.0, []
-    for lo, hi, between, *_ in regions:
-        segs += slice_chain(raw, starts, pos, lo)
-        done = sum(sg.length for sg in segs)
-        mids.append((lo, hi, done, done + sum(sg.length for sg in between)))
-        segs += between
-        pos = hi
-    segs += slice_chain(raw, starts, pos, starts[-1])
+    segs, mids = replaced(raw, starts, regions)
     g = Guideline(segs)
     bounds = [0.0] + [_mapped(starts[marks[k]], mids) for k in range(1, len(marks) - 1)] + [g.length]
     return g, bounds, [(r[4], r[5]) for r in regions]
