@@ -122,3 +122,20 @@ def test_krakow_counts_one_list_everywhere(krakow):
     sev = [p["severity"] for p in places]
     assert sev == sorted(sev, reverse=True)
     assert all(p["movements"] and p["aircraft"] == ["A320"] and p["parts"] for p in places)
+
+
+def test_krakow_drawing_draws_each_shared_line_once(krakow):
+    """Issue 21: the network's output was 5.9 times the input (2.56 MB of 430 kB), most
+    of it movements' tracks drawn over each other. Each layer's shared ink is drawn once
+    (dxfturn.present.ink), which brought it to 3.9 times; the bound below is that
+    measurement with a margin, so that a return of the repeats fails here. (The issue's
+    goal of 3 times is not met by the default drawing: what is left is each movement's
+    own eleven tracks, envelope and snapshots, see the guide's 5.6.)"""
+    _, rep, dxf, _ = krakow
+    src = SHARED / "data" / "real-airports" / "EPKK_Krakow.dxf"
+    assert dxf.stat().st_size <= 4.1 * src.stat().st_size
+    doc = ezdxf.readfile(dxf)
+    # a layer's envelopes as their union: a hatch per separate area (one per movement,
+    # 100 on this layer, before)
+    hatches = [e for e in doc.modelspace().query("HATCH") if e.dxf.layer == "DXFTURN-A320-FWD-ENVELOPE"]
+    assert 1 <= len(hatches) <= 10

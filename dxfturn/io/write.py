@@ -280,7 +280,7 @@ class Writer:
             attribs["ltscale"] = lts
         # what was thinned or fitted to the chord tolerance (tracks, swept areas) is written
         # to a tenth of it (short numbers); a fillet's edge and pavement exactly, as proved
-        thinned = f.kind == "polyline" or (f.kind == "polygon" and (not f.outline or f.arcs is not None))
+        thinned = f.kind in ("polyline", "insert") or (f.kind == "polygon" and (not f.outline or f.arcs is not None))
         self.decimals = self.paper.decimals(self.scale) if thinned else None
         if f.kind == "polyline" and f.arcs is not None and len(f.arcs.vertices) >= 2:
             self._arcs(f.arcs, attribs)
@@ -295,7 +295,8 @@ class Writer:
             self._text(f, attribs)
         elif f.kind == "insert":
             p = self.xy(f.points[:1])[0]
-            self.msp.add_blockref(f.block, tuple(p), dxfattribs={**attribs, "rotation": math.degrees(f.rotation)})
+            # a snapshot's heading to 0.001 degrees: its wingtip 40 m out moves 0.7 mm
+            self.msp.add_blockref(f.block, tuple(p), dxfattribs={**attribs, "rotation": round(math.degrees(f.rotation), 3)})
         elif f.kind == "circle":
             p = self.xy(f.points[:1], pad=f.radius * self.scale)[0]
             self.msp.add_circle(tuple(p), f.radius * self.scale, dxfattribs=attribs)

@@ -38,6 +38,7 @@ from dxfturn.present import draw
 from dxfturn.present.annotation import place_labels
 from dxfturn.present.network import run_places
 from dxfturn.present.corners import corner_features
+from dxfturn.present.ink import drawn_once
 from dxfturn.rules.aircraft import aircraft_for_run
 from dxfturn.rules.corners import corner_radius
 from dxfturn.rules.standards.turnpad import turn_pad_clearance
@@ -152,6 +153,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     block = symbol_block_name(settings.aircraft_code)
     for res in results:
         features.extend(draw.features_for(res, settings, __version__, fmt, block, opt.label))
+    features = drawn_once(features, settings.paper, settings.snapshot_every)
     corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
         if net is not None else piece_corners
     features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)

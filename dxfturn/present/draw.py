@@ -29,12 +29,12 @@ from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.paper import PlotScale
 from dxfturn.checks.route import violation_tracks
 from dxfturn.fillets.proposal import polygons
-from dxfturn.geom.arcfit import fit_arcs, ring_arcs
 from dxfturn.geom.stations import even_stations
 from dxfturn.model import Obstacle, Violation
 from dxfturn.present.heights import height_text, overflight_text, run_overflights
 from dxfturn.motion.sweep import Sweep
 from dxfturn.present.features import BlockDef, Feature
+from dxfturn.present.ink import fitted_area
 from dxfturn.present.wording import counted, violations_text
 from dxfturn.units import DrawingLengths
 
@@ -123,27 +123,6 @@ def violation_text(v: Violation, fmt: DrawingLengths) -> str:
     return f"{tag}{v.kind}: {what} {value} at station {fmt.text(v.station, 1)}"
 
 
-#: Drawn polylines drop vertices that lie within this distance (m) of the chord through
-#: their neighbours: straights collapse to a few vertices, curves keep their density.
-#: The run's own tolerance comes from ``--detail`` (:attr:`Settings.paper`).
-DRAWING_TOLERANCE = 0.002
-
-
-#: Share of the chord tolerance (``--detail``) the arcs of a drawn track are fitted to
-#: (:func:`dxfturn.geom.arcfit.fit_arcs`): the rest is left to the rounding of the
-#: written vertices (a tenth, :meth:`~dxfturn.analysis.paper.PlotScale.decimals`) and
-#: bulges (a twentieth, :meth:`dxfturn.io.write.Writer._arcs`).
-ARC_SHARE = 0.8
-
-
-def thin(points: np.ndarray, tolerance: float = DRAWING_TOLERANCE) -> np.ndarray:
-    """Douglas-Peucker thinning of a drawn track to ``tolerance`` (metres; never moves
-    a kept vertex)."""
-    if len(points) < 3:
-        return points
-    return np.asarray(shapely.simplify(shapely.LineString(points), tolerance).coords)
-
-
 def features_for(result: RouteResult, settings: Settings, version: str, fmt: DrawingLengths | None = None,
                  block: str = "", labels: str = "violations") -> list[Feature]:
     """Everything drawn for one route: tracks, envelope, snapshots, violations, labels.
@@ -161,34 +140,33 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
     role = result.route.role
     feats = []
     h = text_height(settings)
-    tol = settings.paper.thinning
-    arc_tol = ARC_SHARE * settings.paper.chord_tolerance
     for dr in result.directions:
         sw = dr.sweep
         # a network movement draws from where it is checked: its history is another's
         start, end = drawn_stretch(result.route, sw) if dr.direction == "FWD" else (0.0, math.inf)
         keep = (sw.stations >= start) & (sw.stations <= end)
         if keep.sum() >= 2:
+            # exact samples and the closed area: the run draws each layer's shared ink once
+            # and fits it (dxfturn.present.ink.drawn_once)
             for tr in sw.tracks():
-                feats.append(Feature(tr.key, "polyline", code, dr.direction, points=thin(tr.points[keep], tol),
-                                     name=tr.name, role=role, arcs=fit_arcs(tr.points[keep], arc_tol)))
+                feats.append(Feature(tr.key, "polyline", code, dr.direction, points=tr.points[keep],
+                                     name=tr.name, role=role, share=True))
             if settings.envelope:
                 envelope = closed_envelope(sw.envelope(start=start, end=end), settings.paper)
-                feats.append(Feature("envelope", "polygon", code, dr.direction, role=role,
-                                     geometry=thin_area(envelope, settings.paper), hatch=True, outline=False,
-                                     name="swept envelope", arcs=area_arcs(envelope, settings.paper)))
+                feats.append(Feature("envelope", "polygon", code, dr.direction, role=role, geometry=envelope,
+                                     hatch=True, outline=False, name="swept envelope", share=True))
         snaps = [(st, u, psi) for st, u, psi in sw.snapshots(settings.snapshot_every) if start <= st <= end]
         for st, u, psi in snaps:
             feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]), role=role,
-                                 rotation=psi, block=block, name=f"aircraft at station {st:.0f} m"))
-        feats += tug_features(sw, [st for st, _, _ in snaps], start, end, code, dr.direction, role, settings.paper)
+                                 rotation=psi, block=block, name=f"aircraft at station {st:.0f} m", share=True))
+        feats += tug_features(sw, snaps, start, end, code, dr.direction, role, settings.paper)
         for a, b in dr.steering_exceeded:
             st = even_stations(a, b, 0.5)
             track = sw.guideline.point(st)
             feats.append(Feature("steering", "polyline", code, dr.direction, role=role,
-                                 points=track, arcs=fit_arcs(track, arc_tol),
+                                 points=track, share=True,
                                  name="nose-wheel steering limit exceeded"))
-        feats += violation_features(dr, code, h, fmt, tol, role, arc_tol)
+        feats += violation_features(dr, code, h, fmt, role)
         feats += fillet_features(dr, code, h, fmt)
         n_fail, n_warn = len(dr.violations), len(dr.checks.violations) - len(dr.violations)
         if labels != "all" and not (n_fail or n_warn):
@@ -208,11 +186,13 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
     return feats
 
 
-def tug_features(sw: Sweep, stations: list[float], start: float, end: float, code: str, direction: str,
-                 role: str, paper: PlotScale) -> list[Feature]:
+def tug_features(sw: Sweep, snaps: list[tuple[float, np.ndarray, float]], start: float, end: float, code: str,
+                 direction: str, role: str, paper: PlotScale) -> list[Feature]:
     """A towed movement's tug (nothing for a movement under the aircraft's own power).
 
-    Its outline at each aircraft snapshot's station (``stations``), where the tug stands
+    Its outline at each aircraft snapshot (``snaps``: station, position, heading; the
+    outline carries the snapshot's position and heading, so that
+    :func:`dxfturn.present.ink.drawn_once` leaves it out with its snapshot), where the tug stands
     at the nose gear at the nose-wheel angle (:meth:`dxfturn.motion.towing.TowedMotion.tug_points`),
     and the outline of the area it sweeps over the drawn stretch ``start``-``end``
     (:meth:`~dxfturn.motion.sweep.Sweep.tug_outlines`, which the swept envelope holds
@@ -221,24 +201,20 @@ def tug_features(sw: Sweep, stations: list[float], start: float, end: float, cod
     if sw.tug is None:
         return []
     feats = []
-    if stations:
-        for st, ring in zip(stations, sw.motion.tug_points(np.asarray(stations, float), sw.tug)):
+    if snaps:
+        rings = sw.motion.tug_points(np.asarray([st for st, _, _ in snaps], float), sw.tug)
+        for (st, u, psi), ring in zip(snaps, rings):
             feats.append(Feature("tug", "polyline", code, direction, points=np.asarray(ring), closed=True,
-                                 role=role, name=f"tug at station {st:.0f} m"))
+                                 role=role, name=f"tug at station {st:.0f} m", anchor=np.asarray(u),
+                                 rotation=psi, share=True))
     dense = sw.dense_stations()
     dense = dense[(dense >= start) & (dense <= end)]
     if len(dense) >= 2:
         swept = closed_envelope(shapely.union_all(shapely.make_valid(shapely.polygons(sw.tug_outlines(dense)))),
                                 paper)
-        feats.append(Feature("tug", "polygon", code, direction, geometry=thin_area(swept, paper),
-                             role=role, name="area swept by the tug", arcs=area_arcs(swept, paper)))
+        feats.append(fitted_area(Feature("tug", "polygon", code, direction, role=role,
+                                         name="area swept by the tug"), swept, paper))
     return feats
-
-
-def drawn_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geometry:
-    """The swept envelope as drawn: closed (:func:`closed_envelope`) and thinned like the
-    tracks (:func:`thin_area`)."""
-    return thin_area(closed_envelope(envelope, paper), paper)
 
 
 def closed_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geometry:
@@ -247,23 +223,6 @@ def closed_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geo
     swept area does not have."""
     r = paper.envelope_closing
     return envelope.buffer(r, quad_segs=8).buffer(-r, quad_segs=8)
-
-
-def thin_area(area: shapely.Geometry, paper: PlotScale) -> shapely.Geometry:
-    """An area's rings thinned like the tracks (Douglas-Peucker, topology kept)."""
-    return shapely.simplify(area, paper.thinning, preserve_topology=True)
-
-
-#: Spacing of the samples, in chord tolerances, an area's rings are fitted with arcs
-#: through (:func:`dxfturn.geom.arcfit.ring_arcs`): dense enough that an arc between two
-#: samples cannot leave the ring.
-RING_SAMPLES = 10.0
-
-
-def area_arcs(area: shapely.Geometry, paper: PlotScale) -> tuple:
-    """An area's rings as lines and arcs for the drawing, fitted like the tracks."""
-    tol = paper.chord_tolerance
-    return ring_arcs(area, ARC_SHARE * tol, RING_SAMPLES * tol)
 
 
 def drawn_stretch(route: Route, sw: Sweep) -> tuple[float, float]:
@@ -287,23 +246,21 @@ def drawn_stretch(route: Route, sw: Sweep) -> tuple[float, float]:
 
 
 def violation_features(dr: DirectionResult, code: str, h: float, fmt: DrawingLengths,
-                       tol: float = DRAWING_TOLERANCE, role: str = "taxi",
-                       arc_tol: float | None = None) -> list[Feature]:
-    """The offending stretch of each track, a marker and a label at each worst point
-    (labels at one place are merged and placed by :func:`dxfturn.present.annotation.place_labels`),
-    on the violations layer of the route's ``role``; the stretch thinned to ``tol`` and
-    fitted with arcs to ``arc_tol`` (default ``tol``)."""
-    arc_tol = tol if arc_tol is None else arc_tol
+                       role: str = "taxi") -> list[Feature]:
+    """The offending stretch of each track (exact, for :func:`dxfturn.present.ink.drawn_once`
+    to draw once and fit), a marker and a label at each worst point (labels at one place
+    are merged and placed by :func:`dxfturn.present.annotation.place_labels`), on the
+    violations layer of the route's ``role``."""
     feats = []
     tracks = violation_tracks(dr.sweep.motion, dr.checks.violations)
     for v, track in zip(dr.checks.violations, tracks):
         severity = "violation" if v.severity == "violation" else "warning"
-        feats.append(Feature("violations", "polyline", code, dr.direction, points=thin(track, tol),
-                             arcs=fit_arcs(track, arc_tol), severity=severity, name=f"{v.kind} {v.part} {v.side}",
-                             role=role))
+        # exact: movements through one place share its stretch (dxfturn.present.ink)
+        feats.append(Feature("violations", "polyline", code, dr.direction, points=track, severity=severity,
+                             name=f"{v.kind} {v.part} {v.side}", role=role, share=True))
         at = np.array([[v.x, v.y]])
         feats.append(Feature("violations", "circle", code, dr.direction, points=at, radius=0.8 * h,
-                             severity=severity, role=role))
+                             severity=severity, role=role, share=True))
         feats.append(Feature("violations", "text", code, dr.direction, anchor=at[0],
                              height=h, severity=severity, text=violation_text(v, fmt), role=role))
     return feats

@@ -58,6 +58,11 @@ class Feature:
         polygon its rings' (exterior, then holes: :func:`dxfturn.geom.arcfit.ring_arcs`).
         The drawing writes these (polylines and hatch paths with bulges); whatever only
         plots the feature may use ``points`` and ``geometry``, thinned to the same tolerance.
+    share : bool
+        A movement's track (exact samples), swept envelope (closed, not thinned) or
+        snapshot, which may share its layer's ink with other movements':
+        :func:`dxfturn.present.ink.drawn_once` draws what they share once, and thins and
+        fits what is left.
     """
 
     key: str
@@ -80,6 +85,7 @@ class Feature:
     pave: bool = False           # a piece to be paved: a layer's pieces are drawn disjoint
     role: str = "taxi"           # the route's movement role (taxi, push-back, ...)
     arcs: ArcPath | tuple | None = None  # lines and arcs, for the drawing
+    share: bool = False          # shares its layer's ink with other movements' (present.ink)
 
     @property
     def layer_id(self) -> tuple:
