@@ -205,12 +205,9 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
             owner.append(np.full(len(t) - 1, k))
             first.append(starts[k] + np.arange(len(t) - 1))
     segs, owner, first = np.concatenate(segs), np.concatenate(owner), np.concatenate(first)
-    tree = shapely.STRtree(shapely.linestrings(segs))
     pts = np.concatenate(tracks)
     point_owner = np.repeat(np.arange(len(tracks)), np.diff(starts))
-    pi, si = tree.query(shapely.points(pts), predicate="dwithin", distance=eps)
-    earlier = owner[si] < point_owner[pi]
-    pi, si = pi[earlier], si[earlier]
+    pi, si = _near_pairs(pts, point_owner, segs, owner, eps)
     order = np.argsort(pi, kind="stable")
     pi, si = pi[order], si[order]
     kept = np.ones(len(pts), bool)      # every sample's, final once its track is done
@@ -227,6 +224,68 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
         kept[starts[k]:starts[k + 1]] = ~cov
         out.append(cov)
     return out
+
+
+#: Consecutive samples (or segments) of a track searched as one box: the boxes' tree
+#: finds which stretches of two tracks come near, numpy the distances within them.
+CHUNK = 4
+
+
+def _near_pairs(pts: np.ndarray, pt_track: np.ndarray, segs: np.ndarray, seg_track: np.ndarray,
+                eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Every (point, segment) index pair of a point and a segment of an earlier track
+    (``seg_track`` < ``pt_track``) within ``eps`` of each other.
+
+    Points and segments are each cut into chunks of :data:`CHUNK` consecutive ones of a
+    track; an STRtree of the segment chunks' boxes grown by ``eps`` finds the point
+    chunks that may come near, and the exact distances of their points and segments
+    are numpy's (:func:`_segment_distance`), a batch of chunk pairs at a time.
+    """
+    p_start, p_len = _chunks(pt_track)
+    s_start, s_len = _chunks(seg_track)
+    p_lo, p_hi = np.minimum.reduceat(pts, p_start), np.maximum.reduceat(pts, p_start)
+    ends = segs.reshape(len(segs), 4)
+    s_lo = np.minimum.reduceat(np.minimum(ends[:, :2], ends[:, 2:]), s_start) - eps
+    s_hi = np.maximum.reduceat(np.maximum(ends[:, :2], ends[:, 2:]), s_start) + eps
+    tree = shapely.STRtree(shapely.box(s_lo[:, 0], s_lo[:, 1], s_hi[:, 0], s_hi[:, 1]))
+    pc, sc = tree.query(shapely.box(p_lo[:, 0], p_lo[:, 1], p_hi[:, 0], p_hi[:, 1]))
+    keep = seg_track[s_start[sc]] < pt_track[p_start[pc]]
+    pc, sc = pc[keep], sc[keep]
+    ar = np.arange(CHUNK)
+    out_p, out_s = [], []
+    for a in range(0, len(pc), 1024):
+        b_pc, b_sc = pc[a:a + 1024], sc[a:a + 1024]
+        P = p_start[b_pc][:, None] + ar                     # (B, C) point indices
+        S = s_start[b_sc][:, None] + ar                     # (B, C) segment indices
+        valid = (ar < p_len[b_pc][:, None])[:, :, None] & (ar < s_len[b_sc][:, None])[:, None, :]
+        P, S = np.minimum(P, len(pts) - 1), np.minimum(S, len(segs) - 1)
+        Pi = np.broadcast_to(P[:, :, None], valid.shape)[valid]
+        Si = np.broadcast_to(S[:, None, :], valid.shape)[valid]
+        close = _segment_distance(pts[Pi], segs[Si]) <= eps
+        out_p.append(Pi[close])
+        out_s.append(Si[close])
+    if not out_p:
+        return np.zeros(0, int), np.zeros(0, int)
+    return np.concatenate(out_p), np.concatenate(out_s)
+
+
+def _chunks(track_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start index and length of each chunk of at most :data:`CHUNK` consecutive items
+    of one track (``track_of``: each item's track, in order)."""
+    new_track = np.flatnonzero(np.diff(track_of, prepend=-1))
+    first = np.repeat(new_track, np.diff(np.append(new_track, len(track_of))))
+    local = np.arange(len(track_of)) - first
+    start = np.flatnonzero(local % CHUNK == 0)
+    return start, np.diff(np.append(start, len(track_of)))
+
+
+def _segment_distance(p: np.ndarray, seg: np.ndarray) -> np.ndarray:
+    """Distance of each point ``p`` (n, 2) from its segment ``seg`` (n, 2, 2)."""
+    a, d = seg[:, 0], seg[:, 1] - seg[:, 0]
+    length2 = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", p - a, d) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    gap = p - (a + t[:, None] * d)
+    return np.hypot(gap[:, 0], gap[:, 1])
 
 
 def _long_runs(cov: np.ndarray, pts: np.ndarray, min_length: float) -> np.ndarray:
