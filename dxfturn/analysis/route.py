@@ -68,6 +68,9 @@ class RouteResult:
     directions: list
     proofs: dict = field(default_factory=dict)
     settings: object = None    # the run's settings with this route's context and clearance
+    #: the code of the aircraft whose analysis this is when it was not computed for this
+    #: one: the same analysis data (dxfturn.rules.aircraft.twins); None: computed
+    bounded_by: str | None = None
 
 
 def guideline_for(route: Route, settings: Settings, direction: str) -> tuple[Guideline, Guideline]:

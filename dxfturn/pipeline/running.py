@@ -7,6 +7,7 @@ are in the drawing's units; the core works in metres.
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import fields, replace
 from pathlib import Path
@@ -40,6 +41,7 @@ from dxfturn.present.network import run_places
 from dxfturn.present.corners import corner_features
 from dxfturn.present.ink import drawn_once
 from dxfturn.rules.aircraft import aircraft_for_run
+from dxfturn.rules.aircraft.twins import twins
 from dxfturn.rules.corners import corner_radius
 from dxfturn.rules.standards.turnpad import turn_pad_clearance
 from dxfturn.geom.guideline import Guideline
@@ -86,26 +88,40 @@ def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Pat
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
     reading = read(source, opt, template, say)
 
-    def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt) -> Result:
+    def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt, twin: Result | None = None) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
-        return _analyse(ac, aircraft_notes, o, reading, tell)
+        return _analyse(ac, aircraft_notes, o, reading, tell, twin)
 
     if len(fleet) == 1:
         return one(0, *fleet[0])
+    # an aircraft whose analysis data is an earlier one's is not analysed again: it is
+    # given that one's results (rules.aircraft.twins), after the others
+    same = twins([ac for ac, _ in fleet])
+    own = [n for n in range(len(fleet)) if same[n] is None]
+    results: dict[int, Result] = {}
     if opt.jobs == 1:
-        return FleetResult([one(n, ac, notes) for n, (ac, notes) in enumerate(fleet)])
-    # a fleet with --jobs: one aircraft per process; the drawing stays in this one
-    serial = replace(opt, jobs=1)
-    light = map_jobs(lambda item: replace(one(item[0], *item[1], o=serial), drawing=None, template=None,
-                                          network=None), list(enumerate(fleet)), opt.jobs,
-                     lambda n, total: say(f"aircraft analysed: {n} of {total}"))
-    return FleetResult([replace(r, drawing=reading.drawing, template=template, network=reading.network)
-                        for r in light])
+        for n in own:
+            results[n] = one(n, *fleet[n])
+    else:
+        # one aircraft per process, the largest first (the longest runs, not left to the
+        # end); the drawing stays in this process
+        serial = replace(opt, jobs=1)
+        order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
+        light = map_jobs(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None, network=None),
+                         order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
+        for n, r in zip(order, light):
+            results[n] = replace(r, drawing=reading.drawing, template=template, network=reading.network)
+    for n in range(len(fleet)):
+        if same[n] is not None:
+            results[n] = one(n, *fleet[n], twin=results[same[n]])
+    return FleetResult([results[n] for n in range(len(fleet))])
 
 
 def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
-             say: Callable[[str], None]) -> Result:
-    """One aircraft's analysis of a drawing already read."""
+             say: Callable[[str], None], twin: Result | None = None) -> Result:
+    """One aircraft's analysis of a drawing already read; with ``twin``, the run of an
+    aircraft with the same analysis data (:mod:`dxfturn.rules.aircraft.twins`), whose
+    results are this one's (:func:`_twin_results`)."""
     drawing, net, pavement, obstacles = reading.drawing, reading.network, reading.pavement, reading.obstacles
     k = drawing.metres_per_unit
     # the movements depend on the datum only; the settings are then built once, for them
@@ -134,10 +150,13 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
 
     fmt = DrawingLengths(k, drawing.units)
     results, features, groups = [], [], []
-    if net is not None:
-        if Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
-            warnings.append("network movements cover both directions of travel: --reverse and "
-                            "--both-directions do not apply (--pieces analyses polylines that way)")
+    if net is not None and Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
+        warnings.append("network movements cover both directions of travel: --reverse and "
+                        "--both-directions do not apply (--pieces analyses polylines that way)")
+    if twin is not None and [r.id for r in twin.found] == [r.id for r in found]:
+        say(f"the same analysis data as {twin.settings.aircraft.code}: its results, not analysed again")
+        results, groups = _twin_results(twin, ac, settings, found)
+    elif net is not None:
         results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
     elif opt.jobs == 1:
         for n, route in enumerate(found):
@@ -168,6 +187,21 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
                   stands=listing, end_turns=turns if net is not None else [], places=places)
+
+
+def _twin_results(twin: Result, ac: Aircraft, settings: Settings, found: list[Route]) -> tuple[list, list]:
+    """The route results and curve groups of ``twin`` as this aircraft's.
+
+    A copy in which the twin's aircraft, settings and routes are this run's own (equal in
+    everything an analysis reads: :func:`dxfturn.rules.aircraft.twins.analysis_key`, and
+    the movements made from them), each result marked ``bounded_by`` the twin's code.
+    """
+    memo = {id(twin.settings.aircraft): ac, id(twin.settings): settings}
+    memo.update({id(a): b for a, b in zip(twin.found, found)})
+    results, groups = copy.deepcopy((twin.routes, twin.curve_groups), memo)
+    for r in results:
+        r.bounded_by = r.bounded_by or twin.settings.aircraft.code
+    return results, groups
 
 
 def _check_work(found: list, settings: Settings, k: float, units: str) -> None:

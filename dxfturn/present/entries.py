@@ -326,6 +326,8 @@ def route_entry(result: RouteResult, settings: Settings, scale: Scale,
             ],
             "curves": [curve_entry(c, scale, dr.fillets.get(c.index)) for c in sw.curves],
             **({"fillets_designed_in": {str(k): v for k, v in dr.fillet_refs.items()}} if dr.fillet_refs else {}),
+            # not computed for this aircraft: the analysis of one with the same data
+            **({"bounded_by": result.bounded_by} if result.bounded_by else {}),
             "min_gear_edge_margin": minima_entry(dr.checks.min_gear_edge_margin, scale),
             "min_obstacle_clearance": minima_entry(dr.checks.min_obstacle_clearance, scale),
             "violations": [violation_entry(v, scale) for v in dr.checks.violations],

@@ -1,0 +1,68 @@
+"""Aircraft whose analyses are one: the same data wherever an analysis reads it.
+
+A fleet often holds types that differ only in name: variants filed under two ICAO
+designators with the same gear, outline, span, steering, heights and towing (the
+library has 12 such on its 385 types). An analysis is a function of the drawing, the
+options and the aircraft's *analysis data*: every field of
+:class:`~dxfturn.rules.aircraft.model.Aircraft` except those that only name it or say
+where its values come from (:data:`IDENTITY`). Nothing in the core reads those:
+the standards' look-ups take the code letter from ``classification`` (kept), the tow
+defaults from the code letter and ``tow`` (kept), and the names are put on a result
+only when it is presented (layer names, the report's ``aircraft`` entry).
+
+So two aircraft with equal :func:`analysis_key` have equal results, number for number,
+and a fleet run analyses the first and presents its results as the other's
+(:func:`twins`); the report says so on each route entry (``bounded_by``: the type
+whose analysis it is). The proof is this determinism; ``tests/test_twins.py`` checks it
+against full runs of library twins, key by key.
+
+A wider bound, that a type smaller in every dimension has no smaller margin on the same
+guideline, is not used: no proof of it for a movement's worst margin is known here. It
+need not hold station by station: on an S-bend the longer type's lag from the first
+curve still holds its gear to one side when the second begins, so which type is nearer
+an edge can change along the bend.
+"""
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.rules.aircraft.model import Aircraft
+
+#: Fields that name an aircraft or say where its values come from: no analysis reads them.
+IDENTITY = frozenset({"name", "icao_code", "faa_designator", "manufacturer", "aliases", "sources", "estimated",
+                      "warnings", "path", "provenance", "corrections", "wingspan_basis"})
+
+
+def _canonical(value: object) -> object:
+    """A hashable, exact form of a field's value (arrays and containers as tuples)."""
+    if isinstance(value, np.ndarray):
+        return ("array", value.shape, tuple(value.ravel().tolist()))
+    if isinstance(value, dict):
+        return tuple(sorted((str(k), _canonical(v)) for k, v in value.items()))
+    if isinstance(value, (list, tuple)):
+        return tuple(_canonical(v) for v in value)
+    if hasattr(value, "__dataclass_fields__"):
+        return (type(value).__name__,) + tuple((f.name, _canonical(getattr(value, f.name))) for f in fields(value))
+    return value
+
+
+def analysis_key(ac: Aircraft) -> tuple:
+    """Everything of ``ac`` an analysis reads, exactly: equal keys, equal results."""
+    return tuple((f.name, _canonical(getattr(ac, f.name))) for f in fields(ac) if f.name not in IDENTITY)
+
+
+def twins(fleet: Sequence[Aircraft]) -> list[int | None]:
+    """For each aircraft of ``fleet``, the index of the first earlier one whose analysis
+    is the same (:func:`analysis_key`), or None: it is analysed itself."""
+    first: dict = {}
+    out: list[int | None] = []
+    for i, ac in enumerate(fleet):
+        key = analysis_key(ac)
+        out.append(first.get(key))
+        first.setdefault(key, i)
+    return out
