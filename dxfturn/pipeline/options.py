@@ -94,6 +94,11 @@ class Options:
     ignore_types : tuple of str
         Entity types (``"TEXT"``, ``"3DSOLID"``, ...) whose refusal by the reader is
         listed in the report but does not make the run incomplete.
+    draw : bool
+        Build what is drawn (tracks, envelopes, snapshots, labels: a third or more of a
+        network run's time). False for a report or a compatibility matrix alone: the
+        results, places and report are the same, but no drawing, preview or view can be
+        written from it.
     """
 
     layers: str = "default"
@@ -136,6 +141,7 @@ class Options:
     detail: str = "normal"
     label: str = "violations"
     ignore_types: tuple = ()
+    draw: bool = True
 
     def validate(self):
         """Every number is finite and in its range; raises DxfturnError naming the option."""

@@ -76,6 +76,9 @@ class Result:
     #: the report, the terminal, the drawing's numbered markers and the preview all
     #: take them from here
     places: list | None = None
+    #: False when the run was made without its drawing (``Options.draw``: a report or a
+    #: compatibility matrix alone); such a result has no features and cannot be written
+    drawn: bool = True
 
     def __post_init__(self) -> None:
         if self.places is None:

@@ -169,24 +169,31 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
     listing = [] if net is None else stand_listing(net, reading.sites.stands, ends, found, stand_depth(ac))
     skipped += _stands_left(listing, reading, net is not None)
-    block = symbol_block_name(settings.aircraft_code)
-    for res in results:
-        features.extend(draw.features_for(res, settings, __version__, fmt, block, opt.label))
-    features = drawn_once(features, settings.paper, settings.snapshot_every)
-    corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
-        if net is not None else piece_corners
-    features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)
-    features += draw.height_features(results, obstacles, settings.aircraft_code, draw.text_height(settings), fmt)
     # the violation places, made once: the drawing numbers them as the report and preview do
     places = run_places(results, drawing, settings.aircraft_code, net)
-    features += draw.place_features(places, settings.aircraft_code, draw.text_height(settings))
-    features = place_labels(features, draw.text_height(settings))
-    symbol = draw.symbol_block(settings, load_symbol(), block)
-    return Result(drawing, settings, results, features, [symbol], warnings,
+    corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
+        if net is not None else piece_corners
+    features, blocks = _drawn(results, corners, obstacles, places, settings, opt, fmt) if opt.draw else ([], [])
+    return Result(drawing, settings, results, features, blocks, warnings,
                   reading.template, reading.layers, found, net, groups, list(reading.incomplete) + skipped,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
-                  stands=listing, end_turns=turns if net is not None else [], places=places)
+                  stands=listing, end_turns=turns if net is not None else [], places=places, drawn=opt.draw)
+
+
+def _drawn(results: list, corners: list, obstacles: list, places: list, settings: Settings, opt: Options,
+           fmt: DrawingLengths) -> tuple[list, list]:
+    """What the run draws (features, in local metres) and the aircraft symbol's block."""
+    h = draw.text_height(settings)
+    block = symbol_block_name(settings.aircraft_code)
+    features = []
+    for res in results:
+        features.extend(draw.features_for(res, settings, __version__, fmt, block, opt.label))
+    features = drawn_once(features, settings.paper, settings.snapshot_every)
+    features += corner_features(corners, settings.aircraft_code, h, fmt)
+    features += draw.height_features(results, obstacles, settings.aircraft_code, h, fmt)
+    features += draw.place_features(places, settings.aircraft_code, h)
+    return place_labels(features, h), [draw.symbol_block(settings, load_symbol(), block)]
 
 
 def _twin_results(twin: Result, ac: Aircraft, settings: Settings, found: list[Route]) -> tuple[list, list]:

@@ -129,6 +129,9 @@ def write(result: Result | FleetResult, output: str | Path, report: str | Path |
     report_path = Path(report) if report else output.with_suffix(".json")
     runs = result.results if isinstance(result, FleetResult) else [result]
     first = runs[0]
+    if not all(r.drawn for r in runs):
+        raise DxfturnError("this result was made without its drawing (draw=False): run it again with "
+                           "draw=True to write the drawing, a preview or a view")
     preview = Path(preview) if preview and first.found else None
     html = Path(html) if html and first.found else None
     pages = pv.DEFAULT_PAGES if preview_pages is None else preview_pages
