@@ -29,8 +29,9 @@ LAYERS = [
 LEVEL = {name: i for i, layer in enumerate(LAYERS) for name in layer}
 CORE = LEVEL["analysis"]
 
-#: What may be imported inside a function: heavy or optional adapters loaded on use.
-LAZY = ("dxfturn.pipeline", "matplotlib", "ezdxf")
+#: What may be imported inside a function: heavy or optional adapters loaded on use
+#: (dask: only ``dxfturn study`` runs on it, an optional dependency, the ``study`` extra).
+LAZY = ("dxfturn.pipeline", "matplotlib", "ezdxf", "dask")
 
 MAX_MODULE_LINES, MAX_FUNCTION_LINES = 600, 80
 
@@ -120,8 +121,8 @@ def test_the_architecture_page_names_real_modules():
             assert f"`dxfturn/{module.split('.')[1]}/`" in page, f"docs/architecture.md does not name {module}"
 
 
-@pytest.mark.parametrize("name, heavy", [("dxfturn", ("ezdxf", "matplotlib", "shapely", "dxfturn.pipeline")),
-                                         ("dxfturn.cli", ("ezdxf", "matplotlib", "dxfturn.pipeline"))])
+@pytest.mark.parametrize("name, heavy", [("dxfturn", ("ezdxf", "matplotlib", "shapely", "dxfturn.pipeline", "dask")),
+                                         ("dxfturn.cli", ("ezdxf", "matplotlib", "dxfturn.pipeline", "dask"))])
 def test_importing_stays_light(name, heavy):
     """``import dxfturn`` loads nothing heavy until ``dxfturn.run`` is used; the command
     line loads the core (its choice lists are the core's constants) but no adapter."""

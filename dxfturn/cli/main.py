@@ -28,6 +28,7 @@ from dxfturn.cli.check import check_cmd
 from dxfturn.cli.fillet import fillet_cmd
 from dxfturn.cli.helpers import EXIT_BUG, EXIT_MOVED, EXIT_USAGE, EXIT_VIOLATIONS
 from dxfturn.cli.run import run_cmd
+from dxfturn.cli.study import study_cmd
 from dxfturn.errors import DxfturnError
 
 __all__ = ["cli", "main", "run_cmd", "check_cmd", "fillet_cmd", "aircraft_group",
@@ -67,6 +68,7 @@ def cli() -> None:
 
 # the order of --help's command list is click's (by name), whatever the order here
 cli.add_command(run_cmd)
+cli.add_command(study_cmd)
 cli.add_command(check_cmd)
 cli.add_command(fillet_cmd)
 cli.add_command(aircraft_group)
