@@ -145,7 +145,8 @@ def test_a_study_on_a_local_cluster_gives_the_serial_runs_reports(tmp_path, dask
     drawing is reported and the others complete."""
     study = Study.load(_write_study(tmp_path, SMALL_STUDY))
     seen = []
-    result = run_study(study, tmp_path / "out", workers=2, progress=lambda r, n, total: seen.append((n, total)))
+    result = run_study(study, tmp_path / "out", workers=2, progress=lambda r, n, total: seen.append((n, total)),
+                       keep_reports=True)
     assert multiprocessing.active_children() == [], "the local cluster's processes are left running"
     assert seen == [(n, 5) for n in range(1, 6)]
     assert result.cluster == "local cluster of 2 workers"

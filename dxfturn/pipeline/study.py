@@ -289,13 +289,17 @@ def _token(aircraft: str) -> str:
 
 @dataclass(frozen=True)
 class TaskResult:
-    """One task's outcome: the report its run wrote, or its error's text.
+    """One task's outcome: what its run's report says, or its error's text.
 
     Attributes
     ----------
     task : StudyTask
+    summary : dict or None
+        From the report the run wrote: ``verdict``, ``aircraft_code``, ``dxfturn_version``
+        and the ``counts`` (:func:`report_summary`); None when the task failed.
     report : dict or None
-        The report dict (:func:`dxfturn.pipeline.write`), None when the task failed.
+        The whole report dict (:func:`dxfturn.pipeline.write`) when the study was asked
+        to keep it (``run_study(keep_reports=True)``); it is in the task's report file.
     error : str or None
         What went wrong, in words (no traceback).
     internal : bool
@@ -305,6 +309,7 @@ class TaskResult:
     """
 
     task: StudyTask
+    summary: dict | None = None
     report: dict | None = None
     error: str | None = None
     internal: bool = False
@@ -313,28 +318,32 @@ class TaskResult:
     @property
     def verdict(self) -> str:
         """The run's verdict (``pass``, ``fail``, ``incomplete``), ``error`` for a failure."""
-        return "error" if self.report is None else self.report["verdict"]
+        return "error" if self.summary is None else self.summary["verdict"]
 
     @property
     def violations(self) -> int:
         """Violations over every route (warnings not counted), as the terminal counts them."""
-        if self.report is None:
-            return 0
-        return sum(1 for r in self.report["routes"] for v in r.get("violations") or [] if v["severity"] == "violation")
+        return 0 if self.summary is None else self.summary["counts"]["violations"]
 
     def entry(self) -> dict:
         """This task's row of ``study.json``."""
         t = self.task
         row = {"drawing": t.drawing, "input": str(t.source), "aircraft": t.aircraft, "verdict": self.verdict}
-        if self.report is None:
+        if self.summary is None:
             return {**row, "error": self.error, "internal_error": self.internal,
                     **({"traceback": self.traceback} if self.traceback else {})}
-        rep = self.report
-        return {**row, "aircraft_code": rep["aircraft"]["code"],
-                "counts": {"routes": len(rep["routes"]), "failing_routes": len(rep["failing_routes"]),
-                           "violations": self.violations, "places": len(rep.get("violation_places", [])),
-                           "incomplete_reasons": len(rep["incomplete_reasons"]), "warnings": len(rep["warnings"])},
+        return {**row, "aircraft_code": self.summary["aircraft_code"], "counts": dict(self.summary["counts"]),
                 "output": str(t.output), "report": str(t.report)}
+
+
+def report_summary(rep: dict) -> dict:
+    """What a study keeps of a run's report: its verdict, aircraft, version and counts."""
+    violations = sum(1 for r in rep["routes"] for v in r.get("violations") or [] if v["severity"] == "violation")
+    return {"verdict": rep["verdict"], "aircraft_code": rep["aircraft"]["code"],
+            "dxfturn_version": rep["dxfturn_version"],
+            "counts": {"routes": len(rep["routes"]), "failing_routes": len(rep["failing_routes"]),
+                       "violations": violations, "places": len(rep.get("violation_places", [])),
+                       "incomplete_reasons": len(rep["incomplete_reasons"]), "warnings": len(rep["warnings"])}}
 
 
 @dataclass(frozen=True)
@@ -360,7 +369,7 @@ class StudyResult:
 
     @property
     def errors(self) -> list[TaskResult]:
-        return [r for r in self.results if r.report is None]
+        return [r for r in self.results if r.summary is None]
 
     @property
     def violations(self) -> int:
@@ -386,7 +395,7 @@ class StudyResult:
         for r in self.results:
             e = r.entry()
             c = e.get("counts", {})
-            rows.append((r.task.drawing, r.task.aircraft if r.report is None else e["aircraft_code"],
+            rows.append((r.task.drawing, r.task.aircraft if r.summary is None else e["aircraft_code"],
                          r.verdict.upper(), str(c.get("routes", "-")), str(c.get("violations", "-")),
                          Path(e["report"]).name if "report" in e else "-"))
         widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
@@ -395,7 +404,7 @@ class StudyResult:
         lines.append(f"{counted(t['tasks'], 'run')}: {t['pass']} pass, {t['fail']} fail, {t['incomplete']} "
                      f"incomplete, {t['error']} failed to run; {counted(t['violations'], 'violation')}")
         lines += [f"error: {r.task.drawing} {r.task.aircraft}: {r.error}" for r in self.errors]
-        other = sorted({r.report["dxfturn_version"] for r in self.results if r.report is not None} - {__version__})
+        other = sorted({r.summary["dxfturn_version"] for r in self.results if r.summary is not None} - {__version__})
         if other:
             # a cluster's workers run their own installation: its results are that version's
             lines.append(f"warning: the cluster's workers run dxfturn {', '.join(other)}, not {__version__} as "
@@ -464,7 +473,8 @@ def check_study_outputs(study: Study, tasks: Sequence[StudyTask], out: Path) -> 
 
 
 def run_study(study: Study, out: str | Path, scheduler: str | None = None, workers: int | None = None,
-              progress: Callable[[TaskResult, int, int], None] | None = None) -> StudyResult:
+              progress: Callable[[TaskResult, int, int], None] | None = None,
+              keep_reports: bool = False) -> StudyResult:
     """Run every drawing and aircraft of ``study`` on a Dask cluster; write ``study.json``.
 
     Parameters
@@ -480,6 +490,10 @@ def run_study(study: Study, out: str | Path, scheduler: str | None = None, worke
         The local cluster's processes; None or 0: one per core.
     progress : callable, optional
         Called with (task result, how many done, how many in all) as each task ends.
+    keep_reports : bool
+        Keep each run's whole report in its :class:`TaskResult` (they are in the report
+        files in any case); off, only their summaries are kept, since a fleet of the
+        whole library on an airport's network makes hundreds of reports of megabytes.
 
     Returns
     -------
@@ -497,8 +511,9 @@ def run_study(study: Study, out: str | Path, scheduler: str | None = None, worke
         futures = {client.submit(run_task, t, key=f"dxfturn-{t.drawing}-{_token(t.aircraft)}-{uuid.uuid4().hex[:8]}",
                                  priority=_size(t.source), pure=False): i for i, t in enumerate(tasks)}
         for n, future in enumerate(distributed.as_completed(futures, loop=client.loop), 1):
-            i = futures[future]
-            done[i] = _outcome(tasks[i], future)
+            i = futures.pop(future)
+            done[i] = _outcome(tasks[i], future, keep_reports)
+            future.release()    # the cluster forgets the report now, not when the study ends
             if progress:
                 progress(done[i], n, len(tasks))
     result = StudyResult(study=study, results=list(done), out=out, cluster=where)
@@ -513,15 +528,16 @@ def _size(path: Path) -> int:
         return 0
 
 
-def _outcome(task: StudyTask, future: Any) -> TaskResult:
-    """A finished task's result: its report, or its error in words (no traceback)."""
+def _outcome(task: StudyTask, future: Any, keep: bool) -> TaskResult:
+    """A finished task's result: its report's summary (and the report with ``keep``), or
+    its error in words (no traceback)."""
     try:
         value = future.result()
     except Exception as exc:  # noqa: BLE001 - the cluster's failure (a worker died): this task's only
         return TaskResult(task, error=_internal(task, exc, traced=False), internal=True)
     if isinstance(value, TaskFailure):
         return TaskResult(task, error=value.error, internal=value.internal, traceback=value.traceback)
-    return TaskResult(task, report=value)
+    return TaskResult(task, summary=report_summary(value), report=value if keep else None)
 
 
 def _dask() -> Any:
