@@ -58,6 +58,12 @@ CASES = [("1km", "1 km route", 1, 160.0, 30, 10),
          ("20km", "20 km", 20, 160.0, 500, 200),
          ("airport", "airport", 200, 160.0, 5000, 2000)]
 
+#: Issue 22's targets: Krakow's network, one A320 (CPU s), with default fillets and with
+#: none; the generated 198 km airport's ratio; 20 aircraft against one (CPU); the whole
+#: library on Krakow's network (wall minutes on the machine's cores).
+TARGETS_22 = {"krakow_default_cpu": 10.0, "krakow_none_cpu": 6.0, "airport_ratio": 5.0, "fleet_20_vs_1": 5.0,
+              "library_wall_min": 10.0}
+
 TARGETS = {"ratio_1": 1.0, "ratio_fleet": 5.0, "size": 3.0, "states": 2.0e6, "memory_mb": 2048.0,
            "exponent": 1.1}
 
@@ -243,6 +249,65 @@ def scaling(work: Path, quick: bool) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------- issue 22
+
+
+def _library_size() -> int:
+    sys.path.insert(0, str(REPO))
+    from dxfturn.rules.aircraft.library import library
+
+    return len(library())
+
+
+def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
+    """Issue 22's targets in one table: CPU s of Krakow's network (A320, default fillets
+    and ``--fillet none``), 20 aircraft against one on the 1 km route, the library on
+    Krakow's network in wall minutes (estimated from ``sample`` aircraft with ``--jobs``
+    on every core), and with ``full`` one aircraft on the generated 198 km airport."""
+    from airport import Spec, generate
+
+    rows = []
+
+    def target(name, measured, limit, unit, note=""):
+        rows.append({"target": name, "measured": measured, "limit": limit, "unit": unit, "met": measured <= limit,
+                     "note": note})
+        print(f"{name:<52} {measured:>10.2f} {unit:<6} <= {limit:<6g} {'met' if measured <= limit else 'MISSED':<7}"
+              f" {note}", flush=True)
+
+    print(f"\nissue 22 targets ({_machine()})")
+    if KRAKOW.is_file():
+        opts = {"exclusion_layers": ("PAVEMENT_HOLES",)}
+        default = measure(KRAKOW, ["A320"], work, opts)
+        target("Krakow network, A320, default fillets", default["cpu"], TARGETS_22["krakow_default_cpu"], "CPU s",
+               f"wall {default['wall']:.1f} s")
+        none = measure(KRAKOW, ["A320"], work, {**opts, "fillets": "none"})
+        target("Krakow network, A320, --fillet none", none["cpu"], TARGETS_22["krakow_none_cpu"], "CPU s",
+               f"wall {none['wall']:.1f} s")
+        codes = FLEET[:sample]
+        many = measure(KRAKOW, codes, work, {**opts, "jobs": 0})
+        n_lib = _library_size()
+        estimate = many["wall"] / len(codes) * n_lib / 60.0
+        target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
+               f"ESTIMATE from {len(codes)} aircraft ({many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
+               f"--jobs 0 on {os.cpu_count()} cores), default fillets")
+        results["issue22_krakow"] = {"default": default, "none": none, "sample": many, "library": n_lib}
+    else:
+        print(f"(Krakow skipped: {KRAKOW} not found)")
+    path = work / "fleet_1km.dxf"
+    generate(path, Spec(routes=1, straight=160.0, polygons=30, obstacles=10, seed=11))
+    one = measure(path, FLEET[:1], work)
+    twenty = measure(path, FLEET[:20], work)
+    target("20 aircraft / 1 aircraft, CPU, 1 km route", twenty["cpu"] / one["cpu"], TARGETS_22["fleet_20_vs_1"],
+           "x", f"{twenty['cpu']:.1f} s / {one['cpu']:.2f} s, one process")
+    if full:
+        path = work / "airport_200.dxf"
+        generate(path, Spec(routes=200, straight=160.0, polygons=5000, obstacles=2000, seed=11))
+        m = measure(path, FLEET[:1], work)
+        target("generated 198 km airport, A320, ratio", m["ratio"], TARGETS_22["airport_ratio"], "ratio",
+               f"{m['cpu']:.0f} CPU s over a floor of {m['floor']:.2f} s")
+    results["issue22"] = rows
+
+
 # ---------------------------------------------------------------------------------- main
 
 
@@ -290,6 +355,10 @@ def main(argv=None):
     ap.add_argument("--work", type=Path, help="folder for the drawings (default a temporary one)")
     ap.add_argument("--json", type=Path, help="write every number here")
     ap.add_argument("--no-jobs", action="store_true", help="skip the --jobs speed-up")
+    ap.add_argument("--targets", action="store_true",
+                    help="issue 22's targets only (Krakow default and --fillet none, 20 vs 1 aircraft, the "
+                         "library on Krakow estimated; with --full the 198 km airport too)")
+    ap.add_argument("--sample", type=int, default=4, help="aircraft measured for the library estimate (default 4)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
@@ -303,6 +372,12 @@ def main(argv=None):
     work = args.work or Path(tempfile.mkdtemp(prefix="dxfturn-bench-"))
     work.mkdir(parents=True, exist_ok=True)
     print(f"machine: {_machine()}\nwork folder: {work}\n")
+    if args.targets:
+        results = {"machine": _machine()}
+        targets_22(work, results, args.sample, args.full)
+        if args.json:
+            args.json.write_text(json.dumps(results, indent=1))
+        return 0
     results = {"machine": _machine(), "scale": scale, "fleet": fleet, "cases": []}
     header = (f"{'case':<44} {'aircraft':>8} {'load+save s':>11} {'dxfturn s':>10} {'ratio':>7} {'out/in':>7} "
               f"{'states/s/core':>14} {'peak MB':>8} {'wall s':>7} {'wall ratio':>10}")

@@ -44,7 +44,7 @@ import shapely
 from dxfturn.geom.arcfit import fit_arcs, ring_arcs
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Callable, Sequence
     from dxfturn.analysis.paper import PlotScale
     from dxfturn.present.features import Feature
 
@@ -205,12 +205,9 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
             owner.append(np.full(len(t) - 1, k))
             first.append(starts[k] + np.arange(len(t) - 1))
     segs, owner, first = np.concatenate(segs), np.concatenate(owner), np.concatenate(first)
-    tree = shapely.STRtree(shapely.linestrings(segs))
     pts = np.concatenate(tracks)
     point_owner = np.repeat(np.arange(len(tracks)), np.diff(starts))
-    pi, si = tree.query(shapely.points(pts), predicate="dwithin", distance=eps)
-    earlier = owner[si] < point_owner[pi]
-    pi, si = pi[earlier], si[earlier]
+    pi, si = near_pairs(pts, segs, eps, lambda p, s: owner[s] < point_owner[p])
     order = np.argsort(pi, kind="stable")
     pi, si = pi[order], si[order]
     kept = np.ones(len(pts), bool)      # every sample's, final once its track is done
@@ -227,6 +224,48 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
         kept[starts[k]:starts[k + 1]] = ~cov
         out.append(cov)
     return out
+
+
+def near_pairs(pts: np.ndarray, segs: np.ndarray, eps: float,
+               wanted: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The (point, segment) index pairs with the point within ``eps`` of the segment
+    (GEOS ``dwithin``), among those ``wanted`` keeps.
+
+    The same pairs as an STRtree query with the ``dwithin`` predicate, for a fraction
+    of its cost: the tree gives the segments whose boxes meet each point's box grown by
+    ``eps`` (every pair within ``eps``, and more), ``wanted`` drops the pairs of no use
+    (a track's own segments), and the distance of the rest is taken in numpy with GEOS's
+    own point-to-segment formula. A pair within a nanometre of ``eps``, where rounding
+    could decide, is settled by GEOS itself.
+
+    Parameters
+    ----------
+    pts : array (n, 2)
+    segs : array (m, 2, 2)
+    eps : float
+    wanted : callable
+        ``wanted(point_index, segment_index)`` -> bool array, vectorised.
+    """
+    tree = shapely.STRtree(shapely.linestrings(segs))
+    # grown a little more than eps, so that rounding of the box cannot lose a pair
+    r = eps * (1.0 + 1e-6)
+    pi, si = tree.query(shapely.box(pts[:, 0] - r, pts[:, 1] - r, pts[:, 0] + r, pts[:, 1] + r))
+    keep = wanted(pi, si)
+    pi, si = pi[keep], si[keep]
+    p, a, b = pts[pi], segs[si, 0], segs[si, 1]
+    ab, ap = b - a, p - a
+    len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (ap[:, 0] * ab[:, 0] + ap[:, 1] * ab[:, 1]) / len2
+        across = np.abs(ap[:, 1] * ab[:, 0] - ap[:, 0] * ab[:, 1]) / np.sqrt(len2)
+    bp = p - b
+    dist = np.where((len2 == 0.0) | (t <= 0.0), np.sqrt(ap[:, 0] ** 2 + ap[:, 1] ** 2),
+                    np.where(t >= 1.0, np.sqrt(bp[:, 0] ** 2 + bp[:, 1] ** 2), across))
+    near = dist <= eps
+    close = np.flatnonzero(np.abs(dist - eps) <= 1e-9)
+    if len(close):
+        near[close] = shapely.dwithin(shapely.points(p[close]), shapely.linestrings(segs[si[close]]), eps)
+    return pi[near], si[near]
 
 
 def _long_runs(cov: np.ndarray, pts: np.ndarray, min_length: float) -> np.ndarray:
