@@ -283,7 +283,7 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         none = measure(KRAKOW, ["A320"], work, {**opts, "fillets": "none"})
         target("Krakow network, A320, --fillet none", none["cpu"], TARGETS_22["krakow_none_cpu"], "CPU s",
                f"wall {none['wall']:.1f} s")
-        codes = FLEET[:sample]
+        codes = FLEET[::5][:sample]    # every fifth of the fleet: from CRJ9 to B77W
         many = measure(KRAKOW, codes, work, {**opts, "jobs": 0})
         n_lib = _library_size()
         estimate = many["wall"] / len(codes) * n_lib / 60.0
@@ -358,7 +358,8 @@ def main(argv=None):
     ap.add_argument("--targets", action="store_true",
                     help="issue 22's targets only (Krakow default and --fillet none, 20 vs 1 aircraft, the "
                          "library on Krakow estimated; with --full the 198 km airport too)")
-    ap.add_argument("--sample", type=int, default=4, help="aircraft measured for the library estimate (default 4)")
+    ap.add_argument("--sample", type=int, default=4, help="aircraft measured for the library estimate (default 4: every fifth of the "
+                         "fleet)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:

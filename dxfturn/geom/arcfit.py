@@ -100,9 +100,11 @@ def _line_fits(pts: np.ndarray, tolerance: float) -> bool:
     length2 = float(d @ d)
     if length2 == 0.0:
         return bool(np.all(np.hypot(*(pts - a).T) <= tolerance))
-    t = np.clip((pts - a) @ d / length2, 0.0, 1.0)
+    # clipped to [0, 1] by minimum and maximum: np.clip's own values, without its
+    # wrapper's cost (this runs some hundred thousand times a drawing)
+    t = np.minimum(np.maximum((pts - a) @ d / length2, 0.0), 1.0)
     gap = pts - (a + t[:, None] * d)
-    return bool(np.all(np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance))
+    return bool((np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance).all())
 
 
 def _arc_fits(pts: np.ndarray, bulge: float, tolerance: float) -> bool:
@@ -122,9 +124,9 @@ def _arc_fits(pts: np.ndarray, bulge: float, tolerance: float) -> bool:
     on = (t >= 0.0) & (t <= span)
     radial = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - radius)
     ends = np.minimum(np.hypot(*(pts - pts[0]).T), np.hypot(*(pts - pts[-1]).T))
-    if not np.all(np.where(on, radial, ends) <= tolerance):
+    if not (np.where(on, radial, ends) <= tolerance).all():
         return False
-    return bool(np.all(np.diff(t) >= -tolerance / radius))
+    return bool((t[1:] - t[:-1] >= -tolerance / radius).all())
 
 
 def _bulges_through(a: np.ndarray, b: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -161,17 +163,18 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
     if 1e-6 < abs(guess) <= MAX_BULGE:
         rel = inner - _circle(a, b, guess)[0]
         n = rel / np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-300)[:, None]
-    lo = _bulges_through(a, b, inner - tolerance * n)
-    hi = _bulges_through(a, b, inner + tolerance * n)
-    low, high = np.minimum(lo, hi), np.maximum(lo, hi)
-    # a stroke crossing the chord's line outside the chord admits only huge arcs
-    t = (inner - a) @ d / (c * c)
-    if np.any(((t <= 0.0) | (t >= 1.0)) & (np.sign(lo) != np.sign(hi))):
-        return None
-    bottom, top = float(np.max(low)), float(np.min(high))
+    # both ends of every stroke in one call (the same values as two)
+    ends = _bulges_through(a, b, np.concatenate([inner - tolerance * n, inner + tolerance * n]))
+    lo, hi = ends[:len(inner)], ends[len(inner):]
+    # (the cheaper of the two tests that reject first; method calls skip numpy's wrappers)
+    bottom, top = float(np.minimum(lo, hi).max()), float(np.maximum(lo, hi).min())
     if not bottom <= top:
         return None
-    bulge = float(np.clip((bottom + top) / 2.0, -MAX_BULGE, MAX_BULGE))
+    # a stroke crossing the chord's line outside the chord admits only huge arcs
+    t = (inner - a) @ d / (c * c)
+    if (((t <= 0.0) | (t >= 1.0)) & (np.sign(lo) != np.sign(hi))).any():
+        return None
+    bulge = min(max((bottom + top) / 2.0, -MAX_BULGE), MAX_BULGE)
     return bulge if _arc_fits(pts, bulge, tolerance) else None
 
 
