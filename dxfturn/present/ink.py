@@ -234,9 +234,9 @@ def near_pairs(pts: np.ndarray, segs: np.ndarray, eps: float,
     The same pairs as an STRtree query with the ``dwithin`` predicate, for a fraction
     of its cost: the tree gives the segments whose boxes meet each point's box grown by
     ``eps`` (every pair within ``eps``, and more), ``wanted`` drops the pairs of no use
-    (a track's own segments), and the distance of the rest is taken in numpy with GEOS's
-    own point-to-segment formula. A pair within a nanometre of ``eps``, where rounding
-    could decide, is settled by GEOS itself.
+    (a track's own segments), and the distance of the rest is taken in numpy (GEOS's
+    point-to-segment distance, up to rounding). A pair within a nanometre of ``eps``,
+    where rounding could decide, is settled by GEOS itself.
 
     Parameters
     ----------
