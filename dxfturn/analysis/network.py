@@ -77,13 +77,16 @@ def curve_groups(results: Sequence[RouteResult]) -> list[CurveGroup]:
 
 def analyse_network(routes: Sequence[Route], settings: Settings,
                     pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (),
-                    progress: Callable[[str], None] | None = None, jobs: int | None = 1) -> tuple:
+                    progress: Callable[[str], None] | None = None, jobs: int | None = 1,
+                    disjoint: bool = True) -> tuple:
     """Network movements: each swept and checked, then the fillets designed once per
     curve against every movement over it, and each movement's fillets proved together.
 
     ``jobs`` processes sweep and check the movements and design the curves' fillets
     (:func:`dxfturn.parallel.map_jobs`); the proofs, which settle the proposals shared
-    between movements, run in order.
+    between movements, run in order. ``disjoint`` False leaves the last step,
+    :func:`disjoint_network_pave`, to the caller (an incremental run does it once over
+    every movement, :mod:`dxfturn.pipeline.cache`).
 
     Returns
     -------
@@ -130,8 +133,15 @@ def analyse_network(routes: Sequence[Route], settings: Settings,
             base = geom if geom is not None else taxiway_band(r.directions[0].sweep, settings)
             r.proofs = fillet.design_route([("FWD", r.directions[0].sweep)], views[id(r)], ac, settings.margin,
                                            base, start=r.route.check_from, disjoint=False)
+    if disjoint:
+        disjoint_network_pave(groups, settings)
+    return results, groups
+
+
+def disjoint_network_pave(groups: Sequence[CurveGroup], settings: Settings) -> None:
+    """Each method's pieces drawn over the whole network made disjoint
+    (:func:`dxfturn.fillets.route.disjoint_pave`), in the groups' order."""
     for m in settings.fillets:
         fillet.disjoint_pave([p for g in groups for cf in [g.worst[0].directions[0].fillets.get(g.worst[1].index)]
                               if cf for p in cf.proposals if p.method == m])
-    return results, groups
 

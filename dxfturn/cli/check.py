@@ -21,19 +21,22 @@ from dxfturn.io.files import OutputLock, write_report
 from dxfturn.regress.expected import DRAWING_ONLY
 from dxfturn.regress.moved import compare, entity_lines, input_notes
 from dxfturn.regress.recorded import run_inputs, same_value
-from dxfturn.regress.store import load_expected
+from dxfturn.regress.store import cache_dir, load_expected
 from dxfturn.rules.aircraft import find_aircraft
 
 #: run's options that check does not take
 NOT_CHECKED = ("in_place", "fail_on_violation", "save_expected", "fleet", "strict", "verbose")
-#: what check writes or prints: the expected file records none of them
-CHECK_OUTPUTS = ("output", "report", "preview", "quiet", "preview_pages")
+#: what check writes or prints: the expected file records none of them (nor the cache)
+CHECK_OUTPUTS = ("output", "report", "preview", "quiet", "preview_pages", "no_cache")
 #: run's options as check takes them, in run's order
 CHECK_OPTIONS = tuple(name for name in RUN_OPTIONS if name not in NOT_CHECKED)
 #: what check says of the options whose meaning differs from run's
 _CHECK_HELP = {
     "output": {"help": "Also write the result drawing (and its report beside it); check writes none without it."},
     "report": {"help": "Also write the JSON report of the new run."},
+    "cache": {"help": "The cache of movement results to reuse and add to (default: FILE.cache beside the "
+                      "--expect FILE when run's --save-expected wrote one); changes no result."},
+    "no_cache": {"help": "Analyse every movement again: neither read nor write the cache."},
 }
 
 
@@ -55,7 +58,12 @@ def check_cmd(ctx: click.Context, input: Path, expect: Path, **given: Any) -> No
 
     expected = load_expected(expect)
     options, aircraft = _agreed_options(ctx, given, *run_inputs(expected), expect)
-    output, report, preview, quiet, preview_pages = (given[k] for k in CHECK_OUTPUTS)
+    output, report, preview, quiet, preview_pages, no_cache = (given[k] for k in CHECK_OUTPUTS)
+    # the movements whose inputs are unchanged come from the store (identical results):
+    # --cache DIR, or the one run's --save-expected left beside the file (none is made)
+    beside = cache_dir(expect)
+    options.cache = None if no_cache else (options.cache or (beside if beside.is_dir() else None))
+    options.draw = output is not None       # without -o nothing is drawn: the report is the same
     if output is not None:
         output, report = output_paths(input, output, False, report, preview)
     elif preview is not None:
@@ -66,14 +74,21 @@ def check_cmd(ctx: click.Context, input: Path, expect: Path, **given: Any) -> No
         expected_target(report, input, expect, option="--report")
     status = Status(quiet)
     result = pipeline.run(input, aircraft, options, progress=status)
+    cached = getattr(result, "cache_stats", None)
     if output is not None:
         rep = pipeline.write(result, output, report, preview, progress=status, preview_pages=preview_pages)
     else:
         rep = result.report()
-        if report is not None:
-            with OutputLock(report):     # as run's output set: one run writes it at a time
-                write_report(rep, report)
+    if cached is not None:
+        rep["cache"] = cached.entry()      # the report says what was reused; no result differs
+    if report is not None and (output is None or cached is not None):
+        with OutputLock(report):     # as run's output set: one run writes it at a time
+            write_report(rep, report)
     status.done()
+    if cached is not None:
+        for w in cached.warnings:
+            click.echo(f"warning: {w}", err=True)
+        click.echo(cached.line())
     _print_moves(ctx, expected, rep, expect)
 
 

@@ -208,6 +208,11 @@ _register("verbose", "--verbose", "-v", is_flag=True, help="The per-route detail
 _register("quiet", "--quiet", "-q", is_flag=True, help="No summary, no progress (warnings are still printed).")
 _register("save_expected", "--save-expected", type=_path, metavar="FILE",
           help="Also write the results a designer signs off on to FILE, for `dxfturn check IN.dxf --expect FILE`.")
+_register("cache", "--cache", type=click.Path(file_okay=False, path_type=Path), metavar="DIR",
+          help="Keep each movement's result in DIR and take those whose inputs are unchanged from it (default "
+               "with --save-expected and check: FILE.cache beside the expected FILE); changes no result.")
+_register("no_cache", "--no-cache", is_flag=True,
+          help="Analyse every movement: neither read nor write the cache of --save-expected or check.")
 
 
 def option(name: str, **overrides: Any) -> Callable:
@@ -238,7 +243,7 @@ RUN_OPTIONS = ("aircraft_name", "fleet", "output", "in_place", "report", "previe
                "no_envelope", "plot_scale", "detail", "label", "units", "chain_tolerance", "standard", "context", "margin",
                "wingtip_clearance", "vertical_clearance", "heights", "fillet_method", "taxiway_width", "two_way", "m1", "network", "snap",
                "max_kink", "ignore_types", "path", "from_point", "to_point", "jobs", "fail_on_violation",
-               "strict", "verbose", "quiet", "save_expected")
+               "strict", "verbose", "quiet", "save_expected", "cache", "no_cache")
 
 
 # -- from parameters to Options --------------------------------------------------------------

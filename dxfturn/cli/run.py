@@ -11,6 +11,7 @@ or, with ``--strict``, a caveated run).
 """
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +25,7 @@ from dxfturn.present.lines import summary_lines
 from dxfturn.present.summary import summary
 from dxfturn.present.wording import counted, verdict_line
 from dxfturn.regress.expected import expected_from_report
-from dxfturn.regress.store import save_expected as save
+from dxfturn.regress.store import cache_dir, prune, save_expected as save
 
 
 @click.command("run")
@@ -33,7 +34,7 @@ from dxfturn.regress.store import save_expected as save
 def run_cmd(input: Path, aircraft_name: str | None, fleet: Path | None, output: Path | None, in_place: bool,
             report: Path | None, preview: Path | None, preview_pages: int | None, html: Path | None,
             fail_on_violation: bool, strict: bool, verbose: bool, quiet: bool, save_expected: Path | None,
-            **analysis: Any) -> None:
+            no_cache: bool, **analysis: Any) -> None:
     """Sweep an aircraft along the centerlines of INPUT and write the result drawing.
 
     Lengths given here (offsets, step, margins) are in the drawing's units.
@@ -47,6 +48,10 @@ def run_cmd(input: Path, aircraft_name: str | None, fleet: Path | None, output: 
         fail("--in-place and --output exclude each other: pick one")
     options = to_options(analysis)
     options.validate()       # before any file is looked at
+    if no_cache:
+        options.cache = None
+    elif save_expected is not None and options.cache is None:
+        options.cache = cache_dir(save_expected)     # the store the checks against it reuse
     if preview_pages is not None and preview is None:
         fail("--preview-pages draws pages of the preview: give --preview FILE too")
     out, report_path = output_paths(input, output, in_place, report, preview)
@@ -60,12 +65,17 @@ def run_cmd(input: Path, aircraft_name: str | None, fleet: Path | None, output: 
     with OutputLock(out, report_path, preview, save_expected, html):
         check_outputs(out, report_path, preview, preview_pages, backup, report_named=report is not None,
                       html=html)
+        started = time.time()
         result = pipeline.run(input, aircraft_name, options, progress=status)
         rep = pipeline.write(result, out, report_path, preview, progress=status, preview_pages=preview_pages,
                              backup=backup, html=html)
         if save_expected is not None:
             save(expected_from_report(rep, options, aircraft_name), save_expected)
+            if options.cache is not None:
+                prune(options.cache, started)     # what this run did not use is stale
     status.done()
+    for w in getattr(result, "cache_stats", None) and result.cache_stats.warnings or ():
+        click.echo(f"warning: {w}", err=True)
     _print_outcome(rep, out, report_path, save_expected, quiet, verbose)
     _exit_status(result, fail_on_violation, strict, quiet)
 

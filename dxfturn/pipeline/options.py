@@ -12,6 +12,7 @@ the pavement gaps closed in :mod:`dxfturn.geom.pavement`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Sequence
 
 from dxfturn.analysis.settings import DEFAULT_SNAPSHOT_EVERY, DEFAULT_STEP, ContextSites, Settings
@@ -94,6 +95,13 @@ class Options:
     ignore_types : tuple of str
         Entity types (``"TEXT"``, ``"3DSOLID"``, ...) whose refusal by the reader is
         listed in the report but does not make the run incomplete.
+    cache : Path, optional
+        A directory of earlier movements' results (:mod:`dxfturn.pipeline.cache`): those
+        whose inputs are unchanged are taken from it, the others analysed and added;
+        changes no result. None (the default): every movement is analysed.
+    draw : bool
+        Make what is drawn (``Result.features``); False for a run whose drawing is not
+        written (``check`` without ``-o``): the report is the same.
     """
 
     layers: str = "default"
@@ -136,6 +144,8 @@ class Options:
     detail: str = "normal"
     label: str = "violations"
     ignore_types: tuple = ()
+    cache: Path | None = None
+    draw: bool = True
 
     def validate(self):
         """Every number is finite and in its range; raises DxfturnError naming the option."""

@@ -30,6 +30,7 @@ from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import at_stands, pushback_radius
 from dxfturn.parallel import map_jobs
+from dxfturn.pipeline.cache import analyse_cached
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
 from dxfturn.pipeline.reading import Reading, read
@@ -133,12 +134,18 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 
     fmt = DrawingLengths(k, drawing.units)
-    results, features, groups = [], [], []
+    results, features, groups, cached = [], [], [], None
     if net is not None:
         if Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
             warnings.append("network movements cover both directions of travel: --reverse and "
                             "--both-directions do not apply (--pieces analyses polylines that way)")
-        results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
+        if opt.cache is not None:       # incremental: unchanged movements from the store
+            results, groups, cached = analyse_cached(found, settings, pavement, obstacles, opt.cache, True, say,
+                                                     opt.jobs)
+        else:
+            results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
+    elif opt.cache is not None:
+        results, _, cached = analyse_cached(found, settings, pavement, obstacles, opt.cache, False, say, opt.jobs)
     elif opt.jobs == 1:
         for n, route in enumerate(found):
             where = f"route {route.id} ({n + 1} of {len(found)})"
@@ -151,23 +158,27 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     listing = [] if net is None else stand_listing(net, reading.sites.stands, ends, found, stand_depth(ac))
     skipped += _stands_left(listing, reading, net is not None)
     block = symbol_block_name(settings.aircraft_code)
-    for res in results:
-        features.extend(draw.features_for(res, settings, __version__, fmt, block, opt.label))
-    features = drawn_once(features, settings.paper, settings.snapshot_every)
-    corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
-        if net is not None else piece_corners
-    features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)
-    features += draw.height_features(results, obstacles, settings.aircraft_code, draw.text_height(settings), fmt)
+    if opt.draw:        # a check that writes no drawing makes nothing to draw
+        for res in results:
+            features.extend(draw.features_for(res, settings, __version__, fmt, block, opt.label))
+        features = drawn_once(features, settings.paper, settings.snapshot_every)
+        corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
+            if net is not None else piece_corners
+        features += corner_features(corners, settings.aircraft_code, draw.text_height(settings), fmt)
+        features += draw.height_features(results, obstacles, settings.aircraft_code, draw.text_height(settings), fmt)
     # the violation places, made once: the drawing numbers them as the report and preview do
     places = run_places(results, drawing, settings.aircraft_code, net)
-    features += draw.place_features(places, settings.aircraft_code, draw.text_height(settings))
-    features = place_labels(features, draw.text_height(settings))
+    if opt.draw:
+        features += draw.place_features(places, settings.aircraft_code, draw.text_height(settings))
+        features = place_labels(features, draw.text_height(settings))
     symbol = draw.symbol_block(settings, load_symbol(), block)
-    return Result(drawing, settings, results, features, [symbol], warnings,
+    result = Result(drawing, settings, results, features, [symbol], warnings,
                   reading.template, reading.layers, found, net, groups, list(reading.incomplete) + skipped,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
                   stands=listing, end_turns=turns if net is not None else [], places=places)
+    result.cache_stats = cached     # what the store gave (dxfturn.pipeline.cache), None without one
+    return result
 
 
 def _check_work(found: list, settings: Settings, k: float, units: str) -> None:

@@ -82,7 +82,7 @@ SCHEMA = 1
 #: Tolerances in metres (areas in m2, angles in degrees); see the module docstring.
 TOLERANCES_M = {"length": 0.001, "station": 0.05, "area": 0.05, "angle_deg": 0.01}
 #: Options that only change what is drawn, never a number of the report.
-DRAWING_ONLY = ("snapshot_every", "envelope", "label", "jobs")   # jobs changes nothing at all
+DRAWING_ONLY = ("snapshot_every", "envelope", "label", "jobs", "cache", "draw")   # jobs, cache: nothing at all
 #: Keyed collections: an entry new or gone is a move.
 COLLECTIONS = ("routes", "curves", "methods", "fillet_proofs")
 COUNTS = ("violation_count", "shortfalls")

@@ -68,6 +68,7 @@ OPTION_KINDS = {
     "taxiway_width": "number?", "m1": "number?", "plot_scale": "scale",
     "envelope": "flag", "two_way": "flag", "no_obstacles": "flag", "network": "flag?",
     "from_point": "point?", "to_point": "point?", "jobs": "count", "stand_departure": "departure", "label": "text",
+    "cache": "text?", "draw": "flag",
 }
 
 

@@ -67,3 +67,25 @@ def load_expected(path: str | Path) -> dict:
     except DxfturnError as exc:       # Options.validate names the option by its flag
         raise DxfturnError(f"{path}: inputs.options: {exc}; {again}") from None
     return data
+
+
+def cache_dir(expect: str | Path) -> Path:
+    """The store of movement results beside an expected file (:mod:`dxfturn.pipeline.cache`):
+    ``E.cache`` for ``E.json``."""
+    p = Path(expect)
+    return p.with_name(p.stem + ".cache")
+
+
+def prune(cache: str | Path, since: float) -> None:
+    """Remove the store's entries that no run has used since ``since`` (a time): after a
+    run that saves expected results they belong to drawings no check compares with.
+    A store entry used is touched (:class:`dxfturn.pipeline.cache.Store`)."""
+    folder = Path(cache)
+    if not folder.is_dir():
+        return
+    for p in folder.glob("*.pickle"):
+        try:
+            if p.stat().st_mtime < since - 1.0:
+                p.unlink()
+        except OSError:
+            pass        # another run's file, or gone already: left alone

@@ -1,0 +1,492 @@
+"""Incremental re-checks: each movement's result kept under a hash of exactly what it reads.
+
+Contract: :func:`analyse_cached` returns what :func:`dxfturn.analysis.network.analyse_network`
+(or :func:`dxfturn.analysis.route.analyse_route` per piece) returns for the same
+arguments, with the same results, plus :class:`CacheStats`: how many movements were
+re-analysed and how many came from the store. Results are kept in a directory
+(``E.cache/`` beside an expected file ``E.json``, :func:`dxfturn.regress.store.cache_dir`), one file per
+*cluster*, pickled, loadable only by the same dxfturn version; a file that is damaged,
+of another version or not the one asked for is ignored with a warning, never trusted.
+
+What a movement's result reads, and its key
+-------------------------------------------
+A movement's analysis (:func:`~dxfturn.analysis.route.analyse_route`) reads its route
+(guideline with its history, check stretch, roles, dead ends, handles, name), the
+aircraft, the settings (the wingtip clearance of each stretch, margins, step, fillet
+methods...), the pavement and the obstacles. The *geometry key* hashes the first three
+in a canonical form (floats by their bits, arrays by their bytes, shapely geometry by
+its WKB, dataclasses field by field), with :data:`GLOBAL_FIELDS` of the settings left
+out: the whole network's context table, the stands and the warnings (what the route
+reads of them is hashed as its own context stretches, :meth:`Settings.stretches`, and
+its route settings, :meth:`Settings.for_route`), and what only draws. The *movement
+key* adds the pavement and the obstacles in the movement's window:
+
+- **Obstacles.** :func:`dxfturn.checks.obstacles.obstacle_clearances` measures a part only
+  against objects within ``radius + C + SEARCH_EXTRA + h/2 * speed`` of the part's centre
+  (``_pairs_in_reach``), and a part's centre and radius lie within
+  ``|centre - datum| + radius`` of the datum, which is on the guideline. The window
+  radius :func:`reach` is the largest such sum over the parts (the tug's too, for a
+  push-back) plus the largest clearance, ``SEARCH_EXTRA``, half the largest sample
+  spacing times the largest point speed, and :data:`PAD`. Every object within that
+  distance of the guideline (a polyline through its points every :data:`SPACING` m,
+  within :data:`PAD` of the exact path) is hashed whole, in the run's order; an object
+  farther away is out of reach at every station, so it cannot change the result. Whether
+  the drawing has any object is hashed too (with none, no "no obstacle within" note).
+- **Pavement.** The gear margins are signed distances to the pavement edge, the nearest
+  segment's distance with the sign of a point-in-polygon test
+  (:class:`dxfturn.geom.pavement.PavementIndex`). The edge segments within the pavement
+  window (:func:`reach` plus :data:`PAVEMENT_EXTRA`, at least the fillet design's
+  :data:`~dxfturn.analysis.widths.MAX_MEASURED_WIDTH`) are hashed exactly, with the
+  inside-or-out of three points of the guideline. The window is connected, so these fix
+  the pavement within it (crossing an edge flips the side). A distance d of a gear point
+  (within ``L`` of the guideline) with ``|d| < window - L`` is then the same whatever
+  lies outside; a larger one stays larger. A result is therefore stored only when every
+  gear minimum it reports is within ``window - L`` (:func:`_local`); otherwise it is
+  re-analysed each time. The fillet design and proofs clip the pavement to boxes around
+  the curve's tracks (``proof.window``) and measure widths up to 60 m across the
+  centerline: all inside the window.
+
+Clusters
+--------
+In a network the fillets are designed once per *curve group* (the movements whose curves'
+middles lie within 2 m, :func:`dxfturn.analysis.network.curve_groups`), on its worst
+member, against every member's sweep, and each movement's fillets are proved against all
+the groups it is in. A movement's final result therefore depends on the other members of
+its groups. The greedy grouping puts a curve only in a group whose first curve is within
+2 m: the groups of a set of curves linked by "within 2 m" depend only on that set, in
+order. So the movements are joined into clusters (union-find) through their curves within
+2 m of each other; a cluster is stored and reused as a whole, under the hash of its
+members' movement keys in order, and :func:`analyse_network` on any union of clusters (in
+the run's order) gives their members exactly the results of a full run. A movement's
+curves come from its sweep, which only its geometry key decides: the store keeps them per
+geometry key; a movement with a new geometry key is joined to every curve within 2 m of
+its checked guideline (a superset of its true links). After the analysis the run's groups
+are made again over all results (as a full run makes them) and a group spanning two
+clusters, which cannot happen, would re-run the whole network. The pieces the last step
+draws for each method are made disjoint over the whole run
+(:func:`dxfturn.analysis.network.disjoint_network_pave`), after reuse, as a full run does.
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import pickle
+import struct
+import tempfile
+from dataclasses import dataclass, field, fields, is_dataclass, replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable
+
+import numpy as np
+import shapely
+from shapely import STRtree
+
+from dxfturn import __version__
+from dxfturn.analysis.network import analyse_network, curve_groups, disjoint_network_pave
+from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
+from dxfturn.checks.engine import MAX_STEP
+from dxfturn.checks.obstacles import SEARCH_EXTRA
+from dxfturn.checks.parts import aircraft_parts
+from dxfturn.motion.roles import PUSH_BACK
+from dxfturn.parallel import map_jobs
+from dxfturn.rules.aircraft.tow import tow_for
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from dxfturn.analysis.settings import Settings
+    from dxfturn.model import Obstacle, Route
+
+#: What a cache file starts with; a file of another version or format is not read.
+MAGIC = f"dxfturn-cache 1 {__version__}\n".encode()
+#: Settings fields no movement's result reads as such (the network's, or the drawing's).
+GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings", "snapshot_every", "plot_scale", "detail", "envelope")
+#: Spacing (m) of the points through which a guideline is taken for its windows.
+SPACING = 1.0
+#: Safety pad (m) on every window: the polyline's chord error, the buffer's rounding.
+PAD = 5.0
+#: How much wider (m) the pavement window is than the obstacle window.
+PAVEMENT_EXTRA = 30.0
+#: Curves whose middles are closer than this (m) may share a group (as curve_groups).
+GROUP_REACH = 2.0
+
+
+@dataclass
+class CacheStats:
+    """What an analysis through the store did.
+
+    Attributes
+    ----------
+    total, analysed, reused : int
+        Movements (or routes) in all; re-analysed; taken from the store.
+    unstored : int
+        Movements analysed whose result is not stored (a gear margin beyond its window).
+    warnings : list of str
+        Store files ignored and why.
+    """
+
+    total: int = 0
+    analysed: int = 0
+    reused: int = 0
+    unstored: int = 0
+    warnings: list = field(default_factory=list)
+
+    def line(self, what: str = "movements") -> str:
+        """The one line the terminal prints."""
+        text = (f"re-analysed {self.analysed} of {self.total} {what}; {self.reused} from the cache "
+                "(inputs unchanged)")
+        return text + (f"; {self.unstored} not cached (a gear margin beyond its window)" if self.unstored else "")
+
+    def entry(self) -> dict:
+        """The report's ``cache`` entry."""
+        return {"movements": self.total, "analysed": self.analysed, "reused": self.reused,
+                "not_stored": self.unstored, "warnings": list(self.warnings), "summary": self.line()}
+
+
+# -- canonical hashing -------------------------------------------------------------------------
+
+def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0) -> None:
+    """Feed ``x`` to the hash ``h`` in a canonical form (``skip``: dataclass fields left out)."""
+    if depth > 40:
+        raise ValueError("structure too deep to hash")
+    if x is None or isinstance(x, (bool, int, str, bytes)):
+        h.update(repr((type(x).__name__, x)).encode())
+    elif isinstance(x, float):
+        h.update(b"f" + struct.pack("<d", x))
+    elif isinstance(x, np.ndarray):
+        h.update(f"nd{x.dtype.str}{x.shape}".encode())
+        h.update(np.ascontiguousarray(x).tobytes())
+    elif isinstance(x, np.generic):
+        _feed(h, x.item(), (), depth + 1)
+    elif isinstance(x, shapely.Geometry):
+        h.update(b"g" + shapely.to_wkb(x, output_dimension=3, include_srid=False))
+    elif isinstance(x, (list, tuple)):
+        h.update(f"[{type(x).__name__}{len(x)}".encode())
+        for v in x:
+            _feed(h, v, (), depth + 1)
+    elif isinstance(x, (set, frozenset)):
+        h.update(f"{{{len(x)}".encode())
+        for d in sorted(_digest(v) for v in x):
+            h.update(d.encode())
+    elif isinstance(x, dict):
+        h.update(f"{{d{len(x)}".encode())
+        for k, v in sorted(x.items(), key=lambda kv: _digest(kv[0])):
+            _feed(h, k, (), depth + 1)
+            _feed(h, v, (), depth + 1)
+    elif is_dataclass(x):
+        h.update(f"<{type(x).__qualname__}".encode())
+        for f in fields(x):
+            if f.name not in skip:
+                h.update(f.name.encode())
+                _feed(h, getattr(x, f.name), (), depth + 1)
+    elif isinstance(x, Path):
+        _feed(h, str(x), (), depth + 1)
+    elif hasattr(x, "__dict__"):
+        h.update(f"<{type(x).__qualname__}".encode())
+        for k in sorted(vars(x)):
+            h.update(k.encode())
+            _feed(h, vars(x)[k], (), depth + 1)
+    else:
+        text = repr(x)
+        if " at 0x" in text:      # an object known only by its address: never the same twice
+            raise ValueError(f"cannot hash {type(x).__name__}")
+        h.update(f"r{type(x).__qualname__}:{text}".encode())
+
+
+def _digest(*parts: Any, skip: tuple = ()) -> str:
+    """The SHA-256 of ``parts`` in their canonical form."""
+    h = hashlib.sha256(MAGIC)
+    for p in parts:
+        _feed(h, p, skip)
+    return h.hexdigest()
+
+
+# -- windows -----------------------------------------------------------------------------------
+
+def reach(settings: Settings, route: Route) -> tuple[float, float]:
+    """(``L``, the obstacle window's radius) for a route, metres from its guideline.
+
+    ``L`` bounds how far any point of the aircraft (and of its tug) is from the datum,
+    which is on the guideline; the window covers every part's reach of
+    :func:`~dxfturn.checks.obstacles._pairs_in_reach` (see the module docstring).
+    """
+    ac = settings.aircraft
+    d = max(float(ac.datum_length(settings.guide)), 1e-6)
+    datum = np.array([d, 0.0])
+    parts = aircraft_parts(ac, heights=settings.vertical is not None)
+    far = [float(np.hypot(*(np.asarray(p.centre, float) - datum))) + float(p.radius) for p in parts]
+    r_max = max(float(p.r_max) for p in parts)
+    pts = np.asarray(ac.outline, float).reshape(-1, 2)
+    big = max(max(far), float(np.max(np.hypot(pts[:, 0] - d, pts[:, 1]))))
+    if route.role == PUSH_BACK:
+        tow = tow_for(ac)
+        big += tow.tug_length + (tow.towbar_length or 0.0) + tow.tug_width
+        r_max += tow.tug_length + (tow.towbar_length or 0.0) + tow.tug_width + d
+    clear = [settings.clearance or 0.0] + [float(v[0] if isinstance(v, tuple) else v)
+                                            for v in settings.clearances.values() if _number(v)]
+    clear += [p.clearance for p in settings.stretches(route, "FWD")]
+    h = max(settings.step, MAX_STEP)
+    speed = math.sqrt(1.0 + (r_max / d) ** 2) * (4.0 if route.role == PUSH_BACK else 1.0)
+    big += abs(settings.guide_offset)
+    return big, big + max(clear) + SEARCH_EXTRA + 0.5 * h * speed + PAD
+
+
+def _number(v: Any) -> bool:
+    v = v[0] if isinstance(v, tuple) and v else v
+    return isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def _line(route: Route) -> shapely.LineString:
+    """The route's guideline as a polyline through points every :data:`SPACING` m."""
+    g = route.guideline
+    n = max(2, int(math.ceil(g.length / SPACING)) + 1)
+    return shapely.LineString(g.point(np.linspace(0.0, g.length, n)))
+
+
+class Windows:
+    """The pavement edges and the obstacles, indexed once for every movement's window."""
+
+    def __init__(self, pavement: Any, obstacles: Sequence[Obstacle]) -> None:
+        self.pavement = pavement
+        geom = getattr(pavement, "geometry", pavement)
+        self.geometry = geom
+        self.segments = None
+        if geom is not None:
+            tree = getattr(pavement, "tree", None)
+            if tree is not None:
+                self.segments, self.seg_tree = pavement.segments, tree
+            else:
+                rings = shapely.get_rings(shapely.get_parts(geom))
+                xy, ring = shapely.get_coordinates(rings, return_index=True)
+                keep = ring[:-1] == ring[1:]
+                self.segments = shapely.linestrings(np.stack([xy[:-1][keep], xy[1:][keep]], axis=1))
+                self.seg_tree = STRtree(self.segments)
+        self.obstacles = list(obstacles)
+        geoms = [getattr(o, "geometry", o) for o in self.obstacles]
+        self.obs_tree = STRtree(geoms) if geoms else None
+
+    def key(self, route: Route, settings: Settings) -> tuple[str, float, float]:
+        """(hash of the pavement and obstacles in the route's windows, L, pavement window)."""
+        big, r_obs = reach(settings, route)
+        r_pav = max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD)
+        line = _line(route)
+        h = hashlib.sha256(MAGIC)
+        if self.geometry is None:
+            h.update(b"no pavement")
+        else:
+            idx = np.sort(self.seg_tree.query(line, predicate="dwithin", distance=r_pav))
+            h.update(shapely.get_coordinates(self.segments[idx]).tobytes())
+            g = route.guideline
+            pts = g.point(np.array([0.0, 0.5 * g.length, g.length]))
+            h.update(np.asarray(shapely.intersects_xy(self.geometry, pts[:, 0], pts[:, 1])).tobytes())
+        h.update(f"obstacles {len(self.obstacles) > 0}".encode())
+        if self.obs_tree is not None:
+            for i in np.sort(self.obs_tree.query(line, predicate="dwithin", distance=r_obs)):
+                _feed(h, self.obstacles[int(i)])
+        return h.hexdigest(), big, r_pav
+
+
+def _local(res: Any, big: float, r_pav: float) -> bool:
+    """Every gear minimum of a result within its pavement window (module docstring)."""
+    for dr in res.directions:
+        for m in (dr.checks.min_gear_edge_margin or {}).values():
+            v = m.get("value") if isinstance(m, dict) else None
+            if v is not None and not abs(v) < r_pav - big - PAD:
+                return False
+    return True
+
+
+# -- the store ---------------------------------------------------------------------------------
+
+class Store:
+    """Cluster results and movement curves in a directory, written atomically."""
+
+    def __init__(self, path: str | Path, stats: CacheStats) -> None:
+        self.path, self.stats = Path(path), stats
+
+    def _file(self, name: str) -> Path:
+        return self.path / f"{name}.pickle"
+
+    def load(self, name: str) -> Any:
+        """The object stored under ``name``, or None (a bad file ignored with a warning)."""
+        p = self._file(name)
+        if not p.is_file():
+            return None
+        try:
+            blob = p.read_bytes()
+            head, digest, body = blob[:len(MAGIC)], blob[len(MAGIC):len(MAGIC) + 64], blob[len(MAGIC) + 64:]
+            if head != MAGIC:
+                raise ValueError("written by another dxfturn version or not a dxfturn cache file")
+            if hashlib.sha256(body).hexdigest().encode() != digest:
+                raise ValueError("its checksum does not match (damaged)")
+            stored_name, value = pickle.loads(body)
+            if stored_name != name:
+                raise ValueError("it holds another entry")
+        except Exception as exc:       # whatever is wrong with it, it is not trusted
+            self.stats.warnings.append(f"cache file {p} ignored: {exc}; it is analysed again and rewritten")
+            return None
+        try:
+            os.utime(p)       # used: a run that saves expected results keeps it (regress.store.prune)
+        except OSError:
+            pass
+        return value
+
+    def save(self, name: str, value: Any) -> None:
+        """Store ``value`` under ``name`` (a failure to write is a warning, not an error)."""
+        try:
+            body = pickle.dumps((name, value), protocol=pickle.HIGHEST_PROTOCOL)
+            self.path.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.path, prefix=".tmp-")
+            try:
+                with os.fdopen(fd, "wb") as f:
+                    f.write(MAGIC + hashlib.sha256(body).hexdigest().encode() + body)
+                os.replace(tmp, self._file(name))
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+        except (OSError, pickle.PicklingError, TypeError, AttributeError) as exc:
+            self.stats.warnings.append(f"cache entry not written to {self.path}: {exc}")
+
+
+# -- the analysis --------------------------------------------------------------------------------
+
+def _curve_points(res: Any) -> np.ndarray:
+    """The middles of a result's curves that curve_groups groups (its own rule)."""
+    return np.array([g.xy for g in curve_groups([res])], float).reshape(-1, 2)
+
+
+def _clusters(routes: Sequence[Route], curves: list, network: bool, offset: float = 0.0) -> list[list[int]]:
+    """Route indices joined through curves within :data:`GROUP_REACH` (module docstring);
+    ``curves[i]`` is route i's curve middles, or None when unknown: its whole guideline,
+    grown by the guide ``offset``, stands for them."""
+    n = len(routes)
+    parent = list(range(n))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    if network:
+        geoms, owner = [], []
+        for i, (r, c) in enumerate(zip(routes, curves)):
+            if c is None:
+                geoms.append(_line(r).buffer(abs(offset)) if offset else _line(r))
+                owner.append(i)
+            else:
+                geoms += list(shapely.points(c))
+                owner += [i] * len(c)
+        if geoms:
+            tree = STRtree(geoms)
+            # the polyline is within a chord's sagitta of the path: pad the reach by it
+            a, b = tree.query(geoms, predicate="dwithin", distance=GROUP_REACH + 0.5)
+            for x, y in zip(a, b):
+                ra, rb = find(owner[x]), find(owner[y])
+                if ra != rb:
+                    parent[ra] = rb
+    out: dict = {}
+    for i in range(n):
+        out.setdefault(find(i), []).append(i)
+    return sorted(out.values())
+
+
+def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tuple[list, list, list]:
+    """Each route's geometry key, movement key and (L, pavement window)."""
+    gkeys, mkeys, reaches = [], [], []
+    for r in routes:
+        stretches = [settings.stretches(r, d) for d in settings.directions]
+        g = _digest(r, stretches, settings.for_route(r), skip=GLOBAL_FIELDS)
+        w, big, r_pav = windows.key(r, settings)
+        gkeys.append(g)
+        mkeys.append(_digest(g, w))
+        reaches.append((big, r_pav))
+    return gkeys, mkeys, reaches
+
+
+def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, obstacles: Sequence[Obstacle],
+                   path: str | Path, network: bool, progress: Callable[[str], None] | None = None,
+                   jobs: int | None = 1) -> tuple[list, list, CacheStats]:
+    """:func:`analyse_network` (``network``) or :func:`analyse_route` per route, through
+    the store at ``path``: clusters whose members' keys are all unchanged are loaded,
+    the others analysed together and stored.
+
+    Returns
+    -------
+    (list of RouteResult, list of CurveGroup, CacheStats)
+    """
+    say = progress or (lambda text: None)
+    stats = CacheStats(total=len(routes))
+    store = Store(path, stats)
+    try:
+        gkeys, mkeys, reaches = _keys(routes, settings, Windows(pavement, obstacles))
+    except ValueError as exc:     # something of the inputs has no canonical form: no cache
+        stats.warnings.append(f"the cache is not used: {exc}")
+        stats.analysed = len(routes)
+        return (*_analyse(routes, settings, pavement, obstacles, network, say, jobs, True), stats)
+    curves = [store.load(f"curves-{g}") if network else np.zeros((0, 2)) for g in gkeys]
+    results: list = [None] * len(routes)
+    order = []
+    offset = settings.guide_offset
+    for members in _clusters(routes, curves, network, offset):
+        got = None
+        if all(curves[i] is not None for i in members):
+            got = store.load(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}")
+        if isinstance(got, list) and len(got) == len(members):
+            for i, res in zip(members, got):
+                results[i] = _refreshed(res, routes[i], settings)
+        else:
+            order += members
+    order.sort()
+    stats.analysed, stats.reused = len(order), len(routes) - len(order)
+    say(stats.line("movements" if network else "routes"))
+    if order:
+        fresh, _ = _analyse([routes[i] for i in order], settings, pavement, obstacles, network, say, jobs, False)
+        for i, res in zip(order, fresh):
+            results[i] = res
+            curves[i] = _curve_points(res)
+    # the clusters again, every curve known: each analysed one is stored on its own
+    clusters = _clusters(routes, curves, network, offset)
+    redone = set(order)
+    mixed = any(len({i in redone for i in members}) > 1 for members in clusters)
+    for members in clusters:
+        if mixed or members[0] not in redone:
+            continue
+        for i in members:
+            store.save(f"curves-{gkeys[i]}", curves[i])
+        if all(_local(results[i], *reaches[i]) for i in members):
+            store.save(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}", [results[i] for i in members])
+        else:
+            stats.unstored += len(members)
+    if not network:
+        return results, [], stats
+    groups = curve_groups(results)
+    where = {id(results[i]): n for n, members in enumerate(clusters) for i in members}
+    if mixed or any(len({where[id(r)] for r, _ in g.members}) > 1 for g in groups):
+        # cannot happen (module docstring); if it did, the full analysis is the answer
+        stats.warnings.append("the cache's clusters do not match the curve groups: the whole network analysed "
+                              "again")
+        stats.analysed, stats.reused = len(routes), 0
+        return (*_analyse(routes, settings, pavement, obstacles, network, say, jobs, True), stats)
+    disjoint_network_pave(groups, settings)
+    return results, groups, stats
+
+
+def _analyse(routes: Sequence[Route], settings: Settings, pavement: Any, obstacles: Sequence[Obstacle],
+             network: bool, say: Callable[[str], None], jobs: int | None, disjoint: bool) -> tuple[list, list]:
+    """The analysis itself, as the run calls it."""
+    if network:
+        return analyse_network(routes, settings, pavement, obstacles, progress=say, jobs=jobs, disjoint=disjoint)
+    return map_jobs(lambda r: analyse_route(r, settings, pavement, obstacles), list(routes), jobs,
+                    lambda n, total: say(f"routes analysed: {n} of {total}")), []
+
+
+def _refreshed(res: Any, route: Route, settings: Settings) -> Any:
+    """A stored result with this run's route object and the settings fields its key
+    leaves out (:data:`GLOBAL_FIELDS`), as a fresh analysis would have them."""
+    res.route = route
+    if res.settings is not None:
+        own = settings.for_route(route)
+        res.settings = replace(res.settings, **{f: getattr(own, f) for f in GLOBAL_FIELDS})
+    return res

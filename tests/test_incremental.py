@@ -1,0 +1,148 @@
+"""Incremental re-checks (issue 22, deliverable 4): a run through the cache of movement
+results (:mod:`dxfturn.pipeline.cache`) re-analyses only the movements whose inputs
+changed, and its report and drawing are those of a full run."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import ezdxf
+import pytest
+
+from conftest import REPO, invoke
+from dxfturn import pipeline
+from dxfturn.pipeline.cache import _digest
+
+NETWORK = REPO / "samples" / "network.dxf"
+#: Buildings beside the sample network: west and east on the main taxiway, north on the
+#: side taxiway (x0, y0, x1, y1), each about 30 m from its centerline.
+BUILDINGS = [(-335.0, 30.0, -320.0, 42.0), (320.0, -42.0, 335.0, -30.0), (95.0, 300.0, 110.0, 312.0)]
+
+
+def network_with_buildings(path: Path, shift: float = 0.0) -> Path:
+    """The sample network with :data:`BUILDINGS`, the first moved ``shift`` m along x."""
+    doc = ezdxf.readfile(NETWORK)
+    msp = doc.modelspace()
+    for n, (x0, y0, x1, y1) in enumerate(BUILDINGS):
+        dx = shift if n == 0 else 0.0
+        msp.add_lwpolyline([(x0 + dx, y0), (x1 + dx, y0), (x1 + dx, y1), (x0 + dx, y1)], close=True,
+                           dxfattribs={"layer": "OBSTACLES"})
+    doc.saveas(path)
+    return path
+
+
+def same_report(a: dict, b: dict, path: str = "") -> list[str]:
+    """Where two reports differ, key by key (none ignored: the pipeline's report holds no
+    timing, and the cache's own entry is added by ``check`` only)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = [f"{path}.{k}: only in one" for k in set(a) ^ set(b)]
+        for k in set(a) & set(b):
+            out += same_report(a[k], b[k], f"{path}.{k}")
+        return out
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: {len(a)} against {len(b)} entries"]
+        return [d for n, (x, y) in enumerate(zip(a, b)) for d in same_report(x, y, f"{path}[{n}]")]
+    return [] if a == b else [f"{path}: {a!r} against {b!r}"]
+
+
+@pytest.fixture(scope="module")
+def moved(tmp_path_factory):
+    """Expected results saved with the cache, one building moved 3 m, checked through the
+    cache and in full."""
+    tmp = tmp_path_factory.mktemp("incremental")
+    before, after = network_with_buildings(tmp / "before.dxf"), network_with_buildings(tmp / "after.dxf", 3.0)
+    cache = tmp / "E.cache"
+    saved = pipeline.run(before, "A320", cache=cache)
+    again = pipeline.run(after, "A320", cache=cache)
+    full = pipeline.run(after, "A320")
+    return saved, again, full
+
+
+def test_moving_a_building_reanalyses_only_the_movements_near_it(moved):
+    saved, again, full = moved
+    assert saved.cache_stats.analysed == saved.cache_stats.total == len(full.routes)
+    stats = again.cache_stats
+    assert 0 < stats.analysed < stats.total, stats.line()
+    assert stats.reused == stats.total - stats.analysed and not stats.warnings
+    assert f"re-analysed {stats.analysed} of {stats.total} movements; {stats.reused} from the cache" in stats.line()
+    # the movements re-analysed are those whose windows hold the building, before or after
+    assert full.obstacles and len(full.curve_groups) == len(again.curve_groups)
+
+
+def test_the_incremental_result_is_the_full_runs(moved):
+    _, again, full = moved
+    assert same_report(full.report(), again.report()) == []
+    # the drawing too: every feature the same, to the bit
+    assert _digest(full.features) == _digest(again.features)
+    assert [r.route is f for r, f in zip(again.routes, again.found)] == [True] * len(again.found)
+
+
+def test_a_changed_aircraft_or_option_invalidates_everything(tmp_path):
+    drawing = network_with_buildings(tmp_path / "n.dxf")
+    cache = tmp_path / "c"
+    first = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    assert first.cache_stats.analysed == first.cache_stats.total
+    same = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    assert same.cache_stats.reused == same.cache_stats.total and same.cache_stats.analysed == 0
+    other = pipeline.run(drawing, "B738", cache=cache, fillets="none")
+    assert other.cache_stats.analysed == other.cache_stats.total
+    margin = pipeline.run(drawing, "A320", cache=cache, fillets="none", margin=5.0)
+    assert margin.cache_stats.analysed == margin.cache_stats.total
+    assert same_report(pipeline.run(drawing, "A320", fillets="none", margin=5.0).report(), margin.report()) == []
+    # what only draws changes no key
+    drawn = pipeline.run(drawing, "A320", cache=cache, fillets="none", snapshot_every=20.0)
+    assert drawn.cache_stats.reused == drawn.cache_stats.total
+
+
+def test_a_corrupt_or_foreign_cache_file_is_ignored_with_a_warning(tmp_path):
+    drawing = network_with_buildings(tmp_path / "n.dxf")
+    cache = tmp_path / "c"
+    pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    files = sorted(cache.glob("cluster-*.pickle"))
+    assert files
+    files[0].write_bytes(files[0].read_bytes()[:-20] + b"x" * 20)       # damaged
+    if len(files) > 1:
+        blob = files[1].read_bytes()
+        files[1].write_bytes(blob.replace(b"dxfturn-cache 1 ", b"dxfturn-cache 9 ", 1))   # another version
+    res = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    assert any("checksum" in w for w in res.cache_stats.warnings)
+    assert len(files) == 1 or any("another dxfturn version" in w for w in res.cache_stats.warnings)
+    assert 0 < res.cache_stats.analysed
+    assert same_report(pipeline.run(drawing, "A320", fillets="none").report(), res.report()) == []
+    # rewritten: the next run takes everything from it
+    assert pipeline.run(drawing, "A320", cache=cache, fillets="none").cache_stats.analysed == 0
+
+
+def test_pieces_are_cached_one_by_one(tmp_path):
+    drawing = network_with_buildings(tmp_path / "n.dxf")
+    cache = tmp_path / "c"
+    a = pipeline.run(drawing, "A320", cache=cache, fillets="none", network=False)
+    b = pipeline.run(drawing, "A320", cache=cache, fillets="none", network=False)
+    assert a.cache_stats.analysed == a.cache_stats.total == len(a.routes)
+    assert b.cache_stats.reused == b.cache_stats.total
+    assert same_report(a.report(), b.report()) == []
+
+
+def test_check_says_what_was_reused(tmp_path):
+    before = network_with_buildings(tmp_path / "before.dxf")
+    after = network_with_buildings(tmp_path / "after.dxf", 3.0)
+    expect = tmp_path / "E.json"
+    res = invoke("run", before, "-a", "A320", "--fillet", "none", "-q", "-o", tmp_path / "out.dxf",
+                 "--save-expected", expect)
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "E.cache").is_dir() and "cache" not in json.loads(expect.read_text())["inputs"]["options"]
+    report = tmp_path / "check.json"
+    res = invoke("check", after, "--expect", expect, "-q", "--report", report)
+    line = next(x for x in res.output.splitlines() if x.startswith("re-analysed "))
+    rep = json.loads(report.read_text())
+    assert rep["cache"]["analysed"] < rep["cache"]["movements"] and rep["cache"]["summary"] == line
+    assert line.endswith("from the cache (inputs unchanged)")
+    # --no-cache analyses everything and says nothing of a cache
+    res = invoke("check", after, "--expect", expect, "-q", "--no-cache")
+    assert "re-analysed" not in res.output and "from the cache" not in res.output
+    # without the store beside the file, check makes none
+    shutil.rmtree(tmp_path / "E.cache")
+    invoke("check", before, "--expect", expect, "-q")
+    assert not (tmp_path / "E.cache").exists()
