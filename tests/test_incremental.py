@@ -84,8 +84,11 @@ def test_a_changed_aircraft_or_option_invalidates_everything(tmp_path):
     cache = tmp_path / "c"
     first = pipeline.run(drawing, "A320", cache=cache, fillets="none")
     assert first.cache_stats.analysed == first.cache_stats.total
-    same = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    same = pipeline.run(drawing, "A320", cache=cache, fillets="none", draw=False)
     assert same.cache_stats.reused == same.cache_stats.total and same.cache_stats.analysed == 0
+    # a check without -o draws nothing, and its report is the same
+    assert same.features == [] and first.features
+    assert same_report(first.report(), same.report()) == []
     other = pipeline.run(drawing, "B738", cache=cache, fillets="none")
     assert other.cache_stats.analysed == other.cache_stats.total
     margin = pipeline.run(drawing, "A320", cache=cache, fillets="none", margin=5.0)

@@ -102,12 +102,15 @@ if TYPE_CHECKING:
 MAGIC = f"dxfturn-cache 1 {__version__}\n".encode()
 #: Settings fields no movement's result reads as such (the network's, or the drawing's).
 GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings", "snapshot_every", "plot_scale", "detail", "envelope")
-#: Spacing (m) of the points through which a guideline is taken for its windows.
-SPACING = 1.0
+#: Spacing (m) of the points through which a guideline is taken for its windows: the
+#: path is within s^2 / 8R of the polyline, 0.2 m on a 10 m radius.
+SPACING = 4.0
 #: Safety pad (m) on every window: the polyline's chord error, the buffer's rounding.
 PAD = 5.0
-#: How much wider (m) the pavement window is than the obstacle window.
-PAVEMENT_EXTRA = 30.0
+#: How much wider (m) the pavement window is than the obstacle window: a gear margin up
+#: to about this much plus the clearance and SEARCH_EXTRA (a stand on a wide apron: Krakow's
+#: reach 71 m) leaves the result local (:func:`_local`).
+PAVEMENT_EXTRA = 70.0
 #: Curves whose middles are closer than this (m) may share a group (as curve_groups).
 GROUP_REACH = 2.0
 
@@ -146,10 +149,24 @@ class CacheStats:
 
 # -- canonical hashing -------------------------------------------------------------------------
 
-def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0) -> None:
-    """Feed ``x`` to the hash ``h`` in a canonical form (``skip``: dataclass fields left out)."""
+def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = None) -> None:
+    """Feed ``x`` to the hash ``h`` in a canonical form (``skip``: dataclass fields left out).
+
+    ``memo`` (id -> (object, digest)) hashes an object met again (a guideline shared by a
+    route and its movement, the run's aircraft) once: its digest stands for it.
+    """
     if depth > 40:
         raise ValueError("structure too deep to hash")
+    if memo is not None and not skip and is_dataclass(x) and not isinstance(x, type):
+        got = memo.get(id(x))
+        if got is None and id(x) not in memo:
+            memo[id(x)] = None          # x itself is hashed below, its parts through the memo
+            sub = hashlib.sha256()
+            _feed(sub, x, (), depth, memo)
+            got = memo[id(x)] = (x, sub.digest())
+        if got is not None:
+            h.update(b"m" + got[1])
+            return
     if x is None or isinstance(x, (bool, int, str, bytes)):
         h.update(repr((type(x).__name__, x)).encode())
     elif isinstance(x, float):
@@ -158,13 +175,13 @@ def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0) -> None:
         h.update(f"nd{x.dtype.str}{x.shape}".encode())
         h.update(np.ascontiguousarray(x).tobytes())
     elif isinstance(x, np.generic):
-        _feed(h, x.item(), (), depth + 1)
+        _feed(h, x.item(), (), depth + 1, memo)
     elif isinstance(x, shapely.Geometry):
         h.update(b"g" + shapely.to_wkb(x, output_dimension=3, include_srid=False))
     elif isinstance(x, (list, tuple)):
         h.update(f"[{type(x).__name__}{len(x)}".encode())
         for v in x:
-            _feed(h, v, (), depth + 1)
+            _feed(h, v, (), depth + 1, memo)
     elif isinstance(x, (set, frozenset)):
         h.update(f"{{{len(x)}".encode())
         for d in sorted(_digest(v) for v in x):
@@ -172,21 +189,21 @@ def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0) -> None:
     elif isinstance(x, dict):
         h.update(f"{{d{len(x)}".encode())
         for k, v in sorted(x.items(), key=lambda kv: _digest(kv[0])):
-            _feed(h, k, (), depth + 1)
-            _feed(h, v, (), depth + 1)
+            _feed(h, k, (), depth + 1, memo)
+            _feed(h, v, (), depth + 1, memo)
     elif is_dataclass(x):
         h.update(f"<{type(x).__qualname__}".encode())
         for f in fields(x):
             if f.name not in skip:
                 h.update(f.name.encode())
-                _feed(h, getattr(x, f.name), (), depth + 1)
+                _feed(h, getattr(x, f.name), (), depth + 1, memo)
     elif isinstance(x, Path):
         _feed(h, str(x), (), depth + 1)
     elif hasattr(x, "__dict__"):
         h.update(f"<{type(x).__qualname__}".encode())
         for k in sorted(vars(x)):
             h.update(k.encode())
-            _feed(h, vars(x)[k], (), depth + 1)
+            _feed(h, vars(x)[k], (), depth + 1, memo)
     else:
         text = repr(x)
         if " at 0x" in text:      # an object known only by its address: never the same twice
@@ -194,11 +211,11 @@ def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0) -> None:
         h.update(f"r{type(x).__qualname__}:{text}".encode())
 
 
-def _digest(*parts: Any, skip: tuple = ()) -> str:
+def _digest(*parts: Any, skip: tuple = (), memo: dict | None = None) -> str:
     """The SHA-256 of ``parts`` in their canonical form."""
     h = hashlib.sha256(MAGIC)
     for p in parts:
-        _feed(h, p, skip)
+        _feed(h, p, skip, 0, memo)
     return h.hexdigest()
 
 
@@ -395,9 +412,14 @@ def _clusters(routes: Sequence[Route], curves: list, network: bool, offset: floa
 def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tuple[list, list, list]:
     """Each route's geometry key, movement key and (L, pavement window)."""
     gkeys, mkeys, reaches = [], [], []
+    hashed: dict = {}        # id -> (settings, digest): most routes share the run's own settings
+    memo: dict = {}          # objects several routes share (edges' guidelines), hashed once
     for r in routes:
         stretches = [settings.stretches(r, d) for d in settings.directions]
-        g = _digest(r, stretches, settings.for_route(r), skip=GLOBAL_FIELDS)
+        own = settings.for_route(r)
+        if id(own) not in hashed:
+            hashed[id(own)] = (own, _digest(own, skip=GLOBAL_FIELDS))
+        g = _digest(r, stretches, hashed[id(own)][1], memo=memo)
         w, big, r_pav = windows.key(r, settings)
         gkeys.append(g)
         mkeys.append(_digest(g, w))
