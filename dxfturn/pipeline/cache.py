@@ -52,7 +52,11 @@ In a network the fillets are designed once per *curve group* (the movements whos
 middles lie within 2 m, :func:`dxfturn.analysis.network.curve_groups`), on its worst
 member, against every member's sweep, and each movement's fillets are proved against all
 the groups it is in. A movement's final result therefore depends on the other members of
-its groups. The greedy grouping puts a curve only in a group whose first curve is within
+its groups, and further: each member's proof updates the group's shared proposals in place
+(:func:`dxfturn.fillets.route.design_route` adds the exact method's patches and clears
+``verified`` where the route falls short), in the run's order, so what one proof finds
+reaches every movement of every group it shares, transitively. Reuse is therefore by
+connected cluster, not by group. The greedy grouping puts a curve only in a group whose first curve is within
 2 m: the groups of a set of curves linked by "within 2 m" depend only on that set, in
 order. So the movements are joined into clusters (union-find) through their curves within
 2 m of each other; a cluster is stored and reused as a whole, under the hash of its
@@ -60,7 +64,8 @@ members' movement keys in order, and :func:`analyse_network` on any union of clu
 the run's order) gives their members exactly the results of a full run. A movement's
 curves come from its sweep, which only its geometry key decides: the store keeps them per
 geometry key; a movement with a new geometry key is joined to every curve within 2 m of
-its checked guideline (a superset of its true links). After the analysis the run's groups
+its guideline, grown by the guide offset (a superset of its true links); once analysed,
+the clusters are made again from its curves and each is stored on its own. After the analysis the run's groups
 are made again over all results (as a full run makes them) and a group spanning two
 clusters, which cannot happen, would re-run the whole network. The pieces the last step
 draws for each method are made disjoint over the whole run
