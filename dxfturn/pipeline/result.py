@@ -79,6 +79,9 @@ class Result:
     #: False when the run was made without its drawing (``Options.draw``: a report or a
     #: compatibility matrix alone); such a result has no features and cannot be written
     drawn: bool = True
+    #: what the incremental store gave (:class:`dxfturn.pipeline.cache.CacheStats`), None
+    #: without one (``Options.cache``)
+    cache_stats: object = None
 
     def __post_init__(self) -> None:
         if self.places is None:

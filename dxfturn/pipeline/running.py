@@ -31,6 +31,7 @@ from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import at_stands, pushback_radius
 from dxfturn.parallel import map_jobs
+from dxfturn.pipeline.cache import analyse_cached
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
 from dxfturn.pipeline.reading import Reading, read
@@ -149,13 +150,17 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 
     fmt = DrawingLengths(k, drawing.units)
-    results, features, groups = [], [], []
+    results, features, groups, cached = [], [], [], None
     if net is not None and Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
         warnings.append("network movements cover both directions of travel: --reverse and "
                         "--both-directions do not apply (--pieces analyses polylines that way)")
     if twin is not None and [r.id for r in twin.found] == [r.id for r in found]:
         say(f"the same analysis data as {twin.settings.aircraft.code}: its results, not analysed again")
         results, groups = _twin_results(twin, ac, settings, found)
+    elif opt.cache is not None:         # incremental: unchanged movements from the store
+        results, linked, cached = analyse_cached(found, settings, pavement, obstacles, opt.cache, net is not None,
+                                                 say, opt.jobs)
+        groups = linked if net is not None else []
     elif net is not None:
         results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
     elif opt.jobs == 1:
@@ -178,7 +183,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                   reading.template, reading.layers, found, net, groups, list(reading.incomplete) + skipped,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
-                  stands=listing, end_turns=turns if net is not None else [], places=places, drawn=opt.draw)
+                  stands=listing, end_turns=turns if net is not None else [], places=places, drawn=opt.draw,
+                  cache_stats=cached)
 
 
 def _drawn(results: list, corners: list, obstacles: list, places: list, settings: Settings, opt: Options,
