@@ -25,6 +25,7 @@ import click
 from dxfturn import __version__
 from dxfturn.cli.aircraft import aircraft_group
 from dxfturn.cli.check import check_cmd
+from dxfturn.cli.compat import compat_cmd
 from dxfturn.cli.fillet import fillet_cmd
 from dxfturn.cli.helpers import EXIT_BUG, EXIT_MOVED, EXIT_USAGE, EXIT_VIOLATIONS
 from dxfturn.cli.run import run_cmd
@@ -68,6 +69,7 @@ def cli() -> None:
 # the order of --help's command list is click's (by name), whatever the order here
 cli.add_command(run_cmd)
 cli.add_command(check_cmd)
+cli.add_command(compat_cmd)
 cli.add_command(fillet_cmd)
 cli.add_command(aircraft_group)
 

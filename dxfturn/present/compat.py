@@ -1,0 +1,479 @@
+"""The compatibility matrix of a fleet on one drawing: typed, from the typed results.
+
+A fleet run (:class:`dxfturn.pipeline.FleetResult`, or one :class:`~dxfturn.pipeline.Result`)
+in, a :class:`CompatMatrix` out; the CSV, JSON and map writers
+(:mod:`dxfturn.io.compat`) and the terminal only present it.
+
+**Rows.** One :class:`MovementRow` per movement (route entry: movement and direction) and
+aircraft: its verdict (the report's rule: its violations and the reasons that keep every
+route of the run from passing), the worst gear margin and the worst obstacle clearance
+(each with its requirement), the steering verdict and the numbers of the run's violation
+places it causes (:attr:`dxfturn.pipeline.Result.places`, numbered per aircraft as that
+aircraft's own report numbers them). A result *bounded* by another aircraft's result
+(proved, not computed) names that aircraft (``bounded_by``); see :func:`bounded_by`.
+
+**Elements.** The drawing's named elements (:class:`Element`): each taxiway by its
+centerlines' name, each runway (centerlines on a layer of the runway context), each
+stand of the stand listing. A movement is over an element when it runs along it where
+it is checked (its history only sets the aircraft's state) or, for a stand, when the
+listing names it as made there. An aircraft **passes** an element when it has a
+movement over it, every one of them passes, and its run left no part out there: a
+corner or path its movements could not be made through (the run's reasons name their
+edges), a stand movement not analysed (they name the stand), a stand where nothing is
+made (a pass is earned, never assumed for what was not analysed). It **fails** when one
+of them fails, else it is **incomplete**. A 180-degree turn that does not fit at an end
+of the element is a finding of the drawing (:mod:`dxfturn.analysis.ends`), listed in
+its notes. The element's **largest** aircraft is the
+largest that passes, ranked by ICAO code letter, then wingspan (:func:`rank`); its
+critical movement for each aircraft is the one with the smallest margin against its
+requirement (:attr:`MovementRow.slack`), failing movements first.
+
+Values are in the drawing's units and coordinates (:class:`dxfturn.present.scale.Scale`).
+"""
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from dxfturn.analysis.names import movement_name, stand_words
+from dxfturn.present.entries import entry_id
+from dxfturn.present.scale import Scale, deg
+from dxfturn.present.verdicts import run_verdict
+from dxfturn.present.wording import verdict, verdict_line
+from dxfturn.rules.aircraft import icao_code_letter
+
+if TYPE_CHECKING:
+    from dxfturn.analysis.route import DirectionResult
+
+#: The kinds of element, in the order the matrix lists them.
+KINDS = ("taxiway", "runway", "stand")
+#: The ICAO code letters, smallest first (an aircraft without one ranks below A).
+CODE_LETTERS = ("", "A", "B", "C", "D", "E", "F")
+
+
+@dataclass(frozen=True)
+class Measure:
+    """A worst value and its requirement (drawing units; None when nothing was measured)."""
+
+    value: float | None = None
+    required: float | None = None
+    part: str = ""
+
+    @property
+    def slack(self) -> float | None:
+        """The value less the requirement (negative: short of it)."""
+        if self.value is None or self.required is None:
+            return None
+        return self.value - self.required
+
+
+@dataclass(frozen=True)
+class MovementRow:
+    """One movement (route entry) of one aircraft.
+
+    Attributes
+    ----------
+    movement : str
+        The route entry's id (``M12``, ``R1-REV``), as in the aircraft's report.
+    name : str
+        The movement in the drawing's words (:func:`dxfturn.analysis.names.movement_name`).
+    role, aircraft, verdict : str
+    gear, clearance : Measure
+        The worst gear edge margin and the worst obstacle (wingtip, wing, ...) clearance.
+    steering : str
+        ``pass``, ``warning`` (above the FAA's 50 degrees, within the limit) or ``fail``.
+    steering_deg, steering_limit_deg : float or None
+    places : tuple of int
+        The numbers of the aircraft's violation places it causes.
+    bounded_by : str or None
+        The aircraft whose result bounds this one (proved, not computed); None: computed.
+    elements : tuple of (str, str)
+        The (kind, name) of each element it is over.
+    """
+
+    movement: str
+    name: str
+    role: str
+    aircraft: str
+    verdict: str
+    gear: Measure
+    clearance: Measure
+    steering: str
+    steering_deg: float | None
+    steering_limit_deg: float | None
+    places: tuple = ()
+    bounded_by: str | None = None
+    elements: tuple = ()
+
+    @property
+    def slack(self) -> float | None:
+        """The smallest margin against its requirement, gear or clearance (drawing units)."""
+        found = [s for s in (self.gear.slack, self.clearance.slack) if s is not None]
+        return min(found) if found else None
+
+
+@dataclass(frozen=True)
+class ElementAircraft:
+    """One aircraft at one element: its verdict there and its critical movement."""
+
+    aircraft: str
+    verdict: str
+    movements: tuple = ()
+    critical: MovementRow | None = None
+    notes: tuple = ()
+
+
+@dataclass(frozen=True)
+class Element:
+    """One named element of the drawing and what each aircraft does there.
+
+    ``lines`` are its centerlines and ``point`` a stand's position, in drawing
+    coordinates, for the map; ``largest`` the code of the largest aircraft passing
+    every movement over it (None: none does).
+    """
+
+    kind: str
+    name: str
+    aircraft: tuple
+    largest: str | None
+    lines: tuple = ()
+    point: tuple | None = None
+
+    @property
+    def label(self) -> str:
+        return stand_words(self.name) if self.kind == "stand" else self.name
+
+
+@dataclass(frozen=True)
+class FleetType:
+    """One aircraft of the fleet: its size for the ranking and its run's outcome."""
+
+    code: str
+    name: str
+    code_letter: str
+    wingspan: float | None
+    verdict: str
+    computed: int
+    bounded: int
+
+
+@dataclass(frozen=True)
+class CompatMatrix:
+    """The compatibility study of a fleet on one drawing (see the module)."""
+
+    units: str
+    fleet: tuple
+    rows: tuple
+    elements: tuple
+    places: Mapping = field(default_factory=dict)
+    verdict: str = "pass"
+    incomplete: tuple = ()
+    warnings: tuple = ()
+
+    @property
+    def bounded(self) -> int:
+        """Results proved by another aircraft's result, not computed."""
+        return sum(1 for r in self.rows if r.bounded_by)
+
+    @property
+    def computed(self) -> int:
+        return len(self.rows) - self.bounded
+
+    def ranked(self) -> list[FleetType]:
+        """The fleet, smallest first (:func:`rank`)."""
+        return sorted(self.fleet, key=rank)
+
+
+def rank(t: FleetType) -> tuple:
+    """How large an aircraft is: its ICAO code letter, then its wingspan."""
+    letter = t.code_letter if t.code_letter in CODE_LETTERS else ""
+    return CODE_LETTERS.index(letter), t.wingspan or 0.0
+
+
+def runs_of(result: Any) -> list:
+    """The per-aircraft results of a fleet run (one for a single aircraft's)."""
+    return list(getattr(result, "results", None) or [result])
+
+
+def bounded_by(run: Any) -> dict[str, str | None]:
+    """Route entry id -> the aircraft whose result bounds it (None: computed).
+
+    Read from the typed route results when they carry ``bounded_by``; else from the
+    run's report entries with ``.get("bounded_by")`` (absent: computed), so that it
+    reads a run made before or after route results say it.
+    """
+    if any(hasattr(rr, "bounded_by") for rr in run.routes):
+        return {entry_id(rr.route, dr.direction): getattr(dr, "bounded_by", None) or getattr(rr, "bounded_by", None)
+                for rr in run.routes for dr in rr.directions}
+    return {e["id"]: e.get("bounded_by") for e in run.report()["routes"]}
+
+
+def compat_matrix(result: Any, bounds: Sequence[Mapping[str, str | None]] | None = None) -> CompatMatrix:
+    """The matrix of a fleet run (or one aircraft's run).
+
+    Parameters
+    ----------
+    result : FleetResult or Result
+    bounds : sequence of mappings, optional
+        Per aircraft (in the fleet's order), route entry id -> bounding aircraft;
+        default :func:`bounded_by` of each run.
+    """
+    runs = runs_of(result)
+    bounds = list(bounds) if bounds is not None else [bounded_by(r) for r in runs]
+    scale = Scale(runs[0].drawing)
+    rows, fleet, places = [], [], {}
+    for run, bound in zip(runs, bounds):
+        code = run.settings.aircraft_code
+        mine = _rows(run, scale, bound)
+        rows += mine
+        ac = run.settings.aircraft
+        letter = (ac.classification or {}).get("icao_code_letter") or icao_code_letter(ac.wingspan) or ""
+        n_bounded = sum(1 for r in mine if r.bounded_by)
+        fleet.append(FleetType(code, ac.name, letter, ac.wingspan, run_verdict(run.routes, run.incomplete).verdict,
+                               len(mine) - n_bounded, n_bounded))
+        places[code] = list(run.places)
+    elements = _elements(runs, rows, fleet, scale)
+    failing = sum(1 for r in rows if r.verdict == "fail")
+    reasons = tuple(dict.fromkeys(w for run in runs for w in run.incomplete))
+    warnings = tuple(dict.fromkeys(w for run in runs for w in run.warnings))
+    return CompatMatrix(scale.unit, tuple(fleet), tuple(rows), tuple(elements), places,
+                        verdict(failing, reasons), reasons, warnings)
+
+
+# -- rows ------------------------------------------------------------------------------------
+
+def _rows(run: Any, scale: Scale, bound: Mapping[str, str | None]) -> list[MovementRow]:
+    """One aircraft's rows, in its report's order."""
+    code = run.settings.aircraft_code
+    every_route = [w for w in run.incomplete if w not in run.not_analysed]
+    runway = _runway_layers(run)
+    numbers: dict[str, list[int]] = {}
+    for p in run.places:
+        for m in dict.fromkeys(p.movements):
+            numbers.setdefault(m, []).append(p.number)
+    at_stand = {mid: st.stand.name for st in run.stands for ids in st.movements.values() for mid in ids}
+    out = []
+    for rr in run.routes:
+        for dr in rr.directions:
+            mid = entry_id(rr.route, dr.direction)
+            over = _over(rr.route, dr.direction, runway)
+            if rr.route.id in at_stand:
+                over += (("stand", at_stand[rr.route.id]),)
+            out.append(MovementRow(
+                mid, movement_name(rr.route, "", dr.direction), rr.route.role, code,
+                verdict(len(dr.violations), every_route),
+                _measure(dr.checks.min_gear_edge_margin, scale), _measure(dr.checks.min_obstacle_clearance, scale),
+                _steering(dr), deg(dr.checks.max_steering.get("value")), deg(_limit(dr, run)),
+                tuple(sorted(numbers.get(mid, ()))), bound.get(mid), over))
+    return out
+
+
+def _measure(minima: Mapping, scale: Scale) -> Measure:
+    m = minima.get("overall") if minima else None
+    if not m or m.get("value") is None:
+        return Measure(None, None if not m else scale.length(m.get("required")))
+    return Measure(scale.length(m["value"]), scale.length(m.get("required")),
+                   str(m.get("label") or f"{m.get('part', '')} {m.get('side', '')}".strip()))
+
+
+def _steering(dr: DirectionResult) -> str:
+    kinds = [v.severity for v in dr.checks.violations if v.kind == "steering"]
+    return "fail" if "violation" in kinds else "warning" if kinds else "pass"
+
+
+def _limit(dr: DirectionResult, run: Any) -> float | None:
+    ms = dr.checks.max_steering
+    return ms.get("limit") if ms.get("towed") else run.settings.aircraft.max_steering_angle
+
+
+def _runway_layers(run: Any) -> frozenset:
+    return frozenset(str(x).upper() for x in run.template.context_layers("runway"))
+
+
+def _kind(layer: str, runway: frozenset) -> str:
+    return "runway" if str(layer).upper() in runway else "taxiway"
+
+
+def _checked_edges(route: Any) -> list:
+    info = route.movement_info
+    return [e for e in info.edges if e.role != "history"] or list(info.edges)
+
+
+def _over(route: Any, direction: str, runway: frozenset) -> tuple:
+    """The (kind, name) of the named centerlines a movement runs along where checked."""
+    if route.movement_info is None:
+        name = route.name or route.layer
+        return ((_kind(route.layer, runway), name),) if name else ()
+    found = [(_kind(e.layer, runway), e.name) for e in _checked_edges(route) if e.name]
+    return tuple(dict.fromkeys(found))
+
+
+# -- elements --------------------------------------------------------------------------------
+
+def _elements(runs: list, rows: list[MovementRow], fleet: list[FleetType], scale: Scale) -> list[Element]:
+    """Every named element, with each aircraft's verdict there and the largest passing."""
+    by_element: dict[tuple, dict[str, list[MovementRow]]] = {}
+    for r in rows:
+        for el in r.elements:
+            by_element.setdefault(el, {}).setdefault(r.aircraft, []).append(r)
+    for run in runs:
+        for st in run.stands:
+            by_element.setdefault(("stand", st.stand.name), {})
+    size = {t.code: t for t in fleet}
+    lines, points = _geometry(runs, scale)
+    left_out = [_left_out(run) for run in runs]
+    out = []
+    for (kind, name), per in sorted(by_element.items(), key=lambda kv: (KINDS.index(kv[0][0]), kv[0][1])):
+        entries = [_at(run, kind, name, per.get(run.settings.aircraft_code, []), left_out[i])
+                   for i, run in enumerate(runs)]
+        passing = [size[e.aircraft] for e in entries if e.verdict == "pass"]
+        largest = max(passing, key=rank).code if passing else None
+        out.append(Element(kind, name, tuple(entries), largest, tuple(lines.get((kind, name), ())),
+                           points.get((kind, name))))
+    return out
+
+
+def _at(run: Any, kind: str, name: str, rows: list[MovementRow], left_out: Mapping) -> ElementAircraft:
+    """One aircraft at one element (see the module for the rule)."""
+    code = run.settings.aircraft_code
+    notes = list(left_out.get((kind, name), ()))
+    if kind == "stand":
+        notes += [st.note for st in run.stands if st.stand.name == name and st.departure == "none" and st.note]
+    if not rows:
+        notes.append(f"no movement of {code} is made over it")
+    notes += _end_notes(run, kind, name)
+    critical = min(rows, key=lambda r: (r.verdict != "fail", r.slack if r.slack is not None else float("inf")),
+                   default=None)
+    if any(r.verdict == "fail" for r in rows):
+        v = "fail"
+    elif rows and all(r.verdict == "pass" for r in rows) and (kind, name) not in left_out and \
+            not (kind == "stand" and any(st.stand.name == name and st.departure == "none" for st in run.stands)):
+        v = "pass"
+    else:
+        v = "incomplete"
+    return ElementAircraft(code, v, tuple(r.movement for r in rows), critical, tuple(notes))
+
+
+#: How the run's reasons for a part left out name the edges they concern: a corner
+#: ``(103 deg, E25 -> E190)``, movements ``(E1 ... E5, ...)`` (:func:`dxfturn.pipeline.running.corner_gaps`).
+_EDGES = re.compile(r"\b(E\d+) (?:->|\.\.\.) (E\d+)\b")
+
+
+def _left_out(run: Any) -> dict[tuple, list[str]]:
+    """(kind, name) -> the run's reasons for a part left out there: a corner or path
+    its movements could not be made through, a stand movement not analysed."""
+    out: dict[tuple, list[str]] = {}
+    net = run.network
+    runway = _runway_layers(run)
+    stands = [st.stand.name for st in run.stands]
+    for reason in run.not_analysed:
+        found = set()
+        if net is not None:
+            for m in _EDGES.finditer(reason):
+                found |= {(_kind(net.edges[e].layer, runway), net.edges[e].name) for e in m.groups()
+                          if e in net.edges and net.edges[e].name}
+        found |= {("stand", n) for n in stands if re.search(rf"\bstand {re.escape(n)}(?![\w])", reason)}
+        for el in found:
+            out.setdefault(el, []).append(reason)
+    return out
+
+
+def _end_notes(run: Any, kind: str, name: str) -> list[str]:
+    """What was found at the dead ends of an element's centerlines where no turn fits."""
+    net = run.network
+    if net is None or kind == "stand":
+        return []
+    nodes = {n for e in net.edges.values() if e.name == name for n in (e.start, e.end)}
+    return [t.note for t in run.end_turns if t.movement is None and t.turn is not None and t.node in nodes]
+
+
+def _geometry(runs: list, scale: Scale) -> tuple[dict, dict]:
+    """Each element's centerlines (drawing coordinates) and each stand's position."""
+    lines: dict[tuple, list[np.ndarray]] = {}
+    points: dict[tuple, tuple] = {}
+    drawing = runs[0].drawing
+    first = runs[0]
+    runway = _runway_layers(first)
+    if first.network is not None:
+        edges = {}
+        for run in runs:
+            for eid, e in run.network.edges.items():
+                edges.setdefault(eid, e)
+        for e in edges.values():
+            if e.name:
+                lines.setdefault((_kind(e.layer, runway), e.name), []).append(_drawn(e.guideline, drawing))
+        for run in runs:
+            for st in run.stands:
+                key = ("stand", st.stand.name)
+                if key not in points:
+                    points[key] = tuple(float(v) for v in drawing.to_drawing(np.array([[st.stand.x, st.stand.y]]))[0])
+                    lines[key] = [_drawn(edges[e].guideline, drawing) for e in st.lead_in if e in edges]
+    else:
+        for r in first.found:
+            name = r.name or r.layer
+            lines.setdefault((_kind(r.layer, runway), name), []).append(_drawn(r.guideline, drawing))
+    return lines, points
+
+
+def _drawn(guideline: Any, drawing: Any) -> np.ndarray:
+    return drawing.to_drawing(guideline.point(guideline.drawing_stations(2.0)))
+
+
+# -- the terminal ------------------------------------------------------------------------------
+
+#: Elements the summary lists without ``--verbose``.
+SUMMARY_ELEMENTS = 40
+
+
+def compat_summary(matrix: CompatMatrix, files: Sequence[str] = (), verbose: bool = False) -> str:
+    """The terminal summary: the fleet, the counts (computed and bounded, verdicts), per
+    element the largest aircraft passing and what limits the next larger one, the
+    warnings, the files written and the verdict."""
+    ranked = matrix.ranked()
+    lines = [f"fleet of {len(ranked)}: " + ", ".join(f"{t.code} ({t.code_letter or '?'})" for t in ranked[:30])
+             + (" ..." if len(ranked) > 30 else ""),
+             f"results: {matrix.computed} computed, {matrix.bounded} bounded (proved by another aircraft's "
+             f"result, not computed), {len(matrix.rows)} in all"]
+    counts = {t.code: {"pass": 0, "fail": 0, "incomplete": 0} for t in ranked}
+    for r in matrix.rows:
+        counts[r.aircraft][r.verdict] += 1
+    for t in ranked[:None if verbose else 30]:
+        c = counts[t.code]
+        lines.append(f"  {t.code:<6} {t.name[:30]:<30} {t.verdict.upper():<10} movements: {c['pass']} pass, "
+                     f"{c['fail']} fail, {c['incomplete']} incomplete")
+    lines += ["", f"{'element':<28} {'kind':<8} {'largest aircraft passing':<26} next larger: why not"]
+    order = {t.code: i for i, t in enumerate(ranked)}
+    for e in matrix.elements[:None if verbose else SUMMARY_ELEMENTS]:
+        size = next((t for t in ranked if t.code == e.largest), None)
+        largest = f"{size.code} (code {size.code_letter or '?'})" if size else "NONE passes"
+        lines.append(f"{e.label[:28]:<28} {e.kind:<8} {largest:<26} {_next_larger(e, order)}")
+    if len(matrix.elements) > SUMMARY_ELEMENTS and not verbose:
+        lines.append(f"... and {len(matrix.elements) - SUMMARY_ELEMENTS} more elements (--verbose, or the JSON)")
+    lines += [f"warning: {w}" for w in matrix.warnings]
+    if files:
+        lines.append("\nwrote " + ", ".join(str(f) for f in files))
+    lines.append(_verdict_line(matrix))
+    return "\n".join(lines)
+
+
+def _next_larger(e: Element, order: Mapping[str, int]) -> str:
+    """Why the smallest aircraft larger than the element's largest does not pass it."""
+    floor = order.get(e.largest, -1) if e.largest else -1
+    above = sorted((a for a in e.aircraft if order.get(a.aircraft, -1) > floor), key=lambda a: order[a.aircraft])
+    if not above:
+        return "-"
+    a = above[0]
+    c = a.critical
+    if a.verdict == "fail" and c is not None:
+        return f"{a.aircraft} fails {c.movement} ({c.name})"
+    return f"{a.aircraft} {a.verdict}" + (f": {a.notes[0]}" if a.notes else "")
+
+
+def _verdict_line(matrix: CompatMatrix) -> str:
+    """The last line, worded as every run's (:func:`dxfturn.present.wording.verdict_line`)."""
+    return verdict_line({"verdict": matrix.verdict, "incomplete_reasons": list(matrix.incomplete),
+                         "failing_routes": [f"{r.aircraft}/{r.movement}" for r in matrix.rows if r.verdict == "fail"]})
