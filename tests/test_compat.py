@@ -168,8 +168,9 @@ def test_files_it_did_not_make_are_kept(study, tmp_path):
 
 
 @pytest.mark.parametrize("fleet, words", [("A320,NOSUCH", "--fleet A320,NOSUCH"), (" , ", "no aircraft given")])
-def test_fleet_errors_say_what_to_do(study, fleet, words):
-    res = invoke("compat", study["drawing"], "--fleet", fleet, "--fillet", "none")
+def test_fleet_errors_say_what_to_do(fleet, words):
+    # the fleet is looked up before the drawing is read
+    res = invoke("compat", Path(__file__).parents[1] / "samples" / "network.dxf", "--fleet", fleet)
     assert res.exit_code == 2 and words in res.output and "Traceback" not in res.output
 
 
@@ -179,3 +180,22 @@ def test_fleet_all_is_the_library(monkeypatch):
     monkeypatch.setattr(compat_cli, "list_aircraft", lambda: [])
     with pytest.raises(DxfturnError, match="library is empty"):
         compat_cli.fleet_of("ALL")
+
+
+def test_one_aircraft_is_a_matrix_too(study):
+    run = study["singles"]["A320"]
+    m = compat_matrix(run)
+    assert [r.aircraft for r in m.rows] == ["A320"] * sum(len(rr.directions) for rr in run.routes)
+    assert m.computed == len(m.rows) and m.bounded == 0
+    assert {e.name: e.largest for e in m.elements} == {"A": "A320", "B": "A320", "runway 09/27": "A320"}
+
+
+def test_the_summary_says_which_smaller_aircraft_do_not_pass():
+    """A larger aircraft may pass where a smaller one does not (each makes its own
+    movements there): the summary names them beside the largest."""
+    from dxfturn.present.compat import CompatMatrix, Element, ElementAircraft, compat_summary
+
+    fleet = (FleetType("S", "small", "C", 30.0, "fail", 1, 0), FleetType("L", "large", "F", 80.0, "pass", 1, 0))
+    e = Element("taxiway", "T", (ElementAircraft("S", "fail"), ElementAircraft("L", "pass")), "L")
+    text = compat_summary(CompatMatrix("m", fleet, (), (e,), verdict="fail"))
+    assert "L (code F)" in text and "smaller not passing: S" in text

@@ -22,7 +22,7 @@ from dxfturn.cli.options import RUN_OPTIONS, options, to_options
 from dxfturn.cli.run import _exit_status
 from dxfturn.errors import DxfturnError
 from dxfturn.io.files import OutputLock
-from dxfturn.present.compat import compat_matrix, compat_summary
+from dxfturn.present.compat import compat_matrix, compat_summary, verdict_text
 from dxfturn.rules.aircraft import list_aircraft
 
 #: ``run``'s options that ``compat`` does not take: it writes no drawing, report or
@@ -76,6 +76,8 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     else:
         for w in matrix.warnings:
             click.echo(f"warning: {w}", err=True)
+        if matrix.verdict != "pass":
+            click.echo(verdict_text(matrix), err=True)
     _exit_status(result, fail_on_violation, strict, quiet)
 
 

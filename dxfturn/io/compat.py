@@ -43,6 +43,12 @@ SUFFIXES = (".csv", ".json", ".png")
 #: Colours of the map: pavement, obstacles, every centerline analysed, an element no aircraft passes.
 PAVEMENT, OBSTACLE, CENTERLINE, NONE = "#c8c8c8", "#6e6e6e", "#9a9a9a", "#e00000"
 PAGE_SIZE, DPI = (11.69, 8.27), 200
+#: Aircraft the legend names, largest first (a whole library would not fit beside the map).
+MOST_LEGEND = 30
+#: Elements up to this many are named on the map (more would hide it).
+MOST_LABELS = 150
+#: Stands up to this many are named on the map (an apron's names would overlap).
+MOST_STAND_LABELS = 20
 
 
 def study_paths(prefix: str | Path) -> dict[str, Path]:
@@ -199,9 +205,13 @@ def draw_map(matrix: CompatMatrix, result: Any, path: Path, input: Path) -> None
             used.append(e.largest)
         _labels(ax, matrix)
         size = {t.code: t for t in matrix.fleet}
+        shown = [t for t in reversed(matrix.ranked()) if t.code in used and t.code in size]
         handles = [Line2D([], [], color=colour[t.code], lw=3,
                           label=f"{t.code} (code {t.code_letter or '?'}, {t.wingspan or 0:.1f} m)")
-                   for t in reversed(matrix.ranked()) if t.code in used and t.code in size]
+                   for t in shown[:MOST_LEGEND]]
+        if len(shown) > MOST_LEGEND:
+            handles.append(Line2D([], [], ls="", label=f"... and {len(shown) - MOST_LEGEND} smaller types "
+                                                        "(the JSON's elements)"))
         if None in used:
             handles.append(Line2D([], [], color=NONE, lw=3, label="no aircraft of the fleet passes"))
         if any(e.point is not None for e in matrix.elements):
@@ -218,15 +228,14 @@ def draw_map(matrix: CompatMatrix, result: Any, path: Path, input: Path) -> None
         plt.close(fig)
 
 
-#: Elements up to this many are named on the map (more would hide it).
-MOST_LABELS = 150
-
-
 def _labels(ax: Any, matrix: CompatMatrix) -> None:
     """Each element's name at the middle of its longest centerline (a stand at its position)."""
     if len(matrix.elements) > MOST_LABELS:
         return
+    stands = sum(1 for e in matrix.elements if e.point is not None)
     for e in matrix.elements:
+        if e.point is not None and stands > MOST_STAND_LABELS:
+            continue        # an apron's stands: their dots, named in the JSON
         if e.point is not None:
             at = e.point
         elif e.lines:

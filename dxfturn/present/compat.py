@@ -456,24 +456,28 @@ def compat_summary(matrix: CompatMatrix, files: Sequence[str] = (), verbose: boo
     lines += [f"warning: {w}" for w in matrix.warnings]
     if files:
         lines.append("\nwrote " + ", ".join(str(f) for f in files))
-    lines.append(_verdict_line(matrix))
+    lines.append(verdict_text(matrix))
     return "\n".join(lines)
 
 
 def _next_larger(e: Element, order: Mapping[str, int]) -> str:
-    """Why the smallest aircraft larger than the element's largest does not pass it."""
+    """Why the smallest aircraft larger than the element's largest does not pass it, and
+    which smaller ones do not pass either (a larger aircraft may pass where a smaller one
+    does not: the movements each makes there differ)."""
     floor = order.get(e.largest, -1) if e.largest else -1
     above = sorted((a for a in e.aircraft if order.get(a.aircraft, -1) > floor), key=lambda a: order[a.aircraft])
-    if not above:
-        return "-"
-    a = above[0]
-    c = a.critical
-    if a.verdict == "fail" and c is not None:
-        return f"{a.aircraft} fails {c.movement} ({c.name})"
-    return f"{a.aircraft} {a.verdict}" + (f": {a.notes[0]}" if a.notes else "")
+    below = [b.aircraft for b in e.aircraft if order.get(b.aircraft, -1) < floor and b.verdict != "pass"]
+    text = "-"
+    if above:
+        a, c = above[0], above[0].critical
+        text = (f"{a.aircraft} fails {c.movement} ({c.name})" if a.verdict == "fail" and c is not None else
+                f"{a.aircraft} {a.verdict}" + (f": {a.notes[0]}" if a.notes else ""))
+    if below:
+        text += f" (smaller not passing: {', '.join(below[:4])}{' ...' if len(below) > 4 else ''})"
+    return text
 
 
-def _verdict_line(matrix: CompatMatrix) -> str:
+def verdict_text(matrix: CompatMatrix) -> str:
     """The last line, worded as every run's (:func:`dxfturn.present.wording.verdict_line`)."""
     return verdict_line({"verdict": matrix.verdict, "incomplete_reasons": list(matrix.incomplete),
                          "failing_routes": [f"{r.aircraft}/{r.movement}" for r in matrix.rows if r.verdict == "fail"]})
