@@ -199,3 +199,19 @@ def test_the_summary_says_which_smaller_aircraft_do_not_pass():
     e = Element("taxiway", "T", (ElementAircraft("S", "fail"), ElementAircraft("L", "pass")), "L")
     text = compat_summary(CompatMatrix("m", fleet, (), (e,), verdict="fail"))
     assert "L (code F)" in text and "smaller not passing: S" in text
+
+
+def test_a_twin_in_the_fleet_is_bounded_not_computed(tmp_path):
+    """MD81 and MD88 have the same analysis data (rules.aircraft.twins): the matrix holds
+    both aircraft's rows, the MD88's bounded by the MD81, with the same figures."""
+    drawing = compat_drawing(tmp_path)
+    res = invoke("compat", drawing, "--fleet", "MD81,MD88", "-o", tmp_path / "twins", "--fillet", "none")
+    rows = list(csv.DictReader(open(tmp_path / "twins.csv", encoding="utf-8")))
+    md81 = [r for r in rows if r["aircraft"] == "MD81"]
+    md88 = [r for r in rows if r["aircraft"] == "MD88"]
+    assert md81 and len(md81) == len(md88)
+    assert all(r["bounded_by"] == "computed" for r in md81) and all(r["bounded_by"] == "MD81" for r in md88)
+    skip = {"aircraft", "bounded_by", "name"}
+    assert [{k: v for k, v in r.items() if k not in skip} for r in md88] == \
+        [{k: v for k, v in r.items() if k not in skip} for r in md81]
+    assert f"results: {len(md81)} computed, {len(md88)} bounded" in res.output

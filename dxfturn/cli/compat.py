@@ -12,6 +12,7 @@ the result into the typed matrix (:func:`dxfturn.present.compat.compat_matrix`),
 from __future__ import annotations
 
 import importlib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -55,7 +56,8 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     # the command line loads no adapter (tests/test_architecture.py)
     study = importlib.import_module("dxfturn.io.compat")
     aircraft = fleet_of(fleet)
-    options = to_options(analysis)
+    # the matrix and the map need no drawing: nothing drawn is built (Options.draw)
+    options = replace(to_options(analysis), draw=False)
     options.validate()
     if not input.is_file():
         fail(f"input drawing {input} not found" if not input.exists() else

@@ -200,16 +200,9 @@ def runs_of(result: Any) -> list:
 
 
 def bounded_by(run: Any) -> dict[str, str | None]:
-    """Route entry id -> the aircraft whose result bounds it (None: computed).
-
-    Read from the typed route results when they carry ``bounded_by``; else from the
-    run's report entries with ``.get("bounded_by")`` (absent: computed), so that it
-    reads a run made before or after route results say it.
-    """
-    if any(hasattr(rr, "bounded_by") for rr in run.routes):
-        return {entry_id(rr.route, dr.direction): getattr(dr, "bounded_by", None) or getattr(rr, "bounded_by", None)
-                for rr in run.routes for dr in rr.directions}
-    return {e["id"]: e.get("bounded_by") for e in run.report()["routes"]}
+    """Route entry id -> the aircraft whose result is this one's, not computed for it
+    (:attr:`dxfturn.analysis.route.RouteResult.bounded_by`; None: computed)."""
+    return {entry_id(rr.route, dr.direction): rr.bounded_by for rr in run.routes for dr in rr.directions}
 
 
 def compat_matrix(result: Any, bounds: Sequence[Mapping[str, str | None]] | None = None) -> CompatMatrix:
