@@ -31,7 +31,7 @@ CORE = LEVEL["analysis"]
 
 #: What may be imported inside a function: heavy or optional adapters loaded on use
 #: (dask: only ``dxfturn study`` runs on it, an optional dependency, the ``study`` extra).
-LAZY = ("dxfturn.pipeline", "matplotlib", "ezdxf", "dask")
+LAZY = ("dxfturn.pipeline", "dxfturn.io.compat", "matplotlib", "ezdxf", "dask")
 
 MAX_MODULE_LINES, MAX_FUNCTION_LINES = 600, 80
 

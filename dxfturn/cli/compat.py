@@ -11,7 +11,6 @@ the result into the typed matrix (:func:`dxfturn.present.compat.compat_matrix`),
 """
 from __future__ import annotations
 
-import importlib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -54,7 +53,7 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
 
     # loaded on use: the study's writer reads dxfturn.io.marks, which loads ezdxf, and importing
     # the command line loads no adapter (tests/test_architecture.py)
-    study = importlib.import_module("dxfturn.io.compat")
+    import dxfturn.io.compat as study
     aircraft = fleet_of(fleet)
     # the matrix and the map need no drawing: nothing drawn is built (Options.draw)
     options = replace(to_options(analysis), draw=False)
