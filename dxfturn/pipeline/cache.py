@@ -77,9 +77,8 @@ import hashlib
 import math
 import os
 import pickle
-import struct
 import tempfile
-from dataclasses import dataclass, field, fields, is_dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
@@ -94,6 +93,7 @@ from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
 from dxfturn.checks.parts import aircraft_parts
+from dxfturn.digest import digest, feed
 from dxfturn.motion.roles import PUSH_BACK
 from dxfturn.parallel import map_jobs
 from dxfturn.rules.aircraft.tow import tow_for
@@ -154,74 +154,10 @@ class CacheStats:
 
 # -- canonical hashing -------------------------------------------------------------------------
 
-def _feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = None) -> None:
-    """Feed ``x`` to the hash ``h`` in a canonical form (``skip``: dataclass fields left out).
-
-    ``memo`` (id -> (object, digest)) hashes an object met again (a guideline shared by a
-    route and its movement, the run's aircraft) once: its digest stands for it.
-    """
-    if depth > 40:
-        raise ValueError("structure too deep to hash")
-    if memo is not None and not skip and is_dataclass(x) and not isinstance(x, type):
-        got = memo.get(id(x))
-        if got is None and id(x) not in memo:
-            memo[id(x)] = None          # x itself is hashed below, its parts through the memo
-            sub = hashlib.sha256()
-            _feed(sub, x, (), depth, memo)
-            got = memo[id(x)] = (x, sub.digest())
-        if got is not None:
-            h.update(b"m" + got[1])
-            return
-    if x is None or isinstance(x, (bool, int, str, bytes)):
-        h.update(repr((type(x).__name__, x)).encode())
-    elif isinstance(x, float):
-        h.update(b"f" + struct.pack("<d", x))
-    elif isinstance(x, np.ndarray):
-        h.update(f"nd{x.dtype.str}{x.shape}".encode())
-        h.update(np.ascontiguousarray(x).tobytes())
-    elif isinstance(x, np.generic):
-        _feed(h, x.item(), (), depth + 1, memo)
-    elif isinstance(x, shapely.Geometry):
-        h.update(b"g" + shapely.to_wkb(x, output_dimension=3, include_srid=False))
-    elif isinstance(x, (list, tuple)):
-        h.update(f"[{type(x).__name__}{len(x)}".encode())
-        for v in x:
-            _feed(h, v, (), depth + 1, memo)
-    elif isinstance(x, (set, frozenset)):
-        h.update(f"{{{len(x)}".encode())
-        for d in sorted(_digest(v) for v in x):
-            h.update(d.encode())
-    elif isinstance(x, dict):
-        h.update(f"{{d{len(x)}".encode())
-        for k, v in sorted(x.items(), key=lambda kv: _digest(kv[0])):
-            _feed(h, k, (), depth + 1, memo)
-            _feed(h, v, (), depth + 1, memo)
-    elif is_dataclass(x):
-        h.update(f"<{type(x).__qualname__}".encode())
-        for f in fields(x):
-            if f.name not in skip:
-                h.update(f.name.encode())
-                _feed(h, getattr(x, f.name), (), depth + 1, memo)
-    elif isinstance(x, Path):
-        _feed(h, str(x), (), depth + 1)
-    elif hasattr(x, "__dict__"):
-        h.update(f"<{type(x).__qualname__}".encode())
-        for k in sorted(vars(x)):
-            h.update(k.encode())
-            _feed(h, vars(x)[k], (), depth + 1, memo)
-    else:
-        text = repr(x)
-        if " at 0x" in text:      # an object known only by its address: never the same twice
-            raise ValueError(f"cannot hash {type(x).__name__}")
-        h.update(f"r{type(x).__qualname__}:{text}".encode())
-
-
 def _digest(*parts: Any, skip: tuple = (), memo: dict | None = None) -> str:
-    """The SHA-256 of ``parts`` in their canonical form."""
-    h = hashlib.sha256(MAGIC)
-    for p in parts:
-        _feed(h, p, skip, 0, memo)
-    return h.hexdigest()
+    """The SHA-256 of ``parts`` in their canonical form (:func:`dxfturn.digest.digest`),
+    after this store's :data:`MAGIC` (its format and dxfturn's version)."""
+    return digest(*parts, skip=skip, memo=memo, prefix=MAGIC)
 
 
 # -- windows -----------------------------------------------------------------------------------
@@ -305,7 +241,7 @@ class Windows:
         h.update(f"obstacles {len(self.obstacles) > 0}".encode())
         if self.obs_tree is not None:
             for i in np.sort(self.obs_tree.query(line, predicate="dwithin", distance=r_obs)):
-                _feed(h, self.obstacles[int(i)])
+                feed(h, self.obstacles[int(i)])
         return h.hexdigest(), big, r_pav
 
 
@@ -337,10 +273,10 @@ class Store:
             return None
         try:
             blob = p.read_bytes()
-            head, digest, body = blob[:len(MAGIC)], blob[len(MAGIC):len(MAGIC) + 64], blob[len(MAGIC) + 64:]
+            head, checksum, body = blob[:len(MAGIC)], blob[len(MAGIC):len(MAGIC) + 64], blob[len(MAGIC) + 64:]
             if head != MAGIC:
                 raise ValueError("written by another dxfturn version or not a dxfturn cache file")
-            if hashlib.sha256(body).hexdigest().encode() != digest:
+            if hashlib.sha256(body).hexdigest().encode() != checksum:
                 raise ValueError("its checksum does not match (damaged)")
             stored_name, value = pickle.loads(body)
             if stored_name != name:

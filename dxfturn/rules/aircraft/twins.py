@@ -24,10 +24,9 @@ an edge can change along the bend.
 """
 from __future__ import annotations
 
-from dataclasses import fields
 from typing import TYPE_CHECKING
 
-import numpy as np
+from dxfturn.digest import digest
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -38,22 +37,10 @@ IDENTITY = frozenset({"name", "icao_code", "faa_designator", "manufacturer", "al
                       "warnings", "path", "provenance", "corrections", "wingspan_basis"})
 
 
-def _canonical(value: object) -> object:
-    """A hashable, exact form of a field's value (arrays and containers as tuples)."""
-    if isinstance(value, np.ndarray):
-        return ("array", value.shape, tuple(value.ravel().tolist()))
-    if isinstance(value, dict):
-        return tuple(sorted((str(k), _canonical(v)) for k, v in value.items()))
-    if isinstance(value, (list, tuple)):
-        return tuple(_canonical(v) for v in value)
-    if hasattr(value, "__dataclass_fields__"):
-        return (type(value).__name__,) + tuple((f.name, _canonical(getattr(value, f.name))) for f in fields(value))
-    return value
-
-
-def analysis_key(ac: Aircraft) -> tuple:
-    """Everything of ``ac`` an analysis reads, exactly: equal keys, equal results."""
-    return tuple((f.name, _canonical(getattr(ac, f.name))) for f in fields(ac) if f.name not in IDENTITY)
+def analysis_key(ac: Aircraft) -> str:
+    """Everything of ``ac`` an analysis reads, hashed exactly (:func:`dxfturn.digest.digest`:
+    floats by their bits): equal keys, equal results."""
+    return digest(ac, skip=tuple(sorted(IDENTITY)))
 
 
 def twins(fleet: Sequence[Aircraft]) -> list[int | None]:
@@ -62,7 +49,10 @@ def twins(fleet: Sequence[Aircraft]) -> list[int | None]:
     first: dict = {}
     out: list[int | None] = []
     for i, ac in enumerate(fleet):
-        key = analysis_key(ac)
+        try:
+            key = analysis_key(ac)
+        except ValueError:          # data with no canonical form (an aircraft built in code): its own
+            key = ("own", i)
         out.append(first.get(key))
         first.setdefault(key, i)
     return out

@@ -1,0 +1,90 @@
+"""The canonical form of typed data, hashed: equal data, equal digest.
+
+Floats by their bits, arrays by their dtype, shape and bytes, shapely geometry by its
+WKB, containers in order (sets and dicts sorted by their members' digests),
+dataclasses and plain objects field by field. An object known only by its address
+cannot be hashed (``ValueError``): it would never be the same twice. Two users: the
+incremental store's keys (:mod:`dxfturn.pipeline.cache`) and the aircraft whose
+analyses are one (:func:`dxfturn.rules.aircraft.twins.analysis_key`).
+"""
+from __future__ import annotations
+
+import hashlib
+import struct
+from dataclasses import fields, is_dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+
+
+def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = None) -> None:
+    """Feed ``x`` to the hash ``h`` in a canonical form (``skip``: dataclass fields left out).
+
+    ``memo`` (id -> (object, digest)) hashes an object met again (a guideline shared by a
+    route and its movement, the run's aircraft) once: its digest stands for it.
+    """
+    if depth > 40:
+        raise ValueError("structure too deep to hash")
+    if memo is not None and not skip and is_dataclass(x) and not isinstance(x, type):
+        got = memo.get(id(x))
+        if got is None and id(x) not in memo:
+            memo[id(x)] = None          # x itself is hashed below, its parts through the memo
+            sub = hashlib.sha256()
+            feed(sub, x, (), depth, memo)
+            got = memo[id(x)] = (x, sub.digest())
+        if got is not None:
+            h.update(b"m" + got[1])
+            return
+    if x is None or isinstance(x, (bool, int, str, bytes)):
+        h.update(repr((type(x).__name__, x)).encode())
+    elif isinstance(x, float):
+        h.update(b"f" + struct.pack("<d", x))
+    elif isinstance(x, np.ndarray):
+        h.update(f"nd{x.dtype.str}{x.shape}".encode())
+        h.update(np.ascontiguousarray(x).tobytes())
+    elif isinstance(x, np.generic):
+        feed(h, x.item(), (), depth + 1, memo)
+    elif isinstance(x, shapely.Geometry):
+        h.update(b"g" + shapely.to_wkb(x, output_dimension=3, include_srid=False))
+    elif isinstance(x, (list, tuple)):
+        h.update(f"[{type(x).__name__}{len(x)}".encode())
+        for v in x:
+            feed(h, v, (), depth + 1, memo)
+    elif isinstance(x, (set, frozenset)):
+        h.update(f"{{{len(x)}".encode())
+        for d in sorted(digest(v) for v in x):
+            h.update(d.encode())
+    elif isinstance(x, dict):
+        h.update(f"{{d{len(x)}".encode())
+        for k, v in sorted(x.items(), key=lambda kv: digest(kv[0])):
+            feed(h, k, (), depth + 1, memo)
+            feed(h, v, (), depth + 1, memo)
+    elif is_dataclass(x):
+        h.update(f"<{type(x).__qualname__}".encode())
+        for f in fields(x):
+            if f.name not in skip:
+                h.update(f.name.encode())
+                feed(h, getattr(x, f.name), (), depth + 1, memo)
+    elif isinstance(x, Path):
+        feed(h, str(x), (), depth + 1)
+    elif hasattr(x, "__dict__"):
+        h.update(f"<{type(x).__qualname__}".encode())
+        for k in sorted(vars(x)):
+            h.update(k.encode())
+            feed(h, vars(x)[k], (), depth + 1, memo)
+    else:
+        text = repr(x)
+        if " at 0x" in text:      # an object known only by its address: never the same twice
+            raise ValueError(f"cannot hash {type(x).__name__}")
+        h.update(f"r{type(x).__qualname__}:{text}".encode())
+
+
+def digest(*parts: Any, skip: tuple = (), memo: dict | None = None, prefix: bytes = b"") -> str:
+    """The SHA-256 (hex) of ``parts`` in their canonical form, after ``prefix``
+    (``skip``: dataclass fields of each part left out; ``memo``: see :func:`feed`)."""
+    h = hashlib.sha256(prefix)
+    for p in parts:
+        feed(h, p, skip, 0, memo)
+    return h.hexdigest()
