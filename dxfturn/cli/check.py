@@ -74,7 +74,7 @@ def check_cmd(ctx: click.Context, input: Path, expect: Path, **given: Any) -> No
         expected_target(report, input, expect, option="--report")
     status = Status(quiet)
     result = pipeline.run(input, aircraft, options, progress=status)
-    cached = getattr(result, "cache_stats", None)
+    cached = result.cache_stats
     if output is not None:
         rep = pipeline.write(result, output, report, preview, progress=status, preview_pages=preview_pages)
     else:

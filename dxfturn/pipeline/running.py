@@ -150,7 +150,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     warnings = list(drawing.warnings) + aircraft_notes + list(settings.warnings) + list(reading.warnings)
 
     fmt = DrawingLengths(k, drawing.units)
-    results, features, groups, cached = [], [], [], None
+    results, groups, cached = [], [], None
     if net is not None and Settings.travelled(tuple(opt.directions), opt.two_way) != ("FWD",):
         warnings.append("network movements cover both directions of travel: --reverse and "
                         "--both-directions do not apply (--pieces analyses polylines that way)")

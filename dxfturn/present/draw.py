@@ -1,7 +1,8 @@
 """What is drawn for an analysis, as :class:`~dxfturn.present.features.Feature` data.
 
 Turns a :class:`~dxfturn.analysis.analysis.RouteResult` into features in local metres:
-the tracks (thinned to the run's chord tolerance), the swept envelope, the aircraft
+the tracks (exact: :func:`dxfturn.present.ink.drawn_once` draws what movements share
+once and fits the rest to the run's chord tolerance), the swept envelope, the aircraft
 snapshots, the stretches where the steering limit is exceeded, the violations with
 their markers and labels, the fillet proposals and the label of the run; and for a
 run (:func:`height_features`) the heights used: a label at each place where a part
@@ -162,9 +163,8 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         feats += tug_features(sw, snaps, start, end, code, dr.direction, role, settings.paper)
         for a, b in dr.steering_exceeded:
             st = even_stations(a, b, 0.5)
-            track = sw.guideline.point(st)
             feats.append(Feature("steering", "polyline", code, dr.direction, role=role,
-                                 points=track, share=True,
+                                 points=sw.guideline.point(st), share=True,
                                  name="nose-wheel steering limit exceeded"))
         feats += violation_features(dr, code, h, fmt, role)
         feats += fillet_features(dr, code, h, fmt)

@@ -103,10 +103,7 @@ def drawn_once(features: Sequence[Feature], paper: PlotScale, snapshot_every: fl
             drawn = _snapshots_once(group, paper.chord_tolerance, snapshot_every)
         for i, pieces in zip(ids, drawn):
             new[i] = pieces
-    out = []
-    for i, f in enumerate(features):
-        out += new.get(i, [f]) if f.share else [f]
-    return out
+    return [g for i, f in enumerate(features) for g in new.get(i, [f])]
 
 
 def fitted_track(f: Feature, points: np.ndarray, paper: PlotScale) -> Feature:
