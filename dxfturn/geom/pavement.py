@@ -27,6 +27,13 @@ DIRECT_EDGES = 2000
 # --------------------------------------------------------------------------- pavement
 
 
+def edge_segments(rings: np.ndarray) -> np.ndarray:
+    """The single segments (2-point LineStrings) of ``rings``, ring by ring, in order."""
+    xy, ring = shapely.get_coordinates(rings, return_index=True)
+    keep = ring[:-1] == ring[1:]
+    return shapely.linestrings(np.stack([xy[:-1][keep], xy[1:][keep]], axis=1))
+
+
 class PavementIndex:
     """Signed distance to the pavement edge, indexed for many points.
 
@@ -57,9 +64,7 @@ class PavementIndex:
             # a proof's window: one distance to all its rings beats building a tree
             self.edges = shapely.multilinestrings(rings)
         else:
-            xy, ring = shapely.get_coordinates(rings, return_index=True)
-            keep = ring[:-1] == ring[1:]
-            self.segments = shapely.linestrings(np.stack([xy[:-1][keep], xy[1:][keep]], axis=1))
+            self.segments = edge_segments(rings)
             self.tree = STRtree(self.segments)
         shapely.prepare(geom)
 

@@ -94,6 +94,7 @@ from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.digest import digest, feed
+from dxfturn.geom.pavement import edge_segments
 from dxfturn.motion.roles import PUSH_BACK
 from dxfturn.parallel import map_jobs
 from dxfturn.rules.aircraft.tow import tow_for
@@ -215,10 +216,7 @@ class Windows:
             if tree is not None:
                 self.segments, self.seg_tree = pavement.segments, tree
             else:
-                rings = shapely.get_rings(shapely.get_parts(geom))
-                xy, ring = shapely.get_coordinates(rings, return_index=True)
-                keep = ring[:-1] == ring[1:]
-                self.segments = shapely.linestrings(np.stack([xy[:-1][keep], xy[1:][keep]], axis=1))
+                self.segments = edge_segments(shapely.get_rings(shapely.get_parts(geom)))
                 self.seg_tree = STRtree(self.segments)
         self.obstacles = list(obstacles)
         geoms = [getattr(o, "geometry", o) for o in self.obstacles]
