@@ -252,3 +252,106 @@ def _nearest_in_window(g, p, first, last, extend):
     dist = [sg.distance(p[None, :])[0] for sg in pieces]
     k = int(np.argmin(dist))
     return pieces[k].side(p[None, :])[0] * dist[k]
+
+
+def _flat_arcs(count):
+    """Straights joined by short arcs of a large radius (a slight bend): an arc's ends lie
+    just inside any polygon of it drawn with its chords outside."""
+    from dxfturn.geom.segments import Arc, Line
+
+    out, p, h = [], np.zeros(2), 0.0
+    for k in range(count):
+        q = p + 7.0 * np.array([np.cos(h), np.sin(h)])
+        out.append(Line(tuple(p), tuple(q)))
+        sweep = (0.004 if k % 2 else -0.003) * (1 + k % 3)
+        r = 900.0
+        sign = 1.0 if sweep > 0 else -1.0
+        centre = q + sign * r * np.array([-np.sin(h), np.cos(h)])
+        a0 = h - sign * np.pi / 2
+        arc = Arc(tuple(centre), r, a0, sweep)
+        out.append(arc)
+        p, h = np.asarray(arc.end, float), h + sweep
+    return out
+
+
+@pytest.mark.parametrize("shape", ["chords 200", "arcs 30", "flat 60"])
+def test_narrow_windows_pair_by_pair_are_the_tree(shape, monkeypatch):
+    """Narrow windows (a sweep's: a few datum lengths of a long guideline) are measured
+    pair by pair (``WINDOW_PAIRS``); the tree of the pieces' boxes must give the same
+    pieces and distances bit for bit, and both the reference's within TOLERANCE."""
+    from dxfturn.geom import nearest
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.segments import Line
+
+    kind, count = shape.split()
+    if kind == "chords":
+        t = np.linspace(0.0, np.pi, int(count) + 1)
+        xy = np.stack([60.0 * np.cos(t), 60.0 * np.sin(t)], axis=1)
+        segs = [Line(tuple(a), tuple(b)) for a, b in zip(xy[:-1], xy[1:])]
+    else:
+        segs = _serpentine(int(count)) if kind == "arcs" else _flat_arcs(int(count))
+    rng = np.random.default_rng(5)
+    probe = Guideline(segs)
+    # near the line, as U is, and for the slight bends within a few centimetres of a piece's
+    # end, where a box not holding the whole arc lost it
+    ends = probe.starts[1:-1] if kind == "flat" else rng.uniform(0.0, probe.length, 400)
+    s = np.clip(rng.choice(ends, 400) + rng.normal(0.0, 0.05 if kind == "flat" else 0.0, 400), 0.0, probe.length)
+    pts = np.asarray(probe.point(s)) + rng.normal(0.0, 0.5, (400, 2))
+    first, _ = probe.locate(np.maximum(s - 30.0, 0.0))
+    last, _ = probe.locate(s)
+    wide = nearest.WINDOW_PAIRS
+    for extend in (False, True):
+        got = {}
+        for pairs in (wide, 0):
+            monkeypatch.setattr(nearest, "WINDOW_PAIRS", pairs)
+            g = Guideline(segs)
+            got[pairs] = g._nearest_piece(pts, first, last, extend)[1:]
+        (j1, d1), (j0, d0) = got.values()
+        assert np.array_equal(j1, j0) and np.array_equal(d1, d0)
+        ref = [_nearest_in_window(g, p, a, b, extend) for p, a, b in zip(pts, first, last)]
+        assert np.allclose(g.signed_distance(pts, first, last, extend=extend), ref, rtol=0.0, atol=TOLERANCE)
+
+
+def test_arc_box_is_exact():
+    """The box the tree keeps of an arc holds every point of it and no more (dense
+    sampling within 1e-6 of the radius)."""
+    from dxfturn.geom.nearest import _arc_extremes
+    from dxfturn.geom.segments import Arc
+
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        arc = Arc(tuple(rng.normal(0.0, 10.0, 2)), rng.uniform(0.1, 500.0), rng.uniform(-7.0, 7.0),
+                  rng.uniform(-6.2, 6.2))
+        box = _arc_extremes(arc)
+        t = arc.start_angle + np.linspace(0.0, arc.sweep, 20001)
+        xy = np.asarray(arc.center) + arc.radius * np.stack([np.cos(t), np.sin(t)], axis=1)
+        tol = arc.radius * 1e-6
+        assert np.all(xy.min(axis=0) >= box.min(axis=0) - tol) and np.all(xy.max(axis=0) <= box.max(axis=0) + tol)
+        assert np.allclose(xy.min(axis=0), box.min(axis=0), atol=tol)
+        assert np.allclose(xy.max(axis=0), box.max(axis=0), atol=tol)
+
+
+@pytest.mark.parametrize("order", ["along", "shuffled"])
+def test_bounded_point_distance_is_the_tree_distance(order):
+    """:meth:`PavementIndex._point_distance` (a tree search for one point in
+    BOUND_STRIDE, numpy for the others within the triangle-inequality bound) gives the
+    tree's nearest-segment distance bit for bit: on a pavement of more than DIRECT_EDGES
+    edges, with holes and a repeated vertex (a segment of length 0), for points along
+    tracks and the same points in random order (the bound only gets looser)."""
+    rng = np.random.default_rng(8)
+    t = np.linspace(0.0, 2.0 * np.pi, 1500, endpoint=False)
+    wobble = 300.0 + 4.0 * np.sin(7.0 * t) + rng.normal(0.0, 0.3, len(t))
+    outer = np.stack([wobble * np.cos(t), wobble * np.sin(t)], axis=1)
+    outer = np.insert(outer, 10, outer[10], axis=0)                 # a repeated vertex
+    holes = [np.stack([x + 20.0 * np.cos(t[::5]), y + 20.0 * np.sin(t[::5])], axis=1)
+             for x, y in ((-100.0, 0.0), (120.0, 60.0), (0.0, -150.0))]
+    index = PavementIndex(shapely.Polygon(outer, holes))
+    assert index.tree is not None
+    s = np.linspace(0.0, 2.0 * np.pi, 4000)
+    pts = np.concatenate([np.stack([r * np.cos(s), r * np.sin(s)], axis=1) for r in (290.0, 296.0, 303.0, 150.0)])
+    pts += rng.normal(0.0, 0.2, pts.shape)
+    if order == "shuffled":
+        pts = pts[rng.permutation(len(pts))]
+    fast = index._point_distance(pts)
+    assert np.array_equal(fast, index.edge_distance(shapely.points(pts)))
+    assert np.array_equal(np.abs(index.signed_distance(pts)), fast)

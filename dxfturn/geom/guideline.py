@@ -215,7 +215,7 @@ class Guideline:
             return pieces, j, dist[j, np.arange(len(pts))]
         if self._nearest is None:
             self._nearest = _PieceIndex(self._pieces(0, n - 1, True))
-        return self._nearest.pieces, *self._nearest.nearest(pts, allowed)
+        return self._nearest.pieces, *self._nearest.nearest(pts, allowed, (first, last, extend))
 
 
 

@@ -17,6 +17,7 @@ metres (radians, left turns positive); nothing here knows about DXF or aircraft.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -317,6 +318,20 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
     span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 40.0) if span is None else span
     near_a, back = _near_pieces(before, span, most, back=True)
     near_b, ahead = _near_pieces(after, span, most, back=False)
+    return _first_fit(tuple(near_a), tuple(back), tuple(near_b), tuple(ahead), radius, reach, span, tries)
+
+
+@functools.lru_cache(maxsize=8192)
+def _first_fit(near_a: tuple, back: tuple, near_b: tuple, ahead: tuple, radius: float, reach: float,
+               span: float, tries: int) -> tuple[Joint | None, str]:
+    """:func:`fit_corner` on the pieces it reads (nearest the corner first, with their
+    distances from it).
+
+    A pure function of values (the pieces are frozen dataclasses, compared and hashed by
+    their defining points), remembered: the movements of a network pass each corner many
+    times on the same pieces near it, and the aircraft of a fleet that turn at the same
+    radius pass it again.
+    """
     # the pairs nearest the corner first, at most `tries` of them (a chord-digitised curve
     # has hundreds of pieces within reach)
     bi, aj = np.meshgrid(np.arange(len(back) - 1), np.arange(len(ahead) - 1), indexing="ij")

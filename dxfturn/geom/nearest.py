@@ -13,7 +13,7 @@ import numpy as np
 import shapely
 
 
-from dxfturn.geom.segments import Arc, Line, arc_points
+from dxfturn.geom.segments import Arc, Line
 from dxfturn.geom.vectors import TAU, unit
 
 if TYPE_CHECKING:
@@ -32,6 +32,10 @@ def _signed(pts: np.ndarray, pieces: Sequence[Segment], j: np.ndarray, dist: np.
 
 #: Up to this many pieces, a distance query measures every piece.
 NEAREST_BRUTE = 48
+
+#: Beyond NEAREST_BRUTE pieces, windows of at most this many pieces a point (on
+#: average) are measured pair by pair rather than through the tree of boxes.
+WINDOW_PAIRS = 48
 
 
 def _rows_of(pieces: Sequence[Segment], kind: type[Segment]) -> tuple[np.ndarray, list[tuple[int, Segment]]]:
@@ -107,6 +111,16 @@ class _Arcs:
         return out
 
 
+def _arc_extremes(arc: Arc) -> np.ndarray:
+    """The arc's two ends and the points of its circle furthest along +-x and +-y that it
+    passes: their box is the arc's box exactly (a polygon of the arc, chords outside it,
+    lies beyond its ends: its box missed points just inside them)."""
+    quarter = np.arange(4) * (np.pi / 2.0)
+    passed = np.mod(arc.sign * (quarter - arc.start_angle), TAU) <= abs(arc.sweep)
+    ext = np.asarray(arc.center, float) + arc.radius * unit(quarter[passed])
+    return np.vstack([np.asarray(arc.start, float), np.asarray(arc.end, float), ext.reshape(-1, 2)])
+
+
 class _PieceIndex:
     """Nearest piece of a guideline to points (see :meth:`Guideline._nearest_piece`)."""
 
@@ -124,10 +138,7 @@ class _PieceIndex:
         hi[straight] = np.maximum(self.lines.p0, ends)
         for k in np.flatnonzero(~straight):
             sg = pieces[k]
-            if isinstance(sg, Arc):
-                xy = arc_points(sg.center, sg.radius, sg.start_angle, sg.start_angle + sg.sweep, 1e-3, outside=True)
-            else:
-                xy = sg.xy
+            xy = _arc_extremes(sg) if isinstance(sg, Arc) else sg.xy
             lo[k], hi[k] = xy.min(axis=0), xy.max(axis=0)
         self.tree = shapely.STRtree(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]))
 
@@ -142,16 +153,25 @@ class _PieceIndex:
             out[m] = self.pieces[k].distance(pts[i[m]])
         return out
 
-    def nearest(self, pts: np.ndarray,
-                allowed: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def nearest(self, pts: np.ndarray, allowed: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                window: tuple[np.ndarray, np.ndarray, bool] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(index of the nearest allowed piece, its distance) for each point.
 
         ``allowed`` is a function of (point indices, piece indices) giving which pairs
-        are allowed (each point's own window).
+        are allowed (each point's own window). ``window`` is the same thing as data:
+        (first, last, extend), each point's allowed segments ``first[i]..last[i]`` and,
+        with ``extend``, the straight extension beyond an end the window reaches.
 
         Every piece nearer than r has its box within r: once the nearest candidate
-        within r is at most r away, no other piece can be nearer.
+        within r is at most r away, no other piece can be nearer. Where the windows are
+        narrow (at most :data:`WINDOW_PAIRS` pieces a point on average), every allowed
+        pair is measured instead: the same exact distances of the same pairs, without
+        the tree (a sweep's windows span a few datum lengths of a long guideline).
         """
+        if window is not None:
+            pairs = self._window_pairs(len(pts), *window)
+            if pairs is not None:
+                return self._best(len(pts), *pairs, pts)
         n = len(pts)
         points = shapely.points(pts)
         best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
@@ -166,11 +186,9 @@ class _PieceIndex:
             i = todo[i]
             keep = allowed(i, j)
             i, j = i[keep], j[keep]
-            d = self._exact(i, j, pts)
-            order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
-            i, j, d = i[order], j[order], d[order]
-            first = np.unique(i, return_index=True)[1]
-            best_j[i[first]], best_d[i[first]] = j[first], d[first]
+            j_, d_ = self._best(len(pts), i, j, pts)
+            seen = np.isfinite(d_)
+            best_j[seen], best_d[seen] = j_[seen], d_[seen]
             unsure = todo[~(best_d[todo] <= radius[todo])]
             radius[unsure] = np.where(np.isfinite(best_d[unsure]), best_d[unsure] * (1 + 1e-9) + 1e-9,
                                       radius[unsure] * 8.0)
@@ -179,3 +197,32 @@ class _PieceIndex:
                 raise ValueError("no piece of the guideline is within reach of a point")
         return best_j, best_d
 
+    def _best(self, n: int, i: np.ndarray, j: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(nearest piece, its distance) of each of ``n`` points among the pairs (i, j):
+        the smallest distance, then the lowest piece index (-1 and inf for a point in
+        no pair)."""
+        best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
+        d = self._exact(i, j, pts)
+        order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
+        i, j, d = i[order], j[order], d[order]
+        first = np.unique(i, return_index=True)[1]
+        best_j[i[first]], best_d[i[first]] = j[first], d[first]
+        return best_j, best_d
+
+    def _window_pairs(self, n: int, first: np.ndarray, last: np.ndarray,
+                      extend: bool) -> tuple[np.ndarray, np.ndarray] | None:
+        """Every allowed (point, piece) pair of the windows, or None when there are more
+        than :data:`WINDOW_PAIRS` a point (the tree is then cheaper) or a point has none."""
+        segs = len(self.pieces) - 2
+        count = np.maximum(last - first + 1, 0)
+        if not n or count.sum() > WINDOW_PAIRS * n:
+            return None
+        i = np.repeat(np.arange(n), count)
+        j = first[i] + (np.arange(len(i)) - np.repeat(np.cumsum(count) - count, count))
+        if extend:
+            before, after = np.flatnonzero(first == 0), np.flatnonzero(last == segs - 1)
+            i = np.concatenate([i, before, after])
+            j = np.concatenate([j, np.full(len(before), segs), np.full(len(after), segs + 1)])
+        if len(np.unique(i)) < n:
+            return None
+        return i, j

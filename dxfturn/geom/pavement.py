@@ -19,6 +19,11 @@ if TYPE_CHECKING:
 
 #: First search radius for the nearest pavement edge (metres).
 NEAREST_REACH = 30.0
+#: One point in this many is searched in the tree; the others are measured against the
+#: few segments their neighbour's distance bounds (:meth:`PavementIndex._point_distance`).
+BOUND_STRIDE = 8
+#: ... unless they lie more than this apart (metres): then each is searched in the tree.
+BOUND_APART = 5.0
 #: Pavement with at most this many edges is measured without a tree (each distance
 #: visits every edge: about 20 ns an edge, against some 40 us a query of the tree).
 DIRECT_EDGES = 2000
@@ -59,7 +64,7 @@ class PavementIndex:
         edges = int(np.sum(shapely.get_num_coordinates(rings))) - len(rings)
         if edges < 1:
             raise DxfturnError("the pavement has no edges")
-        self.tree = None
+        self.tree, self._ends = None, None
         if edges <= DIRECT_EDGES:
             # a proof's window: one distance to all its rings beats building a tree
             self.edges = shapely.multilinestrings(rings)
@@ -90,15 +95,67 @@ class PavementIndex:
         xy = np.atleast_2d(np.asarray(xy, float))
         if not len(xy):
             return np.zeros(0)
-        d = self.edge_distance(shapely.points(xy))
+        d = self.edge_distance(shapely.points(xy)) if self.tree is None else self._point_distance(xy)
         inside = shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
         return np.where(inside, d, -d)
+
+    def _point_distance(self, xy: np.ndarray) -> np.ndarray:
+        """:meth:`edge_distance` of points, bit for bit, measured mostly in numpy.
+
+        Every :data:`BOUND_STRIDE`-th point is searched in the tree; each other point p
+        is then within ``d(q) + |p - q|`` of an edge, q the searched point before it (the
+        triangle inequality), so every segment that can be nearest has its box within
+        that reach of p. Those few are measured by GEOS's own point-to-segment formula
+        (:func:`_segment_distance`), which gives GEOS's numbers; their minimum is the
+        distance.
+        """
+        n = len(xy)
+        every = np.arange(0, n, BOUND_STRIDE)
+        near = self.edge_distance(shapely.points(xy[every]))
+        ref = np.minimum(np.arange(n) // BOUND_STRIDE, len(every) - 1)
+        apart = np.hypot(*(xy - xy[every][ref]).T)
+        out = np.full(n, np.inf)
+        out[every] = near
+        # points far from their neighbour (not along a track) are searched in the tree too
+        far = np.flatnonzero(apart > BOUND_APART)
+        if len(far):
+            out[far] = self.edge_distance(shapely.points(xy[far]))
+        rest = np.flatnonzero(~np.isfinite(out))
+        if not len(rest):
+            return out
+        reach = (near[ref[rest]] + apart[rest]) * (1.0 + 1e-12) + 1e-9
+        x, y = xy[rest, 0], xy[rest, 1]
+        i, j = self.tree.query(shapely.box(x - reach, y - reach, x + reach, y + reach))
+        order = np.argsort(i, kind="stable")
+        i, j = i[order], j[order]
+        if self._ends is None:
+            self._ends = shapely.get_coordinates(self.segments).reshape(-1, 2, 2)
+        d = _segment_distance(xy[rest[i]], self._ends[j, 0], self._ends[j, 1])
+        first = np.flatnonzero(np.r_[True, i[1:] != i[:-1]])
+        out[rest[i[first]]] = np.minimum.reduceat(d, first)
+        return out
 
     def chord_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Distance from each segment a[i]-b[i] to the nearest pavement edge."""
         if not len(a):
             return np.zeros(0)
         return self.edge_distance(shapely.linestrings(np.stack([a, b], axis=1)))
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each point p[k] to the segment a[k]-b[k], by the formula of GEOS's
+    ``Distance::pointToSegment`` (square roots of sums, not hypot), so that it gives
+    the numbers shapely's distances give (tested bit for bit)."""
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    len2 = dx * dx + dy * dy
+    px, py = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
+    qx, qy = p[:, 0] - b[:, 0], p[:, 1] - b[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (px * dx + py * dy) / len2
+        s = ((a[:, 1] - p[:, 1]) * dx - (a[:, 0] - p[:, 0]) * dy) / len2
+    across = np.abs(s) * np.sqrt(len2)
+    return np.where((len2 == 0) | (r <= 0.0), np.sqrt(px * px + py * py),
+                    np.where(r >= 1.0, np.sqrt(qx * qx + qy * qy), across))
 
 
 def _pavement_geometry(pavement: shapely.Geometry | Iterable[shapely.Geometry] | PavementIndex) -> shapely.Geometry:
