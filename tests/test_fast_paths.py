@@ -10,7 +10,7 @@ order in which a minimum is taken):
 - :class:`dxfturn.geom.pavement.PavementIndex` measures a small window (up to
   ``DIRECT_EDGES`` edges) against its rings directly; the reference is the STRtree of
   single segments it uses for larger pavement.
-- :meth:`dxfturn.geom.guideline.Guideline.point` and ``heading`` evaluate every straight at
+- :meth:`dxfturn.geom.guideline.Guideline.point` and ``heading`` evaluate every straight and arc at
   once, and stations are grouped by segment in one pass: bit for bit each segment's
   own numbers.
 - :func:`dxfturn.fillets.proof.window` clips a many-part pavement from the parts near the
@@ -104,7 +104,7 @@ def test_fast_margin_without_fill_and_far_fill():
 
 
 def test_stations_in_any_order_give_each_segments_own_numbers():
-    """Guideline and Motion evaluate all straights at once and each other segment once:
+    """Guideline evaluates all straights and all arcs at once, Motion each segment once:
     the numbers are those of the segment's own methods, bit for bit."""
     from dxfturn.geom.guideline import turn
     from dxfturn.geom.vectors import wrap_angle

@@ -61,6 +61,7 @@ class Guideline:
         self.starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
         self.length = float(lengths.sum())
         self._lines = _Lines(self.segments)
+        self._arcs = _Arcs(self.segments)
         self._nearest = None
         self._brute = None
         self.kinks = []
@@ -79,11 +80,13 @@ class Guideline:
         s = np.atleast_1d(np.asarray(s, dtype=float))
         idx, local = self.locate(s)
         out = np.empty((len(s), width) if width else len(s))
-        # straight segments at once: a densely drawn polyline has tens of thousands
-        straight = self._lines.row[idx] >= 0
+        # straight segments and arcs at once: a densely drawn polyline has tens of thousands
+        straight, round_ = self._lines.row[idx] >= 0, self._arcs.row[idx] >= 0
         if straight.any():
             out[straight] = self._lines.evaluate(method, self._lines.row[idx[straight]], local[straight])
-        rest = np.flatnonzero(~straight)
+        if round_.any():
+            out[round_] = self._arcs.evaluate(method, self._arcs.row[idx[round_]], local[round_])
+        rest = np.flatnonzero(~(straight | round_))
         for i, m in by_segment(idx[rest]):
             out[rest[m]] = getattr(self.segments[i], method)(local[rest[m]])
         return out

@@ -96,6 +96,17 @@ class _Arcs:
         self.start = np.array([sg.start for _, sg in arcs], float).reshape(-1, 2)
         self.end = np.array([sg.end for _, sg in arcs], float).reshape(-1, 2)
 
+    def evaluate(self, method: str, rows: np.ndarray, local: np.ndarray) -> np.ndarray:
+        """``Arc.point``, ``heading`` or ``curvature`` of rows ``rows`` at local stations,
+        by the same operations in the same order (bit for bit each arc's own numbers)."""
+        sign, radius = self.sign[rows], self.radius[rows]
+        if method == "curvature":
+            return sign / radius
+        polar = self.start_angle[rows] + sign * local / radius
+        if method == "heading":
+            return polar + sign * (np.pi / 2)
+        return self.center[rows] + radius[:, None] * unit(polar)
+
     def distances(self, pts: np.ndarray, out: np.ndarray) -> np.ndarray:
         """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
         if not len(self.radius):
