@@ -104,7 +104,7 @@ def test_fast_margin_without_fill_and_far_fill():
 
 
 def test_stations_in_any_order_give_each_segments_own_numbers():
-    """Guideline evaluates all straights and all arcs at once, Motion each segment once:
+    """Guideline and Motion evaluate all straights and all arcs at once, other segments each once:
     the numbers are those of the segment's own methods, bit for bit."""
     from dxfturn.geom.guideline import turn
     from dxfturn.geom.vectors import wrap_angle
@@ -355,3 +355,21 @@ def test_bounded_point_distance_is_the_tree_distance(order):
     fast = index._point_distance(pts)
     assert np.array_equal(fast, index.edge_distance(shapely.points(pts)))
     assert np.array_equal(np.abs(index.signed_distance(pts)), fast)
+
+
+def test_arcs_of_both_kinds_at_once_are_each_arcs_own():
+    """``propagate_arc`` over many arcs at once (radius and sign per station, as
+    ``Motion.beta`` calls it) gives each arc's own numbers bit for bit, on both sides
+    of R = d (the hyperbolic and the trigonometric closed form) and at R = d."""
+    from dxfturn.motion.kinematics import propagate_arc
+
+    rng = np.random.default_rng(4)
+    d = 15.3
+    radius = np.repeat(np.r_[rng.uniform(2.0, 90.0, 60), d, d * (1 + 1e-12), d * (1 - 1e-12)], 20)
+    s = rng.uniform(0.0, 150.0, len(radius))
+    s[::20] = 0.0
+    sign = rng.choice([-1.0, 1.0], len(radius))
+    beta0 = rng.uniform(-1.5, 1.5, len(radius))
+    together = propagate_arc(beta0, s, radius, sign, d)
+    alone = [propagate_arc(beta0[k], s[k:k + 1], float(radius[k]), float(sign[k]), d)[0] for k in range(len(s))]
+    assert np.array_equal(together, alone)

@@ -17,7 +17,6 @@ overflow or division by zero happens anywhere, including R = d and R < d.
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -41,8 +40,9 @@ def _sinc_like(x: np.ndarray, hyperbolic: np.ndarray) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     small = np.abs(x) < 1e-6
     safe = np.where(small, 1.0, x)
-    f = np.tanh(safe) / safe if hyperbolic else np.sin(safe) / safe
-    series = 1.0 - x**2 / 3.0 if hyperbolic else 1.0 - x**2 / 6.0
+    # elementwise, so that arcs of both kinds are evaluated in one call
+    f = np.where(hyperbolic, np.tanh(safe), np.sin(safe)) / safe
+    series = 1.0 - x**2 / np.where(hyperbolic, 3.0, 6.0)
     return np.where(small, series, f)
 
 
@@ -73,19 +73,18 @@ def propagate_arc(beta0: float | np.ndarray, s: np.ndarray, radius: float, sign:
     three closed forms of kinematics.md exactly.
     """
     s = np.asarray(s, dtype=float)
+    radius, sign = np.asarray(radius, dtype=float), np.asarray(sign, dtype=float)
     theta = s / radius
     x = radius / d
     g = x * x - 1.0
     b0 = sign * np.asarray(beta0, dtype=float)   # mirror a right turn into a left one
     p0, q0 = np.sin(b0 / 2.0), np.cos(b0 / 2.0)
-    if g >= 0:
-        k = math.sqrt(g)
-        c = np.ones_like(theta)
-        sigma = theta * _sinc_like(k * theta / 2.0, hyperbolic=True)
-    else:
-        k = math.sqrt(-g)
-        c = np.cos(k * theta / 2.0)
-        sigma = theta * _sinc_like(k * theta / 2.0, hyperbolic=False)
+    # elementwise over arcs (radius and sign may be arrays, one per station): the same
+    # operations per element as one arc's
+    hyperbolic = g >= 0
+    k = np.sqrt(np.abs(g))
+    c = np.where(hyperbolic, 1.0, np.cos(k * theta / 2.0))
+    sigma = theta * _sinc_like(k * theta / 2.0, hyperbolic)
     p = c * p0 + sigma * (-x / 2.0 * p0 + 0.5 * q0)
     q = c * q0 + sigma * (-0.5 * p0 + x / 2.0 * q0)
     return sign * 2.0 * np.arctan2(p, q)
@@ -191,11 +190,17 @@ class Motion:
         s = np.atleast_1d(np.asarray(s, dtype=float))
         idx, local = self.guideline.locate(s)
         out = np.empty(len(s))
-        # straights at once: a densely drawn centerline has tens of thousands of them
+        # straights and arcs at once: a densely drawn centerline has tens of thousands of them
         straight = self.guideline._lines.row[idx] >= 0
         if straight.any():
             out[straight] = propagate_line(np.asarray(self.segment_beta)[idx[straight]], local[straight], self.d)
-        rest = np.flatnonzero(~straight)
+        arcs = self.guideline._arcs
+        round_ = arcs.row[idx] >= 0
+        if round_.any():
+            rows = arcs.row[idx[round_]]
+            out[round_] = propagate_arc(np.asarray(self.segment_beta)[idx[round_]], local[round_], arcs.radius[rows],
+                                        arcs.sign[rows], self.d)
+        rest = np.flatnonzero(~(straight | round_))
         for i, m in by_segment(idx[rest]):
             out[rest[m]] = self._segment_beta(i, local[rest[m]])
         return wrap_angle(out)
