@@ -373,3 +373,19 @@ def test_arcs_of_both_kinds_at_once_are_each_arcs_own():
     together = propagate_arc(beta0, s, radius, sign, d)
     alone = [propagate_arc(beta0[k], s[k:k + 1], float(radius[k]), float(sign[k]), d)[0] for k in range(len(s))]
     assert np.array_equal(together, alone)
+
+
+def test_bounded_point_distance_of_a_direct_window():
+    """A window of at most DIRECT_EDGES edges measured for many points builds its
+    segments' tree on first use and bounds as a large pavement does: the same
+    numbers, bit for bit, as GEOS's distance to all its rings."""
+    rng = np.random.default_rng(9)
+    t = np.linspace(0.0, 2.0 * np.pi, 900, endpoint=False)
+    r = 80.0 + 3.0 * np.sin(5.0 * t) + rng.normal(0.0, 0.2, len(t))
+    index = PavementIndex(shapely.Polygon(np.stack([r * np.cos(t), r * np.sin(t)], axis=1)))
+    assert index.tree is None and index.n_edges >= pavement_module.BOUND_EDGES
+    s = np.linspace(0.0, 2.0 * np.pi, 3000)
+    pts = np.concatenate([np.stack([q * np.cos(s), q * np.sin(s)], axis=1) for q in (70.0, 78.0, 84.0)])
+    signed = index.signed_distance(pts)
+    assert index._bound_tree is not None
+    assert np.array_equal(np.abs(signed), shapely.distance(index.edges, shapely.points(pts)))

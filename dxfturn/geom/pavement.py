@@ -24,6 +24,11 @@ NEAREST_REACH = 30.0
 BOUND_STRIDE = 8
 #: ... unless they lie more than this apart (metres): then each is searched in the tree.
 BOUND_APART = 5.0
+#: A direct window (up to DIRECT_EDGES) is measured that way too, its segments' tree
+#: built on first use, for a call of at least BOUND_POINTS points on BOUND_EDGES edges:
+#: GEOS then spends some 2-4 us a point visiting every edge.
+BOUND_POINTS = 256
+BOUND_EDGES = 200
 #: Pavement with at most this many edges is measured without a tree (each distance
 #: visits every edge: about 20 ns an edge, against some 40 us a query of the tree).
 DIRECT_EDGES = 2000
@@ -64,7 +69,7 @@ class PavementIndex:
         edges = int(np.sum(shapely.get_num_coordinates(rings))) - len(rings)
         if edges < 1:
             raise DxfturnError("the pavement has no edges")
-        self.tree, self._ends = None, None
+        self.tree, self._ends, self._bound_tree, self.n_edges = None, None, None, edges
         if edges <= DIRECT_EDGES:
             # a proof's window: one distance to all its rings beats building a tree
             self.edges = shapely.multilinestrings(rings)
@@ -72,6 +77,15 @@ class PavementIndex:
             self.segments = edge_segments(rings)
             self.tree = STRtree(self.segments)
         shapely.prepare(geom)
+
+    def _segment_tree(self) -> STRtree:
+        """The tree of single edge segments (built on first use for a direct window)."""
+        if self.tree is not None:
+            return self.tree
+        if self._bound_tree is None:
+            self.segments = edge_segments(shapely.get_parts(self.edges))
+            self._bound_tree = STRtree(self.segments)
+        return self._bound_tree
 
     def edge_distance(self, geoms: np.ndarray) -> np.ndarray:
         """Distance from each geometry to the nearest pavement edge."""
@@ -95,7 +109,8 @@ class PavementIndex:
         xy = np.atleast_2d(np.asarray(xy, float))
         if not len(xy):
             return np.zeros(0)
-        d = self.edge_distance(shapely.points(xy)) if self.tree is None else self._point_distance(xy)
+        direct = self.tree is None and (len(xy) < BOUND_POINTS or self.n_edges < BOUND_EDGES)
+        d = self.edge_distance(shapely.points(xy)) if direct else self._point_distance(xy)
         inside = shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
         return np.where(inside, d, -d)
 
@@ -125,7 +140,7 @@ class PavementIndex:
             return out
         reach = (near[ref[rest]] + apart[rest]) * (1.0 + 1e-12) + 1e-9
         x, y = xy[rest, 0], xy[rest, 1]
-        i, j = self.tree.query(shapely.box(x - reach, y - reach, x + reach, y + reach))
+        i, j = self._segment_tree().query(shapely.box(x - reach, y - reach, x + reach, y + reach))
         order = np.argsort(i, kind="stable")
         i, j = i[order], j[order]
         if self._ends is None:
