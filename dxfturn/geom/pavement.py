@@ -22,8 +22,9 @@ NEAREST_REACH = 30.0
 #: One point in this many is searched in the tree; the others are measured against the
 #: few segments their neighbour's distance bounds (:meth:`PavementIndex._point_distance`).
 BOUND_STRIDE = 8
-#: ... unless they lie more than this apart (metres): then each is searched in the tree.
-BOUND_APART = 5.0
+#: ... unless they lie more than this apart (metres; a gear check's refinements ask for scattered
+#: stations): then each is searched in the tree.
+BOUND_APART = 20.0
 #: A direct window (up to DIRECT_EDGES) is measured that way too, its segments' tree
 #: built on first use, for a call of at least BOUND_POINTS points on BOUND_EDGES edges:
 #: GEOS then spends some 2-4 us a point visiting every edge.
