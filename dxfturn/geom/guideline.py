@@ -60,8 +60,7 @@ class Guideline:
         lengths = np.array([sg.length for sg in self.segments])
         self.starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
         self.length = float(lengths.sum())
-        self._lines = _Lines(self.segments)
-        self._arcs = _Arcs(self.segments)
+        self._arrays = None
         self._nearest = None
         self._brute = None
         self.kinks = []
@@ -69,6 +68,23 @@ class Guideline:
             jump = float(wrap_angle(self.segments[i].start_heading - self.segments[i - 1].end_heading))
             if abs(jump) > TANGENT_TOL:
                 self.kinks.append(Kink(float(self.starts[i]), i, jump))
+
+    @property
+    def _lines(self) -> _Lines:
+        """The straights as arrays (made on first use: many guidelines a run builds,
+        joining paths, are never evaluated)."""
+        return self._evaluators()[0]
+
+    @property
+    def _arcs(self) -> _Arcs:
+        """The arcs as arrays (made on first use)."""
+        return self._evaluators()[1]
+
+    def _evaluators(self) -> tuple[_Lines, _Arcs]:
+        # (a guideline pickled before these were lazy has none: made here all the same)
+        if self.__dict__.get("_arrays") is None:
+            self._arrays = _Lines(self.segments), _Arcs(self.segments)
+        return self._arrays
 
     def locate(self, s: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and local station for each station ``s``."""

@@ -178,7 +178,14 @@ class Network:
     # -- travelling -----------------------------------------------------------------
     def guideline(self, state: tuple[str, bool]) -> Guideline:
         e = self.edges[state[0]]
-        return e.guideline if state[1] else e.guideline.reversed()
+        if state[1]:
+            return e.guideline
+        # travelled backwards: reversed once per edge (an attribute, not a field: the
+        # edge's data and its canonical form stay what was drawn)
+        back = getattr(e, "_backwards", None)
+        if back is None:
+            back = e._backwards = e.guideline.reversed()
+        return back
 
     def heads(self, state: tuple[str, bool]) -> tuple[float, float]:
         """Headings (radians) at the start and the end of a state's travel, as drawn over
