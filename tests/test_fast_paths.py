@@ -389,3 +389,27 @@ def test_bounded_point_distance_of_a_direct_window():
     signed = index.signed_distance(pts)
     assert index._bound_tree is not None
     assert np.array_equal(np.abs(signed), shapely.distance(index.edges, shapely.points(pts)))
+
+
+def test_sides_at_once_are_each_pieces_own():
+    """The side of each point's nearest piece, taken for all straights and all arcs at
+    once, is each piece's own ``side`` bit for bit (inside an arc's span, beyond it on
+    either end, and on lines)."""
+    from dxfturn.geom.nearest import _Arcs, _Lines, _signed
+    from dxfturn.geom.segments import Arc, Line
+
+    rng = np.random.default_rng(6)
+    pieces = []
+    for k in range(120):
+        if k % 2:
+            pieces.append(Arc(tuple(rng.normal(0.0, 50.0, 2)), rng.uniform(1.0, 300.0), rng.uniform(-7.0, 7.0),
+                              rng.uniform(-6.0, 6.0)))
+        else:
+            a = rng.normal(0.0, 50.0, 2)
+            pieces.append(Line(tuple(a), tuple(a + rng.normal(0.0, 20.0, 2))))
+    pts = rng.normal(0.0, 80.0, (20000, 2))
+    j = rng.integers(0, len(pieces), len(pts))
+    dist = rng.uniform(0.1, 5.0, len(pts))
+    one_by_one = _signed(pts, pieces, j, dist)
+    assert np.array_equal(_signed(pts, pieces, j, dist, _Lines(pieces), _Arcs(pieces)), one_by_one)
+    assert np.array_equal(np.sign(one_by_one), [pieces[k].side(p[None, :])[0] for k, p in zip(j, pts)])

@@ -203,7 +203,9 @@ class Guideline:
         """:meth:`distance`, positive left of the guideline and negative right of it
         (the side of the nearest segment)."""
         pts = np.atleast_2d(np.asarray(pts, float))
-        return _signed(pts, *self._nearest_piece(pts, first, last, extend))
+        pieces, j, dist = self._nearest_piece(pts, first, last, extend)
+        arrays = self._brute[1:] if len(self.segments) <= NEAREST_BRUTE else (self._nearest.lines, self._nearest.arcs)
+        return _signed(pts, pieces, j, dist, *arrays)
 
     def _nearest_piece(self, pts: np.ndarray, first: int | np.ndarray, last: int | np.ndarray | None,
                        extend: bool) -> tuple[list[Segment], np.ndarray, np.ndarray]:

@@ -21,11 +21,21 @@ if TYPE_CHECKING:
     from dxfturn.geom.segments import Segment
 
 
-def _signed(pts: np.ndarray, pieces: Sequence[Segment], j: np.ndarray, dist: np.ndarray) -> np.ndarray:
-    """``dist`` signed by the side of each point's nearest piece ``pieces[j]``."""
-    sides = np.empty(len(pts))
-    for k in np.unique(j):
-        m = j == k
+def _signed(pts: np.ndarray, pieces: Sequence[Segment], j: np.ndarray, dist: np.ndarray,
+            lines: _Lines | None = None, arcs: _Arcs | None = None) -> np.ndarray:
+    """``dist`` signed by the side of each point's nearest piece ``pieces[j]``; with the
+    pieces' ``lines`` and ``arcs`` as arrays, those sides all at once (each piece's own
+    ``side``, operation for operation)."""
+    sides = np.full(len(pts), np.nan)
+    if lines is not None:
+        for kind in (lines, arcs):
+            rows = kind.row[j]
+            m = rows >= 0
+            if m.any():
+                sides[m] = kind.side(rows[m], pts[m])
+    rest = np.flatnonzero(np.isnan(sides))
+    for k in np.unique(j[rest]):
+        m = rest[j[rest] == k]
         sides[m] = pieces[k].side(pts[m])
     return sides * dist
 
@@ -47,6 +57,12 @@ def _rows_of(pieces: Sequence[Segment], kind: type[Segment]) -> tuple[np.ndarray
     return row, chosen
 
 
+def _line_side(p0: np.ndarray, u: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """``Line.side`` of each point for the line through p0[k] along unit u[k]."""
+    rel = pts - p0
+    return np.where(u[:, 0] * rel[:, 1] - u[:, 1] * rel[:, 0] >= 0.0, 1.0, -1.0)
+
+
 class _Lines:
     """The straight segments of a list of pieces as arrays (``row[k]`` is piece k's row, or -1)."""
 
@@ -64,6 +80,10 @@ class _Lines:
         if method == "heading":
             return self.phi[rows]
         return np.zeros(len(rows))
+
+    def side(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """``Line.side`` of each point for the line of the same position in ``rows``."""
+        return _line_side(self.p0[rows], self.u[rows], pts)
 
     def distances(self, pts: np.ndarray) -> np.ndarray:
         """(pieces, points) array: ``Line.distance`` of every point to every straight
@@ -88,6 +108,7 @@ class _Arcs:
 
     def __init__(self, pieces: Sequence[Segment]) -> None:
         self.row, arcs = _rows_of(pieces, Arc)
+        self._pieces, self._tangents = [sg for _, sg in arcs], None
         self.center = np.array([sg.center for _, sg in arcs], float).reshape(-1, 2)
         self.radius = np.array([sg.radius for _, sg in arcs], float)
         self.start_angle = np.array([sg.start_angle for _, sg in arcs], float)
@@ -95,6 +116,28 @@ class _Arcs:
         self.span = np.array([abs(sg.sweep) for _, sg in arcs], float)
         self.start = np.array([sg.start for _, sg in arcs], float).reshape(-1, 2)
         self.end = np.array([sg.end for _, sg in arcs], float).reshape(-1, 2)
+
+    def side(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """``Arc.side`` of each point for the arc of the same position in ``rows``: the
+        side of the circle inside the arc's span, beyond it that of the nearer end's
+        tangent line (the lines ``Arc.side`` makes, made once per arc)."""
+        if self._tangents is None:
+            ends = [(Line(tuple(sg.start - unit(sg.start_heading)), tuple(sg.start)),
+                     Line(tuple(sg.end), tuple(sg.end + unit(sg.end_heading)))) for sg in self._pieces]
+            self._tangents = [(np.array([ln.p0 for ln, _ in ends], float).reshape(-1, 2),
+                               unit(np.array([ln._phi for ln, _ in ends], float)).reshape(-1, 2)),
+                              (np.array([ln.p0 for _, ln in ends], float).reshape(-1, 2),
+                               unit(np.array([ln._phi for _, ln in ends], float)).reshape(-1, 2))]
+        sign = self.sign[rows]
+        dx, dy = pts[:, 0] - self.center[rows, 0], pts[:, 1] - self.center[rows, 1]
+        radial = np.where(np.hypot(dx, dy) < self.radius[rows], sign, -sign)
+        start, end = self.start[rows], self.end[rows]
+        near_start = np.hypot(*(pts - start).T) <= np.hypot(*(pts - end).T)
+        (p0s, us), (p0e, ue) = self._tangents
+        at_start = _line_side(p0s[rows], us[rows], pts)
+        at_end = _line_side(p0e[rows], ue[rows], pts)
+        within = np.mod(sign * (np.arctan2(dy, dx) - self.start_angle[rows]), TAU) <= self.span[rows]
+        return np.where(within, radial, np.where(near_start, at_start, at_end))
 
     def evaluate(self, method: str, rows: np.ndarray, local: np.ndarray) -> np.ndarray:
         """``Arc.point``, ``heading`` or ``curvature`` of rows ``rows`` at local stations,
@@ -141,7 +184,7 @@ class _PieceIndex:
 
     def __init__(self, pieces: Sequence[Segment]) -> None:
         self.pieces = pieces
-        self.lines = _Lines(pieces)
+        self.lines, self.arcs = _Lines(pieces), _Arcs(pieces)
         lo, hi = np.empty((len(pieces), 2)), np.empty((len(pieces), 2))
         straight = self.lines.row >= 0
         ends = self.lines.p0 + self.lines.u * self.lines.length[:, None]
