@@ -11,6 +11,7 @@ from dxfturn.motion.sampling import sample_stations
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.gear import gear_margins
 from dxfturn.checks.obstacles import SEARCH_EXTRA, obstacle_clearances
+from dxfturn.checks.parts import aircraft_parts
 from dxfturn.checks.steering import steering_checks
 from dxfturn.checks.tug import tug_clearance
 
@@ -155,6 +156,7 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
     requirement: the value less the required C, then the value.
     """
     out, violations, notes = {}, [], []
+    parts = aircraft_parts(aircraft, heights=vertical is not None)      # cut once for every stretch
     for a, b, c in stretches:
         inside = stations[(stations >= a) & (stations <= b)]
         st = np.concatenate([[a] if not len(inside) or inside[0] > a else [], inside,
@@ -162,7 +164,7 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
         if b - a <= 1e-9:
             continue
         minima, v, n = obstacle_clearances(motion, aircraft, obstacles, c, stations=st, search_extra=search_extra,
-                                           vertical=vertical, overflights=overflights)
+                                           parts=parts, vertical=vertical, overflights=overflights)
         violations += v
         notes += [x for x in n if x not in notes and not x.startswith("no obstacle within ")]
         for label, m in minima.items():
