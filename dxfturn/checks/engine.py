@@ -91,7 +91,12 @@ class _Kinematic:
         self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
 
     def frames(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        u, psi = self.motion.pose(s)
+        # every channel is sampled at the same stations: each pose once (a pose depends
+        # on its own station only, so the numbers are the same)
+        s = np.asarray(s, float)
+        st, back = np.unique(s, return_inverse=True)
+        u, psi = self.motion.pose(st)
+        u, psi = u[back], psi[back]
         return u, unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
 
     def speed(self, r: float | np.ndarray) -> np.ndarray:
