@@ -225,7 +225,7 @@ class _PieceIndex:
         if window is not None:
             pairs = self._window_pairs(len(pts), *window)
             if pairs is not None:
-                return self._best(len(pts), *pairs, pts)
+                return self._best(len(pts), *pairs, pts, ordered=True)
         n = len(pts)
         points = shapely.points(pts)
         best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
@@ -251,15 +251,26 @@ class _PieceIndex:
                 raise ValueError("no piece of the guideline is within reach of a point")
         return best_j, best_d
 
-    def _best(self, n: int, i: np.ndarray, j: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _best(self, n: int, i: np.ndarray, j: np.ndarray, pts: np.ndarray,
+              ordered: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """(nearest piece, its distance) of each of ``n`` points among the pairs (i, j):
         the smallest distance, then the lowest piece index (-1 and inf for a point in
-        no pair)."""
+        no pair). ``ordered``: the pairs come by point, and by piece within a point."""
         best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
+        if not len(i):
+            return best_j, best_d
         d = self._exact(i, j, pts)
-        order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
-        i, j, d = i[order], j[order], d[order]
-        first = np.unique(i, return_index=True)[1]
+        if not ordered:
+            order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
+            i, j, d = i[order], j[order], d[order]
+            first = np.unique(i, return_index=True)[1]
+            best_j[i[first]], best_d[i[first]] = j[first], d[first]
+            return best_j, best_d
+        # by point then piece: each point's minimum, then the first pair that has it
+        starts = np.flatnonzero(np.r_[True, i[1:] != i[:-1]])
+        low = np.minimum.reduceat(d, starts)
+        at = np.flatnonzero(d == np.repeat(low, np.diff(np.r_[starts, len(i)])))
+        first = at[np.r_[True, i[at][1:] != i[at][:-1]]]
         best_j[i[first]], best_d[i[first]] = j[first], d[first]
         return best_j, best_d
 
@@ -277,6 +288,9 @@ class _PieceIndex:
             before, after = np.flatnonzero(first == 0), np.flatnonzero(last == segs - 1)
             i = np.concatenate([i, before, after])
             j = np.concatenate([j, np.full(len(before), segs), np.full(len(after), segs + 1)])
-        if len(np.unique(i)) < n:
-            return None
+            # by point, and within a point by piece (the two extensions come last, in order)
+            order = np.argsort(i, kind="stable")
+            i, j = i[order], j[order]
+        if not len(i) or i[0] != 0 or np.any(np.diff(i) > 1) or i[-1] != n - 1:
+            return None             # a point with no pair
         return i, j
