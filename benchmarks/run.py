@@ -39,6 +39,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -62,7 +63,7 @@ CASES = [("1km", "1 km route", 1, 160.0, 30, 10),
 #: none; the generated 198 km airport's ratio; 20 aircraft against one (CPU); the whole
 #: library on Krakow's network (wall minutes on the machine's cores).
 TARGETS_22 = {"krakow_default_cpu": 10.0, "krakow_none_cpu": 6.0, "airport_ratio": 5.0, "fleet_20_vs_1": 5.0,
-              "library_wall_min": 10.0}
+              "library_wall_min": 10.0, "incremental_percent": 10.0}
 
 TARGETS = {"ratio_1": 1.0, "ratio_fleet": 5.0, "size": 3.0, "states": 2.0e6, "memory_mb": 2048.0,
            "exponent": 1.1}
@@ -93,11 +94,18 @@ def _child(job: dict) -> dict:
 
     kinematics.Motion.beta = counted
     src, out_dir = Path(job["input"]), Path(job["out"])
-    options = job.get("options", {})
+    options = dict(job.get("options", {}))
+    if options.get("cache"):
+        options["cache"] = Path(options["cache"])
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall, cpu = time.perf_counter(), time.process_time()
     # a fleet is one run (the drawing read once, one layer set per aircraft) and one write
     res = dxfturn.run(src, fleet if len(fleet) > 1 else fleet[0], **options)
+    if options.get("draw", True) is False:     # a check: the run, nothing written
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        stats = getattr(res, "cache_stats", None)
+        return {"wall": wall, "cpu": cpu, "analysed": None if stats is None else stats.analysed,
+                "movements": None if stats is None else stats.total}
     out = out_dir / f"{src.stem}_{len(fleet)}.dxf"
     dxfturn.write(res, out)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
@@ -290,7 +298,14 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
                f"ESTIMATE from {len(codes)} aircraft ({many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
                f"--jobs 0 on {os.cpu_count()} cores), default fillets")
-        results["issue22_krakow"] = {"default": default, "none": none, "sample": many, "library": n_lib}
+        check = _incremental(work, opts)
+        mid = check["median"]
+        spread = ", ".join(f"{r['percent']:.0f} % ({r['analysed']})" for r in check["buildings"])
+        target("incremental check, one building moved, median", mid["percent"], TARGETS_22["incremental_percent"],
+               "%", f"{mid['cpu']:.1f} CPU s against a full check's {check['full']['cpu']:.1f} s; each building "
+               f"(movements re-analysed of {mid['movements']}): {spread}")
+        results["issue22_krakow"] = {"default": default, "none": none, "sample": many, "library": n_lib,
+                                     "incremental": check}
     else:
         print(f"(Krakow skipped: {KRAKOW} not found)")
     path = work / "fleet_1km.dxf"
@@ -309,6 +324,34 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
 
 
 # ---------------------------------------------------------------------------------- main
+
+
+def _incremental(work: Path, opts: dict) -> dict:
+    """A designer's re-check: each of Krakow's buildings in turn moved 3 m, checked (no
+    drawing) through a copy of the store of the unmoved drawing's movement results,
+    against one full check."""
+    import ezdxf
+
+    check = {**opts, "draw": False}
+    store = work / "krakow.cache"
+    shutil.rmtree(store, ignore_errors=True)
+    full = measure(KRAKOW, ["A320"], work, check)
+    measure(KRAKOW, ["A320"], work, {**check, "cache": str(store)})         # fills the store
+    count = sum(1 for e in ezdxf.readfile(KRAKOW).modelspace() if e.dxf.layer == "BUILDINGS")
+    runs = []
+    for k in range(count):
+        doc = ezdxf.readfile(KRAKOW)
+        building = [e for e in doc.modelspace() if e.dxf.layer == "BUILDINGS"][k]
+        building.translate(3.0, 0.0, 0.0)
+        moved = work / f"krakow_moved_{k}.dxf"
+        doc.saveas(moved)
+        copy = work / f"krakow_{k}.cache"
+        shutil.rmtree(copy, ignore_errors=True)
+        shutil.copytree(store, copy)
+        again = measure(moved, ["A320"], work, {**check, "cache": str(copy)})
+        runs.append({**again, "percent": 100.0 * again["cpu"] / full["cpu"]})
+    runs.sort(key=lambda r: r["percent"])
+    return {"full": full, "buildings": runs, "median": runs[len(runs) // 2]}
 
 
 def jobs_speedup(work: Path, results: dict):
