@@ -66,9 +66,33 @@ def test_moving_a_building_reanalyses_only_the_movements_near_it(moved):
     stats = again.cache_stats
     assert 0 < stats.analysed < stats.total, stats.line()
     assert stats.reused == stats.total - stats.analysed and not stats.warnings
-    assert f"re-analysed {stats.analysed} of {stats.total} movements; {stats.reused} from the cache" in stats.line()
-    # the movements re-analysed are those whose windows hold the building, before or after
+    # only a building moved: the movements re-analysed are those whose windows hold it,
+    # before or after, and only for their obstacles (their fillets and proofs are made
+    # from the sweeps and the pavement, which did not change)
+    assert stats.obstacles_only == stats.analysed
+    assert (f"re-analysed {stats.analysed} of {stats.total} movements ({stats.analysed} for their obstacles only); "
+            f"{stats.reused} from the cache") in stats.line()
     assert full.obstacles and len(full.curve_groups) == len(again.curve_groups)
+    assert any(r.proofs for r in again.routes), "no proved fillet in the sample: the graft is not tested"
+
+
+def test_moved_pavement_is_analysed_in_full(tmp_path):
+    """A changed pavement edge is no obstacle-only change: its clusters are analysed again
+    with their fillets, and the result is the full run's."""
+    import ezdxf
+
+    before = network_with_buildings(tmp_path / "before.dxf")
+    cache = tmp_path / "E.cache"
+    pipeline.run(before, "A320", cache=cache)
+    doc = ezdxf.readfile(before)
+    paved = [e for e in doc.modelspace() if e.dxf.layer == "PAVEMENT"]
+    paved[0].translate(0.5, 0.0, 0.0)
+    after = tmp_path / "after.dxf"
+    doc.saveas(after)
+    again = pipeline.run(after, "A320", cache=cache)
+    stats = again.cache_stats
+    assert stats.analysed > stats.obstacles_only == 0, stats.line()
+    assert same_report(pipeline.run(after, "A320").report(), again.report()) == []
 
 
 def test_the_incremental_result_is_the_full_runs(moved):

@@ -70,6 +70,16 @@ are made again over all results (as a full run makes them) and a group spanning 
 clusters, which cannot happen, would re-run the whole network. The pieces the last step
 draws for each method are made disjoint over the whole run
 (:func:`dxfturn.analysis.network.disjoint_network_pave`), after reuse, as a full run does.
+
+Obstacles only
+--------------
+The fillets of a cluster are designed and proved from its members' sweeps and the pavement
+(:func:`~dxfturn.analysis.network.analyse_network` passes no obstacle to the design or the
+proofs). So when a stored cluster has the same members with the same *paved keys* (the
+movement keys without the obstacles) and only some members' obstacle windows changed, those
+members alone are swept and checked again and given the stored fillets, references and proofs
+(:func:`_recheck_obstacles`); each stored cluster is found by its paved keys through a small
+index file. Moving a building then costs the movements that pass it, not their clusters.
 """
 from __future__ import annotations
 
@@ -129,6 +139,9 @@ class CacheStats:
     ----------
     total, analysed, reused : int
         Movements (or routes) in all; re-analysed; taken from the store.
+    obstacles_only : int
+        Of those re-analysed, the movements only whose obstacles changed (their fillets
+        and proofs taken from the store, :func:`_recheck_obstacles`).
     unstored : int
         Movements analysed whose result is not stored (a gear margin beyond its window).
     warnings : list of str
@@ -140,10 +153,12 @@ class CacheStats:
     reused: int = 0
     unstored: int = 0
     warnings: list = field(default_factory=list)
+    obstacles_only: int = 0
 
     def line(self, what: str = "movements") -> str:
         """The one line the terminal prints."""
-        text = (f"re-analysed {self.analysed} of {self.total} {what}; {self.reused} from the cache "
+        only = f" ({self.obstacles_only} for their obstacles only)" if self.obstacles_only else ""
+        text = (f"re-analysed {self.analysed} of {self.total} {what}{only}; {self.reused} from the cache "
                 "(inputs unchanged)")
         return text + (f"; {self.unstored} not cached (a gear margin beyond its window)" if self.unstored else "")
 
@@ -222,8 +237,9 @@ class Windows:
         geoms = [getattr(o, "geometry", o) for o in self.obstacles]
         self.obs_tree = STRtree(geoms) if geoms else None
 
-    def key(self, route: Route, settings: Settings) -> tuple[str, float, float]:
-        """(hash of the pavement and obstacles in the route's windows, L, pavement window)."""
+    def key(self, route: Route, settings: Settings) -> tuple[str, str, float, float]:
+        """(hash of the pavement and obstacles in the route's windows, of the pavement
+        alone, L, pavement window)."""
         big, r_obs = reach(settings, route)
         r_pav = max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD)
         line = _line(route)
@@ -236,11 +252,12 @@ class Windows:
             g = route.guideline
             pts = g.point(np.array([0.0, 0.5 * g.length, g.length]))
             h.update(np.asarray(shapely.intersects_xy(self.geometry, pts[:, 0], pts[:, 1])).tobytes())
+        paved = h.hexdigest()
         h.update(f"obstacles {len(self.obstacles) > 0}".encode())
         if self.obs_tree is not None:
             for i in np.sort(self.obs_tree.query(line, predicate="dwithin", distance=r_obs)):
                 feed(h, self.obstacles[int(i)])
-        return h.hexdigest(), big, r_pav
+        return h.hexdigest(), paved, big, r_pav
 
 
 def _local(res: Any, big: float, r_pav: float) -> bool:
@@ -348,9 +365,10 @@ def _clusters(routes: Sequence[Route], curves: list, network: bool, offset: floa
     return sorted(out.values())
 
 
-def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tuple[list, list, list]:
-    """Each route's geometry key, movement key and (L, pavement window)."""
-    gkeys, mkeys, reaches = [], [], []
+def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tuple[list, list, list, list]:
+    """Each route's geometry key, movement key, (L, pavement window) and paved key (the
+    movement key without the obstacles)."""
+    gkeys, mkeys, reaches, pkeys = [], [], [], []
     hashed: dict = {}        # id -> (settings, digest): most routes share the run's own settings
     memo: dict = {}          # objects several routes share (edges' guidelines), hashed once
     for r in routes:
@@ -359,11 +377,12 @@ def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tupl
         if id(own) not in hashed:
             hashed[id(own)] = (own, _digest(own, skip=GLOBAL_FIELDS))
         g = _digest(r, stretches, hashed[id(own)][1], memo=memo)
-        w, big, r_pav = windows.key(r, settings)
+        w, paved, big, r_pav = windows.key(r, settings)
         gkeys.append(g)
         mkeys.append(_digest(g, w))
+        pkeys.append(_digest(g, paved))
         reaches.append((big, r_pav))
-    return gkeys, mkeys, reaches
+    return gkeys, mkeys, reaches, pkeys
 
 
 def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, obstacles: Sequence[Obstacle],
@@ -381,35 +400,39 @@ def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, o
     stats = CacheStats(total=len(routes))
     store = Store(path, stats)
     try:
-        gkeys, mkeys, reaches = _keys(routes, settings, Windows(pavement, obstacles))
+        gkeys, mkeys, reaches, pkeys = _keys(routes, settings, Windows(pavement, obstacles))
     except ValueError as exc:     # something of the inputs has no canonical form: no cache
         stats.warnings.append(f"the cache is not used: {exc}")
         stats.analysed = len(routes)
         return (*_analyse(routes, settings, pavement, obstacles, network, say, jobs, True), stats)
     curves = [store.load(f"curves-{g}") if network else np.zeros((0, 2)) for g in gkeys]
     results: list = [None] * len(routes)
-    order = []
+    order, obstacles_only, redone = [], [], set()
     offset = settings.guide_offset
     for members in _clusters(routes, curves, network, offset):
-        got = None
-        if all(curves[i] is not None for i in members):
-            got = store.load(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}")
-        if isinstance(got, list) and len(got) == len(members):
-            for i, res in zip(members, got):
-                results[i] = _refreshed(res, routes[i], settings)
-        else:
+        got, changed = _load_cluster(store, members, mkeys, pkeys if network else None) \
+            if all(curves[i] is not None for i in members) else (None, [])
+        if got is None:
             order += members
+            continue
+        for i, res in zip(members, got):
+            results[i] = _refreshed(res, routes[i], settings)
+        if changed:
+            obstacles_only += changed
+            redone.update(members)
     order.sort()
-    stats.analysed, stats.reused = len(order), len(routes) - len(order)
+    stats.analysed, stats.obstacles_only = len(order) + len(obstacles_only), len(obstacles_only)
+    stats.reused = len(routes) - stats.analysed
     say(stats.line("movements" if network else "routes"))
     if order:
         fresh, _ = _analyse([routes[i] for i in order], settings, pavement, obstacles, network, say, jobs, False)
         for i, res in zip(order, fresh):
             results[i] = res
             curves[i] = _curve_points(res)
+    _recheck_obstacles(sorted(obstacles_only), routes, results, settings, pavement, obstacles, jobs)
     # the clusters again, every curve known: each analysed one is stored on its own
     clusters = _clusters(routes, curves, network, offset)
-    redone = set(order)
+    redone.update(order)
     mixed = any(len({i in redone for i in members}) > 1 for members in clusters)
     for members in clusters:
         if mixed or members[0] not in redone:
@@ -417,7 +440,7 @@ def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, o
         for i in members:
             store.save(f"curves-{gkeys[i]}", curves[i])
         if all(_local(results[i], *reaches[i]) for i in members):
-            store.save(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}", [results[i] for i in members])
+            _save_cluster(store, members, mkeys, pkeys, [results[i] for i in members])
         else:
             stats.unstored += len(members)
     if not network:
@@ -432,6 +455,54 @@ def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, o
         return (*_analyse(routes, settings, pavement, obstacles, network, say, jobs, True), stats)
     disjoint_network_pave(groups, settings)
     return results, groups, stats
+
+
+def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
+                  pkeys: Sequence[str] | None) -> tuple[list | None, list[int]]:
+    """A cluster's stored results and the members whose obstacles changed: none when its
+    movement keys are all unchanged; else, in a network (``pkeys`` given), when a cluster
+    of the same members with the same paved keys (geometry and pavement,
+    :meth:`Windows.key`) is stored, that one's results and the members whose movement
+    keys differ (only their obstacles did)."""
+    got = store.load(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}")
+    if isinstance(got, list) and len(got) == len(members):
+        return got, []
+    if pkeys is None:
+        return None, []
+    index = store.load(f"paved-{_digest('paved', [pkeys[i] for i in members])}")
+    if not (isinstance(index, dict) and len(index.get("mkeys", ())) == len(members)):
+        return None, []
+    got = store.load(f"cluster-{_digest('cluster', list(index['mkeys']))}")
+    if not (isinstance(got, list) and len(got) == len(members)):
+        return None, []
+    return got, [i for i, old in zip(members, index["mkeys"]) if old != mkeys[i]]
+
+
+def _save_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str], pkeys: Sequence[str],
+                  results: list) -> None:
+    """A cluster's results under its movement keys, and where to find them by its paved keys."""
+    keys = [mkeys[i] for i in members]
+    store.save(f"cluster-{_digest('cluster', keys)}", results)
+    store.save(f"paved-{_digest('paved', [pkeys[i] for i in members])}", {"mkeys": keys})
+
+
+def _recheck_obstacles(changed: Sequence[int], routes: Sequence[Route], results: list, settings: Settings,
+                       pavement: Any, obstacles: Sequence[Obstacle], jobs: int | None) -> None:
+    """Each changed movement of a stored cluster whose geometry and pavement are unchanged
+    analysed again, its curves' fillets, their references and its proofs kept from the
+    store: those are made from the sweeps and the pavement only (the fillet design and
+    proofs of :func:`~dxfturn.analysis.network.analyse_network` read no obstacle), so the
+    result is a full run's."""
+    if not changed:
+        return
+    plain = replace(settings, fillets=())       # as analyse_network sweeps and checks
+    fresh = map_jobs(lambda i: analyse_route(routes[i], plain, pavement, obstacles), list(changed), jobs)
+    for i, res in zip(changed, fresh):
+        kept = results[i]
+        for new, old in zip(res.directions, kept.directions):
+            new.fillets, new.fillet_refs = old.fillets, old.fillet_refs
+        res.proofs = kept.proofs
+        results[i] = res
 
 
 def _analyse(routes: Sequence[Route], settings: Settings, pavement: Any, obstacles: Sequence[Obstacle],
