@@ -67,14 +67,16 @@ def _arc_samples(p0: np.ndarray, p1: np.ndarray, bulge: float, sagitta: float) -
 
 def _circle(p0: np.ndarray, p1: np.ndarray, bulge: float) -> tuple[np.ndarray, float, float, float]:
     """Centre, radius, start angle and signed sweep of a bulge piece."""
-    chord = p1 - p0
-    c = math.hypot(chord[0], chord[1])
+    # in floats, not numpy scalars (this runs some hundred thousand times a drawing);
+    # the same operations, in the same order, as on the arrays
+    x0, y0, x1, y1 = float(p0[0]), float(p0[1]), float(p1[0]), float(p1[1])
+    cx, cy = x1 - x0, y1 - y0
+    c = math.hypot(cx, cy)
     sweep = 4.0 * math.atan(bulge)
     radius = c / (2.0 * abs(math.sin(sweep / 2.0)))
-    h = radius * math.cos(sweep / 2.0)
-    normal = np.array([-chord[1], chord[0]]) / c
-    centre = (p0 + p1) / 2.0 + math.copysign(1.0, bulge) * h * normal
-    return centre, radius, math.atan2(p0[1] - centre[1], p0[0] - centre[0]), sweep
+    k = math.copysign(1.0, bulge) * (radius * math.cos(sweep / 2.0))
+    centre = np.array([(x0 + x1) / 2.0 + k * (-cy / c), (y0 + y1) / 2.0 + k * (cx / c)])
+    return centre, radius, math.atan2(y0 - centre[1], x0 - centre[0]), sweep
 
 
 def three_point_bulge(a: np.ndarray, m: np.ndarray, b: np.ndarray) -> float:
@@ -83,9 +85,9 @@ def three_point_bulge(a: np.ndarray, m: np.ndarray, b: np.ndarray) -> float:
     The inscribed angle at ``m`` is pi - sweep / 2, so tan(sweep / 4) = cot(angle / 2),
     signed by the turn a -> m -> b (left: counter-clockwise, positive).
     """
-    u, v = a - m, b - m
-    cross = u[0] * v[1] - u[1] * v[0]
-    dot = u[0] * v[0] + u[1] * v[1]
+    u0, u1, v0, v1 = a[0] - m[0], a[1] - m[1], b[0] - m[0], b[1] - m[1]
+    cross = u0 * v1 - u1 * v0
+    dot = u0 * v0 + u1 * v1
     angle = math.atan2(abs(cross), dot)          # the angle a-m-b, in [0, pi]
     if angle <= 0.0:
         return math.inf
@@ -100,11 +102,26 @@ def _line_fits(pts: np.ndarray, tolerance: float) -> bool:
     length2 = float(d @ d)
     if length2 == 0.0:
         return bool(np.all(np.hypot(*(pts - a).T) <= tolerance))
+    if _far_middle(pts, d, length2, tolerance):
+        return False
     # clipped to [0, 1] by minimum and maximum: np.clip's own values, without its
     # wrapper's cost (this runs some hundred thousand times a drawing)
     t = np.minimum(np.maximum((pts - a) @ d / length2, 0.0), 1.0)
     gap = pts - (a + t[:, None] * d)
     return bool((np.einsum("ij,ij->i", gap, gap) <= tolerance * tolerance).all())
+
+
+def _far_middle(pts: np.ndarray, d: np.ndarray, length2: float, tolerance: float) -> bool:
+    """The middle point is clearly (beyond rounding) further than ``tolerance`` from the
+    segment from the first point along ``d``: no line fits, known without the others
+    (on a curve, most spans tried are not lines)."""
+    ax, ay = float(pts[0, 0]), float(pts[0, 1])
+    mx, my = float(pts[len(pts) // 2, 0]) - ax, float(pts[len(pts) // 2, 1]) - ay
+    dx, dy = float(d[0]), float(d[1])
+    t = min(max((mx * dx + my * dy) / length2, 0.0), 1.0)
+    gx, gy = mx - t * dx, my - t * dy
+    # a margin far above the rounding of either way of computing it
+    return gx * gx + gy * gy > tolerance * tolerance * (1.0 + 1e-6) + 1e-18
 
 
 def _arc_fits(pts: np.ndarray, bulge: float, tolerance: float) -> bool:
@@ -123,9 +140,13 @@ def _arc_fits(pts: np.ndarray, bulge: float, tolerance: float) -> bool:
     t = np.where(t > span + 0.5 * (2.0 * math.pi - span), t - 2.0 * math.pi, t)
     on = (t >= 0.0) & (t <= span)
     radial = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - radius)
-    ends = np.minimum(np.hypot(*(pts - pts[0]).T), np.hypot(*(pts - pts[-1]).T))
-    if not (np.where(on, radial, ends) <= tolerance).all():
+    if not (radial[on] <= tolerance).all():
         return False
+    off = ~on
+    if off.any():       # a point beyond the arc's ends is measured from the nearer end
+        out = pts[off]
+        if not (np.minimum(np.hypot(*(out - pts[0]).T), np.hypot(*(out - pts[-1]).T)) <= tolerance).all():
+            return False
     return bool((t[1:] - t[:-1] >= -tolerance / radius).all())
 
 
@@ -134,11 +155,13 @@ def _bulges_through(a: np.ndarray, b: np.ndarray, m: np.ndarray) -> np.ndarray:
     (:func:`three_point_bulge`, vectorised: cot(angle / 2) = (|u| |v| + u.v) / |u x v|);
     infinite where a point is in line with the chord but off it."""
     u, v = a - m, b - m
-    cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-    top = np.hypot(u[:, 0], u[:, 1]) * np.hypot(v[:, 0], v[:, 1]) + np.einsum("ij,ij->i", u, v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = -top / cross
-    return np.where(cross == 0.0, np.where(top <= 0.0, 0.0, np.inf), out)
+    u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+    cross = u0 * v1 - u1 * v0
+    top = np.hypot(u0, u1) * np.hypot(v0, v1) + (u0 * v0 + u1 * v1)
+    line = cross == 0.0
+    # dividing by 1 where in line, replaced below: no division by zero to silence
+    out = -top / np.where(line, 1.0, cross)
+    return np.where(line, np.where(top <= 0.0, 0.0, np.inf), out)
 
 
 def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
@@ -159,7 +182,8 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
     # strokes along the radii of the arc through the middle point (nearly the fitted
     # arc's own radii, the shortest strokes), across the chord where that is a line
     n = np.array([-d[1], d[0]]) / c
-    guess = three_point_bulge(a, inner[len(inner) // 2], b)
+    # (in floats: the same values as on the arrays, without numpy scalars' cost)
+    guess = three_point_bulge(a.tolist(), inner[len(inner) // 2].tolist(), b.tolist())
     if 1e-6 < abs(guess) <= MAX_BULGE:
         rel = inner - _circle(a, b, guess)[0]
         n = rel / np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-300)[:, None]

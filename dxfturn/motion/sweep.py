@@ -336,23 +336,37 @@ class Sweep:
         return out
 
     # -- envelope and snapshots -------------------------------------------------------
-    def envelope(self, spacing: float = 0.5, start: float = 0.0, end: float = math.inf) -> shapely.Geometry:
+    def envelope(self, spacing: float = 0.5, start: float = 0.0, end: float = math.inf,
+                 tug_area: shapely.Geometry | None = None) -> shapely.Geometry:
         """The area swept by the whole plan outline, as a shapely Polygon.
 
         Outlines placed at most ``spacing`` metres (and 2 degrees of heading,
         :data:`dxfturn.motion.sampling.MAX_TURN`) apart overlap, so their union is the
-        swept area up to scallops of the order of spacing^2 / tip chord.
+        swept area up to scallops of the order of spacing^2 / tip chord. A push-back's
+        tug is swept with the aircraft: ``tug_area``, when given, is
+        :meth:`tug_area` over the same stations (the drawing draws it on its own layer
+        too, so it is unioned once), else it is computed here.
         """
         st = self.dense_stations(spacing)
         st = st[(st >= start) & (st <= end)]
         ol = np.asarray(self.aircraft.outline, dtype=float)
         pts = self.motion.body_points(st, ol[:, 0], ol[:, 1])
         polys = shapely.make_valid(shapely.polygons(pts))
-        if self.tug is not None:
-            polys = np.concatenate([polys, shapely.make_valid(shapely.polygons(self.tug_outlines(st)))])
         chunks = [shapely.union_all(polys[i:i + 200]) for i in range(0, len(polys), 200)]
+        if self.tug is not None:
+            chunks.append(self.tug_area(spacing, start, end) if tug_area is None else tug_area)
         env = shapely.union_all(chunks)
         return env.simplify(0.01)
+
+    def tug_area(self, spacing: float = 0.5, start: float = 0.0, end: float = math.inf) -> shapely.Geometry:
+        """The area a push-back's tug sweeps between stations ``start`` and ``end``: the
+        union of :meth:`tug_outlines` at the stations :meth:`envelope` places the
+        aircraft at (empty without a tug)."""
+        st = self.dense_stations(spacing)
+        st = st[(st >= start) & (st <= end)]
+        if self.tug is None or not len(st):
+            return shapely.Polygon()
+        return shapely.union_all(shapely.make_valid(shapely.polygons(self.tug_outlines(st))))
 
     def tug_outlines(self, stations: np.ndarray) -> np.ndarray:
         """The tug's outline (n, k, 2) at ``stations``, and where the nose-wheel angle

@@ -146,6 +146,8 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
         # a network movement draws from where it is checked: its history is another's
         start, end = drawn_stretch(result.route, sw) if dr.direction == "FWD" else (0.0, math.inf)
         keep = (sw.stations >= start) & (sw.stations <= end)
+        # a push-back's tug area: on the tug layer, and in the envelope (unioned once)
+        tug = sw.tug_area(start=start, end=end) if sw.tug is not None else None
         if keep.sum() >= 2:
             # exact samples and the closed area: the run draws each layer's shared ink once
             # and fits it (dxfturn.present.ink.drawn_once)
@@ -153,14 +155,14 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
                 feats.append(Feature(tr.key, "polyline", code, dr.direction, points=tr.points[keep],
                                      name=tr.name, role=role, share=True))
             if settings.envelope:
-                envelope = closed_envelope(sw.envelope(start=start, end=end), settings.paper)
+                envelope = closed_envelope(sw.envelope(start=start, end=end, tug_area=tug), settings.paper)
                 feats.append(Feature("envelope", "polygon", code, dr.direction, role=role, geometry=envelope,
                                      hatch=True, outline=False, name="swept envelope", share=True))
         snaps = [(st, u, psi) for st, u, psi in sw.snapshots(settings.snapshot_every) if start <= st <= end]
         for st, u, psi in snaps:
             feats.append(Feature("snapshots", "insert", code, dr.direction, points=np.array([u]), role=role,
                                  rotation=psi, block=block, name=f"aircraft at station {st:.0f} m", share=True))
-        feats += tug_features(sw, snaps, start, end, code, dr.direction, role, settings.paper)
+        feats += tug_features(sw, snaps, start, end, code, dr.direction, role, settings.paper, tug)
         for a, b in dr.steering_exceeded:
             st = even_stations(a, b, 0.5)
             feats.append(Feature("steering", "polyline", code, dr.direction, role=role,
@@ -187,7 +189,7 @@ def features_for(result: RouteResult, settings: Settings, version: str, fmt: Dra
 
 
 def tug_features(sw: Sweep, snaps: list[tuple[float, np.ndarray, float]], start: float, end: float, code: str,
-                 direction: str, role: str, paper: PlotScale) -> list[Feature]:
+                 direction: str, role: str, paper: PlotScale, swept: shapely.Geometry | None = None) -> list[Feature]:
     """A towed movement's tug (nothing for a movement under the aircraft's own power).
 
     Its outline at each aircraft snapshot (``snaps``: station, position, heading; the
@@ -196,7 +198,9 @@ def tug_features(sw: Sweep, snaps: list[tuple[float, np.ndarray, float]], start:
     at the nose gear at the nose-wheel angle (:meth:`dxfturn.motion.towing.TowedMotion.tug_points`),
     and the outline of the area it sweeps over the drawn stretch ``start``-``end``
     (:meth:`~dxfturn.motion.sweep.Sweep.tug_outlines`, which the swept envelope holds
-    too), closed and thinned like the envelope.
+    too), closed and thinned like the envelope. ``swept`` is that area when the caller
+    has it already (:meth:`~dxfturn.motion.sweep.Sweep.tug_area`, which the envelope
+    takes in too), so that it is unioned once.
     """
     if sw.tug is None:
         return []
@@ -210,10 +214,9 @@ def tug_features(sw: Sweep, snaps: list[tuple[float, np.ndarray, float]], start:
     dense = sw.dense_stations()
     dense = dense[(dense >= start) & (dense <= end)]
     if len(dense) >= 2:
-        swept = closed_envelope(shapely.union_all(shapely.make_valid(shapely.polygons(sw.tug_outlines(dense)))),
-                                paper)
+        area = closed_envelope(sw.tug_area(start=start, end=end) if swept is None else swept, paper)
         feats.append(fitted_area(Feature("tug", "polygon", code, direction, role=role,
-                                         name="area swept by the tug"), swept, paper))
+                                         name="area swept by the tug"), area, paper))
     return feats
 
 
