@@ -15,6 +15,7 @@ import shapely
 
 from dxfturn.geom.extrema import refine_max
 from dxfturn.geom.segments import Arc, Curve
+from dxfturn.geom.sweeparea import swept_area
 from dxfturn.geom.guideline import Guideline
 from dxfturn.motion.kinematics import Motion
 from dxfturn.motion.sampling import even_stations, sample_stations, split_turns
@@ -340,46 +341,53 @@ class Sweep:
                  tug_area: shapely.Geometry | None = None) -> shapely.Geometry:
         """The area swept by the whole plan outline, as a shapely Polygon.
 
-        Outlines placed at most ``spacing`` metres (and 2 degrees of heading,
-        :data:`dxfturn.motion.sampling.MAX_TURN`) apart overlap, so their union is the
-        swept area up to scallops of the order of spacing^2 / tip chord. A push-back's
-        tug is swept with the aircraft: ``tug_area``, when given, is
+        The outline's vertices are placed at most ``spacing`` metres (and 2 degrees of
+        heading, :data:`dxfturn.motion.sampling.MAX_TURN`) apart, and the area its
+        edges sweep between them is unioned (:func:`dxfturn.geom.sweeparea.swept_area`):
+        within :data:`~dxfturn.geom.sweeparea.SWEEP_TOLERANCE` (0.01 m) of the area
+        the moving outline sweeps, without the scallops a union of outlines has. A
+        push-back's tug is swept with the aircraft: ``tug_area``, when given, is
         :meth:`tug_area` over the same stations (the drawing draws it on its own layer
-        too, so it is unioned once), else it is computed here.
+        too, so it is swept once), else it is computed here.
         """
         st = self.dense_stations(spacing)
         st = st[(st >= start) & (st <= end)]
         ol = np.asarray(self.aircraft.outline, dtype=float)
-        pts = self.motion.body_points(st, ol[:, 0], ol[:, 1])
-        polys = shapely.make_valid(shapely.polygons(pts))
-        chunks = [shapely.union_all(polys[i:i + 200]) for i in range(0, len(polys), 200)]
+        env = swept_area(self.motion.body_points(st, ol[:, 0], ol[:, 1]))
         if self.tug is not None:
-            chunks.append(self.tug_area(spacing, start, end) if tug_area is None else tug_area)
-        env = shapely.union_all(chunks)
+            env = shapely.union(env, self.tug_area(spacing, start, end) if tug_area is None else tug_area)
         return env.simplify(0.01)
 
     def tug_area(self, spacing: float = 0.5, start: float = 0.0, end: float = math.inf) -> shapely.Geometry:
-        """The area a push-back's tug sweeps between stations ``start`` and ``end``: the
-        union of :meth:`tug_outlines` at the stations :meth:`envelope` places the
-        aircraft at (empty without a tug)."""
+        """The area a push-back's tug sweeps between stations ``start`` and ``end``
+        (empty without a tug): the union of :meth:`tug_outlines` at the stations
+        :meth:`envelope` places the aircraft at. (The tug's nose-wheel angle jumps
+        where a line meets an arc, so its outlines are unioned, not swept as the
+        aircraft's edges are: a chord across a pivot would cut the corner.)"""
         st = self.dense_stations(spacing)
         st = st[(st >= start) & (st <= end)]
         if self.tug is None or not len(st):
             return shapely.Polygon()
         return shapely.union_all(shapely.make_valid(shapely.polygons(self.tug_outlines(st))))
 
-    def tug_outlines(self, stations: np.ndarray) -> np.ndarray:
-        """The tug's outline (n, k, 2) at ``stations``, and where the nose-wheel angle
-        jumps (a line meeting an arc) the tug pivoting between its two angles, in steps
-        of at most 2 degrees."""
+    def _tug_pivots(self) -> list[tuple[float, np.ndarray]]:
+        """Where the nose-wheel angle jumps (a segment start where a line meets an arc),
+        the station and the tug's outlines (j, k, 2) pivoting between its two angles in
+        steps of at most 2 degrees."""
         m = self.motion
-        out = [m.tug_points(stations, self.tug)]
+        out = []
         for b in self.guideline.starts[1:]:
             before, after = m.beta(np.array([b - 1e-9, b + 1e-9]))
             if abs(after - before) > 1e-9:
                 n = int(np.ceil(abs(after - before) / math.radians(2.0))) + 1
-                out.append(m.tug_points(np.full(n, b), self.tug, np.linspace(before, after, n)))
-        return np.concatenate(out)
+                out.append((float(b), m.tug_points(np.full(n, b), self.tug, np.linspace(before, after, n))))
+        return out
+
+    def tug_outlines(self, stations: np.ndarray) -> np.ndarray:
+        """The tug's outline (n, k, 2) at ``stations``, and where the nose-wheel angle
+        jumps (a line meeting an arc) the tug pivoting between its two angles, in steps
+        of at most 2 degrees."""
+        return np.concatenate([self.motion.tug_points(stations, self.tug), *(p for _, p in self._tug_pivots())])
 
     def snapshots(self, every: float) -> list[tuple[float, np.ndarray, float]]:
         """(station, U, heading) every ``every`` metres, ends included."""

@@ -222,8 +222,9 @@ def tug_features(sw: Sweep, snaps: list[tuple[float, np.ndarray, float]], start:
 
 def closed_envelope(envelope: shapely.Geometry, paper: PlotScale) -> shapely.Geometry:
     """A swept area closed by :attr:`PlotScale.envelope_closing`: it fills the scallops
-    between the outlines the envelope is the union of, 0.5 m apart, which the true
-    swept area does not have."""
+    between the outlines a tug's area is the union of, 0.5 m apart, which the true
+    swept area does not have (the aircraft's envelope has none:
+    :func:`dxfturn.geom.sweeparea.swept_area`), and the notches between movements."""
     r = paper.envelope_closing
     return envelope.buffer(r, quad_segs=8).buffer(-r, quad_segs=8)
 
