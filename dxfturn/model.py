@@ -3,7 +3,7 @@
 What the reader or the network gives the analysis (a :class:`Route`, each
 :class:`Obstacle`, a movement's :class:`MovementInfo`), what a check finds (a
 :class:`Violation`), where violations are one place (:class:`ViolationPlace`) and
-a run's verdict (:class:`RunVerdict`).
+a run's verdict (:class:`RunVerdict`) and what it left out (:class:`LeftOut`).
 Plain dataclasses: nothing here computes, reads or draws.
 """
 from __future__ import annotations
@@ -462,3 +462,43 @@ class ContextStretch:
     context: str
     clearance: float
     why: str
+
+
+#: Why a part of a run was left out (:attr:`LeftOut.code`): a corner drawn without an arc
+#: its turn does not fit, movements whose path cannot be joined, a stand's push-back or a
+#: taxi-out after one that cannot be made, a stand no movement is made at, a piece
+#: (``--pieces``) whose corner cannot be turned, the stands of a run analysed as pieces.
+LEFT_OUT_CODES = ("corner", "path", "push-back", "taxi-out", "stand", "centerline", "pieces")
+#: How many of its movements a path's reason names (the record holds every one).
+PATHS_NAMED = 3
+
+
+@dataclass(frozen=True)
+class LeftOut:
+    """One part of a run left out (not analysed), typed: the run is incomplete there.
+
+    Made where the run decides to leave the part out; its ``reason`` is the text the run
+    lists among its incomplete reasons (``Result.not_analysed``), and what it names is
+    here as data, so that no reader needs to find it in the words.
+
+    Attributes
+    ----------
+    code : str
+        :data:`LEFT_OUT_CODES`.
+    reason : str
+        The reason as the run words it.
+    edges : tuple of str
+        The network edges it concerns: a corner's two edges; for a path, the first and
+        last edges of each movement whose path cannot be joined, in pairs, in the
+        reason's order (it names the first :data:`PATHS_NAMED`).
+    stands : tuple of str
+        The names of the stands (of the stand listing) it concerns.
+    route : str
+        The piece left out (``--pieces``), by its route id; "" otherwise.
+    """
+
+    code: str
+    reason: str
+    edges: tuple[str, ...] = ()
+    stands: tuple[str, ...] = ()
+    route: str = ""

@@ -2,8 +2,11 @@
 
 The command resolves the fleet (``all``: the whole aircraft library; a fleet file; codes
 separated by commas) and checks the study's files (:func:`dxfturn.io.compat.check_study`)
-before anything is computed, runs the fleet through :func:`dxfturn.pipeline.run`, turns
-the result into the typed matrix (:func:`dxfturn.present.compat.compat_matrix`), writes
+before anything is computed, runs the fleet through
+:func:`dxfturn.pipeline.running.run_each`, reducing each aircraft's result to what the
+matrix needs as soon as it is done (:func:`dxfturn.present.compat.aircraft_facts`: one
+aircraft's result in memory at a time, ``--jobs`` with ``--jobs``), makes the typed
+matrix of them (:func:`dxfturn.present.compat.matrix_of`), writes
 ``PREFIX.csv``, ``PREFIX.json`` and ``PREFIX.png`` as one set
 (:func:`dxfturn.io.compat.write_study`), prints the summary, and sets the exit status as
 ``run`` does (violations with ``--fail-on-violation``, an incomplete run with it or
@@ -22,7 +25,7 @@ from dxfturn.cli.options import RUN_OPTIONS, options, to_options
 from dxfturn.cli.run import _exit_status
 from dxfturn.errors import DxfturnError
 from dxfturn.io.files import OutputLock
-from dxfturn.present.compat import compat_matrix, compat_summary, verdict_text
+from dxfturn.present.compat import aircraft_facts, compat_summary, matrix_of, outcome, verdict_text
 from dxfturn.rules.aircraft import list_aircraft
 
 #: ``run``'s options that ``compat`` does not take: it writes no drawing, report or
@@ -49,7 +52,7 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     stand and runway the largest aircraft passing every movement over it, and a map
     coloured by it. Lengths given here are in the drawing's units.
     """
-    from dxfturn import pipeline     # lazily: importing the command line loads no pipeline
+    from dxfturn.pipeline.running import run_each    # lazily: importing the command line loads no pipeline
 
     # loaded on use: the study's writer reads dxfturn.io.marks, which loads ezdxf, and importing
     # the command line loads no adapter (tests/test_architecture.py)
@@ -66,11 +69,13 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     status = Status(quiet)
     with OutputLock(*paths.values()):
         study.check_study(paths, input)
-        result = pipeline.run(input, aircraft, options, progress=status)
+        # each aircraft's run reduced to the matrix's facts as it is done, then let go
+        facts = run_each(input, aircraft, lambda n, result: aircraft_facts(result, first=n == 0), options,
+                         progress=status)
         status("building the matrix")
-        matrix = compat_matrix(result)
+        matrix = matrix_of(facts)
         status("writing the matrix and drawing the map")
-        study.write_study(matrix, result, paths, input)
+        study.write_study(matrix, paths, input)
     status.done()
     if not quiet:
         click.echo(compat_summary(matrix, [str(p) for p in paths.values()], verbose=verbose))
@@ -79,7 +84,7 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
             click.echo(f"warning: {w}", err=True)
         if matrix.verdict != "pass":
             click.echo(verdict_text(matrix), err=True)
-    _exit_status(result, fail_on_violation, strict, quiet)
+    _exit_status(outcome(facts), fail_on_violation, strict, quiet)
 
 
 def fleet_of(text: str) -> list:

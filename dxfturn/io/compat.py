@@ -33,7 +33,7 @@ from dxfturn.present.report import _sha256 as sha256
 from dxfturn.present.scale import Scale
 
 if TYPE_CHECKING:
-    from dxfturn.present.compat import CompatMatrix, Element, MovementRow
+    from dxfturn.present.compat import CompatMatrix, Element, MovementRow, Underlay
 
 #: The CSV's columns, in order (its header row is how a CSV is known as ours).
 COLUMNS = ("movement", "name", "role", "aircraft", "verdict", "gear_margin", "gear_margin_required",
@@ -85,13 +85,14 @@ def check_study(paths: dict[str, Path], input: Path) -> None:
                                "or move that file away")
 
 
-def write_study(matrix: CompatMatrix, result: Any, paths: dict[str, Path], input: Path) -> dict:
-    """Write the CSV, the JSON and the map as one set; returns the JSON written."""
-    data = matrix_json(matrix, result, input, paths)
+def write_study(matrix: CompatMatrix, paths: dict[str, Path], input: Path) -> dict:
+    """Write the CSV, the JSON and the map as one set; returns the JSON written. The
+    map's underlay is the matrix's (:attr:`~dxfturn.present.compat.CompatMatrix.underlay`)."""
+    data = matrix_json(matrix, input, paths)
     with FileSet():
         replace_atomically(paths["csv"], lambda tmp: Path(tmp).write_text(matrix_csv(matrix), encoding="utf-8"))
         write_report(data, paths["json"])
-        draw_map(matrix, result, paths["png"], input)
+        draw_map(matrix, paths["png"], input)
     return data
 
 
@@ -144,10 +145,10 @@ def _element_json(e: Element) -> dict:
             "aircraft": [one(a) for a in e.aircraft]}
 
 
-def matrix_json(matrix: CompatMatrix, result: Any, input: Path, paths: dict[str, Path]) -> dict:
+def matrix_json(matrix: CompatMatrix, input: Path, paths: dict[str, Path]) -> dict:
     """The JSON of the study: the fleet (smallest first), the counts of computed and
     bounded results, every row, every element, each aircraft's places, the files."""
-    scale = Scale(_runs(result)[0].drawing)
+    scale = Scale(_underlay_of(matrix).drawing)
     return {
         "dxfturn_version": __version__, "study": "compat", "input": str(input), "input_sha256": sha256(input),
         "units": matrix.units, "verdict": matrix.verdict, "incomplete_reasons": list(matrix.incomplete),
@@ -162,8 +163,11 @@ def matrix_json(matrix: CompatMatrix, result: Any, input: Path, paths: dict[str,
     }
 
 
-def _runs(result: Any) -> list:
-    return list(getattr(result, "results", None) or [result])
+def _underlay_of(matrix: CompatMatrix) -> Underlay:
+    if matrix.underlay is None:
+        raise DxfturnError("this matrix has no map underlay (it was not made from a run): make it with "
+                           "dxfturn.present.compat.compat_matrix or matrix_of to write it")
+    return matrix.underlay
 
 
 # -- the map ---------------------------------------------------------------------------------
@@ -179,7 +183,7 @@ def colours(matrix: CompatMatrix) -> dict[str, tuple]:
     return {t.code: tuple(cmap(0.05 + 0.9 * i / n)) for i, t in enumerate(ranked)}
 
 
-def draw_map(matrix: CompatMatrix, result: Any, path: Path, input: Path) -> None:
+def draw_map(matrix: CompatMatrix, path: Path, input: Path) -> None:
     """The airport map coloured by the largest aircraft each element takes (a PNG)."""
     import matplotlib
 
@@ -193,7 +197,7 @@ def draw_map(matrix: CompatMatrix, result: Any, path: Path, input: Path) -> None
         ax.set_aspect("equal", adjustable="box")
         ax.set_xticks([])
         ax.set_yticks([])
-        _underlay(ax, result)
+        _underlay(ax, _underlay_of(matrix))
         colour = colours(matrix)
         used = []
         for e in matrix.elements:
@@ -247,13 +251,12 @@ def _labels(ax: Any, matrix: CompatMatrix) -> None:
                     color="#202020", zorder=5, annotation_clip=True)
 
 
-def _underlay(ax: Any, result: Any) -> None:
+def _underlay(ax: Any, under: Underlay) -> None:
     """The pavement and obstacles as read, and every centerline analysed, thin."""
     from matplotlib.collections import LineCollection, PathCollection
     from matplotlib.path import Path as MplPath
 
-    first = _runs(result)[0]
-    drawing = first.drawing
+    drawing = under.drawing
 
     def xy(pts: Any) -> np.ndarray:
         return drawing.to_drawing(np.asarray(pts, float).reshape(-1, 2))
@@ -270,20 +273,20 @@ def _underlay(ax: Any, result: Any) -> None:
         if paths:
             ax.add_collection(PathCollection(paths, facecolors=[face], edgecolors=[face], linewidths=0.3, zorder=z))
 
-    if first.pavement is not None:
-        areas([first.pavement], PAVEMENT, 0)
-    obst = [o.geometry for o in first.obstacles]
+    if under.pavement is not None:
+        areas([under.pavement], PAVEMENT, 0)
+    obst = list(under.obstacles)
     areas([g for g in obst if g.geom_type.endswith("Polygon")], OBSTACLE, 1)
     lines = [xy(ln.coords) for g in obst if not g.geom_type.endswith("Polygon")
              for ln in shapely.get_parts(g) if ln.geom_type in ("LineString", "LinearRing")]
     if lines:
         ax.add_collection(LineCollection(lines, colors=[OBSTACLE], linewidths=0.8, zorder=1))
-    found = [xy(r.guideline.point(r.guideline.drawing_stations(2.0))) for r in first.found]
+    found = list(under.found)
     if found:
         ax.add_collection(LineCollection(found, colors=[CENTERLINE], linewidths=0.4, zorder=2))
     every = np.vstack(found) if found else np.zeros((0, 2))
-    if first.pavement is not None and not first.pavement.is_empty:
-        every = np.vstack([every, xy(np.array(first.pavement.bounds).reshape(2, 2))])
+    if under.pavement is not None and not under.pavement.is_empty:
+        every = np.vstack([every, xy(np.array(under.pavement.bounds).reshape(2, 2))])
     if len(every):
         lo, hi = every.min(axis=0), every.max(axis=0)
         pad = 0.03 * max(float(np.max(hi - lo)), 1.0)

@@ -82,6 +82,9 @@ class Result:
     #: what the incremental store gave (:class:`dxfturn.pipeline.cache.CacheStats`), None
     #: without one (``Options.cache``)
     cache_stats: object = None
+    #: what ``not_analysed`` says, typed (:class:`dxfturn.model.LeftOut`, one per reason,
+    #: in its order): which edges and stands each part left out concerns
+    left_out: tuple = ()
 
     def __post_init__(self) -> None:
         if self.places is None:

@@ -11,7 +11,7 @@ import copy
 import math
 from dataclasses import fields, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Callable, TypeVar
 
 import numpy as np
 
@@ -25,12 +25,12 @@ from dxfturn.checks.gear import tyre_edges
 from dxfturn.errors import DxfturnError
 from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
-from dxfturn.model import MovementEdge, MovementInfo
+from dxfturn.model import PATHS_NAMED, LeftOut, MovementEdge, MovementInfo, Stand
 from dxfturn.motion import network
 from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
-from dxfturn.motion.stands import at_stands, pushback_radius
-from dxfturn.parallel import map_jobs
+from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
+from dxfturn.parallel import available_jobs, map_jobs
 from dxfturn.pipeline.cache import analyse_cached
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
@@ -50,9 +50,12 @@ from dxfturn.geom.joints import round_corners
 from dxfturn.units import DrawingLengths, to_units
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Iterator, Mapping, Sequence
     from dxfturn.io.read.document import Drawing
     from dxfturn.rules.aircraft import Aircraft
+
+#: What :func:`run_each` keeps of each aircraft's result.
+T = TypeVar("T")
 
 
 def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft],
@@ -78,6 +81,27 @@ def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Pat
     Result or FleetResult
         A FleetResult when more than one aircraft is given.
     """
+    results = run_each(source, aircraft, lambda n, result: result, options, progress, **kw)
+    return results[0] if len(results) == 1 else FleetResult(results)
+
+
+def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft],
+             keep: Callable[[int, Result], T], options: Options | None = None,
+             progress: Callable[[str], None] | None = None, **kw) -> list[T]:
+    """:func:`run`, keeping of each aircraft's :class:`Result` only what ``keep`` takes.
+
+    ``keep(n, result)`` is called with each aircraft's index in the fleet and its result
+    as soon as that aircraft is done (not in the fleet's order: with ``jobs`` the largest
+    first, a twin right after the aircraft whose results it is given); the result is
+    then let go, so a fleet holds one result at a time (``jobs`` results with ``jobs``,
+    and an aircraft's while its twins are given its results) beside what ``keep`` keeps.
+    The other parameters are :func:`run`'s.
+
+    Returns
+    -------
+    list
+        What ``keep`` returned for each aircraft, in the fleet's order.
+    """
     names = {f.name for f in fields(Options)}
     bad = sorted(set(kw) - names)
     if bad:
@@ -88,34 +112,56 @@ def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Pat
     template = load_template(opt.layers)
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
     reading = read(source, opt, template, say)
+    kept = {}
+    for n, result in _each(fleet, opt, reading, say):
+        kept[n] = keep(n, result)
+        del result      # not held while the next aircraft is analysed
+    return [kept[n] for n in range(len(fleet))]
 
+
+def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None]) -> Iterator[tuple[int, Result]]:
+    """(index, result) of each aircraft of ``fleet`` as it is done, holding none after
+    handing it on but while its twins are made from it (see :func:`run_each`)."""
     def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt, twin: Result | None = None) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
         return _analyse(ac, aircraft_notes, o, reading, tell, twin)
 
     if len(fleet) == 1:
-        return one(0, *fleet[0])
+        yield 0, one(0, *fleet[0])
+        return
     # an aircraft whose analysis data is an earlier one's is not analysed again: it is
-    # given that one's results (rules.aircraft.twins), after the others
+    # given that one's results (rules.aircraft.twins), right after that one is done
     same = twins([ac for ac, _ in fleet])
     own = [n for n in range(len(fleet)) if same[n] is None]
-    results: dict[int, Result] = {}
+    twins_of = {n: [m for m in range(len(fleet)) if same[m] == n] for n in own}
     if opt.jobs == 1:
-        for n in own:
-            results[n] = one(n, *fleet[n])
+        batches = [[n] for n in own]
     else:
         # one aircraft per process, the largest first (the longest runs, not left to the
-        # end); the drawing stays in this process
-        serial = replace(opt, jobs=1)
+        # end), as many at a time as there are processes; the drawing stays in this process
         order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
-        light = map_jobs(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None, network=None),
-                         order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
-        for n, r in zip(order, light):
-            results[n] = replace(r, drawing=reading.drawing, template=template, network=reading.network)
-    for n in range(len(fleet)):
-        if same[n] is not None:
-            results[n] = one(n, *fleet[n], twin=results[same[n]])
-    return FleetResult([results[n] for n in range(len(fleet))])
+        width = available_jobs(opt.jobs)
+        batches = [order[i:i + width] for i in range(0, len(order), width)]
+    done = 0
+    for batch in batches:
+        if opt.jobs == 1:
+            made = {batch[0]: one(batch[0], *fleet[batch[0]])}
+        else:
+            serial = replace(opt, jobs=1)
+            light = map_jobs(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None,
+                                               network=None),
+                             batch, opt.jobs, lambda k, _, done=done: say(f"aircraft analysed: {done + k} of "
+                                                                          f"{len(own)}"))
+            made = {n: replace(r, drawing=reading.drawing, template=reading.template, network=reading.network)
+                    for n, r in zip(batch, light)}
+            del light
+            done += len(batch)
+        for n in batch:
+            result = made.pop(n)
+            yield n, result
+            for m in twins_of[n]:
+                yield m, one(m, *fleet[m], twin=result)
+            del result
 
 
 def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
@@ -127,6 +173,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     k = drawing.metres_per_unit
     # the movements depend on the datum only; the settings are then built once, for them
     skipped = []        # what was left out: the run is incomplete, the routes analysed are not
+    left = []           # the same, typed (LeftOut), in the same order
     if net is not None:
         radius, why = corner_radius(ac, reading.standard, opt.guide)
         net = network.for_radius(net, radius)
@@ -138,9 +185,10 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
             net, ends, runway, pavement, ac, reading.standard, opt.guide)
         found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide)),
                            [t.movement for t in turns if t.movement is not None], skipped)
-        skipped += corner_gaps(net, drawing, why)
+        left = at_stands_left(skipped, ends, reading.sites.stands if reading.sites is not None else ())
+        left += corner_left_out(net, drawing, why)
     else:
-        found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, skipped)
+        found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, left)
         found = [_lined_up(r, ac, reading, opt) for r in found]
         ends, turns = {}, []
     settings = opt.settings(k, ac, reading.standard, reading.standard_reason,
@@ -173,7 +221,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
         results = map_jobs(lambda route: analyse_route(route, settings, pavement, obstacles), found,
                            opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
     listing = [] if net is None else stand_listing(net, reading.sites.stands, ends, found, stand_depth(ac))
-    skipped += _stands_left(listing, reading, net is not None)
+    left += _stands_left(listing, reading, net is not None)
+    skipped = [w.reason for w in left]
     # the violation places, made once: the drawing numbers them as the report and preview do
     places = run_places(results, drawing, settings.aircraft_code, net)
     corners = [j for r in found if r.movement is not None for _, j in r.movement.corners] \
@@ -184,7 +233,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                   None if pavement is None else pavement.geometry, obstacles, reading.accounting,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
                   stands=listing, end_turns=turns if net is not None else [], places=places, drawn=opt.draw,
-                  cache_stats=cached)
+                  cache_stats=cached, left_out=tuple(left))
 
 
 def _drawn(results: list, corners: list, obstacles: list, places: list, settings: Settings, opt: Options,
@@ -267,10 +316,11 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing, e
 
 
 def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options, drawing: Drawing,
-             incomplete: list) -> tuple[list[Route], list]:
+             left: list[LeftOut]) -> tuple[list[Route], list]:
     """The pieces (``--pieces``) with each vertex drawn without an arc turned as a corner
-    (:func:`dxfturn.geom.joints.round_corners`), the corners made, and a reason added to
-    ``incomplete`` for each piece left out because a corner's arc does not fit."""
+    (:func:`dxfturn.geom.joints.round_corners`), the corners made, and a
+    :class:`~dxfturn.model.LeftOut` added to ``left`` for each piece left out because a
+    corner's arc does not fit."""
     radius, why = corner_radius(ac, standard, opt.guide)
     k = drawing.metres_per_unit
     out, made = [], []
@@ -279,9 +329,10 @@ def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options,
                                             math.radians(network.MAX_CORNER))
         if unfit:
             xy = drawing.to_drawing(np.array([unfit[0][0]]))[0]
-            incomplete.append(f"centerline {r.id} not analysed: its corner at {xy[0]:.1f}, {xy[1]:.1f} "
-                              f"({abs(math.degrees(unfit[0][1])):.0f} deg) drawn without an arc cannot be turned "
-                              f"at R {to_units(radius, k):.1f} {drawing.units} ({why}): {unfit[0][2]}")
+            left.append(LeftOut("centerline", f"centerline {r.id} not analysed: its corner at {xy[0]:.1f}, "
+                                f"{xy[1]:.1f} ({abs(math.degrees(unfit[0][1])):.0f} deg) drawn without an arc cannot "
+                                f"be turned at R {to_units(radius, k):.1f} {drawing.units} ({why}): {unfit[0][2]}",
+                                route=r.id))
             continue
         if joints:
             notes = [f"{len(joints)} corner(s) drawn without an arc turned as R {to_units(radius, k):.1f} "
@@ -292,15 +343,34 @@ def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options,
     return out, made
 
 
-def _stands_left(listing: Sequence, reading: Reading, network_run: bool) -> list[str]:
+def _stands_left(listing: Sequence, reading: Reading, network_run: bool) -> list[LeftOut]:
     """Why the run is incomplete at its stands: each stand no movement is made at, or
     every stand when the centerlines are analysed as pieces (a piece knows no stand)."""
     stands = reading.sites.stands if reading.sites is not None else ()
     if not network_run:
-        return [f"{len(stands)} stand(s) read, but the centerlines are analysed as pieces: no taxi-in, push-back "
-                "or taxi-out is made (draw the lead-ins to the taxilanes, or give --network)"] if stands else []
-    return [f"stand {info.stand.name}: no movement analysed there ({info.note})" for info in listing
-            if info.departure == "none"]
+        return [LeftOut("pieces", f"{len(stands)} stand(s) read, but the centerlines are analysed as pieces: no "
+                        "taxi-in, push-back or taxi-out is made (draw the lead-ins to the taxilanes, or give "
+                        "--network)", stands=tuple(st.name for st in stands))] if stands else []
+    return [LeftOut("stand", f"stand {info.stand.name}: no movement analysed there ({info.note})",
+                    stands=(info.stand.name,)) for info in listing if info.departure == "none"]
+
+
+def at_stands_left(reasons: Sequence[str], ends: Mapping[int, StandEnd], stands: Sequence[Stand]) -> list[LeftOut]:
+    """The reasons :func:`dxfturn.motion.stands.at_stands` gives for a push-back, or a
+    taxi-out after one, that cannot be made, typed: each is about one stand end and says
+    so by its label (``push-back from stand 12 not analysed: ...``, ``taxi-out after
+    push-back M40 (stand 12) not analysed: ...``), the label being ``stand NAME`` for a
+    stand read (:func:`dxfturn.analysis.settings.stand_at`); a stand end at a building
+    names no stand. at_stands gives words only, so they are typed here, next to the call,
+    and nowhere else (tests/test_compat_left_out.py holds every one to its stand)."""
+    names = {f"stand {st.name}": st.name for st in stands}
+    out = []
+    for reason in reasons:
+        code = "push-back" if reason.startswith("push-back from ") else "taxi-out"
+        label = next((e.label for e in ends.values() if reason.startswith(f"push-back from {e.label} not analysed")
+                      or f" ({e.label}) not analysed" in reason), "")
+        out.append(LeftOut(code, reason, stands=(names[label],) if label in names else ()))
+    return out
 
 
 def lined_up(ac: Aircraft, standard: str, guide: str) -> float:
@@ -337,22 +407,30 @@ def _where(note: str, net: network.Network, drawing: Drawing) -> str:
 
 
 def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:
-    """Why the run is incomplete at the corners it could not turn: one reason per corner
-    whose arc does not fit (drawing coordinates), and one per cause for the movements
-    whose path cannot be joined, naming their first and last edges."""
+    """Why the run is incomplete at the corners it could not turn (the reasons of
+    :func:`corner_left_out`)."""
+    return [w.reason for w in corner_left_out(net, drawing, why)]
+
+
+def corner_left_out(net: network.Network, drawing: Drawing, why: str) -> list[LeftOut]:
+    """The corners the run could not turn, left out: one per corner whose arc does not
+    fit (drawing coordinates; its two edges), and one per cause for the movements whose
+    path cannot be joined (the first and last edges of each, in pairs: the reason names
+    the first :data:`~dxfturn.model.PATHS_NAMED`, the record holds every one)."""
     k = drawing.metres_per_unit
     out, paths = [], {}
     for n, a, b, turn, reason in net.kinks:
         if turn:
             xy = drawing.to_drawing(net.nodes[n].xy[None, :])[0]
-            out.append(f"corner at {xy[0]:.1f}, {xy[1]:.1f} ({turn:.0f} deg, {a} -> {b}) drawn without an arc: "
-                       f"the R {to_units(net.radius, k):.1f} {drawing.units} turn ({why}) does not fit ({reason}); "
-                       "the movements through it are not analysed")
+            out.append(LeftOut("corner", f"corner at {xy[0]:.1f}, {xy[1]:.1f} ({turn:.0f} deg, {a} -> {b}) drawn "
+                               f"without an arc: the R {to_units(net.radius, k):.1f} {drawing.units} turn ({why}) "
+                               f"does not fit ({reason}); the movements through it are not analysed", edges=(a, b)))
         else:
-            paths.setdefault(reason, []).append(f"{a} ... {b}")
+            paths.setdefault(reason, []).append((a, b))
     for reason, which in paths.items():
-        out.append(f"{len(which)} movement(s) ({', '.join(which[:3])}{', ...' if len(which) > 3 else ''}) not "
-                   f"analysed: {reason}")
+        named = ", ".join(f"{a} ... {b}" for a, b in which[:PATHS_NAMED])
+        out.append(LeftOut("path", f"{len(which)} movement(s) ({named}{', ...' if len(which) > PATHS_NAMED else ''}) "
+                           f"not analysed: {reason}", edges=tuple(e for pair in which for e in pair)))
     return out
 
 

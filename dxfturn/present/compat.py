@@ -2,7 +2,10 @@
 
 A fleet run (:class:`dxfturn.pipeline.FleetResult`, or one :class:`~dxfturn.pipeline.Result`)
 in, a :class:`CompatMatrix` out; the CSV, JSON and map writers
-(:mod:`dxfturn.io.compat`) and the terminal only present it.
+(:mod:`dxfturn.io.compat`) and the terminal only present it. The matrix is made from
+each aircraft's :class:`AircraftFacts` (:func:`aircraft_facts`, :func:`matrix_of`),
+which a fleet's run is reduced to as each aircraft is done, so that a whole library
+runs in the memory of one aircraft's run and the light rows.
 
 **Rows.** One :class:`MovementRow` per movement (route entry: movement and direction) and
 aircraft: its verdict (the report's rule: its violations and the reasons that keep every
@@ -17,10 +20,10 @@ centerlines' name, each runway (centerlines on a layer of the runway context), e
 stand of the stand listing. A movement is over an element when it runs along it where
 it is checked (its history only sets the aircraft's state) or, for a stand, when the
 listing names it as made there. An aircraft **passes** an element when it has a
-movement over it, every one of them passes, and its run left no part out there: a
-corner or path its movements could not be made through (the run's reasons name their
-edges), a stand movement not analysed (they name the stand), a stand where nothing is
-made (a pass is earned, never assumed for what was not analysed). It **fails** when one
+movement over it, every one of them passes, and its run left no part out there
+(:attr:`dxfturn.pipeline.Result.left_out`, typed: a corner or path its movements could
+not be made through, by its edges; a stand movement not analysed, a stand where nothing
+is made, by the stand): a pass is earned, never assumed for what was not analysed. It **fails** when one
 of them fails, else it is **incomplete**. A 180-degree turn that does not fit at an end
 of the element is a finding of the drawing (:mod:`dxfturn.analysis.ends`), listed in
 its notes. The element's **largest** aircraft is the
@@ -32,7 +35,6 @@ Values are in the drawing's units and coordinates (:class:`dxfturn.present.scale
 """
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -40,6 +42,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from dxfturn.analysis.names import movement_name, stand_words
+from dxfturn.errors import DxfturnError
+from dxfturn.model import PATHS_NAMED
 from dxfturn.present.entries import entry_id
 from dxfturn.present.scale import Scale, deg
 from dxfturn.present.verdicts import run_verdict
@@ -173,6 +177,8 @@ class CompatMatrix:
     verdict: str = "pass"
     incomplete: tuple = ()
     warnings: tuple = ()
+    #: what the map draws beneath the elements (None: a matrix made by hand, no map)
+    underlay: Underlay | None = field(default=None, compare=False, repr=False)
 
     @property
     def bounded(self) -> int:
@@ -194,6 +200,66 @@ def rank(t: FleetType) -> tuple:
     return CODE_LETTERS.index(letter), t.wingspan or 0.0
 
 
+@dataclass(frozen=True)
+class Underlay:
+    """What the map draws beneath the elements, from the fleet's first run: the drawing
+    (its coordinates), the pavement and obstacles as read, every centerline analysed
+    (drawing coordinates, one array each)."""
+
+    drawing: Any
+    pavement: Any
+    obstacles: tuple
+    found: tuple
+
+
+@dataclass(frozen=True)
+class AircraftFacts:
+    """What the matrix takes of one aircraft's run (:func:`aircraft_facts`), and no more.
+
+    A fleet's run is reduced to these as each aircraft is done
+    (:func:`dxfturn.pipeline.running.run_each`), so that the study holds one aircraft's
+    :class:`~dxfturn.pipeline.Result` at a time, not the fleet's.
+
+    Twins: a twin's facts are made from its own result, which the run makes from the
+    earlier aircraft's result (:func:`dxfturn.pipeline.running._twin_results`), kept
+    for that only until its twins are made, right after it. They are not derived from
+    the earlier aircraft's facts with the twin's code: its warnings (its own data's
+    notes), its settings, its stand listing, its places' causes and its left-out parts
+    are its own run's, and only the run makes them (tests/test_compat_fleet.py holds the
+    matrix so made to the one of the fleet's results kept together).
+
+    ``left_out`` and ``end_notes`` are by element: (kind, name) -> reasons, and
+    centerline name -> what its dead ends found; ``stands`` is (name, departure, note) of
+    each stand of the listing; ``failed``, ``incomplete`` and ``caveats`` are the run's,
+    for the exit status (:class:`Outcome`). ``underlay``, ``lines`` and ``points`` (the
+    map) are the first aircraft's only (see :func:`aircraft_facts`).
+    """
+
+    aircraft: FleetType
+    rows: tuple
+    places: tuple
+    stands: tuple
+    left_out: Mapping
+    end_notes: Mapping
+    incomplete: tuple
+    warnings: tuple
+    failed: int = 0
+    caveats: tuple = ()
+    underlay: Underlay | None = None
+    lines: Mapping = field(default_factory=dict)
+    points: Mapping = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What the exit status reads of a fleet's run, as of a FleetResult (one aircraft:
+    its Result's): the violations, the reasons it is incomplete, the caveats."""
+
+    failed: int
+    incomplete: tuple
+    caveats: tuple
+
+
 def runs_of(result: Any) -> list:
     """The per-aircraft results of a fleet run (one for a single aircraft's)."""
     return list(getattr(result, "results", None) or [result])
@@ -206,7 +272,8 @@ def bounded_by(run: Any) -> dict[str, str | None]:
 
 
 def compat_matrix(result: Any, bounds: Sequence[Mapping[str, str | None]] | None = None) -> CompatMatrix:
-    """The matrix of a fleet run (or one aircraft's run).
+    """The matrix of a fleet run (or one aircraft's run): :func:`matrix_of` its
+    :func:`aircraft_facts`.
 
     Parameters
     ----------
@@ -216,25 +283,59 @@ def compat_matrix(result: Any, bounds: Sequence[Mapping[str, str | None]] | None
         default :func:`bounded_by` of each run.
     """
     runs = runs_of(result)
-    bounds = list(bounds) if bounds is not None else [bounded_by(r) for r in runs]
-    scale = Scale(runs[0].drawing)
-    rows, fleet, places = [], [], {}
-    for run, bound in zip(runs, bounds):
-        code = run.settings.aircraft_code
-        mine = _rows(run, scale, bound)
-        rows += mine
-        ac = run.settings.aircraft
-        letter = (ac.classification or {}).get("icao_code_letter") or icao_code_letter(ac.wingspan) or ""
-        n_bounded = sum(1 for r in mine if r.bounded_by)
-        fleet.append(FleetType(code, ac.name, letter, ac.wingspan, run_verdict(run.routes, run.incomplete).verdict,
-                               len(mine) - n_bounded, n_bounded))
-        places[code] = list(run.places)
-    elements = _elements(runs, rows, fleet, scale)
+    bounds = list(bounds) if bounds is not None else [None] * len(runs)
+    return matrix_of([aircraft_facts(run, bound, first=n == 0) for n, (run, bound) in enumerate(zip(runs, bounds))])
+
+
+def aircraft_facts(run: Any, bound: Mapping[str, str | None] | None = None, first: bool = False) -> AircraftFacts:
+    """One aircraft's run reduced to what the matrix needs (:class:`AircraftFacts`).
+
+    ``bound``: route entry id -> bounding aircraft (default :func:`bounded_by`). The
+    map's geometry is taken with ``first`` (the fleet's first aircraft) only: it is the
+    same for every aircraft of a fleet, since every aircraft's network has the edges the
+    reading made (:func:`dxfturn.motion.movements.for_radius` derives its own network
+    keeping them) and every stand listing lists every stand read, so the first aircraft
+    gives each element's centerlines and each stand's position and lead-in.
+    """
+    scale = Scale(run.drawing)
+    rows = tuple(_rows(run, scale, bounded_by(run) if bound is None else bound))
+    ac = run.settings.aircraft
+    letter = (ac.classification or {}).get("icao_code_letter") or icao_code_letter(ac.wingspan) or ""
+    n_bounded = sum(1 for r in rows if r.bounded_by)
+    size = FleetType(run.settings.aircraft_code, ac.name, letter, ac.wingspan,
+                     run_verdict(run.routes, run.incomplete).verdict, len(rows) - n_bounded, n_bounded)
+    lines, points = _geometry(run, scale) if first else ({}, {})
+    return AircraftFacts(size, rows, tuple(run.places), tuple((st.stand.name, st.departure, st.note)
+                                                               for st in run.stands),
+                         _left_out(run), _end_notes(run), tuple(run.incomplete), tuple(run.warnings), run.failed,
+                         tuple(run.caveats), _underlay(run) if first else None, lines, points)
+
+
+def matrix_of(facts: Sequence[AircraftFacts]) -> CompatMatrix:
+    """The matrix of a fleet from each aircraft's facts, in the fleet's order (the map's
+    geometry from the first's, made with ``first``)."""
+    first = facts[0]
+    if first.underlay is None:
+        raise DxfturnError("the fleet's first aircraft's facts have no map: make them with aircraft_facts(..., "
+                           "first=True)")
+    rows = [r for f in facts for r in f.rows]
+    fleet = [f.aircraft for f in facts]
+    places = {f.aircraft.code: list(f.places) for f in facts}
+    elements = _elements(facts, rows, fleet)
     failing = sum(1 for r in rows if r.verdict == "fail")
-    reasons = tuple(dict.fromkeys(w for run in runs for w in run.incomplete))
-    warnings = tuple(dict.fromkeys(w for run in runs for w in run.warnings))
-    return CompatMatrix(scale.unit, tuple(fleet), tuple(rows), tuple(elements), places,
-                        verdict(failing, reasons), reasons, warnings)
+    reasons = tuple(dict.fromkeys(w for f in facts for w in f.incomplete))
+    warnings = tuple(dict.fromkeys(w for f in facts for w in f.warnings))
+    return CompatMatrix(Scale(first.underlay.drawing).unit, tuple(fleet), tuple(rows), tuple(elements), places,
+                        verdict(failing, reasons), reasons, warnings, first.underlay)
+
+
+def outcome(facts: Sequence[AircraftFacts]) -> Outcome:
+    """What the exit status reads (:class:`Outcome`): a FleetResult's sums and unions,
+    one aircraft's own."""
+    if len(facts) == 1:
+        return Outcome(facts[0].failed, facts[0].incomplete, facts[0].caveats)
+    return Outcome(sum(f.failed for f in facts), tuple(dict.fromkeys(w for f in facts for w in f.incomplete)),
+                   tuple(dict.fromkeys(w for f in facts for w in f.caveats)))
 
 
 # -- rows ------------------------------------------------------------------------------------
@@ -307,22 +408,20 @@ def _over(route: Any, direction: str, runway: frozenset) -> tuple:
 
 # -- elements --------------------------------------------------------------------------------
 
-def _elements(runs: list, rows: list[MovementRow], fleet: list[FleetType], scale: Scale) -> list[Element]:
+def _elements(facts: Sequence[AircraftFacts], rows: list[MovementRow], fleet: list[FleetType]) -> list[Element]:
     """Every named element, with each aircraft's verdict there and the largest passing."""
     by_element: dict[tuple, dict[str, list[MovementRow]]] = {}
     for r in rows:
         for el in r.elements:
             by_element.setdefault(el, {}).setdefault(r.aircraft, []).append(r)
-    for run in runs:
-        for st in run.stands:
-            by_element.setdefault(("stand", st.stand.name), {})
+    for f in facts:
+        for name, _, _ in f.stands:
+            by_element.setdefault(("stand", name), {})
     size = {t.code: t for t in fleet}
-    lines, points = _geometry(runs, scale)
-    left_out = [_left_out(run) for run in runs]
+    lines, points = facts[0].lines, facts[0].points
     out = []
     for (kind, name), per in sorted(by_element.items(), key=lambda kv: (KINDS.index(kv[0][0]), kv[0][1])):
-        entries = [_at(run, kind, name, per.get(run.settings.aircraft_code, []), left_out[i])
-                   for i, run in enumerate(runs)]
+        entries = [_at(f, kind, name, per.get(f.aircraft.code, [])) for f in facts]
         passing = [size[e.aircraft] for e in entries if e.verdict == "pass"]
         largest = max(passing, key=rank).code if passing else None
         out.append(Element(kind, name, tuple(entries), largest, tuple(lines.get((kind, name), ())),
@@ -330,86 +429,93 @@ def _elements(runs: list, rows: list[MovementRow], fleet: list[FleetType], scale
     return out
 
 
-def _at(run: Any, kind: str, name: str, rows: list[MovementRow], left_out: Mapping) -> ElementAircraft:
+def _at(facts: AircraftFacts, kind: str, name: str, rows: list[MovementRow]) -> ElementAircraft:
     """One aircraft at one element (see the module for the rule)."""
-    code = run.settings.aircraft_code
-    notes = list(left_out.get((kind, name), ()))
+    code = facts.aircraft.code
+    notes = list(facts.left_out.get((kind, name), ()))
+    none_made = kind == "stand" and any(n == name and departure == "none" for n, departure, _ in facts.stands)
     if kind == "stand":
-        notes += [st.note for st in run.stands if st.stand.name == name and st.departure == "none" and st.note]
+        notes += [note for n, departure, note in facts.stands if n == name and departure == "none" and note]
     if not rows:
         notes.append(f"no movement of {code} is made over it")
-    notes += _end_notes(run, kind, name)
+    notes += [] if kind == "stand" else facts.end_notes.get(name, [])
     critical = min(rows, key=lambda r: (r.verdict != "fail", r.slack if r.slack is not None else float("inf")),
                    default=None)
     if any(r.verdict == "fail" for r in rows):
         v = "fail"
-    elif rows and all(r.verdict == "pass" for r in rows) and (kind, name) not in left_out and \
-            not (kind == "stand" and any(st.stand.name == name and st.departure == "none" for st in run.stands)):
+    elif rows and all(r.verdict == "pass" for r in rows) and (kind, name) not in facts.left_out and not none_made:
         v = "pass"
     else:
         v = "incomplete"
     return ElementAircraft(code, v, tuple(r.movement for r in rows), critical, tuple(notes))
 
 
-#: How the run's reasons for a part left out name the edges they concern: a corner
-#: ``(103 deg, E25 -> E190)``, movements ``(E1 ... E5, ...)`` (:func:`dxfturn.pipeline.running.corner_gaps`).
-_EDGES = re.compile(r"\b(E\d+) (?:->|\.\.\.) (E\d+)\b")
-
-
 def _left_out(run: Any) -> dict[tuple, list[str]]:
-    """(kind, name) -> the run's reasons for a part left out there: a corner or path
-    its movements could not be made through, a stand movement not analysed."""
+    """(kind, name) -> the run's reasons for a part left out there
+    (:attr:`dxfturn.pipeline.Result.left_out`): a corner or path its movements could not
+    be made through (by the edges it names), a stand movement not analysed, a stand
+    where none is made (by the stands it names)."""
     out: dict[tuple, list[str]] = {}
-    net = run.network
+    edges = run.network.edges if run.network is not None else {}
     runway = _runway_layers(run)
-    stands = [st.stand.name for st in run.stands]
-    for reason in run.not_analysed:
-        found = set()
-        if net is not None:
-            for m in _EDGES.finditer(reason):
-                found |= {(_kind(net.edges[e].layer, runway), net.edges[e].name) for e in m.groups()
-                          if e in net.edges and net.edges[e].name}
-        found |= {("stand", n) for n in stands if re.search(rf"\bstand {re.escape(n)}(?![\w])", reason)}
+    stands = {st.stand.name for st in run.stands}
+    for part in run.left_out:
+        # a path's reason names its first PATHS_NAMED movements, and the matrix reads the
+        # edges of those: the record holds every one (reading them all would mark more
+        # elements incomplete, a change of the matrix left to a decision of its own)
+        named = part.edges[:2 * PATHS_NAMED] if part.code == "path" else part.edges
+        found = {(_kind(edges[e].layer, runway), edges[e].name) for e in named if e in edges and edges[e].name}
+        found |= {("stand", n) for n in part.stands if n in stands}
         for el in found:
-            out.setdefault(el, []).append(reason)
+            out.setdefault(el, []).append(part.reason)
     return out
 
 
-def _end_notes(run: Any, kind: str, name: str) -> list[str]:
-    """What was found at the dead ends of an element's centerlines where no turn fits."""
+def _end_notes(run: Any) -> dict[str, list[str]]:
+    """Centerline name -> what was found at the dead ends of its centerlines where no
+    turn fits (each end's note once per name, in the run's order)."""
     net = run.network
-    if net is None or kind == "stand":
-        return []
-    nodes = {n for e in net.edges.values() if e.name == name for n in (e.start, e.end)}
-    return [t.note for t in run.end_turns if t.movement is None and t.turn is not None and t.node in nodes]
+    if net is None:
+        return {}
+    names: dict[int, set] = {}
+    for e in net.edges.values():
+        for n in (e.start, e.end):
+            names.setdefault(n, set()).add(e.name)
+    out: dict[str, list[str]] = {}
+    for t in run.end_turns:
+        if t.movement is None and t.turn is not None:
+            for name in names.get(t.node, ()):
+                out.setdefault(name, []).append(t.note)
+    return out
 
 
-def _geometry(runs: list, scale: Scale) -> tuple[dict, dict]:
+def _geometry(run: Any, scale: Scale) -> tuple[dict, dict]:
     """Each element's centerlines (drawing coordinates) and each stand's position."""
     lines: dict[tuple, list[np.ndarray]] = {}
     points: dict[tuple, tuple] = {}
-    drawing = runs[0].drawing
-    first = runs[0]
-    runway = _runway_layers(first)
-    if first.network is not None:
-        edges = {}
-        for run in runs:
-            for eid, e in run.network.edges.items():
-                edges.setdefault(eid, e)
+    drawing = run.drawing
+    runway = _runway_layers(run)
+    if run.network is not None:
+        edges = run.network.edges
         for e in edges.values():
             if e.name:
                 lines.setdefault((_kind(e.layer, runway), e.name), []).append(_drawn(e.guideline, drawing))
-        for run in runs:
-            for st in run.stands:
-                key = ("stand", st.stand.name)
-                if key not in points:
-                    points[key] = tuple(float(v) for v in drawing.to_drawing(np.array([[st.stand.x, st.stand.y]]))[0])
-                    lines[key] = [_drawn(edges[e].guideline, drawing) for e in st.lead_in if e in edges]
+        for st in run.stands:
+            key = ("stand", st.stand.name)
+            if key not in points:
+                points[key] = tuple(float(v) for v in drawing.to_drawing(np.array([[st.stand.x, st.stand.y]]))[0])
+                lines[key] = [_drawn(edges[e].guideline, drawing) for e in st.lead_in if e in edges]
     else:
-        for r in first.found:
+        for r in run.found:
             name = r.name or r.layer
             lines.setdefault((_kind(r.layer, runway), name), []).append(_drawn(r.guideline, drawing))
     return lines, points
+
+
+def _underlay(run: Any) -> Underlay:
+    """What the map draws beneath the elements (:class:`Underlay`), from ``run``."""
+    found = tuple(_drawn(r.guideline, run.drawing) for r in run.found)
+    return Underlay(run.drawing, run.pavement, tuple(o.geometry for o in run.obstacles), found)
 
 
 def _drawn(guideline: Any, drawing: Any) -> np.ndarray:
