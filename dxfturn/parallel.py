@@ -14,7 +14,7 @@ import os
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from collections.abc import Callable, Iterable
+    from collections.abc import Callable, Iterable, Iterator
     from typing import Any
 
 _work = None     # (function, items) of the map in progress, inherited by the workers
@@ -45,24 +45,33 @@ def map_jobs(fn: Callable[[Any], Any], items: Iterable, jobs: int = 1,
     progress : callable, optional
         Called with (done, total) as results arrive.
     """
+    return list(each_job(fn, items, jobs, progress))
+
+
+def each_job(fn: Callable[[Any], Any], items: Iterable, jobs: int = 1,
+             progress: Callable[[int, int], None] | None = None) -> Iterator[Any]:
+    """:func:`map_jobs`, each result handed on in input order as it arrives and kept
+    nowhere here: the workers are forked once, at the first result asked for, and go on
+    with the next pieces while the caller takes one (a fleet's aircraft, each reduced
+    as it comes, :func:`dxfturn.pipeline.running.run_each`)."""
     items = list(items)
     jobs = min(available_jobs(jobs), len(items))
     if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
-        out = []
         for n, x in enumerate(items):
-            out.append(fn(x))
+            out = fn(x)
             if progress:
                 progress(n + 1, len(items))
-        return out
+            yield out
+            del out
+        return
     global _work
     _work = (fn, items)
     try:
         with multiprocessing.get_context("fork").Pool(jobs) as pool:
-            out = []
             for n, r in enumerate(pool.imap(_one, range(len(items)), chunksize=1)):
-                out.append(r)
                 if progress:
                     progress(n + 1, len(items))
+                yield r
+                del r
     finally:
         _work = None
-    return out

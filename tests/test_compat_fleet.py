@@ -44,21 +44,25 @@ def _texts(matrix, drawing):
     return matrix_csv(matrix), matrix_json(matrix, drawing, paths)
 
 
-def test_the_fleet_is_reduced_as_it_goes_and_one_result_is_alive_at_a_time(drawing, whole):
+def _keeper(order: list):
+    """A ``keep`` that checks, at each aircraft, that no result handed on before is
+    alive but the one this aircraft is the twin of (its results are copied from it)."""
     same = twins([dxfturn.rules.aircraft.find_aircraft(c) for c in FLEET])
     seen: list = []          # (index, weak reference to its result)
-    order = []
 
     def keep(n, result):
         gc.collect()
         alive = [m for m, ref in seen if ref() is not None]
-        # only the aircraft this one is the twin of may still be held (its results are copied)
         assert alive in ([], [same[n]]), (n, alive)
         seen.append((n, weakref.ref(result)))
         order.append(n)
         return aircraft_facts(result, first=n == 0)
+    return keep
 
-    facts = run_each(drawing, list(FLEET), keep, **OPTIONS)
+
+def test_the_fleet_is_reduced_as_it_goes_and_one_result_is_alive_at_a_time(drawing, whole):
+    order: list = []
+    facts = run_each(drawing, list(FLEET), _keeper(order), **OPTIONS)
     assert order == [0, 1, 3, 2]        # the twin right after its aircraft
     streamed, kept = matrix_of(facts), compat_matrix(whole)
     assert _texts(streamed, drawing) == _texts(kept, drawing)
@@ -73,7 +77,9 @@ def test_the_fleet_is_reduced_as_it_goes_and_one_result_is_alive_at_a_time(drawi
 
 
 def test_with_jobs_the_matrix_is_the_same(drawing, whole):
-    facts = run_each(drawing, list(FLEET), lambda n, r: aircraft_facts(r, first=n == 0), jobs=2, **OPTIONS)
+    order: list = []
+    facts = run_each(drawing, list(FLEET), _keeper(order), jobs=2, **OPTIONS)
+    assert order == [2, 0, 1, 3]        # the largest first (B744, A320, MD81), the twin right after its aircraft
     assert _texts(matrix_of(facts), drawing) == _texts(compat_matrix(whole), drawing)
 
 

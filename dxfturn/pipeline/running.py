@@ -30,7 +30,7 @@ from dxfturn.motion import network
 from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
-from dxfturn.parallel import available_jobs, map_jobs
+from dxfturn.parallel import each_job, map_jobs
 from dxfturn.pipeline.cache import analyse_cached
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
@@ -135,33 +135,22 @@ def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None
     own = [n for n in range(len(fleet)) if same[n] is None]
     twins_of = {n: [m for m in range(len(fleet)) if same[m] == n] for n in own}
     if opt.jobs == 1:
-        batches = [[n] for n in own]
+        order, made = own, (one(n, *fleet[n]) for n in own)
     else:
         # one aircraft per process, the largest first (the longest runs, not left to the
-        # end), as many at a time as there are processes; the drawing stays in this process
+        # end), each result taken as it comes; the drawing stays in this process
+        serial = replace(opt, jobs=1)
         order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
-        width = available_jobs(opt.jobs)
-        batches = [order[i:i + width] for i in range(0, len(order), width)]
-    done = 0
-    for batch in batches:
-        if opt.jobs == 1:
-            made = {batch[0]: one(batch[0], *fleet[batch[0]])}
-        else:
-            serial = replace(opt, jobs=1)
-            light = map_jobs(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None,
-                                               network=None),
-                             batch, opt.jobs, lambda k, _, done=done: say(f"aircraft analysed: {done + k} of "
-                                                                          f"{len(own)}"))
-            made = {n: replace(r, drawing=reading.drawing, template=reading.template, network=reading.network)
-                    for n, r in zip(batch, light)}
-            del light
-            done += len(batch)
-        for n in batch:
-            result = made.pop(n)
-            yield n, result
-            for m in twins_of[n]:
-                yield m, one(m, *fleet[m], twin=result)
-            del result
+        light = each_job(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None, network=None),
+                         order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
+        # (map, not a generator expression: that would hold the last result while the next is awaited)
+        made = map(lambda r: replace(r, drawing=reading.drawing, template=reading.template,
+                                     network=reading.network), light)
+    for n, result in zip(order, made):
+        yield n, result
+        for m in twins_of[n]:
+            yield m, one(m, *fleet[m], twin=result)
+        del result
 
 
 def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
