@@ -138,13 +138,13 @@ def test_a_path_record_holds_every_movement_its_reason_counts():
     assert w.reason == "5 movement(s) (E1 ... E2, E3 ... E4, E5 ... E6, ...) not analysed: the gap cannot be bridged"
 
 
-def test_the_matrix_reads_the_movements_a_path_reason_names():
-    """A path's reason names its first three movements; the matrix reads the edges of
-    those (as it read the words), though the record holds every one."""
+def test_every_movement_a_path_leaves_out_makes_its_elements_incomplete():
+    """A path's reason names its first three movements, but every movement it leaves out
+    makes the elements it crosses incomplete (a pass there would not be earned)."""
     from types import SimpleNamespace
 
     edges = {f"E{i}": SimpleNamespace(layer="TWY_CL", name=f"T{i}") for i in range(1, 11)}
     part = LeftOut("path", "5 movement(s) (...) not analysed: why", edges=tuple(edges))
     run = SimpleNamespace(network=SimpleNamespace(edges=edges), left_out=(part,), stands=[],
                           template=SimpleNamespace(context_layers=lambda kind: ()))
-    assert set(_left_out(run)) == {("taxiway", f"T{i}") for i in range(1, 7)}
+    assert set(_left_out(run)) == {("taxiway", f"T{i}") for i in range(1, 11)}

@@ -43,7 +43,6 @@ import numpy as np
 
 from dxfturn.analysis.names import movement_name, stand_words
 from dxfturn.errors import DxfturnError
-from dxfturn.model import PATHS_NAMED
 from dxfturn.present.entries import entry_id
 from dxfturn.present.scale import Scale, deg
 from dxfturn.present.verdicts import run_verdict
@@ -460,11 +459,9 @@ def _left_out(run: Any) -> dict[tuple, list[str]]:
     runway = _runway_layers(run)
     stands = {st.stand.name for st in run.stands}
     for part in run.left_out:
-        # a path's reason names its first PATHS_NAMED movements, and the matrix reads the
-        # edges of those: the record holds every one (reading them all would mark more
-        # elements incomplete, a change of the matrix left to a decision of its own)
-        named = part.edges[:2 * PATHS_NAMED] if part.code == "path" else part.edges
-        found = {(_kind(edges[e].layer, runway), edges[e].name) for e in named if e in edges and edges[e].name}
+        # every movement left out makes its elements incomplete, not only those the reason
+        # names (its first PATHS_NAMED): a pass over an element one of them crosses is not earned
+        found = {(_kind(edges[e].layer, runway), edges[e].name) for e in part.edges if e in edges and edges[e].name}
         found |= {("stand", n) for n in part.stands if n in stands}
         for el in found:
             out.setdefault(el, []).append(part.reason)
