@@ -33,11 +33,12 @@ def network_with_buildings(path: Path, shift: float = 0.0) -> Path:
 
 
 def same_report(a: dict, b: dict, path: str = "") -> list[str]:
-    """Where two reports differ, key by key (none ignored: the pipeline's report holds no
-    timing, and the cache's own entry is added by ``check`` only)."""
+    """Where two reports differ, key by key; only the time each report was made
+    (``created``, to the second: two reports made a moment apart may straddle a second)
+    is left out. The cache's own entry is added by ``check`` only."""
     if isinstance(a, dict) and isinstance(b, dict):
         out = [f"{path}.{k}: only in one" for k in set(a) ^ set(b)]
-        for k in set(a) & set(b):
+        for k in (set(a) & set(b)) - ({"created"} if not path else set()):
             out += same_report(a[k], b[k], f"{path}.{k}")
         return out
     if isinstance(a, list) and isinstance(b, list):
