@@ -103,8 +103,11 @@ def _child(job: dict) -> dict:
     res = dxfturn.run(src, fleet if len(fleet) > 1 else fleet[0], **options)
     if options.get("draw", True) is False:     # a check: the run, nothing written
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        workers = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
         stats = getattr(res, "cache_stats", None)
-        return {"wall": wall, "cpu": cpu, "analysed": None if stats is None else stats.analysed,
+        return {"wall": wall, "cpu": cpu + workers, "worker_cpu": workers,
+                "analysed": None if stats is None else stats.analysed,
                 "movements": None if stats is None else stats.total}
     out = out_dir / f"{src.stem}_{len(fleet)}.dxf"
     dxfturn.write(res, out)

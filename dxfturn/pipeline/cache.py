@@ -178,17 +178,19 @@ def _digest(*parts: Any, skip: tuple = (), memo: dict | None = None) -> str:
 
 # -- windows -----------------------------------------------------------------------------------
 
-def reach(settings: Settings, route: Route) -> tuple[float, float]:
+def reach(settings: Settings, route: Route, parts: list | None = None) -> tuple[float, float]:
     """(``L``, the obstacle window's radius) for a route, metres from its guideline.
 
     ``L`` bounds how far any point of the aircraft (and of its tug) is from the datum,
     which is on the guideline; the window covers every part's reach of
     :func:`~dxfturn.checks.obstacles._pairs_in_reach` (see the module docstring).
+    ``parts``: the aircraft's :func:`~dxfturn.checks.parts.aircraft_parts` for these
+    settings, when already cut.
     """
     ac = settings.aircraft
     d = max(float(ac.datum_length(settings.guide)), 1e-6)
     datum = np.array([d, 0.0])
-    parts = aircraft_parts(ac, heights=settings.vertical is not None)
+    parts = aircraft_parts(ac, heights=settings.vertical is not None) if parts is None else parts
     far = [float(np.hypot(*(np.asarray(p.centre, float) - datum))) + float(p.radius) for p in parts]
     r_max = max(float(p.r_max) for p in parts)
     pts = np.asarray(ac.outline, float).reshape(-1, 2)
@@ -226,6 +228,7 @@ class Windows:
         geom = getattr(pavement, "geometry", pavement)
         self.geometry = geom
         self.segments = None
+        self._parts: dict = {}        # id(aircraft) -> (aircraft, with heights, its parts)
         if geom is not None:
             tree = getattr(pavement, "tree", None)
             if tree is not None:
@@ -240,7 +243,13 @@ class Windows:
     def key(self, route: Route, settings: Settings) -> tuple[str, str, float, float]:
         """(hash of the pavement and obstacles in the route's windows, of the pavement
         alone, L, pavement window)."""
-        big, r_obs = reach(settings, route)
+        # the parts are the aircraft's: cut once for all the routes (held with the aircraft)
+        held = self._parts.get(id(settings.aircraft))
+        if held is None or held[1] != (settings.vertical is not None):
+            held = self._parts[id(settings.aircraft)] = (
+                settings.aircraft, settings.vertical is not None,
+                aircraft_parts(settings.aircraft, heights=settings.vertical is not None))
+        big, r_obs = reach(settings, route, held[2])
         r_pav = max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD)
         line = _line(route)
         h = hashlib.sha256(MAGIC)
