@@ -120,10 +120,9 @@ class _Arcs:
     def side(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
         """``Arc.side`` of each point for the arc of the same position in ``rows``: the
         side of the circle inside the arc's span, beyond it that of the nearer end's
-        tangent line (the lines ``Arc.side`` makes, made once per arc)."""
+        tangent line (:meth:`Arc.end_tangents`, made once per arc)."""
         if self._tangents is None:
-            ends = [(Line(tuple(sg.start - unit(sg.start_heading)), tuple(sg.start)),
-                     Line(tuple(sg.end), tuple(sg.end + unit(sg.end_heading)))) for sg in self._pieces]
+            ends = [sg.end_tangents() for sg in self._pieces]
             self._tangents = [(np.array([ln.p0 for ln, _ in ends], float).reshape(-1, 2),
                                unit(np.array([ln._phi for ln, _ in ends], float)).reshape(-1, 2)),
                               (np.array([ln.p0 for _, ln in ends], float).reshape(-1, 2),
@@ -259,13 +258,10 @@ class _PieceIndex:
         best_j, best_d = np.full(n, -1, dtype=int), np.full(n, np.inf)
         if not len(i):
             return best_j, best_d
-        d = self._exact(i, j, pts)
         if not ordered:
-            order = np.lexsort((j, d, i))     # per point: smallest distance, then lowest piece index
-            i, j, d = i[order], j[order], d[order]
-            first = np.unique(i, return_index=True)[1]
-            best_j[i[first]], best_d[i[first]] = j[first], d[first]
-            return best_j, best_d
+            order = np.lexsort((j, i))
+            i, j = i[order], j[order]
+        d = self._exact(i, j, pts)
         # by point then piece: each point's minimum, then the first pair that has it
         starts = np.flatnonzero(np.r_[True, i[1:] != i[:-1]])
         low = np.minimum.reduceat(d, starts)

@@ -221,9 +221,14 @@ class Arc(Segment):
         radial = np.where(inside, self.sign, -self.sign)
         # beyond the arc's span the nearest point is an end: the side of its tangent line
         near_start = np.hypot(*(pts - self.start).T) <= np.hypot(*(pts - self.end).T)
-        at_start = Line(tuple(self.start - unit(self.start_heading)), tuple(self.start)).side(pts)
-        at_end = Line(tuple(self.end), tuple(self.end + unit(self.end_heading))).side(pts)
-        return np.where(self.within(pts), radial, np.where(near_start, at_start, at_end))
+        before, after = self.end_tangents()
+        return np.where(self.within(pts), radial, np.where(near_start, before.side(pts), after.side(pts)))
+
+    def end_tangents(self) -> tuple[Line, Line]:
+        """The unit tangent lines into its start and out of its end: beyond its span the
+        side of a point is theirs."""
+        return (Line(tuple(self.start - unit(self.start_heading)), tuple(self.start)),
+                Line(tuple(self.end), tuple(self.end + unit(self.end_heading))))
 
     def drawing_stations(self, step: float) -> np.ndarray:
         # at least one point every 2 degrees so arcs look round at any step

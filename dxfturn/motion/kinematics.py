@@ -191,15 +191,15 @@ class Motion:
         idx, local = self.guideline.locate(s)
         out = np.empty(len(s))
         # straights and arcs at once: a densely drawn centerline has tens of thousands of them
+        b0 = np.asarray(self.segment_beta)
         straight = self.guideline._lines.row[idx] >= 0
         if straight.any():
-            out[straight] = propagate_line(np.asarray(self.segment_beta)[idx[straight]], local[straight], self.d)
+            out[straight] = propagate_line(b0[idx[straight]], local[straight], self.d)
         arcs = self.guideline._arcs
         round_ = arcs.row[idx] >= 0
         if round_.any():
             rows = arcs.row[idx[round_]]
-            out[round_] = propagate_arc(np.asarray(self.segment_beta)[idx[round_]], local[round_], arcs.radius[rows],
-                                        arcs.sign[rows], self.d)
+            out[round_] = propagate_arc(b0[idx[round_]], local[round_], arcs.radius[rows], arcs.sign[rows], self.d)
         rest = np.flatnonzero(~(straight | round_))
         for i, m in by_segment(idx[rest]):
             out[rest[m]] = self._segment_beta(i, local[rest[m]])

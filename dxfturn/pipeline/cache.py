@@ -228,7 +228,6 @@ class Windows:
         geom = getattr(pavement, "geometry", pavement)
         self.geometry = geom
         self.segments = None
-        self._parts: dict = {}        # id(aircraft) -> (aircraft, with heights, its parts)
         if geom is not None:
             tree = getattr(pavement, "tree", None)
             if tree is not None:
@@ -240,16 +239,10 @@ class Windows:
         geoms = [getattr(o, "geometry", o) for o in self.obstacles]
         self.obs_tree = STRtree(geoms) if geoms else None
 
-    def key(self, route: Route, settings: Settings) -> tuple[str, str, float, float]:
+    def key(self, route: Route, settings: Settings, parts: list | None = None) -> tuple[str, str, float, float]:
         """(hash of the pavement and obstacles in the route's windows, of the pavement
-        alone, L, pavement window)."""
-        # the parts are the aircraft's: cut once for all the routes (held with the aircraft)
-        held = self._parts.get(id(settings.aircraft))
-        if held is None or held[1] != (settings.vertical is not None):
-            held = self._parts[id(settings.aircraft)] = (
-                settings.aircraft, settings.vertical is not None,
-                aircraft_parts(settings.aircraft, heights=settings.vertical is not None))
-        big, r_obs = reach(settings, route, held[2])
+        alone, L, pavement window); ``parts`` as :func:`reach` takes them."""
+        big, r_obs = reach(settings, route, parts)
         r_pav = max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD)
         line = _line(route)
         h = hashlib.sha256(MAGIC)
@@ -380,13 +373,16 @@ def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tupl
     gkeys, mkeys, reaches, pkeys = [], [], [], []
     hashed: dict = {}        # id -> (settings, digest): most routes share the run's own settings
     memo: dict = {}          # objects several routes share (edges' guidelines), hashed once
+    # the aircraft's parts, cut once for every route (a route's own settings change its
+    # context and clearances, not the aircraft or the vertical clearance)
+    parts = aircraft_parts(settings.aircraft, heights=settings.vertical is not None)
     for r in routes:
         stretches = [settings.stretches(r, d) for d in settings.directions]
         own = settings.for_route(r)
         if id(own) not in hashed:
             hashed[id(own)] = (own, _digest(own, skip=GLOBAL_FIELDS))
         g = _digest(r, stretches, hashed[id(own)][1], memo=memo)
-        w, paved, big, r_pav = windows.key(r, settings)
+        w, paved, big, r_pav = windows.key(r, settings, parts)
         gkeys.append(g)
         mkeys.append(_digest(g, w))
         pkeys.append(_digest(g, paved))
