@@ -295,13 +295,13 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         target("Krakow network, A320, --fillet none", none["cpu"], TARGETS_22["krakow_none_cpu"], "CPU s",
                f"wall {none['wall']:.1f} s")
         codes = FLEET[::5][:sample]    # every fifth of the fleet: from CRJ9 to B77W
-        # as `dxfturn compat` runs a fleet: nothing drawn
-        many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "draw": False})
+        # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed
+        many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "draw": False, "fillets": "none"})
         n_lib = _library_size()
         estimate = many["wall"] / len(codes) * n_lib / 60.0
         target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
                f"ESTIMATE from {len(codes)} aircraft ({many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
-               f"--jobs 0 on {os.cpu_count()} cores), default fillets, nothing drawn (as compat runs it)")
+               f"--jobs 0 on {os.cpu_count()} cores), no fillets, nothing drawn (as compat runs it)")
         check = _incremental(work, opts)
         mid = check["median"]
         spread = ", ".join(f"{r['percent']:.0f} % ({r['analysed']})" for r in check["buildings"])

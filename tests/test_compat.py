@@ -60,9 +60,11 @@ def compat_drawing(folder: Path) -> Path:
 def study(tmp_path_factory):
     folder = tmp_path_factory.mktemp("compat")
     drawing = compat_drawing(folder)
-    res = invoke("compat", drawing, "--fleet", ",".join(FLEET), "-o", folder / "study", "--fillet", "none",
+    res = invoke("compat", drawing, "--fleet", ",".join(FLEET), "-o", folder / "study",
                  "--fail-on-violation")
-    singles = {code: dxfturn.run(drawing, code, fillets="none") for code in FLEET}
+    # each aircraft's own run designs and proves its fillets: compat designs none, and
+    # its rows must be the same (cli/compat.py NOT_TAKEN)
+    singles = {code: dxfturn.run(drawing, code) for code in FLEET}
     return {"folder": folder, "drawing": drawing, "cli": res, "singles": singles,
             "csv": list(csv.DictReader(open(folder / "study.csv", encoding="utf-8"))),
             "json": json.loads((folder / "study.json").read_text(encoding="utf-8"))}
@@ -103,6 +105,8 @@ def test_rows_are_each_aircrafts_own_results(study):
             assert row["places"] == " ".join(str(p) for p in places)
             assert row["bounded_by"] == "computed" and entry["bounded_by"] is None
     assert n == len(rows) == len(study["csv"]) == study["json"]["results"]["total"]
+    # the singles did design and prove fillets, so the rows are the same with and without them
+    assert any(e["fillet_proofs"] for e in study["singles"]["B744"].report()["routes"])
     # the small aircraft passes the tight turn, the big one fails it, with its places
     b = [r for r in study["csv"] if r["elements"] == "taxiway:B"]
     assert {r["aircraft"]: r["verdict"] for r in b} == {"A320": "pass", "B744": "fail"}
@@ -159,7 +163,7 @@ def test_the_map_is_a_real_image(study):
 def test_files_it_did_not_make_are_kept(study, tmp_path):
     other = tmp_path / "mine.csv"
     other.write_text("a,b\n1,2\n", encoding="utf-8")
-    res = invoke("compat", study["drawing"], "--fleet", "A320", "-o", tmp_path / "mine", "--fillet", "none")
+    res = invoke("compat", study["drawing"], "--fleet", "A320", "-o", tmp_path / "mine")
     assert res.exit_code == 2 and "was not written by dxfturn compat" in res.output
     assert other.read_text(encoding="utf-8") == "a,b\n1,2\n"
     assert csv_is_ours(study["folder"] / "study.csv") and not csv_is_ours(other)
@@ -205,7 +209,7 @@ def test_a_twin_in_the_fleet_is_bounded_not_computed(tmp_path):
     """MD81 and MD88 have the same analysis data (rules.aircraft.twins): the matrix holds
     both aircraft's rows, the MD88's bounded by the MD81, with the same figures."""
     drawing = compat_drawing(tmp_path)
-    res = invoke("compat", drawing, "--fleet", "MD81,MD88", "-o", tmp_path / "twins", "--fillet", "none")
+    res = invoke("compat", drawing, "--fleet", "MD81,MD88", "-o", tmp_path / "twins")
     rows = list(csv.DictReader(open(tmp_path / "twins.csv", encoding="utf-8")))
     md81 = [r for r in rows if r["aircraft"] == "MD81"]
     md88 = [r for r in rows if r["aircraft"] == "MD88"]
@@ -215,3 +219,8 @@ def test_a_twin_in_the_fleet_is_bounded_not_computed(tmp_path):
     assert [{k: v for k, v in r.items() if k not in skip} for r in md88] == \
         [{k: v for k, v in r.items() if k not in skip} for r in md81]
     assert f"results: {len(md81)} computed, {len(md88)} bounded" in res.output
+
+
+def test_compat_designs_no_fillets_and_says_so_if_asked(tmp_path, study):
+    res = invoke("compat", study["drawing"], "--fleet", "A320", "-o", tmp_path / "f", "--fillet", "icao")
+    assert res.exit_code == 2 and "--fillet" in res.output

@@ -29,9 +29,14 @@ from dxfturn.present.compat import aircraft_facts, compat_summary, matrix_of, ou
 from dxfturn.rules.aircraft import list_aircraft
 
 #: ``run``'s options that ``compat`` does not take: it writes no drawing, report or
-#: preview of its own (``--fleet`` and ``-o`` it takes with another meaning).
+#: preview of its own (``--fleet`` and ``-o`` it takes with another meaning), and it
+#: designs no fillets (``--fillet``, ``--taxiway-width``, ``--m1``): the matrix is of the
+#: drawing as it is paved. A route's violations and the run's incomplete reasons are found
+#: before any fillet is designed (:func:`dxfturn.analysis.route.analyse_route`), so no
+#: figure of the matrix depends on them, and their design and proofs were half of a
+#: compat run's time (tests/test_compat.py checks the matrix against a run with fillets).
 NOT_TAKEN = ("aircraft_name", "fleet", "output", "in_place", "report", "preview", "preview_pages", "html",
-             "save_expected")
+             "save_expected", "fillet_method", "taxiway_width", "m1")
 #: ``compat``'s options, in the order of its ``--help``.
 COMPAT_OPTIONS = ("fleet", "output", *(n for n in RUN_OPTIONS if n not in NOT_TAKEN))
 
@@ -58,8 +63,8 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     # the command line loads no adapter (tests/test_architecture.py)
     import dxfturn.io.compat as study
     aircraft = fleet_of(fleet)
-    # the matrix and the map need no drawing: nothing drawn is built (Options.draw)
-    options = replace(to_options(analysis), draw=False)
+    # the matrix and the map need no drawing and no fillets (NOT_TAKEN): neither is built
+    options = replace(to_options(analysis), draw=False, fillets="none")
     options.validate()
     if not input.is_file():
         fail(f"input drawing {input} not found" if not input.exists() else
