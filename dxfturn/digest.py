@@ -25,6 +25,13 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
     ``memo`` (id -> (object, digest)) hashes an object met again (a guideline shared by a
     route and its movement, the run's aircraft) once: its digest stands for it.
     """
+    # the leaves first: most of what is fed is numbers, which no memo holds
+    if x is None or isinstance(x, (bool, int, str, bytes)):
+        h.update(repr((type(x).__name__, x)).encode())
+        return
+    if isinstance(x, float):
+        h.update(b"f" + struct.pack("<d", x))
+        return
     if depth > 40:
         raise ValueError("structure too deep to hash")
     if memo is not None and not skip and is_dataclass(x) and not isinstance(x, type):
@@ -37,11 +44,7 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
         if got is not None:
             h.update(b"m" + got[1])
             return
-    if x is None or isinstance(x, (bool, int, str, bytes)):
-        h.update(repr((type(x).__name__, x)).encode())
-    elif isinstance(x, float):
-        h.update(b"f" + struct.pack("<d", x))
-    elif isinstance(x, np.ndarray):
+    if isinstance(x, np.ndarray):
         h.update(f"nd{x.dtype.str}{x.shape}".encode())
         h.update(np.ascontiguousarray(x).tobytes())
     elif isinstance(x, np.generic):

@@ -174,3 +174,51 @@ def test_check_says_what_was_reused(tmp_path):
     shutil.rmtree(tmp_path / "E.cache")
     invoke("check", before, "--expect", expect, "-q")
     assert not (tmp_path / "E.cache").exists()
+
+
+def test_the_movements_are_kept_too_and_remade_when_what_they_read_changes(tmp_path, monkeypatch):
+    """An unchanged check takes the movements from the store as well (pipeline.running.
+    _network_movements not called); a damaged file of them is ignored with a warning and
+    they are made again; the result is always the full run's."""
+    from dxfturn.pipeline import running
+    calls = []
+    real = running._network_movements
+    monkeypatch.setattr(running, "_network_movements", lambda *a: calls.append(1) or real(*a))
+    drawing = network_with_buildings(tmp_path / "n.dxf")
+    cache = tmp_path / "c"
+    first = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    assert len(calls) == 1
+    kept = sorted(cache.glob("movements-*.pickle"))
+    assert len(kept) == 1
+    again = pipeline.run(drawing, "A320", cache=cache, fillets="none", snapshot_every=20.0)
+    assert len(calls) == 1 and again.cache_stats.analysed == 0
+    assert same_report(first.report(), again.report()) == []
+    # another aircraft, or an option a movement reads, makes them again under its own key
+    pipeline.run(drawing, "A320", cache=cache, fillets="none", max_kink=5.0)
+    assert len(calls) == 2 and len(list(cache.glob("movements-*.pickle"))) == 2
+    kept[0].write_bytes(kept[0].read_bytes()[:-20] + b"x" * 20)
+    damaged = pipeline.run(drawing, "A320", cache=cache, fillets="none")
+    assert len(calls) == 3
+    assert any("movements-" in w and "checksum" in w for w in damaged.cache_stats.warnings)
+    assert same_report(first.report(), damaged.report()) == []
+
+
+def test_the_keys_are_the_same_in_every_process(tmp_path):
+    """Keys are made of canonical forms only: two processes with other string hashes
+    (PYTHONHASHSEED, which orders sets) keep one file of movements, and the second takes
+    everything from the store."""
+    import os
+    import subprocess
+    import sys
+    drawing = network_with_buildings(tmp_path / "n.dxf")
+    cache = tmp_path / "c"
+    code = ("import sys; from dxfturn import pipeline; r = pipeline.run(sys.argv[1], 'A320', cache=sys.argv[2], "
+            "fillets='none', draw=False); print(r.cache_stats.analysed)")
+    said = []
+    for seed in ("1", "5"):      # two orders of the template's runway layers (a set)
+        env = {**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(REPO)}
+        done = subprocess.run([sys.executable, "-c", code, str(drawing), str(cache)], env=env, capture_output=True,
+                              text=True, check=True)
+        said.append(int(done.stdout.split()[-1]))
+    assert said[0] > 0 and said[1] == 0
+    assert len(list(cache.glob("movements-*.pickle"))) == 1

@@ -80,6 +80,17 @@ movement keys without the obstacles) and only some members' obstacle windows cha
 members alone are swept and checked again and given the stored fillets, references and proofs
 (:func:`_recheck_obstacles`); each stored cluster is found by its paved keys through a small
 index file. Moving a building then costs the movements that pass it, not their clusters.
+
+Movements
+---------
+The movements themselves (:func:`dxfturn.pipeline.running._network_movements`: the
+guidelines through the corners, the histories, the push-backs, the end turns) are kept
+whole by :func:`remembered`, under the digest of everything they read, which the caller
+lists: the network, the corner radius, the stand ends (the stands, and the buildings that
+make a dead end a stand, as they were read), the stands, the pavement, the aircraft, the
+standard, the runway layers, the drawing's frame and every option but those that only run
+or draw. Obstacles enter only through the stand ends, so moving a building elsewhere keeps
+them.
 """
 from __future__ import annotations
 
@@ -239,27 +250,43 @@ class Windows:
         geoms = [getattr(o, "geometry", o) for o in self.obstacles]
         self.obs_tree = STRtree(geoms) if geoms else None
 
-    def key(self, route: Route, settings: Settings, parts: list | None = None) -> tuple[str, str, float, float]:
-        """(hash of the pavement and obstacles in the route's windows, of the pavement
-        alone, L, pavement window); ``parts`` as :func:`reach` takes them."""
-        big, r_obs = reach(settings, route, parts)
-        r_pav = max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD)
-        line = _line(route)
-        h = hashlib.sha256(MAGIC)
-        if self.geometry is None:
-            h.update(b"no pavement")
-        else:
-            idx = np.sort(self.seg_tree.query(line, predicate="dwithin", distance=r_pav))
-            h.update(shapely.get_coordinates(self.segments[idx]).tobytes())
-            g = route.guideline
-            pts = g.point(np.array([0.0, 0.5 * g.length, g.length]))
-            h.update(np.asarray(shapely.intersects_xy(self.geometry, pts[:, 0], pts[:, 1])).tobytes())
-        paved = h.hexdigest()
-        h.update(f"obstacles {len(self.obstacles) > 0}".encode())
-        if self.obs_tree is not None:
-            for i in np.sort(self.obs_tree.query(line, predicate="dwithin", distance=r_obs)):
+    def keys(self, routes: Sequence[Route], settings: Settings,
+             parts: list | None = None) -> list[tuple[str, str, float, float]]:
+        """For each route: (hash of the pavement and obstacles in its windows, of the
+        pavement alone, L, pavement window); ``parts`` as :func:`reach` takes them. The
+        windows of all the routes are found in one query of each tree."""
+        reaches = [reach(settings, r, parts) for r in routes]
+        lines = [_line(r) for r in routes]
+        r_pav = [max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD) for _, r_obs in reaches]
+        paved = self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
+        near = self._near(self.obs_tree, lines, [r_obs for _, r_obs in reaches])
+        out = []
+        for n, route in enumerate(routes):
+            h = hashlib.sha256(MAGIC)
+            if self.geometry is None:
+                h.update(b"no pavement")
+            else:
+                h.update(shapely.get_coordinates(self.segments[paved[n]]).tobytes())
+                g = route.guideline
+                pts = g.point(np.array([0.0, 0.5 * g.length, g.length]))
+                h.update(np.asarray(shapely.intersects_xy(self.geometry, pts[:, 0], pts[:, 1])).tobytes())
+            pkey = h.hexdigest()
+            h.update(f"obstacles {len(self.obstacles) > 0}".encode())
+            for i in near[n]:
                 feed(h, self.obstacles[int(i)])
-        return h.hexdigest(), paved, big, r_pav
+            out.append((h.hexdigest(), pkey, reaches[n][0], r_pav[n]))
+        return out
+
+    @staticmethod
+    def _near(tree: STRtree | None, lines: list, distance: list) -> list[np.ndarray]:
+        """For each line, the sorted indices of the tree's geometries within its distance."""
+        if tree is None or not lines:
+            return [np.zeros(0, int) for _ in lines]
+        which, idx = tree.query(lines, predicate="dwithin", distance=np.asarray(distance, float))
+        order = np.lexsort((idx, which))
+        which, idx = which[order], idx[order]
+        cut = np.searchsorted(which, np.arange(len(lines) + 1))
+        return [idx[cut[n]:cut[n + 1]] for n in range(len(lines))]
 
 
 def _local(res: Any, big: float, r_pav: float) -> bool:
@@ -324,6 +351,24 @@ class Store:
             self.stats.warnings.append(f"cache entry not written to {self.path}: {exc}")
 
 
+def remembered(path: str | Path, what: str, reads: tuple, make: Callable[[], Any]) -> tuple[Any, list[str]]:
+    """``make()``, kept in the store at ``path`` under ``what`` and the digest of ``reads``
+    (everything ``make`` reads: the caller's to give): loaded when kept, else made and
+    kept. Returns the value and the store's warnings (a file ignored or not written;
+    inputs with no canonical form, which make it without the store)."""
+    stats = CacheStats()
+    try:
+        name = f"{what}-{_digest(what, *reads)}"
+    except ValueError as exc:
+        return make(), [f"the cache is not used for the {what}: {exc}"]
+    store = Store(path, stats)
+    value = store.load(name)
+    if value is None:
+        value = make()
+        store.save(name, value)
+    return value, stats.warnings
+
+
 # -- the analysis --------------------------------------------------------------------------------
 
 def _curve_points(res: Any) -> np.ndarray:
@@ -376,13 +421,12 @@ def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tupl
     # the aircraft's parts, cut once for every route (a route's own settings change its
     # context and clearances, not the aircraft or the vertical clearance)
     parts = aircraft_parts(settings.aircraft, heights=settings.vertical is not None)
-    for r in routes:
+    for r, (w, paved, big, r_pav) in zip(routes, windows.keys(routes, settings, parts)):
         stretches = [settings.stretches(r, d) for d in settings.directions]
         own = settings.for_route(r)
         if id(own) not in hashed:
             hashed[id(own)] = (own, _digest(own, skip=GLOBAL_FIELDS))
         g = _digest(r, stretches, hashed[id(own)][1], memo=memo)
-        w, paved, big, r_pav = windows.key(r, settings, parts)
         gkeys.append(g)
         mkeys.append(_digest(g, w))
         pkeys.append(_digest(g, paved))

@@ -31,7 +31,7 @@ from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
 from dxfturn.parallel import each_job, map_jobs
-from dxfturn.pipeline.cache import analyse_cached
+from dxfturn.pipeline.cache import analyse_cached, remembered
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import Options
 from dxfturn.pipeline.reading import Reading, read
@@ -54,6 +54,9 @@ if TYPE_CHECKING:
     from dxfturn.io.read.document import Drawing
     from dxfturn.rules.aircraft import Aircraft
 
+#: Options that no movement reads: how a run is carried out or drawn (the key of the
+#: movements kept in an incremental check's store leaves them out).
+ONLY_RUN = ("jobs", "cache", "draw", "snapshot_every", "plot_scale", "detail", "label", "envelope")
 #: What :func:`run_each` keeps of each aircraft's result.
 T = TypeVar("T")
 
@@ -163,19 +166,23 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     # the movements depend on the datum only; the settings are then built once, for them
     skipped = []        # what was left out: the run is incomplete, the routes analysed are not
     left = []           # the same, typed (LeftOut), in the same order
+    kept: list[str] = []     # the store's warnings on the movements (opt.cache)
     if net is not None:
         radius, why = corner_radius(ac, reading.standard, opt.guide)
         net = network.for_radius(net, radius)
         d = ac.datum_length(opt.guide)
         ends = stand_ends(net, reading.sites, stand_depth(ac), opt.stand_departure, reading.pushback, d)
-        towed = network.for_radius(reading.network, pushback_radius(ac.nose_gear_to_main_gear))
-        runway = runway_edges(net, reading.template.context_layers("runway"))
-        turns = [] if (opt.path or opt.from_point or opt.to_point) else end_turns(
-            net, ends, runway, pavement, ac, reading.standard, opt.guide)
-        found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide)),
-                           [t.movement for t in turns if t.movement is not None], skipped)
-        left = at_stands_left(skipped, ends, reading.sites.stands if reading.sites is not None else ())
-        left += corner_left_out(net, drawing, why)
+        make = lambda: _network_movements(net, ends, ac, opt, reading, why)      # noqa: E731
+        if opt.cache is None:
+            net, ends, turns, found, skipped, left = make()
+        else:
+            # everything _network_movements reads (ends: the stands and the buildings as they
+            # are read), the options but those that only run or draw: kept in the store
+            reads = (reading.network, radius, why, ends, reading.sites.stands if reading.sites is not None else (),
+                     getattr(pavement, "geometry", pavement), ac, reading.standard,
+                     sorted(reading.template.context_layers("runway")), drawing.origin, drawing.metres_per_unit,
+                     drawing.units, {f.name: getattr(opt, f.name) for f in fields(opt) if f.name not in ONLY_RUN})
+            (net, ends, turns, found, skipped, left), kept = remembered(opt.cache, "movements", reads, make)
     else:
         found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, left)
         found = [_lined_up(r, ac, reading, opt) for r in found]
@@ -197,6 +204,7 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     elif opt.cache is not None:         # incremental: unchanged movements from the store
         results, linked, cached = analyse_cached(found, settings, pavement, obstacles, opt.cache, net is not None,
                                                  say, opt.jobs)
+        cached.warnings[:0] = kept
         groups = linked if net is not None else []
     elif net is not None:
         results, groups = analyse_network(found, settings, pavement, obstacles, progress=say, jobs=opt.jobs)
@@ -223,6 +231,28 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
                   list(reading.near_misses), tuple(opt.ignore_types), not_analysed=skipped,
                   stands=listing, end_turns=turns if net is not None else [], places=places, drawn=opt.draw,
                   cache_stats=cached, left_out=tuple(left))
+
+
+def _network_movements(net: network.Network, ends: dict, ac: Aircraft, opt: Options, reading: Reading,
+                       why: str) -> tuple:
+    """An aircraft's movements on its network ``net`` (the reading's, for its corner
+    radius), with stand ends ``ends``: (net, ends, the end turns, the routes, the reasons
+    and the typed parts left out). They read the network, the stands, the pavement (the
+    end turns), the aircraft, the options and the drawing's frame, never the obstacles:
+    an incremental check keeps them in its store (:func:`dxfturn.pipeline.cache.remembered`).
+    ``net`` and ``ends`` are returned with the rest so that what is kept refers to them."""
+    drawing, pavement = reading.drawing, reading.pavement
+    d = ac.datum_length(opt.guide)
+    skipped: list[str] = []
+    towed = network.for_radius(reading.network, pushback_radius(ac.nose_gear_to_main_gear))
+    runway = runway_edges(net, reading.template.context_layers("runway"))
+    turns = [] if (opt.path or opt.from_point or opt.to_point) else end_turns(
+        net, ends, runway, pavement, ac, reading.standard, opt.guide)
+    found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide)),
+                       [t.movement for t in turns if t.movement is not None], skipped)
+    left = at_stands_left(skipped, ends, reading.sites.stands if reading.sites is not None else ())
+    left += corner_left_out(net, drawing, why)
+    return net, ends, turns, found, skipped, left
 
 
 def _drawn(results: list, corners: list, obstacles: list, places: list, settings: Settings, opt: Options,
