@@ -64,3 +64,29 @@ def test_a_twin_with_jobs_is_the_same_and_the_fleet_keeps_its_order():
     assert [r.settings.aircraft.code for r in forked.results] == ["MD88", "B738", "MD81"]
     assert [_without(r.report()) for r in forked.results] == [_without(r.report()) for r in serial.results]
     assert all(e["bounded_by"] == "MD88" for e in forked.results[2].report()["routes"])
+
+
+def test_a_type_smaller_in_every_dimension_can_come_nearer_an_edge(tmp_path):
+    """Why no wider bound is used (rules.aircraft.twins): the A320 is smaller than the
+    B744 in every dimension that enters a margin (span, gear width, datum length,
+    wheelbase), yet on the same straight it comes nearer the pavement edge, because the
+    edge checked is that of a hole between the B744's legs (an unpaved strip 3.5 to 4.2 m
+    left of the centerline, on PAVEMENT_HOLES). The A320's outer tyre edge (4.475 m) is
+    0.275 m from it; the B744's body gear (2.70 m) 0.8 m and its wing gear (6.3 m) 2.1 m."""
+    from conftest import new_drawing, save
+    doc, msp = new_drawing()
+    msp.add_lwpolyline([(0, 0), (400, 0)], dxfattribs={"layer": "TWY_CL"})
+    msp.add_lwpolyline([(-100, -30), (500, -30), (500, 30), (-100, 30)], close=True,
+                       dxfattribs={"layer": "PAVEMENT"})
+    msp.add_lwpolyline([(150, 3.5), (250, 3.5), (250, 4.2), (150, 4.2)], close=True,
+                       dxfattribs={"layer": "PAVEMENT_HOLES"})
+    drawing = save(tmp_path, doc, "strip.dxf")
+    small, big = (dxfturn.run(drawing, code, fillets="none", draw=False) for code in ("A320", "B744"))
+    a, b = small.settings.aircraft, big.settings.aircraft
+    for f in ("wingspan", "main_gear_width", "nose_gear_to_main_gear", "cockpit_to_main_gear", "length"):
+        assert getattr(a, f) < getattr(b, f), f
+
+    def worst(run):
+        return min(e["min_gear_edge_margin"]["value"] for e in run.report()["routes"])
+    assert worst(small) == pytest.approx(0.275, abs=1e-3)
+    assert worst(big) == pytest.approx(0.8, abs=1e-3)

@@ -17,10 +17,17 @@ whose analysis it is). The proof is this determinism; ``tests/test_twins.py`` ch
 against full runs of library twins, key by key.
 
 A wider bound, that a type smaller in every dimension has no smaller margin on the same
-guideline, is not used: no proof of it for a movement's worst margin is known here. It
-need not hold station by station: on an S-bend the longer type's lag from the first
-curve still holds its gear to one side when the second begins, so which type is nearer
-an edge can change along the bend.
+guideline, is not used, because it is false. The gear check measures each leg's outer
+tyre edges against every edge of the pavement, a hole's too, and a narrower type's tyres
+run where a wider one has none: on a straight with an unpaved strip 3.5 to 4.2 m left
+of the centerline, the A320 (outer tyre edge at 4.475 m) comes 0.275 m from it, the
+B744 (body gear 2.70 m, wing gear 6.3 m) 0.8 m, though the A320 is smaller in span,
+gear width, datum length and wheelbase (``tests/test_twins.py``). Even on pavement
+without holes it need not hold station by station: on an S-bend the longer type's lag
+from the first curve still holds its gear to one side when the second begins, so which
+type is nearer an edge can change along the bend. A bound would need the smaller type's
+tyre tracks proved to lie within the larger one's swept gear area and no hole within
+it; that proof is not made here.
 """
 from __future__ import annotations
 
