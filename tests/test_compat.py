@@ -224,3 +224,17 @@ def test_a_twin_in_the_fleet_is_bounded_not_computed(tmp_path):
 def test_compat_designs_no_fillets_and_says_so_if_asked(tmp_path, study):
     res = invoke("compat", study["drawing"], "--fleet", "A320", "-o", tmp_path / "f", "--fillet", "icao")
     assert res.exit_code == 2 and "--fillet" in res.output
+
+
+def test_a_fleet_through_the_cache_says_what_it_took_from_it(tmp_path, study):
+    store = tmp_path / "store"
+    first = invoke("compat", study["drawing"], "--fleet", "A320,B744", "-o", tmp_path / "one", "--cache", store)
+    again = invoke("compat", study["drawing"], "--fleet", "A320,B744", "-o", tmp_path / "two", "--cache", store)
+    assert "cache: 0 of " in first.output
+    n = json.loads((tmp_path / "two.json").read_text(encoding="utf-8"))["fleet"]
+    total = sum(t["from_cache"]["movements"] for t in n)
+    assert all(t["from_cache"]["reused"] == t["from_cache"]["movements"] for t in n)
+    assert f"cache: {total} of {total} movements taken from it" in again.output
+    # the same rows as without the store
+    rows = list(csv.DictReader(open(tmp_path / "two.csv", encoding="utf-8")))
+    assert rows == [r for r in study["csv"] if r["aircraft"] in ("A320", "B744")]

@@ -154,7 +154,9 @@ def matrix_json(matrix: CompatMatrix, input: Path, paths: dict[str, Path]) -> di
         "units": matrix.units, "verdict": matrix.verdict, "incomplete_reasons": list(matrix.incomplete),
         "results": {"computed": matrix.computed, "bounded": matrix.bounded, "total": len(matrix.rows)},
         "fleet": [{"code": t.code, "name": t.name, "code_letter": t.code_letter, "wingspan_m": t.wingspan,
-                   "verdict": t.verdict, "computed": t.computed, "bounded": t.bounded} for t in matrix.ranked()],
+                   "verdict": t.verdict, "computed": t.computed, "bounded": t.bounded,
+                   "from_cache": None if t.cache is None else {"movements": t.cache[1], "reused": t.cache[0]}}
+                  for t in matrix.ranked()],
         "movements": [_row_json(r) for r in matrix.rows],
         "elements": [_element_json(e) for e in matrix.elements],
         "places": {code: [violation_place_entry(p, scale) for p in places] for code, places in matrix.places.items()},

@@ -162,6 +162,8 @@ class FleetType:
     verdict: str
     computed: int
     bounded: int
+    #: (movements taken from an incremental store, movements in all); None: no store used
+    cache: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -301,8 +303,10 @@ def aircraft_facts(run: Any, bound: Mapping[str, str | None] | None = None, firs
     ac = run.settings.aircraft
     letter = (ac.classification or {}).get("icao_code_letter") or icao_code_letter(ac.wingspan) or ""
     n_bounded = sum(1 for r in rows if r.bounded_by)
+    stats = run.cache_stats
     size = FleetType(run.settings.aircraft_code, ac.name, letter, ac.wingspan,
-                     run_verdict(run.routes, run.incomplete).verdict, len(rows) - n_bounded, n_bounded)
+                     run_verdict(run.routes, run.incomplete).verdict, len(rows) - n_bounded, n_bounded,
+                     None if stats is None else (stats.reused, stats.total))
     lines, points = _geometry(run, scale) if first else ({}, {})
     return AircraftFacts(size, rows, tuple(run.places), tuple((st.stand.name, st.departure, st.note)
                                                                for st in run.stands),
@@ -534,6 +538,10 @@ def compat_summary(matrix: CompatMatrix, files: Sequence[str] = (), verbose: boo
              + (" ..." if len(ranked) > 30 else ""),
              f"results: {matrix.computed} computed, {matrix.bounded} bounded (proved by another aircraft's "
              f"result, not computed), {len(matrix.rows)} in all"]
+    stored = [t.cache for t in ranked if t.cache is not None]
+    if stored:
+        lines.append(f"cache: {sum(r for r, _ in stored)} of {sum(n for _, n in stored)} movements taken from it "
+                     "(inputs unchanged), the others analysed again")
     counts = {t.code: {"pass": 0, "fail": 0, "incomplete": 0} for t in ranked}
     for r in matrix.rows:
         counts[r.aircraft][r.verdict] += 1
