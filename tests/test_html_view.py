@@ -243,9 +243,16 @@ def test_a_movement_is_shown_and_animated(browser, network_view):
     assert n > 0
     assert browser.find_element("id", "movement-info").text.startswith(last + ":")
     browser.find_element("id", "play").click()
-    time.sleep(1.0)
-    swept = browser.execute_script("const v = window.dxfturnView; return v.gd.data[v.traces.swept].x.length")
-    plane = browser.execute_script("const v = window.dxfturnView; return v.gd.data[v.traces.aircraft].x")
+    # the animation draws as the browser gets time: on a loaded machine the first frames
+    # can take over a second, so wait for them (up to 20 s) rather than a fixed time
+    swept, plane, waited = 0, [], 0.0
+    while waited < 20.0:
+        time.sleep(0.25)
+        waited += 0.25
+        swept = browser.execute_script("const v = window.dxfturnView; return v.gd.data[v.traces.swept].x.length")
+        plane = browser.execute_script("const v = window.dxfturnView; return v.gd.data[v.traces.aircraft].x")
+        if swept > 0 and len(plane) > 3:
+            break
     assert swept > 0 and len(plane) > 3 and all(math.isfinite(c) for c in plane)
     # a layer toggle hides its kind
     box = browser.find_element("css selector", "input[data-kind='gear']")
