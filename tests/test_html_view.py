@@ -28,6 +28,17 @@ CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser", s
 CHROMEDRIVER = "/usr/bin/chromedriver"
 
 
+
+def waiting(fn, timeout=20.0):
+    """``fn()`` polled every 0.1 s until it is truthy or ``timeout`` s have passed: the
+    view redraws as the browser gets time, which a loaded machine gives late."""
+    end = time.monotonic() + timeout
+    while True:
+        got = fn()
+        if got or time.monotonic() > end:
+            return got
+        time.sleep(0.1)
+
 def _no_browser() -> str | None:
     """Why the browser tests cannot run here, or None when they can."""
     try:
@@ -186,7 +197,7 @@ def test_the_page_loads_lists_the_places_and_zooms_to_one(browser, network_view)
     assert len(items) == len(places) == len(data["places"])
     before = ranges(browser)
     items[-1].click()
-    time.sleep(0.3)
+    waiting(lambda: ranges(browser) != before)
     (x0, x1), (y0, y1) = ranges(browser)
     p = places[-1]
     assert (x0, x1, y0, y1) != (*before[0], *before[1])
@@ -219,8 +230,7 @@ def test_a_click_on_a_place_on_the_map_zooms_to_it(browser, network_view):
     p = rep["network"]["violation_places"][-1]
     x, y = browser.execute_script(js, p["x"], p["y"])
     click_at(browser, x, y)
-    time.sleep(0.3)
-    chosen = browser.find_elements("css selector", "#places li.chosen")
+    chosen = waiting(lambda: browser.find_elements("css selector", "#places li.chosen"))
     assert len(chosen) == 1, "the click chose a place"
     q = rep["network"]["violation_places"][int(chosen[0].get_attribute("data-i"))]
     (x0, x1), (y0, y1) = ranges(browser)
@@ -271,9 +281,8 @@ def test_route_violations_are_the_places_and_an_overflight_has_its_profile(brows
     count = sum(v["severity"] == "violation" for r in rep["routes"] for v in r["violations"])
     assert len(browser.find_elements("css selector", "#places li")) == count
     browser.find_element("css selector", "#overflights li").click()
-    time.sleep(0.3)
-    title = browser.execute_script("return document.getElementById('profile').data ? "
-                                   "document.getElementById('profile').layout.title.text : ''")
+    title = waiting(lambda: browser.execute_script("return document.getElementById('profile').data ? "
+                                                   "document.getElementById('profile').layout.title.text : ''"))
     assert "vertical 2.3" in title and "required 1" in title
     browser.save_screenshot(str(tmp_path / "profile.png"))
     assert console_errors(browser) == []
