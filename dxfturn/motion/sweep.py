@@ -370,24 +370,18 @@ class Sweep:
             return shapely.Polygon()
         return shapely.union_all(shapely.make_valid(shapely.polygons(self.tug_outlines(st))))
 
-    def _tug_pivots(self) -> list[tuple[float, np.ndarray]]:
-        """Where the nose-wheel angle jumps (a segment start where a line meets an arc),
-        the station and the tug's outlines (j, k, 2) pivoting between its two angles in
-        steps of at most 2 degrees."""
-        m = self.motion
-        out = []
-        for b in self.guideline.starts[1:]:
-            before, after = m.beta(np.array([b - 1e-9, b + 1e-9]))
-            if abs(after - before) > 1e-9:
-                n = int(np.ceil(abs(after - before) / math.radians(2.0))) + 1
-                out.append((float(b), m.tug_points(np.full(n, b), self.tug, np.linspace(before, after, n))))
-        return out
-
     def tug_outlines(self, stations: np.ndarray) -> np.ndarray:
         """The tug's outline (n, k, 2) at ``stations``, and where the nose-wheel angle
         jumps (a line meeting an arc) the tug pivoting between its two angles, in steps
         of at most 2 degrees."""
-        return np.concatenate([self.motion.tug_points(stations, self.tug), *(p for _, p in self._tug_pivots())])
+        m = self.motion
+        out = [m.tug_points(stations, self.tug)]
+        for b in self.guideline.starts[1:]:
+            before, after = m.beta(np.array([b - 1e-9, b + 1e-9]))
+            if abs(after - before) > 1e-9:
+                n = int(np.ceil(abs(after - before) / math.radians(2.0))) + 1
+                out.append(m.tug_points(np.full(n, b), self.tug, np.linspace(before, after, n)))
+        return np.concatenate(out)
 
     def snapshots(self, every: float) -> list[tuple[float, np.ndarray, float]]:
         """(station, U, heading) every ``every`` metres, ends included."""

@@ -511,9 +511,9 @@ def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
     """A cluster's stored results and the members whose obstacles changed: none when its
     movement keys are all unchanged; else, in a network (``pkeys`` given), when a cluster
     of the same members with the same paved keys (geometry and pavement,
-    :meth:`Windows.key`) is stored, that one's results and the members whose movement
+    :meth:`Windows.keys`) is stored, that one's results and the members whose movement
     keys differ (only their obstacles did)."""
-    got = store.load(f"cluster-{_digest('cluster', [mkeys[i] for i in members])}")
+    got = store.load(_cluster_name([mkeys[i] for i in members]))
     if isinstance(got, list) and len(got) == len(members):
         return got, []
     if pkeys is None:
@@ -521,17 +521,22 @@ def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
     index = store.load(f"paved-{_digest('paved', [pkeys[i] for i in members])}")
     if not (isinstance(index, dict) and len(index.get("mkeys", ())) == len(members)):
         return None, []
-    got = store.load(f"cluster-{_digest('cluster', list(index['mkeys']))}")
+    got = store.load(_cluster_name(list(index["mkeys"])))
     if not (isinstance(got, list) and len(got) == len(members)):
         return None, []
     return got, [i for i, old in zip(members, index["mkeys"]) if old != mkeys[i]]
+
+
+def _cluster_name(mkeys: list[str]) -> str:
+    """The store's name of a cluster whose members have movement keys ``mkeys``, in order."""
+    return f"cluster-{_digest('cluster', mkeys)}"
 
 
 def _save_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str], pkeys: Sequence[str],
                   results: list) -> None:
     """A cluster's results under its movement keys, and where to find them by its paved keys."""
     keys = [mkeys[i] for i in members]
-    store.save(f"cluster-{_digest('cluster', keys)}", results)
+    store.save(_cluster_name(keys), results)
     store.save(f"paved-{_digest('paved', [pkeys[i] for i in members])}", {"mkeys": keys})
 
 

@@ -172,17 +172,12 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
         net = network.for_radius(net, radius)
         d = ac.datum_length(opt.guide)
         ends = stand_ends(net, reading.sites, stand_depth(ac), opt.stand_departure, reading.pushback, d)
-        make = lambda: _network_movements(net, ends, ac, opt, reading, why)      # noqa: E731
+        make = lambda: _network_movements(net, ends, ac, opt, reading, why, d)      # noqa: E731
         if opt.cache is None:
             net, ends, turns, found, skipped, left = make()
         else:
-            # everything _network_movements reads (ends: the stands and the buildings as they
-            # are read), the options but those that only run or draw: kept in the store
-            reads = (reading.network, radius, why, ends, reading.sites.stands if reading.sites is not None else (),
-                     getattr(pavement, "geometry", pavement), ac, reading.standard,
-                     sorted(reading.template.context_layers("runway")), drawing.origin, drawing.metres_per_unit,
-                     drawing.units, {f.name: getattr(opt, f.name) for f in fields(opt) if f.name not in ONLY_RUN})
-            (net, ends, turns, found, skipped, left), kept = remembered(opt.cache, "movements", reads, make)
+            (net, ends, turns, found, skipped, left), kept = remembered(
+                opt.cache, "movements", _movements_reads(reading, ac, opt, radius, why, ends), make)
     else:
         found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, left)
         found = [_lined_up(r, ac, reading, opt) for r in found]
@@ -234,15 +229,15 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
 
 
 def _network_movements(net: network.Network, ends: dict, ac: Aircraft, opt: Options, reading: Reading,
-                       why: str) -> tuple:
+                       why: str, d: float) -> tuple:
     """An aircraft's movements on its network ``net`` (the reading's, for its corner
     radius), with stand ends ``ends``: (net, ends, the end turns, the routes, the reasons
     and the typed parts left out). They read the network, the stands, the pavement (the
     end turns), the aircraft, the options and the drawing's frame, never the obstacles:
     an incremental check keeps them in its store (:func:`dxfturn.pipeline.cache.remembered`).
-    ``net`` and ``ends`` are returned with the rest so that what is kept refers to them."""
+    ``net`` and ``ends`` are returned with the rest so that what is kept refers to them;
+    ``d`` is the aircraft's datum length."""
     drawing, pavement = reading.drawing, reading.pavement
-    d = ac.datum_length(opt.guide)
     skipped: list[str] = []
     towed = network.for_radius(reading.network, pushback_radius(ac.nose_gear_to_main_gear))
     runway = runway_edges(net, reading.template.context_layers("runway"))
@@ -250,9 +245,27 @@ def _network_movements(net: network.Network, ends: dict, ac: Aircraft, opt: Opti
         net, ends, runway, pavement, ac, reading.standard, opt.guide)
     found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide)),
                        [t.movement for t in turns if t.movement is not None], skipped)
-    left = at_stands_left(skipped, ends, reading.sites.stands if reading.sites is not None else ())
+    left = at_stands_left(skipped, ends, _stands(reading))
     left += corner_left_out(net, drawing, why)
     return net, ends, turns, found, skipped, left
+
+
+def _movements_reads(reading: Reading, ac: Aircraft, opt: Options, radius: float, why: str, ends: dict) -> tuple:
+    """Everything :func:`_network_movements` reads, for its key in the store: the network
+    (at ``radius``, for ``why``), the stand ends (the stands and the buildings as they were
+    read), the stands, the pavement, the aircraft, the standard, the runway layers (sorted:
+    a set's order is not the same in every process), the drawing's frame, and the options
+    but those that only run or draw (:data:`ONLY_RUN`)."""
+    drawing, pavement = reading.drawing, reading.pavement
+    return (reading.network, radius, why, ends, _stands(reading), getattr(pavement, "geometry", pavement), ac,
+            reading.standard, sorted(reading.template.context_layers("runway")), drawing.origin,
+            drawing.metres_per_unit, drawing.units,
+            {f.name: getattr(opt, f.name) for f in fields(opt) if f.name not in ONLY_RUN})
+
+
+def _stands(reading: Reading) -> tuple:
+    """The stands read (none without stand layers)."""
+    return reading.sites.stands if reading.sites is not None else ()
 
 
 def _drawn(results: list, corners: list, obstacles: list, places: list, settings: Settings, opt: Options,
@@ -365,7 +378,7 @@ def _rounded(pieces: Sequence[Route], ac: Aircraft, standard: str, opt: Options,
 def _stands_left(listing: Sequence, reading: Reading, network_run: bool) -> list[LeftOut]:
     """Why the run is incomplete at its stands: each stand no movement is made at, or
     every stand when the centerlines are analysed as pieces (a piece knows no stand)."""
-    stands = reading.sites.stands if reading.sites is not None else ()
+    stands = _stands(reading)
     if not network_run:
         return [LeftOut("pieces", f"{len(stands)} stand(s) read, but the centerlines are analysed as pieces: no "
                         "taxi-in, push-back or taxi-out is made (draw the lead-ins to the taxilanes, or give "
@@ -423,12 +436,6 @@ def _where(note: str, net: network.Network, drawing: Drawing) -> str:
     node, rest = note[len(NO_APPROACH) + 1:].split(" ", 1)
     x, y = drawing.to_drawing(net.nodes[int(node)].xy[None, :])[0]
     return f"{NO_APPROACH} {node} ({x:.1f}, {y:.1f}) {rest}"
-
-
-def corner_gaps(net: network.Network, drawing: Drawing, why: str) -> list[str]:
-    """Why the run is incomplete at the corners it could not turn (the reasons of
-    :func:`corner_left_out`)."""
-    return [w.reason for w in corner_left_out(net, drawing, why)]
 
 
 def corner_left_out(net: network.Network, drawing: Drawing, why: str) -> list[LeftOut]:
