@@ -247,6 +247,68 @@ def test_steering_limit_and_warning_on_tight_arc():
     assert (summary["x"], summary["y"]) == pytest.approx(tuple(nose), abs=1e-9)
 
 
+def _light_route():
+    """Lines, left and right arcs (one tighter than d) and a sharp vertex, for d = 1.5 m."""
+    a1 = Arc((0.0, 12.0), 12.0, -math.pi / 2, math.radians(75.0))
+    h = a1.end_heading
+    p = a1.end + 20.0 * np.array([math.cos(h), math.sin(h)])
+    l2 = Line(tuple(a1.end), tuple(p))
+    # a right turn of radius 1.2 m (< d: beta grows all along it)
+    n = np.array([math.sin(h), -math.cos(h)])
+    a2 = Arc(tuple(p + 1.2 * n), 1.2, h + math.pi / 2, -math.radians(150.0))
+    q = a2.end + 15.0 * np.array([math.cos(a2.end_heading), math.sin(a2.end_heading)])
+    # then a 30 degree sharp vertex
+    k = a2.end_heading + math.radians(30.0)
+    return Guideline([Line((-30.0, 0.0), (0.0, 0.0)), a1, l2, a2, Line(tuple(a2.end), tuple(q)),
+                      Line(tuple(q), tuple(q + 25.0 * np.array([math.cos(k), math.sin(k)])))])
+
+
+def test_light_aircraft_steering_is_exact_without_bisecting_the_route(monkeypatch):
+    # d = w = 1.5 m: the Lipschitz bound of |B| is weak enough that every metre used to
+    # be bisected to centimetres. On a line or an arc beta is monotone (one autonomous
+    # equation), so the largest |B| is at a sample: checked here against scipy's own
+    # integration of d beta/ds = k - sin(beta)/d and against dense sampling
+    from scipy.integrate import solve_ivp
+    from dxfturn.checks import steering
+
+    g = _light_route()
+    assert len(g.kinks) == 1
+    motion, w = Motion(g, 1.5), 1.5
+    for i, seg in enumerate(g.segments):
+        b0 = motion.segment_beta[i]
+        k = 0.0 if isinstance(seg, Line) else seg.sign / seg.radius
+        sol = solve_ivp(lambda s, b: k - np.sin(b) / 1.5, (0.0, seg.length), [b0], rtol=1e-11, atol=1e-12,
+                        dense_output=True)
+        local = np.linspace(0.0, seg.length, 2001)
+        beta = sol.sol(local)[0]
+        assert np.all(np.diff(beta) >= -1e-10) or np.all(np.diff(beta) <= 1e-10), i      # monotone
+        assert motion.beta(g.starts[i] + local[1:-1]) == pytest.approx(beta[1:-1], abs=1e-8)
+    sizes = []
+    real = steering._refine
+
+    def counted(*a, **k):
+        out = real(*a, **k)
+        sizes.append((len(a[2]), len(out[1])))
+        return out
+
+    monkeypatch.setattr(steering, "_refine", counted)
+    ac = StandIn(cockpit_to_main_gear=1.5, nose_gear_to_main_gear=1.5, max_steering_angle=60.0)
+    summary, viol, _ = checks.steering_checks(motion, ac)
+    # dense samples and every segment's ends (both sides of the vertex)
+    s = np.concatenate([np.linspace(0.0, g.length, 400001), g.starts, [g.kinks[0].station - 1e-7]])
+    b = np.abs(np.degrees(motion.nose_steering(s, w)))
+    assert summary["value"] == pytest.approx(float(b.max()), abs=1e-9)
+    for v in viol:                       # the crossings are still bracketed to 2 mm
+        level = v.required
+        cross = _crossings(motion, w, level, max(0.0, v.station_start - 1.0), min(g.length, v.station_end + 1.0))
+        assert v.station_start == pytest.approx(cross[0], abs=2e-3)
+    assert {v.severity for v in viol} == {"violation", "warning"}
+    # and only the crossings were refined, each from its sample interval (<= 1 m) to
+    # 2 mm in at most 10 halvings: nothing else was bisected
+    (before, after), = sizes
+    assert after - before <= 10 * 2 * len(viol)
+
+
 def test_unknown_steering_limit_is_a_note_not_a_violation():
     ac = StandIn(max_steering_angle=None)
     g = Guideline([Line((-100.0, 0.0), (0.0, 0.0)), Arc((0.0, 15.0), 15.0, -math.pi / 2, math.pi / 2)])

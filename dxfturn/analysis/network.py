@@ -16,7 +16,7 @@ from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.widths import taxiway_band, taxiway_width_for
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets import fillet
-from dxfturn.parallel import map_jobs
+from dxfturn.parallel import available_jobs, map_jobs
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
@@ -94,7 +94,10 @@ def analyse_network(routes: Sequence[Route], settings: Settings,
     """
     say = progress or (lambda text: None)
     plain = replace(settings, fillets=())
-    results = map_jobs(lambda route: analyse_route(route, plain, pavement, obstacles), routes, jobs,
+    # in workers the curves' figures are measured there; read in this process they
+    # would be measured one after the other (CurveInfo.figures)
+    figures = available_jobs(jobs) > 1
+    results = map_jobs(lambda route: analyse_route(route, plain, pavement, obstacles, figures=figures), routes, jobs,
                        lambda n, total: say(f"movements swept and checked: {n} of {total}"))
     groups = curve_groups(results)
     if not settings.fillets:

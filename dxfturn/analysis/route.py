@@ -81,7 +81,7 @@ def guideline_for(route: Route, settings: Settings, direction: str) -> tuple[Gui
 
 def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None,
                   obstacles: Sequence[Obstacle] = (),
-                  progress: Callable[[str], None] | None = None) -> RouteResult:
+                  progress: Callable[[str], None] | None = None, figures: bool = True) -> RouteResult:
     """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
 
     Parameters
@@ -91,6 +91,10 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
     obstacles : sequence of Obstacle
     progress : callable, optional
         Called with a short text as each curve's fillets are worked on.
+    figures : bool
+        Measure each curve's figures now (:class:`dxfturn.motion.sweep.CurveInfo`);
+        False leaves them to be measured when first read, in the process that reads
+        them, or never when nothing does.
 
     Notes
     -----
@@ -119,23 +123,10 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
                           settings.clearance, station_range=(start, sw.guideline.length) if start > 0 else None,
                           step=settings.step, clearance_stretches=[(p.start, p.end, p.clearance) for p in stretches],
                           tug=None if tow is None else tow.outline(), vertical=settings.vertical)
-        notes = merge_unreached(res.notes)
-        dead = route.dead_ends
-        ends = [v for v in res.violations if v.kind == "pavement"
-                and ((dead[0] and v.station_start <= 0.0) or (dead[1] and v.station_end >= sw.guideline.length))]
-        if ends:
-            pose = ("starts with its main gear on the first station and stops with it on the last" if towed else
-                    f"starts with its datum on the first station and its main gear {sw.motion.d:.1f} m "
-                    "behind it, and stops with the datum on the last")
-            notes.append(f"{len(ends)} pavement violation(s) touch the route's start or end: the aircraft "
-                         f"{pose}; extend the pavement (or shorten the route) if those poses are not meant to "
-                         "be checked")
-        if sw.ignored_turns:
-            notes.append(f"{sw.ignored_turns} arcs or sharp vertices in runs turning less than 2 degrees "
-                         "in all are not listed as curves (they still steer the aircraft)")
-        if sw.motion.numeric_error > 0:
-            notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
-                         f"{math.degrees(sw.motion.numeric_error):.1e} deg")
+        notes = _direction_notes(route, sw, res, towed)
+        if figures:
+            for c in sw.curves:
+                c.figures       # noqa: B018  (measured here, see the parameter)
         out.append(DirectionResult(direction, sw, res, notes, stretches=stretches))
     result = RouteResult(route, out, settings=settings)
     if towed:
@@ -157,6 +148,28 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
             result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
     return result
 
+
+
+def _direction_notes(route: Route, sw: Sweep, res: CheckResult, towed: bool) -> list[str]:
+    """What a designer reads beside one direction's check of ``route``."""
+    notes = merge_unreached(res.notes)
+    dead = route.dead_ends
+    ends = [v for v in res.violations if v.kind == "pavement"
+            and ((dead[0] and v.station_start <= 0.0) or (dead[1] and v.station_end >= sw.guideline.length))]
+    if ends:
+        pose = ("starts with its main gear on the first station and stops with it on the last" if towed else
+                f"starts with its datum on the first station and its main gear {sw.motion.d:.1f} m "
+                "behind it, and stops with the datum on the last")
+        notes.append(f"{len(ends)} pavement violation(s) touch the route's start or end: the aircraft "
+                     f"{pose}; extend the pavement (or shorten the route) if those poses are not meant to "
+                     "be checked")
+    if sw.ignored_turns:
+        notes.append(f"{sw.ignored_turns} arcs or sharp vertices in runs turning less than 2 degrees "
+                     "in all are not listed as curves (they still steer the aircraft)")
+    if sw.motion.numeric_error > 0:
+        notes.append(f"numeric curves integrated by RK4, estimated steering-angle error "
+                     f"{math.degrees(sw.motion.numeric_error):.1e} deg")
+    return notes
 
 
 def curve_fillets(sweeps: Sequence[tuple[str, Sweep]], settings: Settings,

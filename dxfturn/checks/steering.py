@@ -24,13 +24,43 @@ STEERING_WARNING_DEG = 50.0
 
 
 class _SteeringProblem:
-    """f = -|B| in degrees, so that 'too much steering' is 'f below -limit'."""
+    """f = -|B| in degrees, so that 'too much steering' is 'f below -limit'.
+
+    The bound between two samples is exact on a line or an arc. There the curvature
+    ``k`` is constant, so ``d beta/ds = k - sin(beta)/d`` is an autonomous equation in
+    one unknown, and its solutions are monotone in ``s``: a solution cannot turn back
+    without reaching a rest point, and it cannot reach one at finite ``s``. ``B =
+    atan2(w sin beta, d cos beta)`` increases with ``beta`` (``dB/dbeta = w d / (d^2
+    cos^2 beta + w^2 sin^2 beta) > 0``). So ``B`` is monotone too, and the largest
+    ``|B|`` between two samples of one segment is at one of them. Splines and
+    ellipses, and intervals where ``beta`` could reach 90 degrees, keep the Lipschitz
+    bound. Without this, a small datum length made the Lipschitz bound so weak that
+    every metre of a light aircraft's route was bisected down to a few centimetres.
+    """
 
     def __init__(self, kin: _Kinematic, wheelbase: float) -> None:
         self.kin, self.w = kin, float(wheelbase)
         d = kin.d
         # |dB/dbeta| <= max(w/d, d/w) and |dbeta/ds| <= |k| + 1/d
         self.gain = max(self.w / d, d / self.w) * 180.0 / math.pi
+        g = kin.motion.guideline
+        self.closed_form = np.array([not isinstance(sg, Curve) for sg in g.segments])
+        self.ends = g.starts + np.array([sg.length for sg in g.segments])
+        # at a sharp vertex beta jumps: a sample at the vertex is on the next segment's side
+        self.kink_after = np.zeros(len(g.segments), bool)
+        for k in g.kinks:
+            if k.index > 0:
+                self.kink_after[k.index - 1] = True
+
+    def _monotone(self, seg: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
+                  fb: np.ndarray) -> np.ndarray:
+        """Intervals inside one line or arc on which B is monotone (class docstring)."""
+        starts = self.kin.motion.guideline.starts
+        inside = (sa >= starts[seg]) & ((sb < self.ends[seg]) | ((sb == self.ends[seg]) & ~self.kink_after[seg]))
+        # |B| < 90 deg at both ends means |beta| < 90 deg there, and beta moves by less
+        # than 90 deg in between: it cannot wrap through 180 deg unseen
+        turn = (sb - sa) * (self.kin.kmax[seg] + 1.0 / self.kin.d)
+        return self.closed_form[seg] & inside & (fa > -90.0) & (fb > -90.0) & (turn < 0.5 * math.pi)
 
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w)))
@@ -39,7 +69,8 @@ class _SteeringProblem:
                     fb: np.ndarray) -> np.ndarray:
         seg, _ = self.kin.motion.guideline.locate(0.5 * (sa + sb))
         rate = self.gain * (self.kin.kmax[seg] + 1.0 / self.kin.d) * self.kin.slack[seg]
-        return 0.5 * (fa + fb - (sb - sa) * rate)
+        lipschitz = 0.5 * (fa + fb - (sb - sa) * rate)
+        return np.where(self._monotone(seg, sa, sb, fa, fb), np.minimum(fa, fb), lipschitz)
 
 
 def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[float, float] | None = None,

@@ -7,7 +7,7 @@ drawn. Maxima (deviation, steering) are refined between samples.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -52,6 +52,17 @@ class Track:
     points: np.ndarray
 
 
+@dataclass(frozen=True)
+class CurveFigures:
+    """What the aircraft does on one curve (:class:`CurveInfo`), measured from the motion."""
+
+    influence_end: float
+    lambda_max: float
+    lambda_max_station: float
+    beta_end_deg: float
+    max_nose_steering_deg: float
+
+
 @dataclass
 class CurveInfo:
     """One curve of a route and what the aircraft does on it.
@@ -68,6 +79,12 @@ class CurveInfo:
     route's end. A curve that follows at
     once in the other direction does not cut it off: overlapping curves of opposite
     hand each report their own inner-side maximum.
+
+    The figures (``influence_end``, ``lambda_max``, ``lambda_max_station``,
+    ``beta_end_deg``, ``max_nose_steering_deg``: :class:`CurveFigures`) are measured
+    when one of them is first read, by ``measure``. They cost a third of a movement's
+    analysis and no check reads them, so a compatibility study, which reports none of
+    them, never measures them.
     """
 
     index: int
@@ -78,13 +95,37 @@ class CurveInfo:
     direction: str                  # "left" | "right"
     segments: tuple                 # indices into guideline.segments
     exit_end: float                 # end of the straight after the curve (the next curve's start)
-    influence_end: float = float("nan")     # where this curve's inner-side deviation has decayed
-    lambda_max: float = float("nan")
-    lambda_max_station: float = float("nan")
-    beta_end_deg: float = float("nan")
-    max_nose_steering_deg: float = float("nan")
     compound: bool = False
     note: str = ""
+    #: measures the figures (Sweep's, with what it needs); let go once they are measured
+    measure: Callable[[CurveInfo], CurveFigures] | None = field(default=None, repr=False, compare=False)
+    _figures: CurveFigures | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def figures(self) -> CurveFigures:
+        if self._figures is None:
+            self._figures, self.measure = self.measure(self), None
+        return self._figures
+
+    @property
+    def influence_end(self) -> float:
+        return self.figures.influence_end
+
+    @property
+    def lambda_max(self) -> float:
+        return self.figures.lambda_max
+
+    @property
+    def lambda_max_station(self) -> float:
+        return self.figures.lambda_max_station
+
+    @property
+    def beta_end_deg(self) -> float:
+        return self.figures.beta_end_deg
+
+    @property
+    def max_nose_steering_deg(self) -> float:
+        return self.figures.max_nose_steering_deg
 
 
 #: Turning elements (arcs, sharp vertices) closer than this along the route belong to
@@ -234,9 +275,8 @@ class Sweep:
         # nose gear body x: with the cockpit guided, U is the origin and the nose gear is w ahead
         self.stations = self._drawing_stations()
         self.curves, self.ignored_turns = _curves(guideline)
-        for n, c in enumerate(self.curves):
-            same = [o.station_start for o in self.curves[n + 1:] if o.direction == c.direction]
-            self._measure_curve(c, same[0] if same else guideline.length)
+        for c in self.curves:
+            c.measure = self._measure_curve
 
     # -- sampling ---------------------------------------------------------------
     def _drawing_stations(self) -> np.ndarray:
@@ -273,29 +313,31 @@ class Sweep:
             return sigma * g.signed_distance(u, first[batch], last[batch], extend=True)
         return lam
 
-    def _measure_curve(self, c: CurveInfo, next_same: float) -> None:
+    def _measure_curve(self, c: CurveInfo) -> CurveFigures:
         lam = self.inner_deviation(c)
         g = self.guideline
         a, b = c.station_start, max(c.station_end, c.station_start + 1e-9)
-        # the deviation carries on after the curve: follow it until it has decayed
-        cap = max(min(next_same, g.length), b)
+        # the deviation carries on after the curve: follow it until it has decayed, or
+        # to the next curve turning the same way
+        same = [o.station_start for o in self.curves[c.index + 1:] if o.direction == c.direction]
+        cap = max(min(same[0] if same else g.length, g.length), b)
         after = sample_stations(self.motion, CURVE_SPACING, (b, cap), None)
         tail = lam(after)
         # the inner-side swing may build up only after the curve (a reverse curve, whose
         # first swing-out lasts into this one): decay counts after the swing's peak
         peak = int(np.argmax(tail))
         low = np.flatnonzero((tail < DECAY) & (after > b) & (np.arange(len(tail)) >= peak))
-        c.influence_end = float(after[low[0]]) if len(low) else cap
-        inside, keep = sample_stations(self.motion, CURVE_SPACING, (a, b), None)[:-1], after <= c.influence_end
+        influence_end = float(after[low[0]]) if len(low) else cap
+        inside, keep = sample_stations(self.motion, CURVE_SPACING, (a, b), None)[:-1], after <= influence_end
         grid = np.concatenate([inside, after[keep]])
         values = np.concatenate([lam(inside), tail[keep]])
-        c.lambda_max_station, c.lambda_max = refine_max(lam, grid, values)
-        c.beta_end_deg = math.degrees(float(self.motion.beta(np.array([c.station_end]))[0]))
-        if c.radius is None:
-            # at a sharp vertex beta jumps there: report the value just after the jump
-            c.beta_end_deg = math.degrees(float(self.motion.beta(np.array([c.station_end + 1e-9]))[0]))
+        lambda_max_station, lambda_max = refine_max(lam, grid, values)
+        # at a sharp vertex beta jumps there: report the value just after the jump
+        end = c.station_end if c.radius is not None else c.station_end + 1e-9
+        beta_end = math.degrees(float(self.motion.beta(np.array([end]))[0]))
         steer = lambda s: np.abs(self.nose_steering_deg(s))  # noqa: E731
-        _, c.max_nose_steering_deg = refine_max(steer, grid)
+        _, steering = refine_max(steer, grid)
+        return CurveFigures(influence_end, lambda_max, lambda_max_station, beta_end, steering)
 
     # -- steering -----------------------------------------------------------------
     def nose_steering_deg(self, s: np.ndarray) -> np.ndarray:

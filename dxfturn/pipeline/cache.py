@@ -117,7 +117,7 @@ from dxfturn.checks.parts import aircraft_parts
 from dxfturn.digest import digest, feed
 from dxfturn.geom.pavement import edge_segments
 from dxfturn.motion.roles import PUSH_BACK
-from dxfturn.parallel import map_jobs
+from dxfturn.parallel import available_jobs, map_jobs
 from dxfturn.rules.aircraft.tow import tow_for
 
 if TYPE_CHECKING:
@@ -550,7 +550,9 @@ def _recheck_obstacles(changed: Sequence[int], routes: Sequence[Route], results:
     if not changed:
         return
     plain = replace(settings, fillets=())       # as analyse_network sweeps and checks
-    fresh = map_jobs(lambda i: analyse_route(routes[i], plain, pavement, obstacles), list(changed), jobs)
+    figures = available_jobs(jobs) > 1          # as analyse_network measures them
+    fresh = map_jobs(lambda i: analyse_route(routes[i], plain, pavement, obstacles, figures=figures),
+                     list(changed), jobs)
     for i, res in zip(changed, fresh):
         kept = results[i]
         for new, old in zip(res.directions, kept.directions):
