@@ -238,3 +238,23 @@ def test_a_fleet_through_the_cache_says_what_it_took_from_it(tmp_path, study):
     # the same rows as without the store
     rows = list(csv.DictReader(open(tmp_path / "two.csv", encoding="utf-8")))
     assert rows == [r for r in study["csv"] if r["aircraft"] in ("A320", "B744")]
+
+
+def test_compat_measures_no_curve_figures_and_a_run_the_same_ones(tmp_path, study, monkeypatch):
+    """The curves' figures are measured when first read (motion.sweep.CurveInfo): compat reads
+    none, so measures none; a run reads them all, lazily, and reports what a run with two
+    processes reports, whose workers measure them as each movement is swept."""
+    from dxfturn.motion.sweep import Sweep
+
+    calls = []
+    real = Sweep._measure_curve
+    monkeypatch.setattr(Sweep, "_measure_curve", lambda self, c: calls.append(c.index) or real(self, c))
+    invoke("compat", study["drawing"], "--fleet", "A320", "-o", tmp_path / "m")
+    assert calls == []
+    rows = list(csv.DictReader(open(tmp_path / "m.csv", encoding="utf-8")))
+    assert rows == [r for r in study["csv"] if r["aircraft"] == "A320"]
+    lazy = dxfturn.run(study["drawing"], "A320").report()
+    assert calls
+    eager = dxfturn.run(study["drawing"], "A320", jobs=2).report()
+    assert [r["curves"] for r in lazy["routes"]] == [r["curves"] for r in eager["routes"]]
+    assert any(c["lambda_max"] for r in lazy["routes"] for c in r["curves"])
