@@ -159,6 +159,29 @@ def test_a_runway_movement_starts_lined_up_and_stops_short_of_the_end(tmp_path):
     assert ex["movement"]["checked_from_station"] == pytest.approx(lined_up(A320), abs=1e-6)
 
 
+def test_a_light_aircraft_stops_with_its_nose_wheel_the_clearance_from_the_end(tmp_path):
+    """The AA1's nose wheel is at its cockpit, 1.25 m ahead of its main gear, less than the
+    1.5 m clearance: stopped a datum length short of the runway's end, its nose wheel failed
+    a margin to the end edge that no aircraft keeps there (it turns before). It stops with
+    that wheel the clearance from the end edge instead, as it starts lined up with its
+    rear-most wheel the clearance from the other end."""
+    aa1 = find_aircraft("AA1")
+    d, m = aa1.datum_length("cockpit"), turn_pad_clearance(aa1, "icao").value
+    assert aa1.nose_gear_to_main_gear == pytest.approx(d) and d < m
+    rep = run(exit_drawing(tmp_path, 60.0), "AA1")
+    along = [r for r in rep["routes"] if r["role"] == "taxi" and r["layer"] == "RWY_CL"
+             and r["movement"]["starts_at_dead_end"] and r["movement"]["ends_at_dead_end"]]
+    assert len(along) == 2
+    for r in along:
+        # the nose wheel (d ahead of the main gear, at the datum) m short of the end
+        assert r["length"] == pytest.approx(2 * L - m, abs=1e-6)
+        assert not r["violations"], r["violations"]
+        assert r["min_gear_edge_margin"]["value"] == pytest.approx(m, abs=1e-3)
+        assert any("its front wheel the wheel-to-edge clearance" in n for n in r["movement"]["also"])
+    # an aircraft whose datum length is longer still stops a datum length short (as above)
+    assert "front wheel" not in str(run(exit_drawing(tmp_path, 60.0, "b.dxf"))["routes"])
+
+
 # -- 180-degree turns at a runway end ------------------------------------------------------
 
 #: The turn pad: the runway widened on its north side over its last PAD_LENGTH metres,

@@ -9,7 +9,9 @@ caller's: the datum length plus the rear-most wheel's distance behind the main g
 plus the wheel-to-edge clearance, so that every wheel keeps it from the runway's end
 edge), and one towards a runway end stops with its
 datum a datum length short of it, where the 180-degree turn there begins (checked as
-its own movement, :mod:`dxfturn.analysis.ends`). Core: metres, no DXF.
+its own movement, :mod:`dxfturn.analysis.ends`); or farther, ``stop_short`` (the
+caller's), when its front-most wheel would otherwise come nearer the end edge than the
+clearance. Core: metres, no DXF.
 """
 from __future__ import annotations
 
@@ -43,7 +45,7 @@ def passage(mv: Movement) -> tuple[int, int]:
 
 
 def on_runways(net: Network, movements: Sequence[Movement], runway: set, d: float,
-               lined_up: float | None = None) -> list[Movement]:
+               lined_up: float | None = None, stop_short: float | None = None) -> list[Movement]:
     """The movements with their runway roles, and those along a runway starting and
     ending where the aircraft does (see the module docstring).
 
@@ -56,10 +58,14 @@ def on_runways(net: Network, movements: Sequence[Movement], runway: set, d: floa
     lined_up : float, optional
         Where the datum stands, from the runway's end, when the aircraft is lined up
         (default ``d``).
+    stop_short : float, optional
+        How far short of a runway's end the datum of a movement towards it stops
+        (default ``d``; never less).
     """
     if not runway:
         return list(movements)
     lined_up = d if lined_up is None else lined_up
+    stop = d if stop_short is None else max(d, stop_short)
     out = []
     for mv in movements:
         a, b = passage(mv)
@@ -76,14 +82,16 @@ def on_runways(net: Network, movements: Sequence[Movement], runway: set, d: floa
                             "the wheel-to-edge clearance from the runway's end edge")
         end = net.nodes[end_node(net, last)]
         # never cut into the junction's own turn: the trim stops at the junction
-        keep = max(g.length - d, mv.junction_station if onto and not into else 0.0)
+        keep = max(g.length - stop, mv.junction_station if onto and not into else 0.0)
         if (mv.end_dead_end and last[0] in runway and end.kind == "dead end" and keep > mv.check_from + 1e-6
                 and keep < g.length - 1e-6):
             mv.guideline = g.slice(0.0, keep)
             mv.draw_to = min(mv.draw_to, mv.guideline.length)
             mv.full_length = g.length if mv.full_length is None else mv.full_length
             mv.notes.append(f"stops with its datum {g.length - keep:.1f} m short of the runway's end, where its "
-                            "180-degree turn begins (checked on its own)")
+                            "180-degree turn begins (checked on its own)" + (
+                                "" if stop == d else ", its front wheel the wheel-to-edge clearance from the "
+                                "runway's end edge"))
         out.append(mv)
     return out
 

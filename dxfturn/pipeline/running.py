@@ -21,7 +21,7 @@ from dxfturn.analysis.network import analyse_network
 from dxfturn.analysis.route import analyse_route
 from dxfturn.analysis.settings import Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
-from dxfturn.checks.gear import tyre_edges
+from dxfturn.checks.gear import gear_points, tyre_edges
 from dxfturn.errors import DxfturnError
 from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
@@ -243,7 +243,8 @@ def _network_movements(net: network.Network, ends: dict, ac: Aircraft, opt: Opti
     runway = runway_edges(net, reading.template.context_layers("runway"))
     turns = [] if (opt.path or opt.from_point or opt.to_point) else end_turns(
         net, ends, runway, pavement, ac, reading.standard, opt.guide)
-    found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide)),
+    found = _movements(net, opt, d, drawing, ends, towed, (runway, lined_up(ac, reading.standard, opt.guide),
+                                                           stops_short(ac, reading.standard, opt.guide)),
                        [t.movement for t in turns if t.movement is not None], skipped)
     left = at_stands_left(skipped, ends, _stands(reading))
     left += corner_left_out(net, drawing, why)
@@ -326,7 +327,7 @@ def _movements(net: network.Network, opt: Options, d: float, drawing: Drawing, e
         mvs = [network.path_movement(net, network.shortest_states(net, a, b), d)]
     else:
         mvs = on_runways(net, at_stands(net, network.movements(net, d), ends, d, towed=towed, skipped=skipped),
-                         runway[0], d, runway[1])
+                         runway[0], d, *runway[1:])
         numbers = [int(mv.id[1:]) for mv in mvs if mv.id[1:].isdigit()]
         for n, mv in enumerate(turns):      # the 180-degree turns at the ends (analysis.ends)
             mv.id = f"M{max(numbers, default=0) + n + 1}"
@@ -413,12 +414,25 @@ def lined_up(ac: Aircraft, standard: str, guide: str) -> float:
             + turn_pad_clearance(ac, standard).value)
 
 
+def stops_short(ac: Aircraft, standard: str, guide: str) -> float:
+    """How far short of a runway's end the datum stops (:mod:`dxfturn.motion.runways`):
+    a datum length, where the 180-degree turn there begins, or farther when the
+    front-most wheel would then be nearer the runway's end edge than the wheel-to-edge
+    clearance. That is a light aircraft whose datum length is shorter than the clearance
+    (the AA1's nose wheel is at its cockpit, 1.25 m ahead of its main gear, against
+    1.5 m): stopped a datum length short, it failed a margin at the runway's end that no
+    aircraft is asked to keep there, since it turns before."""
+    d = ac.datum_length(guide)
+    front = max(p[2] for p in gear_points(ac))      # body x of the front-most wheel
+    return max(d, front - d + turn_pad_clearance(ac, standard).value)
+
+
 def _lined_up(r: Route, ac: Aircraft, reading: Reading, opt: Options) -> Route:
     """A piece on a runway layer as a runway movement is (:func:`on_runways`): checked
-    from its lined-up start, its datum stopping a datum length short of its end."""
+    from its lined-up start, its datum stopping :func:`stops_short` of its end."""
     if str(r.layer).upper() not in reading.template.context_layers("runway"):
         return r
-    d, start = ac.datum_length(opt.guide), lined_up(ac, reading.standard, opt.guide)
+    d, start = stops_short(ac, reading.standard, opt.guide), lined_up(ac, reading.standard, opt.guide)
     g = r.guideline
     if g.length - d <= start:
         return r
