@@ -263,11 +263,21 @@ def scaling(work: Path, quick: bool) -> dict:
 # ------------------------------------------------------------------------- issue 22
 
 
-def _library_size() -> int:
+def _library_sample(sample: int) -> tuple[list[str], int]:
+    """``sample`` codes spread over the library ranked as compat ranks it (code letter,
+    then wingspan): the middle of each of ``sample`` equal slices, light types and
+    jets in their share (the library is half code A and B, whose movements cost less);
+    and the library's size."""
     sys.path.insert(0, str(REPO))
+    from dxfturn.rules.aircraft import icao_code_letter
     from dxfturn.rules.aircraft.library import library
 
-    return len(library())
+    def letter(a):      # as compat's matrix gives it (present/compat.py)
+        return (a.classification or {}).get("icao_code_letter") or icao_code_letter(a.wingspan) or "Z"
+
+    ranked = sorted(library(), key=lambda a: (letter(a), a.wingspan, a.code))
+    n = len(ranked)
+    return [ranked[int((i + 0.5) * n / sample)].code for i in range(sample)], n
 
 
 def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
@@ -294,13 +304,12 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         none = measure(KRAKOW, ["A320"], work, {**opts, "fillets": "none"})
         target("Krakow network, A320, --fillet none", none["cpu"], TARGETS_22["krakow_none_cpu"], "CPU s",
                f"wall {none['wall']:.1f} s")
-        codes = FLEET[::5][:sample]    # every fifth of the fleet: from CRJ9 to B77W
+        codes, n_lib = _library_sample(sample)
         # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed
         many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "draw": False, "fillets": "none"})
-        n_lib = _library_size()
         estimate = many["wall"] / len(codes) * n_lib / 60.0
         target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
-               f"ESTIMATE from {len(codes)} aircraft ({many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
+               f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
                f"--jobs 0 on {os.cpu_count()} cores), no fillets, nothing drawn (as compat runs it)")
         check = _incremental(work, opts)
         mid = check["median"]
@@ -405,8 +414,8 @@ def main(argv=None):
     ap.add_argument("--targets", action="store_true",
                     help="issue 22's targets only (Krakow default and --fillet none, 20 vs 1 aircraft, the "
                          "library on Krakow estimated; with --full the 198 km airport too)")
-    ap.add_argument("--sample", type=int, default=4, help="aircraft measured for the library estimate (default 4: every fifth of the "
-                         "fleet)")
+    ap.add_argument("--sample", type=int, default=6, help="aircraft measured for the library estimate (default 6, spread over "
+                         "the library by code letter and wingspan)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:

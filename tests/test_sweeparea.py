@@ -97,6 +97,22 @@ def test_a_push_back_sweeps_the_tug_with_the_aircraft():
     assert env.buffer(0.02).contains(sw.tug_area())
 
 
+def test_a_tug_area_ends_where_its_stretch_does():
+    """The tug pivots where its nose-wheel angle jumps (a line meeting an arc): a tug area
+    drawn over a stretch holds the pivots on it and no other."""
+    sw = Sweep(pushback(), A320, tug=tow_for(A320).outline())
+    joint = float(sw.guideline.starts[1])           # the line meets the arc 25 m back
+    before, after = sw.tug_area(start=0.0, end=joint - 5.0), sw.tug_area(start=joint + 5.0)
+    pivot = shapely.union_all(shapely.polygons(sw.tug_outlines(np.array([joint]))))
+    assert not before.is_empty and not after.is_empty
+    # the pivot's outlines reach out beyond the stretches' own: in neither
+    assert not before.buffer(0.01).contains(pivot) and not after.buffer(0.01).contains(pivot)
+    assert sw.tug_area().buffer(0.01).contains(pivot)
+    plain = shapely.union_all(shapely.polygons(sw.motion.tug_points(
+        sw.dense_stations(0.5)[sw.dense_stations(0.5) <= joint - 5.0], sw.tug)))
+    assert before.symmetric_difference(plain).area < 1e-6
+
+
 def test_a_straight_needs_only_its_ends_and_a_curve_keeps_its_chords():
     sw = Sweep(curve(), A320)
     st = sw.dense_stations(0.5)

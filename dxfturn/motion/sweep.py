@@ -414,11 +414,15 @@ class Sweep:
 
     def tug_outlines(self, stations: np.ndarray) -> np.ndarray:
         """The tug's outline (n, k, 2) at ``stations``, and where the nose-wheel angle
-        jumps (a line meeting an arc) the tug pivoting between its two angles, in steps
-        of at most 2 degrees."""
+        jumps (a line meeting an arc) between the first and the last of them, the tug
+        pivoting between its two angles, in steps of at most 2 degrees."""
         m = self.motion
         out = [m.tug_points(stations, self.tug)]
-        for b in self.guideline.starts[1:]:
+        if not len(stations):
+            return out[0]
+        lo, hi = float(np.min(stations)), float(np.max(stations))
+        # only the pivots on the stretch asked for: a drawn tug area ends where its stretch does
+        for b in self.guideline.starts[1:][(self.guideline.starts[1:] >= lo) & (self.guideline.starts[1:] <= hi)]:
             before, after = m.beta(np.array([b - 1e-9, b + 1e-9]))
             if abs(after - before) > 1e-9:
                 n = int(np.ceil(abs(after - before) / math.radians(2.0))) + 1
