@@ -5,8 +5,11 @@ The aircraft here is a small stand-in with the attributes ``dxfturn.checks`` rea
 checks and not the aircraft library. One smoke test uses the library when present.
 """
 import math
+import os
 from dataclasses import dataclass, field
 
+import hypothesis
+import hypothesis.strategies as st
 import numpy as np
 import pytest
 import shapely
@@ -16,7 +19,7 @@ from dxfturn import checks
 from dxfturn.geom.segments import Arc, Line
 from dxfturn.geom.guideline import Guideline
 from dxfturn.motion.kinematics import Motion
-from dxfturn.checks.engine import MAX_STEP, TOL_VALUE
+from dxfturn.checks.engine import MAX_STEP, TOL_ANGLE, TOL_VALUE
 from dxfturn.motion.sampling import sample_stations
 
 
@@ -307,6 +310,54 @@ def test_light_aircraft_steering_is_exact_without_bisecting_the_route(monkeypatc
     # 2 mm in at most 10 halvings: nothing else was bisected
     (before, after), = sizes
     assert after - before <= 10 * 2 * len(viol)
+
+
+def _chain(pieces) -> Guideline:
+    """Lines and arcs end to end from the origin heading east; a piece ``("kink", a)``
+    turns the direction by ``a`` on the spot (a sharp vertex)."""
+    p, h, segs = np.zeros(2), 0.0, []
+    for kind, a, b in pieces:
+        if kind == "kink":
+            h += a
+            continue
+        if kind == "line":
+            q = p + a * np.array([math.cos(h), math.sin(h)])
+            segs.append(Line(tuple(p), tuple(q)))
+        else:       # an arc of radius a turning b (left +)
+            side = 1.0 if b > 0 else -1.0
+            centre = p + side * a * np.array([-math.sin(h), math.cos(h)])
+            arc = Arc(tuple(centre), a, h - side * math.pi / 2, b)
+            segs.append(arc)
+            q, h = np.asarray(arc.end, float), h + b
+        p = q
+    return Guideline(segs)
+
+
+piece = st.one_of(st.tuples(st.just("line"), st.floats(0.5, 40.0), st.just(0.0)),
+                  st.tuples(st.just("arc"), st.floats(0.6, 60.0), st.floats(-2.5, 2.5).filter(lambda b: abs(b) > 0.02)),
+                  st.tuples(st.just("kink"), st.floats(-0.6, 0.6), st.just(0.0)))
+
+
+@hypothesis.settings(max_examples=int(os.environ.get("DXFTURN_HYPOTHESIS_EXAMPLES", "15")), deadline=None,
+                     derandomize=True)
+@hypothesis.given(st.lists(piece, min_size=2, max_size=7), st.floats(0.8, 30.0), st.floats(0.5, 1.5))
+def test_the_largest_steering_angle_is_exact_on_any_chain_of_lines_and_arcs(pieces, d, ratio):
+    """Any chain of lines, arcs (down to R 0.6 m) and sharp vertices, any datum length:
+    the largest |B| reported is the largest of a dense sampling and of every segment's
+    ends (both sides of a vertex), to 1e-9 degrees while it stays below 90 degrees (the
+    exact bound, beta monotone on a line or an arc, loses nothing), and to the engine's
+    TOL_ANGLE beyond, where beta may wrap through 180 degrees and intervals are bisected."""
+    g = _chain([("line", 5.0, 0.0)] + pieces)
+    hypothesis.assume(g.length > 1.0)
+    w = ratio * d
+    motion = Motion(g, d)
+    summary, _, _ = checks.steering_checks(motion, StandIn(cockpit_to_main_gear=d, nose_gear_to_main_gear=w,
+                                                           max_steering_angle=60.0))
+    s = np.concatenate([np.linspace(0.0, g.length, 20001), g.starts, [g.length],
+                        [k.station - 1e-7 for k in g.kinks]])
+    b = np.abs(np.degrees(motion.nose_steering(s, w)))
+    exact = 1e-9 if b.max() < 89.0 else TOL_ANGLE
+    assert float(b.max()) - exact <= summary["value"] <= float(b.max()) + TOL_ANGLE
 
 
 def test_unknown_steering_limit_is_a_note_not_a_violation():
