@@ -110,6 +110,7 @@ from shapely import STRtree
 from dxfturn import __version__
 from dxfturn.analysis.network import analyse_network, curve_groups, disjoint_network_pave
 from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.settings import DRAWING_ONLY
 from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
@@ -128,7 +129,7 @@ if TYPE_CHECKING:
 #: What a cache file starts with; a file of another version or format is not read.
 MAGIC = f"dxfturn-cache 1 {__version__}\n".encode()
 #: Settings fields no movement's result reads as such (the network's, or the drawing's).
-GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings", "snapshot_every", "plot_scale", "detail", "envelope")
+GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings") + DRAWING_ONLY
 #: Spacing (m) of the points through which a guideline is taken for its windows: the
 #: path is within s^2 / 8R of the polyline, 0.2 m on a 10 m radius.
 SPACING = 4.0

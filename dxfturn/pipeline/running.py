@@ -19,7 +19,7 @@ from dxfturn import __version__
 from dxfturn.analysis.ends import end_turns
 from dxfturn.analysis.network import analyse_network
 from dxfturn.analysis.route import analyse_route
-from dxfturn.analysis.settings import Settings, stand_depth
+from dxfturn.analysis.settings import DRAWING_ONLY, Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
 from dxfturn.checks.gear import gear_points, tyre_edges
 from dxfturn.errors import DxfturnError
@@ -56,7 +56,7 @@ if TYPE_CHECKING:
 
 #: Options that no movement reads: how a run is carried out or drawn (the key of the
 #: movements kept in an incremental check's store leaves them out).
-ONLY_RUN = ("jobs", "cache", "draw", "snapshot_every", "plot_scale", "detail", "label", "envelope")
+ONLY_RUN = ("jobs", "cache", "draw", "label") + DRAWING_ONLY
 #: What :func:`run_each` keeps of each aircraft's result.
 T = TypeVar("T")
 
