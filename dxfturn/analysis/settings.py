@@ -56,11 +56,6 @@ class ContextSites:
     counts: dict = field(default_factory=dict)
 
 
-#: Settings (and run options) that only set what is drawn and how: no result reads them
-#: (the store's keys leave them out: pipeline/cache.GLOBAL_FIELDS, pipeline/running.ONLY_RUN).
-DRAWING_ONLY = ("snapshot_every", "plot_scale", "detail", "envelope")
-
-
 @dataclass(frozen=True)
 class Settings:
     """What to analyse and how (metres and degrees).

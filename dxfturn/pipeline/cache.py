@@ -110,7 +110,6 @@ from shapely import STRtree
 from dxfturn import __version__
 from dxfturn.analysis.network import analyse_network, curve_groups, disjoint_network_pave
 from dxfturn.analysis.route import analyse_route
-from dxfturn.analysis.settings import DRAWING_ONLY
 from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
@@ -119,6 +118,7 @@ from dxfturn.digest import digest, feed
 from dxfturn.geom.pavement import edge_segments
 from dxfturn.motion.roles import PUSH_BACK
 from dxfturn.parallel import available_jobs, map_jobs
+from dxfturn.pipeline.options import DRAWING_SETTINGS
 from dxfturn.rules.aircraft.tow import tow_for
 
 if TYPE_CHECKING:
@@ -129,7 +129,7 @@ if TYPE_CHECKING:
 #: What a cache file starts with; a file of another version or format is not read.
 MAGIC = f"dxfturn-cache 1 {__version__}\n".encode()
 #: Settings fields no movement's result reads as such (the network's, or the drawing's).
-GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings") + DRAWING_ONLY
+GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings") + DRAWING_SETTINGS
 #: Spacing (m) of the points through which a guideline is taken for its windows: the
 #: path is within s^2 / 8R of the polyline, 0.2 m on a 10 m radius.
 SPACING = 4.0

@@ -30,6 +30,11 @@ from dxfturn.values import finite_number
 #: The layer name that means "no layer" for ``--exclusion-layer`` (a drawing's own layer
 #: called NONE cannot be chosen as the exclusion layer; rename it or use a template).
 NO_LAYER = "none"
+#: Options (and the Settings fields of the same names) that only set how the drawing is made:
+#: no analysis result reads them, so the store's keys leave them out (cache.GLOBAL_FIELDS,
+#: running.ONLY_RUN). regress.expected.DRAWING_ONLY is another list (the options that change no
+#: number an expected file holds), which leaves plot scale and detail in.
+DRAWING_SETTINGS = ("snapshot_every", "plot_scale", "detail", "envelope")
 
 
 @dataclass

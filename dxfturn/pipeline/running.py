@@ -19,7 +19,7 @@ from dxfturn import __version__
 from dxfturn.analysis.ends import end_turns
 from dxfturn.analysis.network import analyse_network
 from dxfturn.analysis.route import analyse_route
-from dxfturn.analysis.settings import DRAWING_ONLY, Settings, stand_depth
+from dxfturn.analysis.settings import Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
 from dxfturn.checks.gear import gear_points, tyre_edges
 from dxfturn.errors import DxfturnError
@@ -33,7 +33,7 @@ from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
 from dxfturn.parallel import each_job, map_jobs
 from dxfturn.pipeline.cache import analyse_cached, remembered
 from dxfturn.pipeline.fleet import fleet_aircraft
-from dxfturn.pipeline.options import Options
+from dxfturn.pipeline.options import DRAWING_SETTINGS, Options
 from dxfturn.pipeline.reading import Reading, read
 from dxfturn.pipeline.result import FleetResult, Result
 from dxfturn.present import draw
@@ -56,7 +56,7 @@ if TYPE_CHECKING:
 
 #: Options that no movement reads: how a run is carried out or drawn (the key of the
 #: movements kept in an incremental check's store leaves them out).
-ONLY_RUN = ("jobs", "cache", "draw", "label") + DRAWING_ONLY
+ONLY_RUN = ("jobs", "cache", "draw", "label") + DRAWING_SETTINGS
 #: What :func:`run_each` keeps of each aircraft's result.
 T = TypeVar("T")
 
