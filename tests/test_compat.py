@@ -258,3 +258,24 @@ def test_compat_measures_no_curve_figures_and_a_run_the_same_ones(tmp_path, stud
     eager = dxfturn.run(study["drawing"], "A320", jobs=2).report()
     assert [r["curves"] for r in lazy["routes"]] == [r["curves"] for r in eager["routes"]]
     assert any(c["lambda_max"] for r in lazy["routes"] for c in r["curves"])
+
+
+def test_a_fleet_on_two_processes_measures_the_figures_in_them(study, monkeypatch):
+    """A fleet with ``jobs`` analyses each aircraft in a worker process: the curves' figures a
+    run's reports read are measured there, not one after the other in this process; compat
+    (run_each(figures=False)) measures them nowhere."""
+    from dxfturn.motion.sweep import Sweep
+
+    calls = []
+    real = Sweep._measure_curve
+
+    def _measure_curve(self, c):
+        calls.append(c.index)
+        return real(self, c)
+
+    monkeypatch.setattr(Sweep, "_measure_curve", _measure_curve)
+    fleet = dxfturn.run(study["drawing"], list(FLEET), jobs=2)
+    reports = [r.report() for r in fleet.results]
+    assert calls == []          # measured in the workers (their calls are theirs)
+    assert [r["curves"] for r in reports[0]["routes"]] == \
+        [r["curves"] for r in study["singles"][FLEET[0]].report()["routes"]]

@@ -124,11 +124,10 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
                           step=settings.step, clearance_stretches=[(p.start, p.end, p.clearance) for p in stretches],
                           tug=None if tow is None else tow.outline(), vertical=settings.vertical)
         notes = _direction_notes(route, sw, res, towed)
-        if figures:
-            for c in sw.curves:
-                c.figures       # noqa: B018  (measured here, see the parameter)
         out.append(DirectionResult(direction, sw, res, notes, stretches=stretches))
     result = RouteResult(route, out, settings=settings)
+    if figures:
+        measured(result)
     if towed:
         out[0].notes.append(f"pushed back by a {tow.kind} tug: the main gear follows the push-back path exactly, "
                             f"nose-wheel angle atan(w kappa) against the tow steering limit "
@@ -148,6 +147,15 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
             result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
     return result
 
+
+
+def measured(result: RouteResult) -> RouteResult:
+    """``result`` with every curve's figures measured (:class:`dxfturn.motion.sweep.CurveInfo`):
+    in a worker process, before it is sent to the one that presents it."""
+    for dr in result.directions:
+        for c in dr.sweep.curves:
+            c.figures       # noqa: B018  (read to be measured)
+    return result
 
 
 def _direction_notes(route: Route, sw: Sweep, res: CheckResult, towed: bool) -> list[str]:

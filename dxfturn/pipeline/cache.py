@@ -127,7 +127,7 @@ if TYPE_CHECKING:
     from dxfturn.model import Obstacle, Route
 
 #: What a cache file starts with; a file of another version or format is not read.
-MAGIC = f"dxfturn-cache 1 {__version__}\n".encode()
+MAGIC = f"dxfturn-cache 2 {__version__}\n".encode()
 #: Settings fields no movement's result reads as such (the network's, or the drawing's).
 GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings") + DRAWING_SETTINGS
 #: Spacing (m) of the points through which a guideline is taken for its windows: the

@@ -18,7 +18,7 @@ import numpy as np
 from dxfturn import __version__
 from dxfturn.analysis.ends import end_turns
 from dxfturn.analysis.network import analyse_network
-from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.route import analyse_route, measured
 from dxfturn.analysis.settings import Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
 from dxfturn.checks.gear import gear_points, tyre_edges
@@ -90,7 +90,7 @@ def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Pat
 
 def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft],
              keep: Callable[[int, Result], T], options: Options | None = None,
-             progress: Callable[[str], None] | None = None, **kw) -> list[T]:
+             progress: Callable[[str], None] | None = None, figures: bool = True, **kw) -> list[T]:
     """:func:`run`, keeping of each aircraft's :class:`Result` only what ``keep`` takes.
 
     ``keep(n, result)`` is called with each aircraft's index in the fleet and its result
@@ -98,7 +98,9 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     first, a twin right after the aircraft whose results it is given); the result is
     then let go, so a fleet holds one result at a time (``jobs`` results with ``jobs``,
     and an aircraft's while its twins are given its results) beside what ``keep`` keeps.
-    The other parameters are :func:`run`'s.
+    ``figures`` False says that ``keep`` reads no curve's figures (a compatibility
+    study): a fleet's worker processes then do not measure them. The other parameters
+    are :func:`run`'s.
 
     Returns
     -------
@@ -116,15 +118,18 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
     reading = read(source, opt, template, say)
     kept = {}
-    for n, result in _each(fleet, opt, reading, say):
+    for n, result in _each(fleet, opt, reading, say, figures):
         kept[n] = keep(n, result)
         del result      # not held while the next aircraft is analysed
     return [kept[n] for n in range(len(fleet))]
 
 
-def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None]) -> Iterator[tuple[int, Result]]:
+def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None],
+          figures: bool = True) -> Iterator[tuple[int, Result]]:
     """(index, result) of each aircraft of ``fleet`` as it is done, holding none after
-    handing it on but while its twins are made from it (see :func:`run_each`)."""
+    handing it on but while its twins are made from it (see :func:`run_each`); with
+    ``figures``, the curves' figures of an aircraft analysed in a worker process are
+    measured there (read here, they would be measured one after the other)."""
     def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt, twin: Result | None = None) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
         return _analyse(ac, aircraft_notes, o, reading, tell, twin)
@@ -144,8 +149,13 @@ def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None
         # end), each result taken as it comes; the drawing stays in this process
         serial = replace(opt, jobs=1)
         order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
-        light = each_job(lambda n: replace(one(n, *fleet[n], o=serial), drawing=None, template=None, network=None),
-                         order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
+        def worked(n: int) -> Result:
+            result = one(n, *fleet[n], o=serial)
+            for r in result.routes if figures else ():
+                measured(r)
+            return replace(result, drawing=None, template=None, network=None)
+
+        light = each_job(worked, order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
         # (map, not a generator expression: that would hold the last result while the next is awaited)
         made = map(lambda r: replace(r, drawing=reading.drawing, template=reading.template,
                                      network=reading.network), light)
@@ -432,13 +442,16 @@ def _lined_up(r: Route, ac: Aircraft, reading: Reading, opt: Options) -> Route:
     from its lined-up start, its datum stopping :func:`stops_short` of its end."""
     if str(r.layer).upper() not in reading.template.context_layers("runway"):
         return r
-    d, start = stops_short(ac, reading.standard, opt.guide), lined_up(ac, reading.standard, opt.guide)
+    d, start = ac.datum_length(opt.guide), lined_up(ac, reading.standard, opt.guide)
     g = r.guideline
     if g.length - d <= start:
         return r
-    return replace(r, guideline=g.slice(0.0, g.length - d), start_at=start,
+    # a piece too short to stop farther short still stops a datum length short
+    stop = stops_short(ac, reading.standard, opt.guide)
+    stop = stop if g.length - stop > start else d
+    return replace(r, guideline=g.slice(0.0, g.length - stop), start_at=start,
                    warnings=list(r.warnings) + [f"a runway centre line: checked from the aircraft lined up at its "
-                                                f"start (datum {start:.1f} m in) to its datum {d:.1f} m short of "
+                                                f"start (datum {start:.1f} m in) to its datum {stop:.1f} m short of "
                                                 "its end (read as a piece, no 180-degree turn is checked at its "
                                                 "ends: the network run checks them)"])
 
