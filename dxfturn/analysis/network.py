@@ -11,12 +11,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.route import analyse_routes
 from dxfturn.analysis.settings import Settings
 from dxfturn.analysis.widths import taxiway_band, taxiway_width_for
 from dxfturn.errors import DxfturnError
 from dxfturn.fillets import fillet
-from dxfturn.parallel import available_jobs, map_jobs
+from dxfturn.parallel import map_jobs
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
@@ -94,11 +94,8 @@ def analyse_network(routes: Sequence[Route], settings: Settings,
     """
     say = progress or (lambda text: None)
     plain = replace(settings, fillets=())
-    # in workers the curves' figures are measured there; read in this process they
-    # would be measured one after the other (CurveInfo.figures)
-    figures = available_jobs(jobs) > 1
-    results = map_jobs(lambda route: analyse_route(route, plain, pavement, obstacles, figures=figures), routes, jobs,
-                       lambda n, total: say(f"movements swept and checked: {n} of {total}"))
+    results = analyse_routes(routes, plain, pavement, obstacles, jobs,
+                             lambda n, total: say(f"movements swept and checked: {n} of {total}"))
     groups = curve_groups(results)
     if not settings.fillets:
         return results, groups

@@ -17,6 +17,7 @@ from dxfturn.errors import DxfturnError
 from dxfturn.fillets import fillet
 from dxfturn.motion.roles import NO_FILLETS, PUSH_BACK
 from dxfturn.motion.sweep import Sweep
+from dxfturn.parallel import available_jobs, map_jobs
 from dxfturn.rules.aircraft.tow import tow_for
 
 if TYPE_CHECKING:
@@ -81,7 +82,7 @@ def guideline_for(route: Route, settings: Settings, direction: str) -> tuple[Gui
 
 def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | shapely.Geometry | None = None,
                   obstacles: Sequence[Obstacle] = (),
-                  progress: Callable[[str], None] | None = None, figures: bool = True) -> RouteResult:
+                  progress: Callable[[str], None] | None = None) -> RouteResult:
     """Sweep ``route`` in every requested direction, check it, propose and prove fillets.
 
     Parameters
@@ -91,10 +92,6 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
     obstacles : sequence of Obstacle
     progress : callable, optional
         Called with a short text as each curve's fillets are worked on.
-    figures : bool
-        Measure each curve's figures now (:class:`dxfturn.motion.sweep.CurveInfo`);
-        False leaves them to be measured when first read, in the process that reads
-        them, or never when nothing does.
 
     Notes
     -----
@@ -126,8 +123,6 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
         notes = _direction_notes(route, sw, res, towed)
         out.append(DirectionResult(direction, sw, res, notes, stretches=stretches))
     result = RouteResult(route, out, settings=settings)
-    if figures:
-        measured(result)
     if towed:
         out[0].notes.append(f"pushed back by a {tow.kind} tug: the main gear follows the push-back path exactly, "
                             f"nose-wheel angle atan(w kappa) against the tow steering limit "
@@ -147,6 +142,21 @@ def analyse_route(route: Route, settings: Settings, pavement: PavementIndex | sh
             result.proofs = fillet.design_route(sweeps, out[0].fillets, ac, settings.margin, base)
     return result
 
+
+
+def analyse_routes(routes: Sequence[Route], settings: Settings,
+                   pavement: PavementIndex | shapely.Geometry | None = None, obstacles: Sequence[Obstacle] = (),
+                   jobs: int | None = 1, progress: Callable[[int, int], None] | None = None) -> list[RouteResult]:
+    """:func:`analyse_route` of each of ``routes`` on up to ``jobs`` processes
+    (:func:`dxfturn.parallel.map_jobs`; ``progress`` is its). The curves' figures are
+    measured when first read (:class:`dxfturn.motion.sweep.CurveInfo`): on several
+    processes they are measured in the workers, since read in this one they would be
+    measured one after the other."""
+    def one(route: Route) -> RouteResult:
+        return analyse_route(route, settings, pavement, obstacles)
+
+    work = (lambda route: measured(one(route))) if available_jobs(jobs) > 1 else one
+    return map_jobs(work, routes, jobs, progress)
 
 
 def measured(result: RouteResult) -> RouteResult:

@@ -109,7 +109,7 @@ from shapely import STRtree
 
 from dxfturn import __version__
 from dxfturn.analysis.network import analyse_network, curve_groups, disjoint_network_pave
-from dxfturn.analysis.route import analyse_route
+from dxfturn.analysis.route import analyse_routes
 from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
@@ -117,7 +117,6 @@ from dxfturn.checks.parts import aircraft_parts
 from dxfturn.digest import digest, feed
 from dxfturn.geom.pavement import edge_segments
 from dxfturn.motion.roles import PUSH_BACK
-from dxfturn.parallel import available_jobs, map_jobs
 from dxfturn.pipeline.options import DRAWING_SETTINGS
 from dxfturn.rules.aircraft.tow import tow_for
 
@@ -551,9 +550,7 @@ def _recheck_obstacles(changed: Sequence[int], routes: Sequence[Route], results:
     if not changed:
         return
     plain = replace(settings, fillets=())       # as analyse_network sweeps and checks
-    figures = available_jobs(jobs) > 1          # as analyse_network measures them
-    fresh = map_jobs(lambda i: analyse_route(routes[i], plain, pavement, obstacles, figures=figures),
-                     list(changed), jobs)
+    fresh = analyse_routes([routes[i] for i in changed], plain, pavement, obstacles, jobs)
     for i, res in zip(changed, fresh):
         kept = results[i]
         for new, old in zip(res.directions, kept.directions):
@@ -567,8 +564,8 @@ def _analyse(routes: Sequence[Route], settings: Settings, pavement: Any, obstacl
     """The analysis itself, as the run calls it."""
     if network:
         return analyse_network(routes, settings, pavement, obstacles, progress=say, jobs=jobs, disjoint=disjoint)
-    return map_jobs(lambda r: analyse_route(r, settings, pavement, obstacles), list(routes), jobs,
-                    lambda n, total: say(f"routes analysed: {n} of {total}")), []
+    return analyse_routes(list(routes), settings, pavement, obstacles, jobs,
+                          lambda n, total: say(f"routes analysed: {n} of {total}")), []
 
 
 def _refreshed(res: Any, route: Route, settings: Settings) -> Any:

@@ -18,7 +18,7 @@ import numpy as np
 from dxfturn import __version__
 from dxfturn.analysis.ends import end_turns
 from dxfturn.analysis.network import analyse_network
-from dxfturn.analysis.route import analyse_route, measured
+from dxfturn.analysis.route import analyse_route, analyse_routes, measured
 from dxfturn.analysis.settings import Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
 from dxfturn.checks.gear import gear_points, tyre_edges
@@ -30,7 +30,7 @@ from dxfturn.motion import network
 from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
-from dxfturn.parallel import each_job, map_jobs
+from dxfturn.parallel import each_job
 from dxfturn.pipeline.cache import analyse_cached, remembered
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import DRAWING_SETTINGS, Options
@@ -220,8 +220,8 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
             results.append(analyse_route(route, settings, pavement, obstacles,
                                          progress=lambda msg, where=where: say(f"{where}: {msg}")))
     else:
-        results = map_jobs(lambda route: analyse_route(route, settings, pavement, obstacles), found,
-                           opt.jobs, lambda n, total: say(f"routes analysed: {n} of {total}"))
+        results = analyse_routes(found, settings, pavement, obstacles, opt.jobs,
+                                 lambda n, total: say(f"routes analysed: {n} of {total}"))
     listing = [] if net is None else stand_listing(net, reading.sites.stands, ends, found, stand_depth(ac))
     left += _stands_left(listing, reading, net is not None)
     skipped = [w.reason for w in left]
