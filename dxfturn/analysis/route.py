@@ -160,9 +160,11 @@ def analyse_routes(routes: Sequence[Route], settings: Settings,
 
 
 def measured(result: RouteResult) -> RouteResult:
-    """``result`` with every curve's figures measured (:class:`dxfturn.motion.sweep.CurveInfo`):
-    in a worker process, before it is sent to the one that presents it."""
+    """``result`` with every curve's figures measured (:class:`dxfturn.motion.sweep.CurveInfo`)
+    and its drawing stations made (:attr:`dxfturn.motion.sweep.Sweep.stations`): in a
+    worker process, before it is sent to the one that presents it."""
     for dr in result.directions:
+        dr.sweep.stations       # noqa: B018  (read to be made)
         for c in dr.sweep.curves:
             c.figures       # noqa: B018  (read to be measured)
     return result

@@ -255,6 +255,10 @@ def _chord(geom: shapely.Geometry, origin: np.ndarray, direction: np.ndarray, re
     return None
 
 
+#: The screen tests every PROBE-th track point first (the same answer, found sooner).
+PROBE = 16
+
+
 class _Site:
     """The pavement near one end: clipped, shrunk by M, and its chords in the end's frame."""
 
@@ -285,6 +289,10 @@ class _Site:
     def inside(self, t: _Template, x0: float, y0: float) -> bool:
         """The screen: every sampled tyre track point in the pavement shrunk by M."""
         p = self.xy + (t.points[:, 0] + x0)[:, None] * self.u + (t.points[:, 1] + y0)[:, None] * self.n
+        # most trials fail: a point in PROBE finds a failing one for a fraction of the tests
+        few = p[::PROBE]
+        if not np.all(shapely.contains_xy(self.shrunk, few[:, 0], few[:, 1])):
+            return False
         return bool(np.all(shapely.contains_xy(self.shrunk, p[:, 0], p[:, 1])))
 
 

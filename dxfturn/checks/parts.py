@@ -1,6 +1,8 @@
 """The aircraft's plan outline cut into the parts whose obstacle clearance is reported."""
 from __future__ import annotations
 
+import functools
+from collections.abc import Hashable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -83,7 +85,20 @@ def aircraft_parts(aircraft: Aircraft, wingtip_fraction: float = WINGTIP_FRACTIO
         known and lies aft of the wingtip), wing left/right (outboard of the fuselage
         side, the outline's smallest non-zero half-width, and ahead of the tail),
         fuselage (everything else: fuselage, nose, tail, stabiliser roots).
+
+    Notes
+    -----
+    Cut once per aircraft and options, and remembered (every movement's check asks for
+    them; an :class:`~dxfturn.rules.aircraft.Aircraft` is frozen and compared by
+    identity). The parts are shared: read them, do not change them.
     """
+    cut = _cut if isinstance(aircraft, Hashable) else _cut.__wrapped__     # (a test's stand-in)
+    return list(cut(aircraft, wingtip_fraction, stabiliser_fraction, heights))
+
+
+@functools.lru_cache(maxsize=16)
+def _cut(aircraft: Aircraft, wingtip_fraction: float, stabiliser_fraction: float, heights: bool) -> tuple[Part, ...]:
+    """:func:`aircraft_parts`, remembered."""
     outline = np.asarray(aircraft.outline, float)
     poly = shapely.Polygon(outline)
     if not poly.is_valid:
@@ -122,7 +137,7 @@ def aircraft_parts(aircraft: Aircraft, wingtip_fraction: float = WINGTIP_FRACTIO
             parts.append(_make_part(name, side, shapely.intersection(poly, piece), band))
     rest = shapely.difference(poly, shapely.union_all(used))
     parts.append(_make_part("fuselage", "", rest, part_band(aircraft, "fuselage") if heights else None))
-    return [p for p in parts if p is not None]
+    return tuple(p for p in parts if p is not None)
 
 
 def _banded(aircraft: Aircraft, name: str, side: str, box: shapely.Polygon,

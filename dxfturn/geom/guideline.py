@@ -64,10 +64,13 @@ class Guideline:
         self._nearest = None
         self._brute = None
         self.kinks = []
-        for i in range(1, len(self.segments)):
-            jump = float(wrap_angle(self.segments[i].start_heading - self.segments[i - 1].end_heading))
-            if abs(jump) > TANGENT_TOL:
-                self.kinks.append(Kink(float(self.starts[i]), i, jump))
+        if len(self.segments) > 1:
+            # the jumps wrapped at once (elementwise, the same numbers as one by one)
+            heads = np.array([sg.start_heading for sg in self.segments[1:]])
+            tails = np.array([sg.end_heading for sg in self.segments[:-1]])
+            jumps = wrap_angle(heads - tails)
+            for i in np.flatnonzero(np.abs(jumps) > TANGENT_TOL) + 1:
+                self.kinks.append(Kink(float(self.starts[i]), int(i), float(jumps[i - 1])))
 
     @property
     def _lines(self) -> _Lines:

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dxfturn.geom.cornerscreen import unfit_pairs
 from dxfturn.geom.guideline import slice_chain
 from dxfturn.geom.segments import Arc, Line
 
@@ -32,6 +33,9 @@ if TYPE_CHECKING:
     from dxfturn.geom.segments import Segment
 from dxfturn.geom.vectors import left_normal, line_intersection, unit, wrap_angle
 
+#: After this many pairs refused one by one, the rest of a corner's pairs are screened
+#: together (:mod:`dxfturn.geom.cornerscreen`); the joint found is the same.
+SCREEN_AFTER = 8
 #: Ends closer than this touch: nothing is bridged (metres).
 TOUCH = 1e-6
 #: Pieces whose directions differ by less than this and that lie on one line within
@@ -337,9 +341,14 @@ def _first_fit(near_a: tuple, back: tuple, near_b: tuple, ahead: tuple, radius: 
     bi, aj = np.meshgrid(np.arange(len(back) - 1), np.arange(len(ahead) - 1), indexing="ij")
     dist = np.asarray(back)[:-1][bi] + np.asarray(ahead)[:-1][aj]
     order = np.argsort(dist, axis=None, kind="stable")[:tries]
-    why = ""
-    for flat in order:
+    why, unfit = "", None
+    for k, flat in enumerate(order):
         i, j = int(bi.flat[flat]), int(aj.flat[flat])
+        if k == SCREEN_AFTER:       # the fit is failing: screen the rest at once
+            rest = order[k:]
+            unfit = unfit_pairs(near_a, near_b, bi.flat[rest], aj.flat[rest], radius, reach, COLLINEAR_TURN)
+        if unfit is not None and unfit[k - SCREEN_AFTER]:
+            continue        # corner_arc would refuse it (the first refusal's words are kept)
         a, b = near_a[i], near_b[j]
         joint, reason = corner_arc(a, b, radius, reach if (i, j) == (0, 0) else 0.0)
         if joint is None:
@@ -378,11 +387,13 @@ def _collinear(a: Segment, b: Segment) -> bool:
         return False
     if abs(float(wrap_angle(b.start_heading - a.end_heading))) >= COLLINEAR_TURN:
         return False
-    p0, q, p1 = (np.asarray(v, float) for v in (a.p0, a.p1, b.p1))
-    chord = p1 - p0
-    length = float(np.hypot(*chord))
-    side = abs(float(chord[0] * (q - p0)[1] - chord[1] * (q - p0)[0])) / length if length > 0 else 0.0
-    return float(np.hypot(*np.subtract(b.p0, a.p1))) <= TOUCH and side <= TOUCH
+    # on floats, not arrays (a walk along a digitised line makes this test thousands of
+    # times); the same operations, so the same numbers
+    (x0, y0), (qx, qy), (x1, y1) = a.p0, a.p1, b.p1
+    cx, cy = float(x1) - float(x0), float(y1) - float(y0)
+    length = float(np.hypot(cx, cy))
+    side = abs(cx * (float(qy) - float(y0)) - cy * (float(qx) - float(x0))) / length if length > 0 else 0.0
+    return float(np.hypot(float(b.p0[0]) - float(qx), float(b.p0[1]) - float(qy))) <= TOUCH and side <= TOUCH
 
 
 def round_corners(segments: Sequence[Segment], radius: float, min_turn: float,

@@ -141,14 +141,25 @@ class PavementIndex:
             return out
         reach = (near[ref[rest]] + apart[rest]) * (1.0 + 1e-12) + 1e-9
         x, y = xy[rest, 0], xy[rest, 1]
-        i, j = self._segment_tree().query(shapely.box(x - reach, y - reach, x + reach, y + reach))
-        order = np.argsort(i, kind="stable")
-        i, j = i[order], j[order]
+        # one box per searched point, holding the reach of every point it bounds (a
+        # superset of each one's candidates: the same nearest segment, the same number)
+        group = ref[rest]
+        first = np.flatnonzero(np.r_[True, group[1:] != group[:-1]])
+        boxes = shapely.box(np.minimum.reduceat(x - reach, first), np.minimum.reduceat(y - reach, first),
+                            np.maximum.reduceat(x + reach, first), np.maximum.reduceat(y + reach, first))
+        gi, j = self._segment_tree().query(boxes)
+        # each (box, segment) pair for every point of the box's group
+        size = np.diff(np.r_[first, len(rest)])
+        per = size[gi]
+        pair_start = np.cumsum(per) - per
+        member = np.repeat(first[gi] - pair_start, per) + np.arange(int(per.sum()))
+        j = np.repeat(j, per)
         if self._ends is None:
             self._ends = shapely.get_coordinates(self.segments).reshape(-1, 2, 2)
-        d = _segment_distance(xy[rest[i]], self._ends[j, 0], self._ends[j, 1])
-        first = np.flatnonzero(np.r_[True, i[1:] != i[:-1]])
-        out[rest[i[first]]] = np.minimum.reduceat(d, first)
+        d = _segment_distance(xy[rest[member]], self._ends[j, 0], self._ends[j, 1])
+        best = np.full(len(rest), np.inf)
+        np.minimum.at(best, member, d)
+        out[rest] = best
         return out
 
     def chord_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:

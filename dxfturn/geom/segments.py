@@ -97,6 +97,14 @@ class Line(Segment):
     def heading(self, s: np.ndarray) -> np.ndarray:
         return np.full(np.shape(s), self._phi)
 
+    @property
+    def start_heading(self) -> float:
+        return self._phi        # heading()'s value, without an array: the joints read it often
+
+    @property
+    def end_heading(self) -> float:
+        return self._phi
+
     def curvature(self, s: np.ndarray) -> np.ndarray:
         return np.zeros(np.shape(s))
 
@@ -173,6 +181,15 @@ class Arc(Segment):
 
     def heading(self, s: np.ndarray) -> np.ndarray:
         return self.polar(s) + self.sign * (math.pi / 2)
+
+    @property
+    def start_heading(self) -> float:
+        # heading()'s operations on a float, in its order: the same number, without arrays
+        return float(self.start_angle + self.sign * 0.0 / self.radius + self.sign * (math.pi / 2))
+
+    @property
+    def end_heading(self) -> float:
+        return float(self.start_angle + self.sign * float(self.length) / self.radius + self.sign * (math.pi / 2))
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
         return np.full(np.shape(s), self.sign / self.radius)

@@ -300,27 +300,37 @@ def _downstream(net: Network, state: tuple[str, bool], length: float) -> list[tu
     return _walk(net, state, length, back=False)
 
 
-def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: float) -> float:
-    """Steering angle at the end of an upstream path started aligned at its start."""
+def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: float,
+                 memo: dict | None = None) -> float:
+    """Steering angle at the end of an upstream path started aligned at its start
+    (remembered in ``memo``, one network's and datum's, when given)."""
     if not states_before:
         return 0.0
+    key = ("state", tuple(states_before))
+    if memo is not None and key in memo:
+        return memo[key]
     try:
         g = chain(net, states_before)
+        beta = float(Motion(g, d).beta(np.array([g.length]))[0])
     except Undrivable:
-        return 0.0
-    return float(Motion(g, d).beta(np.array([g.length]))[0])
+        beta = 0.0
+    if memo is not None:
+        memo[key] = beta
+    return beta
 
 
-def _history(net: Network, state: tuple[str, bool], d: float) -> tuple[list[tuple[str, bool]], bool]:
-    """Upstream states long enough for the state at ``state``'s start to converge."""
+def _history(net: Network, state: tuple[str, bool], d: float,
+             memo: dict | None = None) -> tuple[list[tuple[str, bool]], bool]:
+    """Upstream states long enough for the state at ``state``'s start to converge
+    (``memo``: see :func:`_start_state`)."""
     length = 10.0 * d
     for _ in range(8):
         up = _upstream(net, state, length)
         longer = _upstream(net, state, length + 10.0 * d)
         if len(longer) == len(up):              # a dead end: the whole history
             return up[::-1], True
-        b0 = _start_state(up[::-1], net, d)
-        b1 = _start_state(longer[::-1], net, d)
+        b0 = _start_state(up[::-1], net, d, memo)
+        b1 = _start_state(longer[::-1], net, d, memo)
         if d * abs(math.sin(b1 - b0)) < STATE_TOL:
             return up[::-1], False
         length *= 2.0
@@ -345,9 +355,10 @@ def movements(net: Network, d: float, reach: float | None = None) -> list[Moveme
     """
     reach = 30.0 * d if reach is None else reach
     out, seen = [], {}
+    memo: dict = {}     # the histories and start states: a state starts many movements
 
     def add(kind: str, node: int | None, body: list[tuple[str, bool]], into: int, out_i: int) -> None:
-        found_h = _histories(net, body[0], d)
+        found_h = _histories(net, body[0], d, memo)
         for hist, dead in found_h:
             after = _downstream(net, body[-1], reach - sum(net.states.nodes[s]["length"] for s in body[out_i:]))
             states = hist + body + after
@@ -435,21 +446,28 @@ def turned(net: Network, states: Sequence[tuple[str, bool]], joints: Sequence, b
             if j.kind == "corner" and bounds[k] >= check - 1e-6]
 
 
-def _histories(net: Network, state: tuple[str, bool], d: float) -> list[tuple[list[tuple[str, bool]], bool]]:
+def _histories(net: Network, state: tuple[str, bool], d: float,
+               memo: dict | None = None) -> list[tuple[list[tuple[str, bool]], bool]]:
     """The upstream histories of ``state`` to analyse: the straightest one, and each other
-    first predecessor whose history changes the state at ``state``'s start by > 1 cm."""
-    hist, dead = _history(net, state, d)
+    first predecessor whose history changes the state at ``state``'s start by > 1 cm
+    (``memo``: see :func:`_start_state`; the lists it returns are not to be changed)."""
+    key = ("histories", state)
+    if memo is not None and key in memo:
+        return memo[key]
+    hist, dead = _history(net, state, d, memo)
     found = [(hist, dead)]
     preds = list(net.states.predecessors(state))
     if len(preds) > 1:
-        base = _start_state(hist, net, d)
+        base = _start_state(hist, net, d, memo)
         for p in preds:
             if hist and p == hist[-1]:
                 continue
-            h2, dead2 = _history(net, p, d)
+            h2, dead2 = _history(net, p, d, memo)
             h2 = h2 + [p]
-            if d * abs(math.sin(_start_state(h2, net, d) - base)) > HISTORY_TOL:
+            if d * abs(math.sin(_start_state(h2, net, d, memo) - base)) > HISTORY_TOL:
                 found.append((h2, dead2))
+    if memo is not None:
+        memo[key] = found
     return found
 
 

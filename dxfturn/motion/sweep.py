@@ -6,6 +6,8 @@ drawn. Maxima (deviation, steering) are refined between samples.
 """
 from __future__ import annotations
 
+import functools
+
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -273,13 +275,15 @@ class Sweep:
                        else TowedMotion(guideline, aircraft.nose_gear_to_main_gear, reverse=True))
         self.wheelbase = aircraft.nose_gear_to_main_gear
         # nose gear body x: with the cockpit guided, U is the origin and the nose gear is w ahead
-        self.stations = self._drawing_stations()
         self.curves, self.ignored_turns = _curves(guideline)
         for c in self.curves:
             c.measure = self._measure_curve
 
     # -- sampling ---------------------------------------------------------------
-    def _drawing_stations(self) -> np.ndarray:
+    @functools.cached_property
+    def stations(self) -> np.ndarray:
+        """The stations the tracks are drawn at (made when first read: a run that draws
+        nothing, a compatibility study, never needs them; no check reads them)."""
         base = self.guideline.drawing_stations(self.step)
         # add stations where the heading changes fast (tight turns at a coarse step)
         return split_turns(base, self.motion.heading(base), MAX_HEADING_STEP)
