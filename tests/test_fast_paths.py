@@ -22,6 +22,9 @@ order in which a minimum is taken):
   far below a millimetre (:data:`VALUE_TOLERANCE`).
 - :func:`dxfturn.rules.aircraft.outline_crossing` tests every pair of outline edges in one
   numpy expression; the reference is the plain double loop.
+- A line's and an arc's ``start_heading`` and ``end_heading`` are worked out on floats;
+  the reference is ``heading()`` at their ends, bit for bit, and a guideline's kinks
+  (its jumps wrapped at once) are those of the jumps wrapped one by one.
 """
 from pathlib import Path
 
@@ -35,7 +38,10 @@ from dxfturn.geom import extrema
 from dxfturn.fillets import fillet
 from dxfturn.fillets import proof
 from dxfturn.geom import pavement as pavement_module
+from dxfturn.geom.guideline import TANGENT_TOL, Guideline
 from dxfturn.geom.pavement import PavementIndex
+from dxfturn.geom.segments import Arc, Line
+from dxfturn.geom.vectors import wrap_angle
 
 SAMPLES = Path(__file__).resolve().parents[1] / "samples"
 #: Largest difference allowed between a fast path and its reference (metres).
@@ -413,3 +419,20 @@ def test_sides_at_once_are_each_pieces_own():
     one_by_one = _signed(pts, pieces, j, dist)
     assert np.array_equal(_signed(pts, pieces, j, dist, _Lines(pieces), _Arcs(pieces)), one_by_one)
     assert np.array_equal(np.sign(one_by_one), [pieces[k].side(p[None, :])[0] for k, p in zip(j, pts)])
+
+
+def test_end_headings_on_floats_are_headings_own():
+    rng = np.random.default_rng(11)
+    for _ in range(20000):
+        arc = Arc((rng.uniform(-3e3, 3e3), rng.uniform(-3e3, 3e3)), rng.uniform(0.1, 5e3),
+                  rng.uniform(-10.0, 10.0), rng.choice([-1.0, 1.0]) * rng.uniform(1e-6, 6.2))
+        line = Line(tuple(rng.uniform(-3e3, 3e3, 2)), tuple(rng.uniform(-3e3, 3e3, 2)))
+        for sg in (arc, line):
+            assert sg.start_heading == float(sg.heading(np.array([0.0]))[0])
+            assert sg.end_heading == float(sg.heading(np.array([sg.length]))[0])
+    pts = np.cumsum(rng.normal(0.0, 5.0, (400, 2)), axis=0)
+    segs = [Line(tuple(p), tuple(q)) for p, q in zip(pts[:-1], pts[1:])]
+    g = Guideline(segs)
+    one_by_one = [(i, float(wrap_angle(segs[i].start_heading - segs[i - 1].end_heading)))
+                  for i in range(1, len(segs))]
+    assert [(k.index, k.angle) for k in g.kinks] == [(i, a) for i, a in one_by_one if abs(a) > TANGENT_TOL]

@@ -154,3 +154,37 @@ def test_pieces_keeps_one_route_per_polyline(tmp_path):
 
     with pytest.raises(DxfturnError):
         dxfturn.run(src, AC, network=False, path=("36",))
+
+
+@pytest.mark.parametrize("drawing", ["samples", "krakow"])
+def test_remembered_histories_give_the_same_movements(drawing, request, monkeypatch):
+    """Each state's histories and start states are worked out once per call of
+    :func:`dxfturn.motion.movements.movements` (a state starts many movements); the
+    movements are those made with nothing remembered, state for state and bit for bit
+    (their guidelines' pieces compared as values)."""
+    from pathlib import Path
+
+    from dxfturn.io.templates import load_template
+    from dxfturn.motion import movements as mv_module
+    from dxfturn.pipeline.options import Options
+    from dxfturn.pipeline.reading import read
+    from dxfturn.rules.corners import corner_radius
+
+    path = (Path(dxfturn.__file__).parents[1] / "samples" / "network.dxf" if drawing == "samples"
+            else request.getfixturevalue("shared") / "data" / "real-airports" / "EPKK_Krakow.dxf")
+    opt = Options(exclusion_layers=("PAVEMENT_HOLES",) if drawing == "krakow" else ())
+    opt.validate()
+    reading = read(path, opt, load_template(opt.layers), lambda text: None)
+    ac = find_aircraft("A320")
+    net = network.for_radius(reading.network, corner_radius(ac, reading.standard)[0])
+    d = ac.datum_length("cockpit")
+
+    def made() -> list:
+        return [(m.id, m.states, m.check_from, m.junction_station, m.notes, m.guideline.segments, m.corners)
+                for m in mv_module.movements(net, d)]
+
+    remembered = made()
+    plain = mv_module._histories
+    monkeypatch.setattr(mv_module, "_histories", lambda net, state, d, memo=None: plain(net, state, d))
+    assert made() == remembered
+    assert len(remembered) >= 12

@@ -121,9 +121,12 @@ class PavementIndex:
         Every :data:`BOUND_STRIDE`-th point is searched in the tree; each other point p
         is then within ``d(q) + |p - q|`` of an edge, q the searched point before it (the
         triangle inequality), so every segment that can be nearest has its box within
-        that reach of p. Those few are measured by GEOS's own point-to-segment formula
-        (:func:`_segment_distance`), which gives GEOS's numbers; their minimum is the
-        distance.
+        that reach of p. The tree is asked once per searched point q, with the box that
+        holds the reach of every point it bounds: a few more segments than each point's own
+        box, for one query instead of :data:`BOUND_STRIDE` - 1. They are measured by GEOS's
+        own point-to-segment formula (:func:`_segment_distance`), which gives GEOS's
+        numbers; their minimum is the distance (the nearest segment is among them, and
+        the extra ones lie beyond the reach).
         """
         n = len(xy)
         every = np.arange(0, n, BOUND_STRIDE)
