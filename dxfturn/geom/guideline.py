@@ -97,8 +97,13 @@ class Guideline:
 
     def _per_segment(self, method: str, s: float | np.ndarray, width: int) -> np.ndarray:
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        idx, local = self.locate(s)
-        out = np.empty((len(s), width) if width else len(s))
+        return self.evaluate_at(method, *self.locate(s), width)
+
+    def evaluate_at(self, method: str, idx: np.ndarray, local: np.ndarray, width: int) -> np.ndarray:
+        """``method`` ("point", "heading", "curvature") of each segment ``idx`` at its
+        local station, as :meth:`locate` gives them: a caller that needs several of them
+        at the same stations locates the stations once."""
+        out = np.empty((len(idx), width) if width else len(idx))
         # straight segments and arcs at once: a densely drawn polyline has tens of thousands
         straight, round_ = self._lines.row[idx] >= 0, self._arcs.row[idx] >= 0
         if straight.any():

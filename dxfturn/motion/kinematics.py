@@ -188,8 +188,11 @@ class Motion:
     def beta(self, s: np.ndarray) -> np.ndarray:
         """Steering angle (radians, in (-pi, pi]) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        idx, local = self.guideline.locate(s)
-        out = np.empty(len(s))
+        return self._beta_at(*self.guideline.locate(s))
+
+    def _beta_at(self, idx: np.ndarray, local: np.ndarray) -> np.ndarray:
+        """:meth:`beta` at stations located on the guideline (segment, local station)."""
+        out = np.empty(len(idx))
         # straights and arcs at once: a densely drawn centerline has tens of thousands of them
         b0 = np.asarray(self.segment_beta)
         straight = self.guideline._lines.row[idx] >= 0
@@ -212,8 +215,10 @@ class Motion:
     def pose(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Main gear turn centre U (n, 2) and heading psi (n,) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        psi = self.heading(s)
-        u = self.guideline.point(s) - self.d * unit(psi)
+        # the stations located once for the guideline's heading and point and for beta
+        at = self.guideline.locate(s)
+        psi = self.guideline.evaluate_at("heading", *at, 0) - self._beta_at(*at)
+        u = self.guideline.evaluate_at("point", *at, 2) - self.d * unit(psi)
         return u, psi
 
     def body_points(self, s: np.ndarray, x: float | np.ndarray, y: float | np.ndarray) -> np.ndarray:
