@@ -50,12 +50,10 @@ class _Legs:
         self.h1 = np.zeros(n)               # heading at the end
         self.radius, self.sign = np.ones(n), np.ones(n)
         self.start, self.sweep = np.zeros(n), np.ones(n)
-        self.a, self.b = np.zeros((n, 2)), np.zeros((n, 2))     # start and end points
         for k, sg in enumerate(pieces):
             if not (self.line[k] or self.arc[k]):
                 continue
             self.h0[k], self.h1[k] = sg.start_heading, sg.end_heading
-            self.a[k], self.b[k] = sg.start, sg.end
             if self.line[k]:
                 self.p[k] = sg.p0
             else:
