@@ -61,13 +61,13 @@ class _Legs:
                 self.start[k], self.sweep[k] = sg.start_angle, sg.sweep
 
 
-def _foot(legs: _Legs, idx: tuple, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Station of the foot of points ``c`` on the legs ``idx`` (broadcast), as
+def _foot(legs: _Legs, idx: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Station of the foot of each point ``c`` on its leg ``idx``, as
     ``dxfturn.geom.joints._foot`` computes it, and where it is too near the jump of an
     arc's wrapped angle to be trusted."""
     line = legs.line[idx]
-    s_line = np.sum((c - legs.p[idx]) * unit(legs.h0[idx]), axis=-1)
     rel = c - legs.p[idx]
+    s_line = np.sum(rel * unit(legs.h0[idx]), axis=-1)
     ang = np.arctan2(rel[..., 1], rel[..., 0])
     mid = np.abs(legs.sign[idx] * legs.sweep[idx] / 2.0)
     wrapped = wrap_angle(legs.sign[idx] * (ang - legs.start[idx]) - mid)
@@ -76,7 +76,7 @@ def _foot(legs: _Legs, idx: tuple, c: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return np.where(line, s_line, s_arc), unsure
 
 
-def _offset(legs: _Legs, idx: tuple, e: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _offset(legs: _Legs, idx: np.ndarray, e: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each leg offset ``e`` to its left: a line's point (q) and direction, or an arc's
     centre (q) and offset radius (r; <= 0 where swallowed)."""
     line = legs.line[idx]
@@ -126,19 +126,18 @@ def unfit_pairs(near_a: Sequence[Segment], near_b: Sequence[Segment], i: np.ndar
     if not len(i):
         return np.zeros(0, bool)
     A, B = _Legs(near_a), _Legs(near_b)
-    ia, ib = (i,), (j,)
-    ok = (A.line | A.arc)[ia] & (B.line | B.arc)[ib]
-    turn = wrap_angle(B.h0[ib] - A.h1[ia])
+    ok = (A.line | A.arc)[i] & (B.line | B.arc)[j]
+    turn = wrap_angle(B.h0[j] - A.h1[i])
     e = np.where(turn > 0, 1.0, -1.0) * radius
-    qa, ua, ra = _offset(A, ia, e)
-    qb, ub, rb = _offset(B, ib, e)
+    qa, ua, ra = _offset(A, i, e)
+    qb, ub, rb = _offset(B, j, e)
+    rel = qb - qa
     # the size of the numbers in play, for the relative tolerances
-    scale = (1.0 + radius + np.hypot((qb - qa)[..., 0], (qb - qa)[..., 1]) + A.length[ia] + B.length[ib]
-             + np.where(A.arc[ia], A.radius[ia], 0.0) + np.where(B.arc[ib], B.radius[ib], 0.0))
-    la, lb = A.line[ia], B.line[ib]
+    scale = (1.0 + radius + np.hypot(rel[..., 0], rel[..., 1]) + A.length[i] + B.length[j]
+             + np.where(A.arc[i], A.radius[i], 0.0) + np.where(B.arc[j], B.radius[j], 0.0))
+    la, lb = A.line[i], B.line[j]
     # line and line
     den = ua[..., 0] * ub[..., 1] - ua[..., 1] * ub[..., 0]
-    rel = qb - qa
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (rel[..., 0] * ub[..., 1] - rel[..., 1] * ub[..., 0]) / den
     m_ll = qa + t[..., None] * ua
@@ -162,11 +161,11 @@ def unfit_pairs(near_a: Sequence[Segment], near_b: Sequence[Segment], i: np.ndar
     tol = SCREEN * scale
     missed = np.ones(len(i), bool)
     for m in (m1, m2):
-        sa, ua_ = _foot(A, ia, m)
-        sb, ub_ = _foot(B, ib, m)
-        cut_a, cut_b = A.length[ia] - sa, sb
-        miss = ((cut_a > A.length[ia] + tol) | (cut_b > B.length[ib] + tol)
+        sa, unsure_a = _foot(A, i, m)
+        sb, unsure_b = _foot(B, j, m)
+        cut_a, cut_b = A.length[i] - sa, sb
+        miss = ((cut_a > A.length[i] + tol) | (cut_b > B.length[j] + tol)
                 | (-cut_a > gap + tol) | (-cut_b > gap + tol))
-        missed &= miss & ~ua_ & ~ub_ & np.isfinite(sa) & np.isfinite(sb)
+        missed &= miss & ~unsure_a & ~unsure_b & np.isfinite(sa) & np.isfinite(sb)
     certain = (none & ~unsure) | (missed & ~none & ~unsure)
     return ok & (np.abs(turn) > PARALLEL_MARGIN * parallel) & certain

@@ -210,14 +210,19 @@ class Motion:
 
     def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""
-        return self.guideline.heading(s) - self.beta(s)
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return self._heading_at(*self.guideline.locate(s))
+
+    def _heading_at(self, idx: np.ndarray, local: np.ndarray) -> np.ndarray:
+        """:meth:`heading` at stations located on the guideline (segment, local station)."""
+        return self.guideline.evaluate_at("heading", idx, local, 0) - self._beta_at(idx, local)
 
     def pose(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Main gear turn centre U (n, 2) and heading psi (n,) at stations ``s``."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
         # the stations located once for the guideline's heading and point and for beta
         at = self.guideline.locate(s)
-        psi = self.guideline.evaluate_at("heading", *at, 0) - self._beta_at(*at)
+        psi = self._heading_at(*at)
         u = self.guideline.evaluate_at("point", *at, 2) - self.d * unit(psi)
         return u, psi
 

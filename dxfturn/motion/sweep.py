@@ -7,7 +7,6 @@ drawn. Maxima (deviation, steering) are refined between samples.
 from __future__ import annotations
 
 import functools
-
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING

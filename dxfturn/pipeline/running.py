@@ -98,9 +98,9 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     first, a twin right after the aircraft whose results it is given); the result is
     then let go, so a fleet holds one result at a time (``jobs`` results with ``jobs``,
     and an aircraft's while its twins are given its results) beside what ``keep`` keeps.
-    ``figures`` False says that ``keep`` reads no curve's figures (a compatibility
-    study): a fleet's worker processes then do not measure them. The other parameters
-    are :func:`run`'s.
+    ``figures`` False says that ``keep`` reads no curve's figures and no drawing
+    stations (a compatibility study): a fleet's worker processes then do not make them
+    (:func:`dxfturn.analysis.route.measured`). The other parameters are :func:`run`'s.
 
     Returns
     -------
@@ -128,8 +128,8 @@ def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None
           figures: bool = True) -> Iterator[tuple[int, Result]]:
     """(index, result) of each aircraft of ``fleet`` as it is done, holding none after
     handing it on but while its twins are made from it (see :func:`run_each`); with
-    ``figures``, the curves' figures of an aircraft analysed in a worker process are
-    measured there (read here, they would be measured one after the other)."""
+    ``figures``, the curves' figures and drawing stations of an aircraft analysed in a
+    worker process are made there (read here, they would be made one after the other)."""
     def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt, twin: Result | None = None) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
         return _analyse(ac, aircraft_notes, o, reading, tell, twin)
