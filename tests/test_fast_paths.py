@@ -160,6 +160,42 @@ def test_grid_search_finds_the_golden_section_maxima(name, aircraft_code, monkey
         assert a.max_nose_steering_deg == pytest.approx(b.max_nose_steering_deg, abs=VALUE_TOLERANCE)
 
 
+@pytest.mark.parametrize("name, aircraft_code", [("santorini", "A320"), ("network", "A388")])
+def test_shared_poses_and_lazy_bounds_change_no_check(name, aircraft_code, monkeypatch):
+    """The checks' shortcuts give every check's numbers as the plain computation does,
+    route by route: the poses remembered by station (``_Kinematic``), fine bounds not
+    worked out where they cannot keep an interval whole (``need``), and chords measured
+    through the pavement's cells. The plain one computes each pose afresh, every fine
+    bound, and every chord by the tree."""
+    from dxfturn.checks import engine, gear, obstacles
+    from dxfturn.geom.vectors import unit
+
+    def checks_of():
+        res = dxfturn.run(SAMPLES / f"{name}.dxf", aircraft_code, fillets=(), envelope=False,
+                          snapshot_every=1000.0)
+        return [(d.checks.min_gear_edge_margin, d.checks.min_obstacle_clearance, d.checks.max_steering,
+                 d.checks.violations) for r in res.routes for d in r.directions]
+
+    fast = checks_of()
+
+    def fresh_frames(self, s):
+        u, psi = self.motion.pose(np.asarray(s, float))
+        return u, unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
+
+    def eager(fine):
+        return lambda self, ch, sa, sb, fa, fb, need: fine(self, ch, sa, sb, fa, fb, np.full(len(ch), -np.inf))
+
+    monkeypatch.setattr(engine._Kinematic, "frames", fresh_frames)
+    monkeypatch.setattr(engine._Kinematic, "beta", lambda self, s: self.motion.beta(s))
+    monkeypatch.setattr(gear._GearProblem, "fine_bound", eager(gear._GearProblem.fine_bound))
+    monkeypatch.setattr(obstacles._ObstacleProblem, "fine_bound", eager(obstacles._ObstacleProblem.fine_bound))
+    chord = PavementIndex.chord_distance
+    monkeypatch.setattr(PavementIndex, "chord_distance", lambda self, a, b, near=None: chord(self, a, b))
+    plain = checks_of()
+    assert len(fast) == len(plain) > 0
+    assert fast == plain
+
+
 def test_grid_max_on_known_functions():
     for peak in (0.0, 0.123456, 0.5, 0.999, 1.0):
         x, v = extrema.grid_max(lambda s: -(s - peak) ** 2, 0.0, 1.0, tol=1e-4)
@@ -338,12 +374,12 @@ def test_arc_box_is_exact():
 
 
 @pytest.mark.parametrize("order", ["along", "shuffled"])
-def test_bounded_point_distance_is_the_tree_distance(order):
-    """:meth:`PavementIndex._point_distance` (a tree search for one point in
-    BOUND_STRIDE, numpy for the others within the triangle-inequality bound) gives the
-    tree's nearest-segment distance bit for bit: on a pavement of more than DIRECT_EDGES
-    edges, with holes and a repeated vertex (a segment of length 0), for points along
-    tracks and the same points in random order (the bound only gets looser)."""
+def test_cell_point_distance_is_the_tree_distance(order):
+    """The cells' distance (:mod:`dxfturn.geom.edgecells`: a tree search per cell,
+    numpy for the points in it) gives the tree's nearest-segment distance bit for bit:
+    on a pavement of more than DIRECT_EDGES edges, with holes and a repeated vertex (a
+    segment of length 0), for points along tracks and the same points in random order;
+    and the sides kept by the cells no edge crosses are the point-in-polygon test's."""
     rng = np.random.default_rng(8)
     t = np.linspace(0.0, 2.0 * np.pi, 1500, endpoint=False)
     wobble = 300.0 + 4.0 * np.sin(7.0 * t) + rng.normal(0.0, 0.3, len(t))
@@ -358,9 +394,58 @@ def test_bounded_point_distance_is_the_tree_distance(order):
     pts += rng.normal(0.0, 0.2, pts.shape)
     if order == "shuffled":
         pts = pts[rng.permutation(len(pts))]
-    fast = index._point_distance(pts)
+    fast, side = index.cells().distance(pts)
     assert np.array_equal(fast, index.edge_distance(shapely.points(pts)))
     assert np.array_equal(np.abs(index.signed_distance(pts)), fast)
+    inside = shapely.intersects_xy(index.geometry, pts[:, 0], pts[:, 1])
+    assert np.array_equal(side[side != 0] > 0, inside[side != 0])
+    assert np.count_nonzero(side) > len(pts) // 2          # most cells are clear of the edges
+    again, _ = index.cells().distance(pts[::-1])            # the cells kept, the same numbers
+    assert np.array_equal(again, fast[::-1])
+
+
+def test_segment_to_segment_is_geos_own():
+    """``chord_segment_distance`` gives shapely's (GEOS's) segment-to-segment distance
+    bit for bit, either way round: 200,000 random pairs far from the origin, a quarter
+    of them touching (an end of one on the other, or a shared end), crossing or of
+    length 0."""
+    from dxfturn.geom.edgecells import chord_segment_distance
+
+    rng = np.random.default_rng(12)
+    n = 200_000
+    a = rng.uniform(-50.0, 50.0, (n, 2)) + 3.0e4
+    b = a + rng.normal(0.0, 1.0, (n, 2))
+    c = rng.uniform(-50.0, 50.0, (n, 2)) + 3.0e4
+    d = c + rng.normal(0.0, 5.0, (n, 2))
+    q = n // 4
+    c[:q] = a[:q] + rng.uniform(0.0, 1.0, (q, 1)) * (b[:q] - a[:q])      # on the chord
+    d[q // 2:q] = b[q // 2:q]                                             # a shared end
+    c[q:q + 100], b[q + 100:q + 200] = d[q:q + 100], a[q + 100:q + 200]   # length 0
+    ref = shapely.distance(shapely.linestrings(np.stack([a, b], 1)), shapely.linestrings(np.stack([c, d], 1)))
+    assert np.array_equal(chord_segment_distance(a, b, c, d), ref)
+    assert np.array_equal(chord_segment_distance(c, d, a, b), ref)
+    assert np.count_nonzero(ref == 0.0) > q // 2
+
+
+def test_cell_chord_distance_is_the_tree_distance():
+    """Chords measured through the cells (given the distance of one end) have the
+    tree's nearest-segment distance bit for bit, on the pavement of the point test:
+    chords along tracks 0.2-3 m long, some crossing the edge (distance 0); the chords
+    the cells cannot tell are left to the tree, and most are told."""
+    rng = np.random.default_rng(13)
+    t = np.linspace(0.0, 2.0 * np.pi, 1500, endpoint=False)
+    r = 300.0 + 4.0 * np.sin(7.0 * t) + rng.normal(0.0, 0.3, len(t))
+    hole = np.stack([-100.0 + 20.0 * np.cos(t[::5]), 20.0 * np.sin(t[::5])], axis=1)
+    index = PavementIndex(shapely.Polygon(np.stack([r * np.cos(t), r * np.sin(t)], axis=1), [hole]))
+    s = np.sort(rng.uniform(0.0, 2.0 * np.pi, 6000))
+    q = np.repeat([290.0, 298.0, 303.0, 80.0, 118.0], len(s) // 5)
+    a = np.stack([q * np.cos(s), q * np.sin(s)], axis=1)
+    b = a + rng.uniform(0.2, 3.0, (len(a), 1)) * np.stack([np.cos(3.0 * s), np.sin(3.0 * s)], axis=1)
+    near = np.abs(index.signed_distance(a))
+    tree = index.edge_distance(shapely.linestrings(np.stack([a, b], axis=1)))
+    assert np.array_equal(index.chord_distance(a, b, near), tree)
+    told = np.isfinite(index.cells().chord_distance(a, b, near))
+    assert told.mean() > 0.5 and np.count_nonzero(tree[told] == 0.0) > 0
 
 
 def test_arcs_of_both_kinds_at_once_are_each_arcs_own():
@@ -393,7 +478,7 @@ def test_bounded_point_distance_of_a_direct_window():
     s = np.linspace(0.0, 2.0 * np.pi, 3000)
     pts = np.concatenate([np.stack([q * np.cos(s), q * np.sin(s)], axis=1) for q in (70.0, 78.0, 84.0)])
     signed = index.signed_distance(pts)
-    assert index._bound_tree is not None
+    assert index._bound_tree is not None and index._edge_cells is not None
     assert np.array_equal(np.abs(signed), shapely.distance(index.edges, shapely.points(pts)))
 
 

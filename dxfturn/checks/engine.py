@@ -63,6 +63,9 @@ TOL_VALUE = 1e-3
 TOL_ANGLE = 1e-2
 #: Crossings of the required value are bracketed to this width of station (metres).
 TOL_STATION = 2e-3
+#: Relative round-off allowed for when a fine bound is judged sure to stay below the
+#: threshold its interval is split under (and so is not worked out: :func:`_refine`).
+ROUND_OFF = 1e-9
 #: Intervals narrower than this are never split further (metres of station).
 H_MIN = 2e-4
 #: Default cap on the sampling step (metres of station).
@@ -80,7 +83,14 @@ def _segment_kmax(guideline: Guideline) -> np.ndarray:
 
 
 class _Kinematic:
-    """Pose and the bounds shared by all body-point checks."""
+    """Pose and the bounds shared by all body-point checks.
+
+    The frames and steering angles it computes are remembered by station: a route's
+    checks and their refinements ask again and again for the poses at the samples
+    (every channel, both ends of every interval bounded, each check in turn). A pose
+    depends on its own station only, so the numbers are the same as computed afresh.
+    One ``_Kinematic`` serves one motion's checks (:func:`dxfturn.checks.route.check_route`).
+    """
 
     def __init__(self, motion: Motion) -> None:
         self.motion = motion
@@ -89,15 +99,41 @@ class _Kinematic:
         self.kmax = _segment_kmax(motion.guideline)
         # curves are RK4 + Hermite: allow their second derivative some numeric slack
         self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
+        # the stations remembered (sorted), and their U, heading and normal units, beta
+        self._s = np.zeros(0)
+        self._u, self._e, self._n = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2))
+        self._beta = np.zeros(0)
+
+    def _rows(self, s: np.ndarray) -> np.ndarray:
+        """The rows of the remembered poses at stations ``s``, the missing ones made."""
+        s = np.asarray(s, float).ravel()
+        pos = np.searchsorted(self._s, s)
+        known = pos < len(self._s)
+        known[known] = self._s[pos[known]] == s[known]
+        if not known.all():
+            # each missing station once (every channel asks for the same ones)
+            new = np.unique(s[~known])
+            at = np.searchsorted(self._s, new)
+            if self.towed:      # main-gear guided: no steering angle to remember
+                (u, psi), beta = self.motion.pose(new), np.full(len(new), np.nan)
+            else:
+                u, psi, beta = self.motion.pose_and_beta(new)
+            self._s = np.insert(self._s, at, new)
+            self._u = np.insert(self._u, at, u, axis=0)
+            self._e = np.insert(self._e, at, unit(psi), axis=0)
+            self._n = np.insert(self._n, at, np.stack([-np.sin(psi), np.cos(psi)], axis=-1), axis=0)
+            self._beta = np.insert(self._beta, at, beta)
+            pos = np.searchsorted(self._s, s)
+        return pos
 
     def frames(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        # every channel is sampled at the same stations: each pose once (a pose depends
-        # on its own station only, so the numbers are the same)
-        s = np.asarray(s, float)
-        st, back = np.unique(s, return_inverse=True)
-        u, psi = self.motion.pose(st)
-        u, psi = u[back], psi[back]
-        return u, unit(psi), np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
+        """U, the heading unit and the left normal unit at stations ``s``."""
+        rows = self._rows(s)
+        return self._u[rows], self._e[rows], self._n[rows]
+
+    def beta(self, s: np.ndarray) -> np.ndarray:
+        """The steering angle at stations ``s`` (of a motion that is not towed)."""
+        return self._beta[self._rows(s)]
 
     def speed(self, r: float | np.ndarray) -> np.ndarray:
         """Largest speed (m per m of station) of a body point at distance r from U."""
@@ -113,8 +149,8 @@ class _Kinematic:
         seg, _ = self.motion.guideline.locate(0.5 * (sa + sb))
         k = self.kmax[seg]
         growth = k + 1.0 / self.d                      # |d beta/ds| <= |k| + 1/d
-        ba = np.abs(self.motion.beta(sa))
-        bb = np.abs(self.motion.beta(sb))
+        ba = np.abs(self.beta(sa))
+        bb = np.abs(self.beta(sb))
         smax = np.minimum(1.0, 0.5 * (ba + bb + growth * h))
         return self.slack[seg] * h * h / 8.0 * (k + 2.0 * smax / self.d) * self.speed(r)
 
@@ -130,7 +166,10 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
     ----------
     problem : object
         ``values(ch, s)``, ``cheap_bound(ch, sa, sb, fa, fb)`` and optionally
-        ``fine_bound(ch, sa, sb, fa, fb)``: vectorised over pairs.
+        ``fine_bound(ch, sa, sb, fa, fb, need)``: vectorised over pairs. Where a pair's
+        fine bound is sure to stay below ``need`` (the threshold its interval is split
+        under), the problem may return any value below ``need`` instead of working it
+        out: the interval is split all the same and the bound is never read again.
     ch, s, f : arrays
         Samples sorted by channel then station.
     gap : bool array
@@ -185,7 +224,7 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
                 weak = cb < thr[idx]
                 j = idx[weak]
                 if len(j):
-                    lb[j] = np.maximum(cb[weak], fine(ch[j], s[j], s[j + 1], f[j], f[j + 1]))
+                    lb[j] = np.maximum(cb[weak], fine(ch[j], s[j], s[j + 1], f[j], f[j + 1], thr[j]))
         crossing = below[:-1] != below[1:]
         flag = valid & (
             (crossing & (width > TOL_STATION)) | ((lb[:-1] < thr) & (width > H_MIN))

@@ -8,7 +8,7 @@ import numpy as np
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _refine, _required, _summaries)
+from dxfturn.checks.engine import (MAX_STEP, ROUND_OFF, TOL_VALUE, _add_overall, _initial, _Kinematic, _refine, _required, _summaries)
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.model import Violation
 
@@ -92,17 +92,18 @@ class _GearProblem:
         return 0.5 * (fa + fb - (sb - sa) * self.kin.speed(self.r[ch]))
 
     def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
-                   fb: np.ndarray) -> np.ndarray:
+                   fb: np.ndarray, need: np.ndarray) -> np.ndarray:
         pa, pb = self.positions(ch, sa), self.positions(ch, sb)
         e = self.kin.deviation(sa, sb, self.r[ch])
         lb = 0.5 * (fa + fb - np.hypot(*(pb - pa).T)) - e
-        inside = (fa > 0) & (fb > 0)
-        dc = self.index.chord_distance(pa[inside], pb[inside])
-        # a chord that does not touch the edge and starts inside lies inside
-        lb[inside] = np.where(dc > 0, np.maximum(lb[inside], dc - e[inside]), lb[inside])
+        # a chord that does not touch the edge and starts inside lies inside; its distance
+        # is at most its nearer end's, so where even that leaves the bound below ``need``
+        # the interval is split whatever the chord's distance (see _refine): not measured
+        near = np.minimum(fa, fb)
+        ask = (fa > 0) & (fb > 0) & (np.maximum(lb, near - e) + ROUND_OFF * (1.0 + np.abs(near)) >= need)
+        dc = self.index.chord_distance(pa[ask], pb[ask], near[ask])
+        lb[ask] = np.where(dc > 0, np.maximum(lb[ask], dc - e[ask]), lb[ask])
         return lb
-
-
 
 
 def gear_margins(motion: Motion, aircraft: Aircraft,
@@ -110,7 +111,8 @@ def gear_margins(motion: Motion, aircraft: Aircraft,
                  margin: float | Mapping[str, float] | None = None,
                  station_range: tuple[float, float] | None = None, step: float = 1.0,
                  max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
-                 points: Sequence[tuple[str, str, float, float]] | None = None) -> tuple[dict, list[Violation], list[str]]:
+                 points: Sequence[tuple[str, str, float, float]] | None = None,
+                 kinematic: _Kinematic | None = None) -> tuple[dict, list[Violation], list[str]]:
     """Pavement-edge margin of every gear tyre edge point along the route.
 
     Parameters
@@ -127,6 +129,8 @@ def gear_margins(motion: Motion, aircraft: Aircraft,
         Precomputed sample stations (overrides step).
     points : list of (part, side, x, y), optional
         The tyre edges to measure; default :func:`gear_points` (main and nose gear).
+    kinematic : _Kinematic, optional
+        The motion's poses shared with its other checks (made here when not given).
 
     Returns
     -------
@@ -140,27 +144,28 @@ def gear_margins(motion: Motion, aircraft: Aircraft,
     notes = []
     if pts[-1][0] == "nose gear" and pts[-1][1] == "":
         notes.append("nose gear tyre width unknown: the nose gear is checked as a point on the axis")
-    kin = _Kinematic(motion)
+    kin = _Kinematic(motion) if kinematic is None else kinematic
     problem = _GearProblem(kin, [(p[2], p[3]) for p in pts], index)
     st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
     required = _required(margin, [p[0] for p in pts])
     ch, s, f, gap = _initial(problem, len(pts), st)
     ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.arange(len(pts)), TOL_VALUE)
     minima, runs = _summaries(ch, s, f, gap, required, len(pts))
+    # where each minimum and each run's worst point are, in one call
+    found = [c for c in range(len(pts)) if minima[c] is not None]
+    where = problem.positions(np.array(found + [r[0] for r in runs], int),
+                              np.array([minima[c][1] for c in found] + [r[4] for r in runs], float))
     out = {}
-    for c, (part, side, bx, by) in enumerate(pts):
-        if minima[c] is None:
-            continue
+    for c, (x, y) in zip(found, where):
+        part, side, bx, by = pts[c]
         value, sta = minima[c]
-        x, y = problem.positions(np.array([c]), np.array([sta]))[0]
         req = None if not np.isfinite(required[c]) else float(required[c])
         out[f"{part} {side}".strip()] = dict(part=part, side=side, value=value, station=sta, x=float(x),
                                              y=float(y), required=req, body_x=bx, body_y=by)
     _add_overall(out)
     violations = []
-    for c, st0, st1, worst, sta in runs:
+    for (c, st0, st1, worst, sta), (x, y) in zip(runs, where[len(found):]):
         part, side, bx, by = pts[c]
-        x, y = problem.positions(np.array([c]), np.array([sta]))[0]
         violations.append(Violation("pavement", part, side, st0, st1, worst, sta, float(x), float(y),
                                     float(required[c]), None, "violation", bx, by))
     return out, violations, notes

@@ -25,7 +25,7 @@ from shapely import STRtree
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import MAX_STEP, TOL_VALUE, _add_overall, _Kinematic, _refine, _required, _summaries
+from dxfturn.checks.engine import MAX_STEP, ROUND_OFF, TOL_VALUE, _add_overall, _Kinematic, _refine, _required, _summaries
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.model import HeightBand, Overflight, Violation
 
@@ -74,12 +74,21 @@ class _ObstacleProblem:
         return 0.5 * (fa + fb - (sb - sa) * self.speed[self.pair_part[ch]])
 
     def fine_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
-                   fb: np.ndarray) -> np.ndarray:
+                   fb: np.ndarray, need: np.ndarray) -> np.ndarray:
         out = np.full(len(ch), -np.inf)
         ua, ea, na = self.kin.frames(sa)
         ub, eb, nb = self.kin.frames(sb)
         for p, m in self._by_part(ch):
             part = self.parts[p]
+            dev = self.kin.deviation(sa[m], sb[m], part.r_max)
+            # the hull holds the part at sa and at sb (its triangles cover it): it is no
+            # farther from the object than either, so where even that leaves the bound
+            # below ``need`` the interval is split whatever the hull's distance (_refine)
+            near = np.minimum(fa[m], fb[m])
+            ask = near - dev + ROUND_OFF * (1.0 + np.abs(near)) >= need[m]
+            m, dev = m[ask], dev[ask]
+            if not len(m):
+                continue
             tri = part.triangles.reshape(-1, 2)
             nt = len(part.triangles)
             pa = _place(ua[m], ea[m], na[m], tri).reshape(len(m), nt, 3, 2)
@@ -87,7 +96,7 @@ class _ObstacleProblem:
             hull = shapely.convex_hull(shapely.multipoints(np.concatenate([pa, pb], axis=2).reshape(-1, 6, 2)))
             obs = np.repeat(self.geoms[self.pair_obs[ch[m]]], nt)
             dist = shapely.distance(hull, obs).reshape(len(m), nt).min(axis=1)
-            out[m] = dist - self.kin.deviation(sa[m], sb[m], part.r_max)
+            out[m] = dist - dev
         return out
 
     def closest(self, c: int, s: float) -> tuple[np.ndarray, tuple[float, float]]:
@@ -131,6 +140,33 @@ def _vertical_gaps(parts: Sequence[Part], bands: Sequence[HeightBand], ch_part: 
     return out
 
 
+#: Beyond this many (station, obstacle) pairs a part's stations are not screened by the
+#: obstacles' boxes (:func:`_near_boxes`) but all asked of the tree.
+SCREEN_PAIRS = 2_000_000
+
+
+def _near_boxes(centre: np.ndarray, reach: float, boxes: np.ndarray) -> np.ndarray:
+    """The stations (indices of ``centre``) whose disc of radius ``reach`` may touch an
+    obstacle: those whose square of side ``2 reach`` meets an obstacle's box.
+
+    A point within ``reach`` of an obstacle has its square over the obstacle's box, so
+    the tree, asked of these stations only, finds the same pairs in the same order (it
+    answers station by station); a round-off slack keeps every such square.
+    """
+    lo, hi = centre.min(axis=0), centre.max(axis=0)
+    slack = 1e-9 * (1.0 + reach + float(np.abs(centre).max(initial=0.0)))
+    r = reach + slack
+    b = boxes[(boxes[:, 0] <= hi[0] + r) & (boxes[:, 2] >= lo[0] - r) & (boxes[:, 1] <= hi[1] + r)
+              & (boxes[:, 3] >= lo[1] - r)]
+    if not len(b):
+        return np.zeros(0, int)
+    if len(b) * len(centre) > SCREEN_PAIRS:
+        return np.arange(len(centre))
+    x, y = centre[:, :1], centre[:, 1:]
+    meets = (x + r >= b[:, 0]) & (x - r <= b[:, 2]) & (y + r >= b[:, 1]) & (y - r <= b[:, 3])
+    return np.flatnonzero(meets.any(axis=1))
+
+
 def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray,
                     req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(part index, obstacle index, station index) of every sample where an obstacle
@@ -142,6 +178,7 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
     neighbouring samples is clear by more than C + ``search_extra`` between them.
     """
     tree = STRtree(geoms)
+    boxes = shapely.bounds(geoms)
     u, e, n = kin.frames(st)
     hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
     pair_part, pair_obs, key_station = [], [], []
@@ -149,9 +186,13 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
         centre = u + p.centre[0] * e + p.centre[1] * n
         c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
         reach = p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max)
-        si, oi = tree.query(shapely.points(centre), predicate="dwithin", distance=reach)
+        near = _near_boxes(centre, reach, boxes)
+        if not len(near):
+            continue
+        si, oi = tree.query(shapely.points(centre[near]), predicate="dwithin", distance=reach)
         if not len(si):
             continue
+        si = near[si]
         si = np.concatenate([si - 1, si, si + 1])
         oi = np.concatenate([oi, oi, oi])
         ok = (si >= 0) & (si < len(st))
@@ -165,7 +206,7 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
 
 def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
                         max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None,
-                        vertical=None, overflights=None):
+                        vertical=None, overflights=None, kinematic=None):
     """Clearance from each part of the moving plan outline to the obstacles.
 
     Parameters
@@ -191,6 +232,8 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
     overflights : list, optional
         Where each :class:`~dxfturn.model.Overflight` found is appended (a part and an
         object closer in plan than C, their heights apart by ``vertical`` or more).
+    kinematic : _Kinematic, optional
+        See :func:`~dxfturn.checks.gear.gear_margins`.
 
     Returns
     -------
@@ -202,7 +245,7 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
     """
     parts = aircraft_parts(aircraft, heights=vertical is not None) if parts is None else parts
     geoms, handles, bands = _obstacle_items(obstacles)
-    kin = _Kinematic(motion)
+    kin = _Kinematic(motion) if kinematic is None else kinematic
     st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
     req_part = _required(clearance, [p.name for p in parts])
     notes = []
@@ -213,9 +256,7 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
         return out, [], notes
     pairs = _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra)
     if pairs is None:
-        for lab in out:
-            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {lab}")
-        return out, [], notes
+        return out, [], [none_near_note(lab, search_extra) for lab in out]
     pp, po, ps = pairs
     chan_key = pp * len(geoms) + po
     keys, chan = np.unique(chan_key, return_inverse=True)
@@ -233,9 +274,7 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
     heights = _vertical_gaps(parts, bands, ch_part, ch_obs)
     clear = heights >= vertical if vertical is not None else np.zeros(len(keys), bool)
     _part_minima(out, problem, minima, clear, handles)
-    for lab, v in out.items():
-        if v["value"] is None:
-            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {lab}")
+    notes += [none_near_note(lab, search_extra) for lab, v in out.items() if v["value"] is None]
     _add_overall(out)
     found: list = []
     violations = _coalesced(_judged(problem, runs, heights, clear, bands, handles, required, vertical, found),
@@ -243,6 +282,11 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
     if overflights is not None:
         overflights += _coalesced(found, "plan_distance")
     return out, violations, notes
+
+
+def none_near_note(label: str, search_extra: float) -> str:
+    """The note of a part that no obstacle comes near."""
+    return f"no obstacle within {search_extra:g} m beyond the required clearance of the {label}"
 
 
 def _coalesced(items: list, worst: str) -> list:

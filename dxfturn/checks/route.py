@@ -8,9 +8,9 @@ import numpy as np
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import MAX_STEP
+from dxfturn.checks.engine import MAX_STEP, _Kinematic
 from dxfturn.checks.gear import gear_margins
-from dxfturn.checks.obstacles import SEARCH_EXTRA, obstacle_clearances
+from dxfturn.checks.obstacles import SEARCH_EXTRA, none_near_note, obstacle_clearances
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.checks.steering import steering_checks
 from dxfturn.checks.tug import tug_clearance
@@ -110,44 +110,45 @@ def check_route(motion: Motion, aircraft: Aircraft,
     """
     stations = sample_stations(motion, step, station_range, max_step)
     res = CheckResult()
+    kin = _Kinematic(motion)        # the poses, shared by the checks
     if pavement is not None:
-        res.min_gear_edge_margin, v, n = gear_margins(motion, aircraft, pavement, margin, stations=stations)
-        res.violations += v
-        res.notes += n
+        res.min_gear_edge_margin = _taken(res, gear_margins(motion, aircraft, pavement, margin, stations=stations,
+                                                            kinematic=kin))
     else:
         res.notes.append("no pavement given: gear margins not checked")
     obstacles = list(obstacles or ())
     if obstacles and clearance_stretches and len(clearance_stretches) > 1:
-        res.min_obstacle_clearance, v, n = _stretched_clearances(motion, aircraft, obstacles, clearance_stretches,
-                                                                 stations, search_extra, vertical, res.overflights)
-        res.violations += v
-        res.notes += n
+        res.min_obstacle_clearance = _taken(res, _stretched_clearances(
+            motion, aircraft, obstacles, clearance_stretches, stations, search_extra, vertical, res.overflights, kin))
     elif obstacles:
         if clearance_stretches:
             clearance = clearance_stretches[0][2]
-        res.min_obstacle_clearance, v, n = obstacle_clearances(motion, aircraft, obstacles, clearance,
-                                                               stations=stations, search_extra=search_extra,
-                                                               vertical=vertical, overflights=res.overflights)
-        res.violations += v
-        res.notes += n
+        res.min_obstacle_clearance = _taken(res, obstacle_clearances(
+            motion, aircraft, obstacles, clearance, stations=stations, search_extra=search_extra, vertical=vertical,
+            overflights=res.overflights, kinematic=kin))
     else:
         res.notes.append("no obstacles given: obstacle clearance not checked")
     if tug is not None and obstacles:
-        res.min_obstacle_clearance["tug"], v, n = tug_clearance(motion, tug, obstacles, station_range)
-        res.violations += v
-        res.notes += n
-    res.max_steering, v, n = steering_checks(motion, aircraft, stations=stations)
-    res.violations += v
-    res.notes += n
+        res.min_obstacle_clearance["tug"] = _taken(res, tug_clearance(motion, tug, obstacles, station_range))
+    res.max_steering = _taken(res, steering_checks(motion, aircraft, stations=stations, kinematic=kin))
     res.violations.sort(key=lambda v: (v.station_start, v.kind, v.part, v.side))
     res.overflights.sort(key=lambda o: (o.station_start, o.part, o.side))
     return res
 
 
+def _taken(res: CheckResult, found: tuple[dict, list, list]) -> dict:
+    """A check's (summary, violations, notes): the violations and notes added to
+    ``res``, the summary returned."""
+    summary, violations, notes = found
+    res.violations += violations
+    res.notes += notes
+    return summary
+
+
 def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
                           stretches: Sequence[tuple[float, float, float]], stations: np.ndarray,
                           search_extra: float, vertical: float | None = None,
-                          overflights: list | None = None) -> tuple[dict, list, list]:
+                          overflights: list | None = None, kinematic: _Kinematic | None = None) -> tuple[dict, list, list]:
     """Obstacle clearances checked stretch by stretch, each with its own required C.
 
     Each stretch is refined on its own samples (the run's stations inside it, and its
@@ -164,7 +165,8 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
         if b - a <= 1e-9:
             continue
         minima, v, n = obstacle_clearances(motion, aircraft, obstacles, c, stations=st, search_extra=search_extra,
-                                           parts=parts, vertical=vertical, overflights=overflights)
+                                           parts=parts, vertical=vertical, overflights=overflights,
+                                           kinematic=kinematic)
         violations += v
         notes += [x for x in n if x not in notes and not x.startswith("no obstacle within ")]
         for label, m in minima.items():
@@ -175,7 +177,7 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
                 out[label] = m
     for label, m in out.items():
         if m.get("value") is None:
-            notes.append(f"no obstacle within {search_extra:g} m beyond the required clearance of the {label}")
+            notes.append(none_near_note(label, search_extra))
     found = [(k, m) for k, m in out.items() if m.get("value") is not None]
     if found:
         k, m = min(found, key=lambda km: (*_slack(km[1]), km[0]))

@@ -75,7 +75,8 @@ class _SteeringProblem:
 
 def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[float, float] | None = None,
                     step: float = 1.0, max_step: float | None = MAX_STEP, stations: np.ndarray | None = None,
-                    warning_deg: float = STEERING_WARNING_DEG) -> tuple[dict, list[Violation], list[str]]:
+                    warning_deg: float = STEERING_WARNING_DEG,
+                    kinematic: _Kinematic | None = None) -> tuple[dict, list[Violation], list[str]]:
     """Nose-wheel steering angle against the aircraft limit and the 50 degree warning.
 
     Parameters
@@ -88,6 +89,8 @@ def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[flo
         See :func:`gear_margins`.
     warning_deg : float
         FAA design warning level.
+    kinematic : _Kinematic, optional
+        See :func:`~dxfturn.checks.gear.gear_margins`.
 
     Returns
     -------
@@ -100,7 +103,7 @@ def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[flo
     """
     if getattr(motion, "towed", False):
         return _towed(motion, aircraft, station_range or (0.0, motion.guideline.length))
-    kin = _Kinematic(motion)
+    kin = _Kinematic(motion) if kinematic is None else kinematic
     w = float(aircraft.nose_gear_to_main_gear)
     problem = _SteeringProblem(kin, w)
     st = sample_stations(motion, step, station_range, max_step) if stations is None else stations

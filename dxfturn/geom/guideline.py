@@ -253,7 +253,12 @@ def slice_chain(segs: Sequence[Segment], starts: np.ndarray, a: float, b: float)
     piece's start station and then the chain's length (the one slicing of a chain:
     :meth:`Guideline.slice`, the joints of :func:`dxfturn.motion.movements.joined`)."""
     out = []
-    for sg, s0 in zip(segs, starts[:-1]):
+    starts = np.asarray(starts, float)
+    # only the pieces that can reach into [a, b]: the others give nothing below (a piece
+    # starting at or past b; one ending, to round-off, before a)
+    i0 = int(np.searchsorted(starts[1:], a - 1e-6, side="left"))
+    i1 = int(np.searchsorted(starts[:-1], b, side="left"))
+    for sg, s0 in zip(segs[i0:i1], starts[i0:i1]):
         lo, hi = max(a, s0), min(b, s0 + sg.length)
         if hi - lo > 1e-9:
             out.append(sg if (lo - s0 < 1e-12 and s0 + sg.length - hi < 1e-12) else sg.sub(lo - s0, hi - s0))

@@ -13,21 +13,16 @@ import shapely
 from shapely import STRtree
 
 from dxfturn.errors import DxfturnError
+from dxfturn.geom.edgecells import EdgeCells
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
 #: First search radius for the nearest pavement edge (metres).
 NEAREST_REACH = 30.0
-#: One point in this many is searched in the tree; the others are measured against the
-#: few segments their neighbour's distance bounds (:meth:`PavementIndex._point_distance`).
-BOUND_STRIDE = 8
-#: ... unless they lie more than this apart (metres; a gear check's refinements ask for scattered
-#: stations): then each is searched in the tree.
-BOUND_APART = 20.0
-#: A direct window (up to DIRECT_EDGES) is measured that way too, its segments' tree
-#: built on first use, for a call of at least BOUND_POINTS points on BOUND_EDGES edges:
-#: GEOS then spends some 2-4 us a point visiting every edge.
+#: A direct window (up to DIRECT_EDGES) is measured through cells too (its segments'
+#: tree built on first use), for a call of at least BOUND_POINTS points on BOUND_EDGES
+#: edges: GEOS then spends some 2-4 us a point visiting every edge.
 BOUND_POINTS = 256
 BOUND_EDGES = 200
 #: Pavement with at most this many edges is measured without a tree (each distance
@@ -57,8 +52,11 @@ class PavementIndex:
     Notes
     -----
     The boundary (outer rings and holes) is cut into single segments in an STRtree;
-    the distance of a point is that of its nearest segment (``query_nearest``), and
-    its sign comes from a prepared point-in-polygon test. Up to
+    the distance of a geometry is that of its nearest segment (``query_nearest``).
+    Points are measured through a grid of cells that keep the segments that can be
+    nearest to them (:mod:`dxfturn.geom.edgecells`): the same numbers, in numpy. A
+    point's sign is that of its cell when no edge crosses the cell, and otherwise
+    comes from a prepared point-in-polygon test. Up to
     :data:`DIRECT_EDGES` edges (a proof's window) the distance is taken to the rings
     directly: the same nearest segment, the same number, without building the tree.
     """
@@ -70,7 +68,7 @@ class PavementIndex:
         edges = int(np.sum(shapely.get_num_coordinates(rings))) - len(rings)
         if edges < 1:
             raise DxfturnError("the pavement has no edges")
-        self.tree, self._ends, self._bound_tree, self.n_edges = None, None, None, edges
+        self.tree, self._bound_tree, self._edge_cells, self.n_edges = None, None, None, edges
         if edges <= DIRECT_EDGES:
             # a proof's window: one distance to all its rings beats building a tree
             self.edges = shapely.multilinestrings(rings)
@@ -111,81 +109,41 @@ class PavementIndex:
         if not len(xy):
             return np.zeros(0)
         direct = self.tree is None and (len(xy) < BOUND_POINTS or self.n_edges < BOUND_EDGES)
-        d = self.edge_distance(shapely.points(xy)) if direct else self._point_distance(xy)
-        inside = shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
+        if direct or not np.isfinite(xy).all():
+            d, side = self.edge_distance(shapely.points(xy)), np.zeros(len(xy), np.int8)
+        else:
+            d, side = self.cells().distance(xy)
+        # the side of a point in a cell no edge crosses is its cell's; the others are tested
+        inside = side > 0
+        test = np.flatnonzero(side == 0)
+        if len(test):
+            inside[test] = shapely.intersects_xy(self.geometry, xy[test, 0], xy[test, 1])
         return np.where(inside, d, -d)
 
-    def _point_distance(self, xy: np.ndarray) -> np.ndarray:
-        """:meth:`edge_distance` of points, bit for bit, measured mostly in numpy.
+    def cells(self) -> EdgeCells:
+        """The grid of the nearest edges' candidates (:mod:`dxfturn.geom.edgecells`),
+        made on first use: :meth:`edge_distance` of points, bit for bit, in numpy."""
+        if self._edge_cells is None:
+            tree = self._segment_tree()
+            self._edge_cells = EdgeCells(tree, self.segments, self.edge_distance, self.geometry)
+        return self._edge_cells
 
-        Every :data:`BOUND_STRIDE`-th point is searched in the tree; each other point p
-        is then within ``d(q) + |p - q|`` of an edge, q the searched point before it (the
-        triangle inequality), so every segment that can be nearest has its box within
-        that reach of p. The tree is asked once per searched point q, with the box that
-        holds the reach of every point it bounds: a few more segments than each point's own
-        box, for one query instead of :data:`BOUND_STRIDE` - 1. They are measured by GEOS's
-        own point-to-segment formula (:func:`_segment_distance`), which gives GEOS's
-        numbers; their minimum is the distance (the nearest segment is among them, and
-        the extra ones lie beyond the reach).
+    def chord_distance(self, a: np.ndarray, b: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
+        """Distance from each segment a[i]-b[i] to the nearest pavement edge.
+
+        ``near``, when given, bounds each chord's distance from above (the distance of
+        one of its ends): the chords are then measured through the cells where they can
+        be (:meth:`dxfturn.geom.edgecells.EdgeCells.chord_distance`), the same numbers.
         """
-        n = len(xy)
-        every = np.arange(0, n, BOUND_STRIDE)
-        near = self.edge_distance(shapely.points(xy[every]))
-        ref = np.minimum(np.arange(n) // BOUND_STRIDE, len(every) - 1)
-        apart = np.hypot(*(xy - xy[every][ref]).T)
-        out = np.full(n, np.inf)
-        out[every] = near
-        # points far from their neighbour (not along a track) are searched in the tree too
-        far = np.flatnonzero(apart > BOUND_APART)
-        if len(far):
-            out[far] = self.edge_distance(shapely.points(xy[far]))
-        rest = np.flatnonzero(~np.isfinite(out))
-        if not len(rest):
-            return out
-        reach = (near[ref[rest]] + apart[rest]) * (1.0 + 1e-12) + 1e-9
-        x, y = xy[rest, 0], xy[rest, 1]
-        # one box per searched point, holding the reach of every point it bounds (a
-        # superset of each one's candidates: the same nearest segment, the same number)
-        group = ref[rest]
-        first = np.flatnonzero(np.r_[True, group[1:] != group[:-1]])
-        boxes = shapely.box(np.minimum.reduceat(x - reach, first), np.minimum.reduceat(y - reach, first),
-                            np.maximum.reduceat(x + reach, first), np.maximum.reduceat(y + reach, first))
-        gi, j = self._segment_tree().query(boxes)
-        # each (box, segment) pair for every point of the box's group
-        size = np.diff(np.r_[first, len(rest)])
-        per = size[gi]
-        pair_start = np.cumsum(per) - per
-        member = np.repeat(first[gi] - pair_start, per) + np.arange(int(per.sum()))
-        j = np.repeat(j, per)
-        if self._ends is None:
-            self._ends = shapely.get_coordinates(self.segments).reshape(-1, 2, 2)
-        d = _segment_distance(xy[rest[member]], self._ends[j, 0], self._ends[j, 1])
-        best = np.full(len(rest), np.inf)
-        np.minimum.at(best, member, d)
-        out[rest] = best
-        return out
-
-    def chord_distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Distance from each segment a[i]-b[i] to the nearest pavement edge."""
         if not len(a):
             return np.zeros(0)
-        return self.edge_distance(shapely.linestrings(np.stack([a, b], axis=1)))
-
-
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance of each point p[k] to the segment a[k]-b[k], by the formula of GEOS's
-    ``Distance::pointToSegment`` (square roots of sums, not hypot), so that it gives
-    the numbers shapely's distances give (tested bit for bit)."""
-    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
-    len2 = dx * dx + dy * dy
-    px, py = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
-    qx, qy = p[:, 0] - b[:, 0], p[:, 1] - b[:, 1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = (px * dx + py * dy) / len2
-        s = ((a[:, 1] - p[:, 1]) * dx - (a[:, 0] - p[:, 0]) * dy) / len2
-    across = np.abs(s) * np.sqrt(len2)
-    return np.where((len2 == 0) | (r <= 0.0), np.sqrt(px * px + py * py),
-                    np.where(r >= 1.0, np.sqrt(qx * qx + qy * qy), across))
+        out = np.full(len(a), np.nan)
+        if near is not None and (self.tree is not None or self._edge_cells is not None):
+            out = self.cells().chord_distance(a, b, np.asarray(near, float))
+        rest = np.flatnonzero(np.isnan(out))
+        if len(rest):
+            out[rest] = self.edge_distance(shapely.linestrings(np.stack([a[rest], b[rest]], axis=1)))
+        return out
 
 
 def _pavement_geometry(pavement: shapely.Geometry | Iterable[shapely.Geometry] | PavementIndex) -> shapely.Geometry:

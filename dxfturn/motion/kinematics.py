@@ -211,20 +211,27 @@ class Motion:
     def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        return self._heading_at(*self.guideline.locate(s))
+        return self._heading_at(*self.guideline.locate(s))[0]
 
-    def _heading_at(self, idx: np.ndarray, local: np.ndarray) -> np.ndarray:
-        """:meth:`heading` at stations located on the guideline (segment, local station)."""
-        return self.guideline.evaluate_at("heading", idx, local, 0) - self._beta_at(idx, local)
+    def _heading_at(self, idx: np.ndarray, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`heading` and :meth:`beta` at stations located on the guideline (segment,
+        local station)."""
+        beta = self._beta_at(idx, local)
+        return self.guideline.evaluate_at("heading", idx, local, 0) - beta, beta
 
     def pose(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Main gear turn centre U (n, 2) and heading psi (n,) at stations ``s``."""
+        u, psi, _ = self.pose_and_beta(s)
+        return u, psi
+
+    def pose_and_beta(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`pose` and :meth:`beta` at stations ``s``, from one location of them."""
         s = np.atleast_1d(np.asarray(s, dtype=float))
         # the stations located once for the guideline's heading and point and for beta
         at = self.guideline.locate(s)
-        psi = self._heading_at(*at)
+        psi, beta = self._heading_at(*at)
         u = self.guideline.evaluate_at("point", *at, 2) - self.d * unit(psi)
-        return u, psi
+        return u, psi, beta
 
     def body_points(self, s: np.ndarray, x: float | np.ndarray, y: float | np.ndarray) -> np.ndarray:
         """Drawing positions of body point(s) (x, y) at stations ``s``.

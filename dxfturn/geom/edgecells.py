@@ -1,0 +1,220 @@
+"""The nearest of many segments to many points, through a grid of cells: GEOS's
+distances, measured in numpy.
+
+A gear check asks the distance from some half a million tyre-edge points per aircraft to
+the nearest of a pavement's edge segments. A tree search per point costs some 8 us.
+The cells share that search among the points that fall near one another. The points of
+other aircraft fall in the same cells too: the tracks of a fleet cover the same
+pavement.
+
+The grid is square, with cells :data:`CELL` metres a side. For a cell of centre ``c``
+and half-diagonal ``r``, let ``D`` be the distance from ``c`` to its nearest segment. Any
+point ``p`` of the cell is then at most ``D + r`` from a segment (the triangle
+inequality). Its nearest segment ``s`` is so within ``D + r`` of ``p``, hence within
+``D + 2r`` of ``c``. The cell keeps every segment within ``D + 2r`` of its centre (plus a
+round-off slack, :func:`_slack`), found once by the tree. A point's distance is the
+least of its cell's segments' distances. These are computed by GEOS's own
+point-to-segment formula (:func:`segment_distance`). So the nearest segment is among them,
+every segment left out is farther by more than the slack, and the number is GEOS's,
+bit for bit (``tests/test_fast_paths.py``).
+
+A cell whose centre is farther than ``r`` (plus the slack) from every segment holds no
+edge at all: all of its points lie on the same side as its centre. The cell remembers
+that side, so the sign of a signed distance needs no point-in-polygon test there.
+
+A chord (a short segment a-b, a gear check's track between two samples) is nearest to
+some segment at most ``m = min(d(a), d(b))`` away, and every segment that near lies
+within ``m + |ab|`` of ``a``. The cell of ``a`` keeps all segments within ``D + r`` of
+``a``, so when ``m + |ab| <= D + r`` its segments hold the chord's nearest one, and
+their least distance is the chord's, computed by GEOS's segment-to-segment formula
+(:func:`chord_segment_distance`). The cell of ``b`` is tried too; a chord for which
+neither holds is left to the tree.
+
+Cells are made on first use and kept: memory grows with the pavement the points cover,
+never with the drawing's extent.
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import shapely
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from shapely import STRtree
+
+#: Side of a grid cell (metres). A cell's segments lie within its centre's distance plus
+#: twice its half-diagonal; 4 m keeps 4 or 5 segments a point on a real airport's edges,
+#: and makes some 9,000 cells for an A320's whole network (Krakow), against 20,000
+#: at 2 m (measured on the points of a compat run).
+CELL = 4.0
+#: A cell key is ``i * KEY_SHIFT + j`` of its column i and row j: one for each cell of
+#: columns and rows within +-2**31 (a grid 1.7e10 m wide at 4 m cells).
+KEY_SHIFT = 1 << 32
+#: Relative round-off slack of the cells' reaches (the distances are found to some
+#: 1e-16 of the coordinates; this is a million times more).
+SLACK = 1e-10
+
+
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each point p[k] to the segment a[k]-b[k], by the formula of GEOS's
+    ``Distance::pointToSegment`` (square roots of sums, not hypot), so that it gives
+    the numbers shapely's distances give (tested bit for bit)."""
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    len2 = dx * dx + dy * dy
+    px, py = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
+    qx, qy = p[:, 0] - b[:, 0], p[:, 1] - b[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (px * dx + py * dy) / len2
+        s = ((a[:, 1] - p[:, 1]) * dx - (a[:, 0] - p[:, 0]) * dy) / len2
+    across = np.abs(s) * np.sqrt(len2)
+    return np.where((len2 == 0) | (r <= 0.0), np.sqrt(px * px + py * py),
+                    np.where(r >= 1.0, np.sqrt(qx * qx + qy * qy), across))
+
+
+def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Distance of each segment a[k]-b[k] to the segment c[k]-d[k], by the formula of
+    GEOS's ``Distance::segmentToSegment``: 0 where they meet (by its own test), else the
+    least of the four end-to-segment distances (:func:`segment_distance`). Tested bit
+    for bit against shapely, touching and crossing pairs included."""
+    ax, ay, bx, by, cx, cy, dx, dy = a[:, 0], a[:, 1], b[:, 0], b[:, 1], c[:, 0], c[:, 1], d[:, 0], d[:, 1]
+    out = np.minimum(np.minimum(segment_distance(a, c, d), segment_distance(b, c, d)),
+                     np.minimum(segment_distance(c, a, b), segment_distance(d, a, b)))
+    boxes = ((np.minimum(ax, bx) <= np.maximum(cx, dx)) & (np.maximum(ax, bx) >= np.minimum(cx, dx))
+             & (np.minimum(ay, by) <= np.maximum(cy, dy)) & (np.maximum(ay, by) >= np.minimum(cy, dy)))
+    denom = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = ((ay - cy) * (dx - cx) - (ax - cx) * (dy - cy)) / denom
+        s = ((ay - cy) * (bx - ax) - (ax - cx) * (by - ay)) / denom
+    out = np.where(boxes & (denom != 0) & (r >= 0) & (r <= 1) & (s >= 0) & (s <= 1), 0.0, out)
+    # a segment of length 0 is a point (GEOS tests a-b first)
+    out = np.where((cx == dx) & (cy == dy), segment_distance(d, a, b), out)
+    return np.where((ax == bx) & (ay == by), segment_distance(a, c, d), out)
+
+
+def _slack(reach: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """Round-off slack of a reach from a cell centre: relative to the reach and to the
+    coordinates (a point's cell is found by a rounded division)."""
+    return SLACK * (1.0 + reach + np.abs(centre).max(axis=1))
+
+
+class EdgeCells:
+    """Exact distance from points to the nearest of ``segments``, and the side of the
+    points far from every segment (see the module docstring).
+
+    Parameters
+    ----------
+    tree : STRtree
+        The tree of ``segments``.
+    segments : array of 2-point LineStrings
+    nearest : callable
+        Distance from each of an array of points (shapely) to its nearest segment, as the
+        tree finds it (:meth:`dxfturn.geom.pavement.PavementIndex.edge_distance`).
+    area : shapely geometry, optional
+        The region the segments bound (prepared: its cells' sides are tested with
+        :func:`shapely.intersects_xy`). None: no sides are kept.
+    cell : float
+        :data:`CELL`.
+    """
+
+    def __init__(self, tree: STRtree, segments: np.ndarray, nearest: Callable[[np.ndarray], np.ndarray],
+                 area: shapely.Geometry | None = None, cell: float = CELL) -> None:
+        self.tree, self.nearest, self.area, self.cell = tree, nearest, area, float(cell)
+        self.ends = shapely.get_coordinates(segments).reshape(-1, 2, 2)
+        self.rows: dict[int, int] = {}
+        # per cell (row): where its segments start in ``cand``, how many, its side (+1
+        # inside, -1 outside, 0 an edge may cross it)
+        self.start = np.zeros(0, np.int64)
+        self.count = np.zeros(0, np.int64)
+        self.side = np.zeros(0, np.int8)
+        self.near = np.zeros(0)             # the distance from its centre to its nearest segment
+        self.cand = np.zeros(0, np.int64)
+        self.n_rows = self.n_cand = 0
+
+    def distance(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Distance of each point (n, 2) to the nearest segment, and the side of its
+        cell (+1 inside, -1 outside, 0 unknown: an edge may cross the cell)."""
+        row = self._row(xy)
+        p = np.arange(len(xy))
+        j, at = self._candidates(row)
+        member = np.repeat(p, self.count[row])
+        d = segment_distance(xy[member], self.ends[j, 0], self.ends[j, 1])
+        # every cell keeps its centre's nearest segment: no point has an empty run
+        return np.minimum.reduceat(d, at), self.side[row]
+
+    def chord_distance(self, a: np.ndarray, b: np.ndarray, near: np.ndarray) -> np.ndarray:
+        """Distance of each chord a[k]-b[k] to the nearest segment, given ``near``: the
+        distance of one of its ends, or an upper bound of it (see the module docstring).
+        NaN for the chords whose cells cannot tell (the caller asks the tree)."""
+        half = self.cell * np.sqrt(0.5)
+        length = np.hypot(*(b - a).T)
+        row = np.full(len(a), -1, np.int64)
+        for end in (b, a):          # a's cell where both tell, as the docstring has it
+            r = self._row(end)
+            reach = near + length
+            tells = reach + _slack(reach, end) <= self.near[r] + half
+            row[tells] = r[tells]
+        out = np.full(len(a), np.nan)
+        k = np.flatnonzero(row >= 0)
+        if len(k):
+            j, at = self._candidates(row[k])
+            member = k[np.repeat(np.arange(len(k)), self.count[row[k]])]
+            d = chord_segment_distance(a[member], b[member], self.ends[j, 0], self.ends[j, 1])
+            out[k] = np.minimum.reduceat(d, at)
+        return out
+
+    def _row(self, xy: np.ndarray) -> np.ndarray:
+        """The row of each point's cell, the missing cells made."""
+        ij = np.floor(xy / self.cell).astype(np.int64)
+        keys, first, back = np.unique(ij[:, 0] * KEY_SHIFT + ij[:, 1], return_index=True, return_inverse=True)
+        rows = np.fromiter((self.rows.get(k, -1) for k in keys.tolist()), np.int64, len(keys))
+        miss = np.flatnonzero(rows < 0)
+        if len(miss):
+            rows[miss] = self._add(keys[miss], ij[first[miss]])
+        return rows[back.ravel()]
+
+    def _candidates(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The segments of the cells ``row``, cell after cell, and where each cell's start."""
+        count = self.count[row]
+        at = np.cumsum(count) - count
+        j = self.cand[np.arange(int(count.sum())) + np.repeat(self.start[row] - at, count)]
+        return j, at
+
+    def _add(self, keys: np.ndarray, ij: np.ndarray) -> np.ndarray:
+        """Make the cells of ``keys`` (columns and rows ``ij``); their rows."""
+        centre = (ij + 0.5) * self.cell
+        half = self.cell * np.sqrt(0.5)
+        points = shapely.points(centre)
+        near = self.nearest(points)
+        reach = near + 2.0 * half
+        ci, sj = self.tree.query(points, predicate="dwithin", distance=reach + _slack(reach, centre))
+        order = np.argsort(ci, kind="stable")
+        ci, sj = ci[order], sj[order]
+        count = np.bincount(ci, minlength=len(keys))
+        side = np.zeros(len(keys), np.int8)
+        if self.area is not None:
+            clear = near > half + _slack(half, centre)
+            if clear.any():
+                side[clear] = np.where(shapely.intersects_xy(self.area, centre[clear, 0], centre[clear, 1]), 1, -1)
+        rows = self.n_rows + np.arange(len(keys))
+        self.start = _put(self.start, self.n_rows, self.n_cand + np.cumsum(count) - count)
+        self.count = _put(self.count, self.n_rows, count)
+        self.side = _put(self.side, self.n_rows, side)
+        self.near = _put(self.near, self.n_rows, near)
+        self.cand = _put(self.cand, self.n_cand, sj)
+        self.n_rows += len(keys)
+        self.n_cand += len(sj)
+        self.rows.update(zip(keys.tolist(), rows.tolist()))
+        return rows
+
+
+def _put(buf: np.ndarray, at: int, values: np.ndarray) -> np.ndarray:
+    """``values`` written into ``buf`` from ``at`` on, the buffer doubled when full."""
+    end = at + len(values)
+    if end > len(buf):
+        grown = np.zeros(max(2 * len(buf), end, 1024), buf.dtype)
+        grown[:at] = buf[:at]
+        buf = grown
+    buf[at:end] = values
+    return buf
