@@ -99,10 +99,10 @@ class _Kinematic:
         self.kmax = _segment_kmax(motion.guideline)
         # curves are RK4 + Hermite: allow their second derivative some numeric slack
         self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
-        # the stations remembered (sorted), and their U, heading and normal units, beta
+        # the stations remembered (sorted), and their U, heading, heading and normal units, beta
         self._s = np.zeros(0)
         self._u, self._e, self._n = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2))
-        self._beta = np.zeros(0)
+        self._psi, self._beta = np.zeros(0), np.zeros(0)
 
     def _rows(self, s: np.ndarray) -> np.ndarray:
         """The rows of the remembered poses at stations ``s``, the missing ones made."""
@@ -120,6 +120,7 @@ class _Kinematic:
                 u, psi, beta = self.motion.pose_and_beta(new)
             self._s = np.insert(self._s, at, new)
             self._u = np.insert(self._u, at, u, axis=0)
+            self._psi = np.insert(self._psi, at, psi)
             self._e = np.insert(self._e, at, unit(psi), axis=0)
             self._n = np.insert(self._n, at, np.stack([-np.sin(psi), np.cos(psi)], axis=-1), axis=0)
             self._beta = np.insert(self._beta, at, beta)
@@ -131,9 +132,15 @@ class _Kinematic:
         rows = self._rows(s)
         return self._u[rows], self._e[rows], self._n[rows]
 
+    def heading(self, s: np.ndarray) -> np.ndarray:
+        """The aircraft heading at stations ``s`` (``motion.heading``'s numbers)."""
+        rows = self._rows(s)
+        return self._psi[rows]
+
     def beta(self, s: np.ndarray) -> np.ndarray:
         """The steering angle at stations ``s`` (of a motion that is not towed)."""
-        return self._beta[self._rows(s)]
+        rows = self._rows(s)
+        return self._beta[rows]
 
     def speed(self, r: float | np.ndarray) -> np.ndarray:
         """Largest speed (m per m of station) of a body point at distance r from U."""

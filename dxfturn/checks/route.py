@@ -108,9 +108,9 @@ def check_route(motion: Motion, aircraft: Aircraft,
     -------
     CheckResult
     """
-    stations = sample_stations(motion, step, station_range, max_step)
+    kin = _Kinematic(motion)        # the poses, shared by the checks (and the sampler's headings)
+    stations = sample_stations(motion, step, station_range, max_step, kin.heading)
     res = CheckResult()
-    kin = _Kinematic(motion)        # the poses, shared by the checks
     if pavement is not None:
         res.min_gear_edge_margin = _taken(res, gear_margins(motion, aircraft, pavement, margin, stations=stations,
                                                             kinematic=kin))

@@ -19,6 +19,7 @@ from dxfturn.errors import DxfturnError
 from dxfturn.geom.stations import even_stations
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
     from dxfturn.motion.kinematics import Motion
 
 #: Cap on the aircraft heading change between measuring samples.
@@ -28,7 +29,8 @@ _KINK_EPS = 1e-7
 
 
 def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[float, float] | None = None,
-                    max_step: float | None = 1.0) -> np.ndarray:
+                    max_step: float | None = 1.0,
+                    heading: Callable[[np.ndarray], np.ndarray] | None = None) -> np.ndarray:
     """Stations to measure a motion at: spacing <= step (and <= max_step), <= 2 deg turn.
 
     The one sampler behind every measurement (checks, proofs, per-curve maxima, the
@@ -44,6 +46,9 @@ def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[floa
     max_step : float or None
         Cap on the step; None uses ``step`` as given (results do not change, only the
         amount of refinement does).
+    heading : callable, optional
+        The aircraft heading at stations, the same numbers as ``motion.heading`` (the
+        checks pass their remembered poses); default ``motion.heading``.
 
     Returns
     -------
@@ -62,7 +67,7 @@ def sample_stations(motion: Motion, step: float = 1.0, station_range: tuple[floa
     s = np.unique(np.concatenate([np.asarray(p, float) for p in parts]))
     s = s[(s >= s0) & (s <= s1)]
     # heading changes by at most ~1/d per metre; split where it turned more than 2 deg
-    return split_turns(s, np.unwrap(motion.heading(s)), MAX_TURN)
+    return split_turns(s, np.unwrap((motion.heading if heading is None else heading)(s)), MAX_TURN)
 
 
 def split_turns(stations: np.ndarray, heading: np.ndarray, max_turn: float) -> np.ndarray:
