@@ -6,6 +6,8 @@ Metres and local coordinates; nothing here knows about DXF.
 """
 from __future__ import annotations
 
+import functools
+
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -58,10 +60,20 @@ class Segment:
 
     @property
     def start(self) -> np.ndarray:
-        return self.point(np.array([0.0]))[0]
+        return self._start.copy()
 
     @property
     def end(self) -> np.ndarray:
+        return self._end.copy()
+
+    # the ends as first computed, remembered (a piece is frozen; the joints and the
+    # nearest-piece search read each piece's ends some six times): callers get copies
+    @functools.cached_property
+    def _start(self) -> np.ndarray:
+        return self.point(np.array([0.0]))[0]
+
+    @functools.cached_property
+    def _end(self) -> np.ndarray:
         return self.point(np.array([self.length]))[0]
 
     @property
