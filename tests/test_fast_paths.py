@@ -466,9 +466,9 @@ def test_arcs_of_both_kinds_at_once_are_each_arcs_own():
     assert np.array_equal(together, alone)
 
 
-def test_bounded_point_distance_of_a_direct_window():
+def test_cell_point_distance_of_a_direct_window():
     """A window of at most DIRECT_EDGES edges measured for many points builds its
-    segments' tree on first use and bounds as a large pavement does: the same
+    segments' tree and its cells on first use, as a large pavement does: the same
     numbers, bit for bit, as GEOS's distance to all its rings."""
     rng = np.random.default_rng(9)
     t = np.linspace(0.0, 2.0 * np.pi, 900, endpoint=False)

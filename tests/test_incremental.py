@@ -12,7 +12,7 @@ import pytest
 
 from conftest import REPO, invoke
 from dxfturn import pipeline
-from dxfturn.pipeline.cache import _digest
+from dxfturn.pipeline.cache import MAGIC, _digest
 
 NETWORK = REPO / "samples" / "network.dxf"
 #: Buildings beside the sample network: west and east on the main taxiway, north on the
@@ -133,7 +133,7 @@ def test_a_corrupt_or_foreign_cache_file_is_ignored_with_a_warning(tmp_path):
     files[0].write_bytes(files[0].read_bytes()[:-20] + b"x" * 20)       # damaged
     if len(files) > 1:
         blob = files[1].read_bytes()
-        files[1].write_bytes(blob.replace(b"dxfturn-cache 2 ", b"dxfturn-cache 9 ", 1))   # another version
+        files[1].write_bytes(blob.replace(MAGIC, b"dxfturn-cache 9 " + MAGIC.split(b" ", 2)[2], 1))   # another format
     res = pipeline.run(drawing, "A320", cache=cache, fillets="none")
     assert any("checksum" in w for w in res.cache_stats.warnings)
     assert len(files) == 1 or any("another dxfturn version" in w for w in res.cache_stats.warnings)

@@ -59,6 +59,14 @@ def test_overview_numbers_clusters_beyond_the_limit(net_result, monkeypatch):
         assert sum(counts) == len(every) and len(labels) < len(every)
         assert not any(t.get_visible() for _, t in s.numbers)
         assert all(p.cluster for p in every) and "clusters" in s.caption.get_text()
+        # one place count: the caption's violation places are the title's places
+        viol = sum(1 for p in every if p.kind == "violation")
+        fillets = len(every) - viol
+        caption = " ".join(s.caption.get_text().split())
+        assert caption.startswith(f"Overview. {viol} violation place{'s' * (viol != 1)}")
+        assert (f"{fillets} curve" in caption) == bool(fillets)
+        if viol:
+            assert f"at {viol} place{'s' * (viol != 1)}" in s.title.get_text()
         # cluster 1 holds place 1 (the most severe)
         assert every[0].cluster == 1
         # an inset page shows the places' own numbers again

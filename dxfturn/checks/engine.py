@@ -28,6 +28,12 @@ on ``|d2P/ds2|`` from the steering law, ``k`` the guideline curvature), so
   part is cut into triangles so that the hull of a concave part does not spill into
   its concavities).
 
+A fine bound is only worked out where it can keep an interval whole: where even its
+largest possible value (a chord is no farther from the edge than its nearer end, a hull
+no farther from an object than the part at either end) stays below ``need``, the
+threshold the interval is split under, the problem may return any value below ``need``.
+The interval is split all the same, and that bound is never read again.
+
 The bounds are rigorous on lines and arcs (closed-form motion). On numeric curves
 (splines, ellipses: RK4 and Hermite interpolation) the second-derivative bound is
 doubled to cover the numerical motion; there it is a safe estimate rather than a proof.
@@ -99,13 +105,13 @@ class _Kinematic:
         self.kmax = _segment_kmax(motion.guideline)
         # curves are RK4 + Hermite: allow their second derivative some numeric slack
         self.slack = np.array([2.0 if isinstance(sg, Curve) else 1.0 for sg in motion.guideline.segments])
-        # the stations remembered (sorted), and their U, heading, heading and normal units, beta
-        self._s = np.zeros(0)
-        self._u, self._e, self._n = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2))
-        self._psi, self._beta = np.zeros(0), np.zeros(0)
+        # the stations remembered, sorted, with the row of each in ``_pose``: U, the heading
+        # and normal units, the heading and beta (rows in the order they were made)
+        self._s, self._row = np.zeros(0), np.zeros(0, int)
+        self._pose, self._made = np.zeros((64, 8)), 0
 
     def _rows(self, s: np.ndarray) -> np.ndarray:
-        """The rows of the remembered poses at stations ``s``, the missing ones made."""
+        """The rows of ``_pose`` at stations ``s``, the missing ones made."""
         s = np.asarray(s, float).ravel()
         pos = np.searchsorted(self._s, s)
         known = pos < len(self._s)
@@ -113,34 +119,38 @@ class _Kinematic:
         if not known.all():
             # each missing station once (every channel asks for the same ones)
             new = np.unique(s[~known])
-            at = np.searchsorted(self._s, new)
             if self.towed:      # main-gear guided: no steering angle to remember
                 (u, psi), beta = self.motion.pose(new), np.full(len(new), np.nan)
             else:
                 u, psi, beta = self.motion.pose_and_beta(new)
+            end = self._made + len(new)
+            if end > len(self._pose):
+                grown = np.zeros((max(2 * len(self._pose), end), 8))
+                grown[:self._made] = self._pose[:self._made]
+                self._pose = grown
+            self._pose[self._made:end] = np.column_stack([u, unit(psi), -np.sin(psi), np.cos(psi), psi, beta])
+            at = np.searchsorted(self._s, new)
             self._s = np.insert(self._s, at, new)
-            self._u = np.insert(self._u, at, u, axis=0)
-            self._psi = np.insert(self._psi, at, psi)
-            self._e = np.insert(self._e, at, unit(psi), axis=0)
-            self._n = np.insert(self._n, at, np.stack([-np.sin(psi), np.cos(psi)], axis=-1), axis=0)
-            self._beta = np.insert(self._beta, at, beta)
+            self._row = np.insert(self._row, at, np.arange(self._made, end))
+            self._made = end
             pos = np.searchsorted(self._s, s)
-        return pos
+        return self._row[pos]
 
     def frames(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """U, the heading unit and the left normal unit at stations ``s``."""
-        rows = self._rows(s)
-        return self._u[rows], self._e[rows], self._n[rows]
+        rows = self._rows(s)        # first: it may grow ``_pose``
+        pose = self._pose[rows]
+        return pose[:, 0:2], pose[:, 2:4], pose[:, 4:6]
 
     def heading(self, s: np.ndarray) -> np.ndarray:
         """The aircraft heading at stations ``s`` (``motion.heading``'s numbers)."""
         rows = self._rows(s)
-        return self._psi[rows]
+        return self._pose[rows, 6]
 
     def beta(self, s: np.ndarray) -> np.ndarray:
         """The steering angle at stations ``s`` (of a motion that is not towed)."""
         rows = self._rows(s)
-        return self._beta[rows]
+        return self._pose[rows, 7]
 
     def speed(self, r: float | np.ndarray) -> np.ndarray:
         """Largest speed (m per m of station) of a body point at distance r from U."""
@@ -173,15 +183,12 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
     ----------
     problem : object
         ``values(ch, s)``, ``cheap_bound(ch, sa, sb, fa, fb)`` and optionally
-        ``fine_bound(ch, sa, sb, fa, fb, need)``: vectorised over pairs. Where a pair's
-        fine bound is sure to stay below ``need`` (the threshold its interval is split
-        under), the problem may return any value below ``need`` instead of working it
-        out: the interval is split all the same and the bound is never read again.
+        ``fine_bound(ch, sa, sb, fa, fb, need)``: vectorised over pairs (``need``: see
+        the module docstring).
     ch, s, f : arrays
         Samples sorted by channel then station.
     gap : bool array
-        True where the interval from this sample to the next is known to be clear
-        (nothing to refine there).
+        True where the interval to the next sample is known to be clear (not refined).
     required : array (n_channels,)
         Threshold per channel (-inf when none).
     group : int array (n_channels,)
@@ -192,7 +199,7 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
 
     Returns
     -------
-    ch, s, f : arrays, refined and sorted.
+    ch, s, f, gap : arrays, refined and sorted.
     """
     ch, s, f, gap = np.asarray(ch), np.asarray(s, float), np.asarray(f, float), np.asarray(gap, bool)
     lb = np.full(len(s), np.nan)

@@ -514,7 +514,11 @@ class Sheet:
         fillets = sum(1 for p, _ in self.numbers if p.kind == "fillet")
         order = "violations most severe first" + (", then curves with fillet proposals by added area" if fillets else "")
         if self.clustered:
-            self.caption.set_text(_wrap(f"Overview. {len(self.numbers)} places in {len(self.clustered)} clusters "
+            # the title's place count (violations) and the curves with proposals, apart
+            viol = len(self.numbers) - fillets
+            what = counted(viol, "violation place") + (f" and {counted(fillets, 'curve')} with fillet proposals"
+                                                       if fillets else "")
+            self.caption.set_text(_wrap(f"Overview. {what} in {len(self.clustered)} clusters "
                                         f"(C1, C2, ...: places within {CLUSTER_MM:g} mm of a cluster's first place, "
                                         f"numbered by it; {order}); the report's preview.places name each "
                                         "place's cluster; inset pages follow.", 160))
