@@ -9,6 +9,7 @@ analyses are one (:func:`dxfturn.rules.aircraft.twins.analysis_key`).
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import struct
 from dataclasses import fields, is_dataclass
@@ -74,7 +75,9 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
         feed(h, str(x), (), depth + 1)
     elif hasattr(x, "__dict__"):
         h.update(f"<{type(x).__qualname__}".encode())
-        for k in sorted(vars(x)):
+        # a cached property's value is a function of the rest, kept once first read: left
+        # out, so that reading it does not change the object's digest
+        for k in sorted(k for k in vars(x) if not isinstance(getattr(type(x), k, None), functools.cached_property)):
             h.update(k.encode())
             feed(h, vars(x)[k], (), depth + 1, memo)
     else:

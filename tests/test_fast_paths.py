@@ -404,6 +404,43 @@ def test_cell_point_distance_is_the_tree_distance(order):
     assert np.array_equal(again, fast[::-1])
 
 
+def test_remembered_ends_are_the_pieces_own_and_change_no_digest():
+    """A piece's ends, remembered once read, are the numbers ``point`` gives at 0 and at
+    its length, each read a copy (changing one changes no piece); reading them changes
+    no digest (a spline's, hashed through its attributes, nor its guideline's), so the
+    store's keys do not depend on what was read before."""
+    from dxfturn.digest import digest
+    from dxfturn.geom.segments import Curve
+
+    t = np.linspace(0.0, 1.5, 200)
+    curve = Curve.from_derivatives(np.c_[50 * np.cos(t), 30 * np.sin(t)], np.c_[-50 * np.sin(t), 30 * np.cos(t)],
+                                   np.c_[-50 * np.cos(t), -30 * np.sin(t)])
+    pieces = [Line((1.0, 2.0), (4.0, 6.0)), Arc((0.0, 0.0), 30.0, 0.3, 1.1), curve]
+    before = [digest(p) for p in pieces] + [digest(Guideline([curve]))]
+    for p in pieces:
+        assert np.array_equal(p.start, p.point(np.array([0.0]))[0])
+        assert np.array_equal(p.end, p.point(np.array([p.length]))[0])
+        p.start[0] += 1.0                                   # a copy: the piece keeps its own
+        assert np.array_equal(p.start, p.point(np.array([0.0]))[0])
+    assert [digest(p) for p in pieces] + [digest(Guideline([curve]))] == before
+
+
+def test_cell_distance_is_the_least_segment_distance_at_a_tie():
+    """At a tie the cells give the least of GEOS's distances to the single segments (a
+    brute-force reference), where the tree's box-pruned search gives a neighbour's value
+    an ulp larger: a point whose foot is within 1e-15 of a vertex of axis-parallel steps
+    (the case a review constructed; see :mod:`dxfturn.geom.edgecells`)."""
+    xs = np.arange(41) * 4.0
+    stair = [pt for k in range(40) for pt in ((xs[k], xs[k] * 0.5 // 4.0 * 4.0), (xs[k + 1], xs[k] * 0.5 // 4.0 * 4.0))]
+    ring = shapely.segmentize(shapely.Polygon([(0.0, -200.0), (160.0, -200.0)] + stair[::-1]), 0.05)
+    index = PavementIndex(shapely.Polygon(ring.exterior.coords, [[(40, -100), (80, -100), (80, -60), (40, -60)]]))
+    assert index.tree is not None
+    p = np.array([[55.99999999999999, -195.99999999999997]] * 300)
+    least = shapely.distance(index.segments, shapely.Point(p[0])).min()
+    assert np.all(np.abs(index.signed_distance(p)) == least)
+    assert index.edge_distance(shapely.points(p[:1]))[0] >= least
+
+
 def test_segment_to_segment_is_geos_own():
     """``chord_segment_distance`` gives shapely's (GEOS's) segment-to-segment distance
     bit for bit, either way round: 200,000 random pairs far from the origin, a quarter

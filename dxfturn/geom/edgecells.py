@@ -1,5 +1,5 @@
-"""The nearest of many segments to many points, through a grid of cells: GEOS's
-distances, measured in numpy.
+"""The nearest of many segments to many points, through a grid of cells: GEOS's own
+segment distances, measured in numpy.
 
 A gear check asks the distance from some half a million tyre-edge points per aircraft to
 the nearest of a pavement's edge segments. A tree search per point costs some 8 us.
@@ -15,8 +15,16 @@ inequality). Its nearest segment ``s`` is so within ``D + r`` of ``p``, hence wi
 round-off slack, :func:`_slack`), found once by the tree. A point's distance is the
 least of its cell's segments' distances. These are computed by GEOS's own
 point-to-segment formula (:func:`segment_distance`). So the nearest segment is among them,
-every segment left out is farther by more than the slack, and the number is GEOS's,
-bit for bit (``tests/test_fast_paths.py``).
+every segment left out is farther by more than the slack, and the number is the least of
+GEOS's distances to the single segments, bit for bit (``tests/test_fast_paths.py``).
+
+That is the number the tree's nearest search (``STRtree.query_nearest``) gives too, but
+for ties. The search prunes by the segments' boxes, and where a point's foot falls
+within some 1e-8 of a vertex between two segments (axis-parallel edges with round
+coordinates, near the origin), it can return the neighbouring segment's distance, an
+ulp or two larger: 4.000000000000028 for 4.0000000000000275. A review found such points
+only in drawings constructed for it (49 in 300,000); on real and random drawings, and on
+Krakow's whole library run, the numbers are the tree's.
 
 A cell whose centre is farther than ``r`` (plus the slack) from every segment holds no
 edge at all: all of its points lie on the same side as its centre. The cell remembers
@@ -27,8 +35,8 @@ some segment at most ``m = min(d(a), d(b))`` away, and every segment that near l
 within ``m + |ab|`` of ``a``. The cell of ``a`` keeps all segments within ``D + r`` of
 ``a``, so when ``m + |ab| <= D + r`` its segments hold the chord's nearest one, and
 their least distance is the chord's, computed by GEOS's segment-to-segment formula
-(:func:`chord_segment_distance`). The cell of ``b`` is tried too; a chord for which
-neither holds is left to the tree.
+(:func:`chord_segment_distance`; the same tie holds as for points). The cell of ``b``
+is tried too; a chord for which neither holds is left to the tree.
 
 Cells are made on first use and kept: memory grows with the pavement the points cover,
 never with the drawing's extent.

@@ -54,7 +54,8 @@ class PavementIndex:
     The boundary (outer rings and holes) is cut into single segments in an STRtree;
     the distance of a geometry is that of its nearest segment (``query_nearest``).
     Points are measured through a grid of cells that keep the segments that can be
-    nearest to them (:mod:`dxfturn.geom.edgecells`): the same numbers, in numpy. A
+    nearest to them (:mod:`dxfturn.geom.edgecells`): the least of GEOS's distances to
+    the single segments, in numpy (the tree's number but for ties at a vertex). A
     point's sign is that of its cell when no edge crosses the cell, and otherwise
     comes from a prepared point-in-polygon test. Up to
     :data:`DIRECT_EDGES` edges (a proof's window) the distance is taken to the rings
@@ -122,7 +123,7 @@ class PavementIndex:
 
     def cells(self) -> EdgeCells:
         """The grid of the nearest edges' candidates (:mod:`dxfturn.geom.edgecells`),
-        made on first use: :meth:`edge_distance` of points, bit for bit, in numpy."""
+        made on first use: :meth:`edge_distance` of points, in numpy (see its ties)."""
         if self._edge_cells is None:
             tree = self._segment_tree()
             self._edge_cells = EdgeCells(tree, self.segments, self.edge_distance, self.geometry)
@@ -133,7 +134,8 @@ class PavementIndex:
 
         ``near``, when given, bounds each chord's distance from above (the distance of
         one of its ends): the chords are then measured through the cells where they can
-        be (:meth:`dxfturn.geom.edgecells.EdgeCells.chord_distance`), the same numbers.
+        be (:meth:`dxfturn.geom.edgecells.EdgeCells.chord_distance`), the same numbers
+        but for the ties of :mod:`dxfturn.geom.edgecells`.
         """
         if not len(a):
             return np.zeros(0)
