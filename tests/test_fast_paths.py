@@ -441,6 +441,23 @@ def test_cell_distance_is_the_least_segment_distance_at_a_tie():
     assert index.edge_distance(shapely.points(p[:1]))[0] >= least
 
 
+def test_one_angle_wraps_as_arrays_do():
+    """``wrap_angle`` of one float gives the array path's number bit for bit (sign of zero
+    included), on a million random angles, tiny and huge ones, and multiples of pi and
+    their neighbours."""
+    from dxfturn.geom.vectors import TAU
+
+    rng = np.random.default_rng(14)
+    k = np.arange(-60.0, 61.0) * np.pi / 2.0
+    angles = np.concatenate([rng.uniform(-10.0, 10.0, 1_000_000), rng.normal(0.0, 1e-9, 10_000),
+                             rng.uniform(-1e6, 1e6, 10_000), k, np.nextafter(k, np.inf), np.nextafter(k, -np.inf),
+                             [0.0, -0.0, TAU, -TAU, 1e300, -1e300, 5e-324, -5e-324]])
+    arrays = wrap_angle(angles)
+    one = np.array([wrap_angle(a) for a in angles.tolist()])
+    assert np.array_equal(one, arrays) and np.array_equal(np.signbit(one), np.signbit(arrays))
+    assert type(wrap_angle(1.0)) is type(wrap_angle(np.asarray(1.0)))
+
+
 def test_segment_to_segment_is_geos_own():
     """``chord_segment_distance`` gives shapely's (GEOS's) segment-to-segment distance
     bit for bit, either way round: 200,000 random pairs far from the origin, a quarter

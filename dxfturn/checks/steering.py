@@ -63,7 +63,7 @@ class _SteeringProblem:
         return self.closed_form[seg] & inside & (fa > -90.0) & (fb > -90.0) & (turn < 0.5 * math.pi)
 
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w)))
+        return -np.degrees(np.abs(self.kin.motion.nose_steering(s, self.w, self.kin.beta(s))))
 
     def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
                     fb: np.ndarray) -> np.ndarray:

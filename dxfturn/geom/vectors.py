@@ -18,6 +18,11 @@ TAU = 2.0 * math.pi
 
 def wrap_angle(a: float | np.ndarray) -> np.ndarray:
     """Wrap angles to (-pi, pi]."""
+    if isinstance(a, float):
+        # one angle, as the joints and a motion's segments ask by the thousand: Python's
+        # float remainder is numpy's (fmod, then the divisor's sign), the same numbers
+        # without the arrays (tests/test_fast_paths.py)
+        return np.float64(math.pi - (math.pi - a) % TAU)
     return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), TAU)
 
 

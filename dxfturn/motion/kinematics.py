@@ -249,11 +249,12 @@ class Motion:
         u, psi = self.pose(s)
         return place(u, psi, x, y)
 
-    def nose_steering(self, s: np.ndarray, wheelbase: float) -> np.ndarray:
+    def nose_steering(self, s: np.ndarray, wheelbase: float, beta: np.ndarray | None = None) -> np.ndarray:
         """Nose-wheel steering angle B (radians, signed) at stations ``s``.
 
         ``B = atan((w/d) tan beta)``, taken continuously through 90 degrees so that a
         guideline the aircraft cannot hold shows angles beyond 90 rather than wrapping.
+        ``beta``: :meth:`beta` at ``s`` when the caller has it already.
         """
-        beta = self.beta(s)
+        beta = self.beta(s) if beta is None else beta
         return np.arctan2(wheelbase * np.sin(beta), self.d * np.cos(beta))
