@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
+from dxfturn.geom.growing import put
 from dxfturn.geom.segments import Curve, max_curvature
 from dxfturn.geom.vectors import unit
 from dxfturn.rules.criteria import passes
@@ -108,7 +109,7 @@ class _Kinematic:
         # the stations remembered, sorted, with the row of each in ``_pose``: U, the heading
         # and normal units, the heading and beta (rows in the order they were made)
         self._s, self._row = np.zeros(0), np.zeros(0, int)
-        self._pose, self._made = np.zeros((64, 8)), 0
+        self._pose, self._made = np.zeros((0, 8)), 0
 
     def _rows(self, s: np.ndarray) -> np.ndarray:
         """The rows of ``_pose`` at stations ``s``, the missing ones made."""
@@ -124,11 +125,8 @@ class _Kinematic:
             else:
                 u, psi, beta = self.motion.pose_and_beta(new)
             end = self._made + len(new)
-            if end > len(self._pose):
-                grown = np.zeros((max(2 * len(self._pose), end), 8))
-                grown[:self._made] = self._pose[:self._made]
-                self._pose = grown
-            self._pose[self._made:end] = np.column_stack([u, unit(psi), -np.sin(psi), np.cos(psi), psi, beta])
+            self._pose = put(self._pose, self._made,
+                             np.column_stack([u, unit(psi), -np.sin(psi), np.cos(psi), psi, beta]))
             at = np.searchsorted(self._s, new)
             self._s = np.insert(self._s, at, new)
             self._row = np.insert(self._row, at, np.arange(self._made, end))
@@ -173,6 +171,13 @@ class _Kinematic:
 
 
 # --------------------------------------------------------------------------- engine
+
+
+def _may_keep(most: np.ndarray, near: np.ndarray, need: np.ndarray) -> np.ndarray:
+    """Where a fine bound whose largest possible value is ``most`` (``near``: the end
+    distance it comes from) may keep its interval whole: ``most`` is not surely below
+    ``need``, to :data:`ROUND_OFF` of ``near`` (see the module docstring)."""
+    return most + ROUND_OFF * (1.0 + np.abs(near)) >= need
 
 
 def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray,

@@ -8,7 +8,8 @@ import numpy as np
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import (MAX_STEP, ROUND_OFF, TOL_VALUE, _add_overall, _initial, _Kinematic, _refine, _required, _summaries)
+from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _may_keep, _refine, _required,
+                                   _summaries)
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.model import Violation
 
@@ -100,7 +101,7 @@ class _GearProblem:
         # is at most its nearer end's, so where even that leaves the bound below ``need``
         # the interval is split whatever the chord's distance (see _refine): not measured
         near = np.minimum(fa, fb)
-        ask = (fa > 0) & (fb > 0) & (np.maximum(lb, near - e) + ROUND_OFF * (1.0 + np.abs(near)) >= need)
+        ask = (fa > 0) & (fb > 0) & _may_keep(np.maximum(lb, near - e), near, need)
         dc = self.index.chord_distance(pa[ask], pb[ask], near[ask])
         lb[ask] = np.where(dc > 0, np.maximum(lb[ask], dc - e[ask]), lb[ask])
         return lb

@@ -25,7 +25,7 @@ from shapely import STRtree
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import MAX_STEP, ROUND_OFF, TOL_VALUE, _add_overall, _Kinematic, _refine, _required, _summaries
+from dxfturn.checks.engine import MAX_STEP, TOL_VALUE, _add_overall, _Kinematic, _may_keep, _refine, _required, _summaries
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.model import HeightBand, Overflight, Violation
 
@@ -85,7 +85,7 @@ class _ObstacleProblem:
             # farther from the object than either, so where even that leaves the bound
             # below ``need`` the interval is split whatever the hull's distance (_refine)
             near = np.minimum(fa[m], fb[m])
-            ask = near - dev + ROUND_OFF * (1.0 + np.abs(near)) >= need[m]
+            ask = _may_keep(near - dev, near, need[m])
             m, dev = m[ask], dev[ask]
             if not len(m):
                 continue

@@ -48,6 +48,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
+from dxfturn.geom.growing import put
+
 if TYPE_CHECKING:
     from collections.abc import Callable
     from shapely import STRtree
@@ -129,6 +131,7 @@ class EdgeCells:
     def __init__(self, tree: STRtree, segments: np.ndarray, nearest: Callable[[np.ndarray], np.ndarray],
                  area: shapely.Geometry | None = None, cell: float = CELL) -> None:
         self.tree, self.nearest, self.area, self.cell = tree, nearest, area, float(cell)
+        self.half = self.cell * np.sqrt(0.5)        # the cells' half-diagonal
         self.ends = shapely.get_coordinates(segments).reshape(-1, 2, 2)
         self.rows: dict[int, int] = {}
         # per cell (row): where its segments start in ``cand``, how many, its side (+1
@@ -144,9 +147,8 @@ class EdgeCells:
         """Distance of each point (n, 2) to the nearest segment, and the side of its
         cell (+1 inside, -1 outside, 0 unknown: an edge may cross the cell)."""
         row = self._row(xy)
-        p = np.arange(len(xy))
-        j, at = self._candidates(row)
-        member = np.repeat(p, self.count[row])
+        j, at, count = self._candidates(row)
+        member = np.repeat(np.arange(len(xy)), count)
         d = segment_distance(xy[member], self.ends[j, 0], self.ends[j, 1])
         # every cell keeps its centre's nearest segment: no point has an empty run
         return np.minimum.reduceat(d, at), self.side[row]
@@ -155,19 +157,17 @@ class EdgeCells:
         """Distance of each chord a[k]-b[k] to the nearest segment, given ``near``: the
         distance of one of its ends, or an upper bound of it (see the module docstring).
         NaN for the chords whose cells cannot tell (the caller asks the tree)."""
-        half = self.cell * np.sqrt(0.5)
-        length = np.hypot(*(b - a).T)
+        reach = near + np.hypot(*(b - a).T)
         row = np.full(len(a), -1, np.int64)
         for end in (b, a):          # a's cell where both tell, as the docstring has it
             r = self._row(end)
-            reach = near + length
-            tells = reach + _slack(reach, end) <= self.near[r] + half
+            tells = reach + _slack(reach, end) <= self.near[r] + self.half
             row[tells] = r[tells]
         out = np.full(len(a), np.nan)
         k = np.flatnonzero(row >= 0)
         if len(k):
-            j, at = self._candidates(row[k])
-            member = k[np.repeat(np.arange(len(k)), self.count[row[k]])]
+            j, at, count = self._candidates(row[k])
+            member = k[np.repeat(np.arange(len(k)), count)]
             d = chord_segment_distance(a[member], b[member], self.ends[j, 0], self.ends[j, 1])
             out[k] = np.minimum.reduceat(d, at)
         return out
@@ -182,47 +182,36 @@ class EdgeCells:
             rows[miss] = self._add(keys[miss], ij[first[miss]])
         return rows[back.ravel()]
 
-    def _candidates(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The segments of the cells ``row``, cell after cell, and where each cell's start."""
+    def _candidates(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The segments of the cells ``row``, cell after cell; where each cell's start
+        among them, and how many each has."""
         count = self.count[row]
         at = np.cumsum(count) - count
         j = self.cand[np.arange(int(count.sum())) + np.repeat(self.start[row] - at, count)]
-        return j, at
+        return j, at, count
 
     def _add(self, keys: np.ndarray, ij: np.ndarray) -> np.ndarray:
         """Make the cells of ``keys`` (columns and rows ``ij``); their rows."""
         centre = (ij + 0.5) * self.cell
-        half = self.cell * np.sqrt(0.5)
         points = shapely.points(centre)
         near = self.nearest(points)
-        reach = near + 2.0 * half
+        reach = near + 2.0 * self.half
         ci, sj = self.tree.query(points, predicate="dwithin", distance=reach + _slack(reach, centre))
         order = np.argsort(ci, kind="stable")
         ci, sj = ci[order], sj[order]
         count = np.bincount(ci, minlength=len(keys))
         side = np.zeros(len(keys), np.int8)
         if self.area is not None:
-            clear = near > half + _slack(half, centre)
+            clear = near > self.half + _slack(self.half, centre)
             if clear.any():
                 side[clear] = np.where(shapely.intersects_xy(self.area, centre[clear, 0], centre[clear, 1]), 1, -1)
         rows = self.n_rows + np.arange(len(keys))
-        self.start = _put(self.start, self.n_rows, self.n_cand + np.cumsum(count) - count)
-        self.count = _put(self.count, self.n_rows, count)
-        self.side = _put(self.side, self.n_rows, side)
-        self.near = _put(self.near, self.n_rows, near)
-        self.cand = _put(self.cand, self.n_cand, sj)
+        self.start = put(self.start, self.n_rows, self.n_cand + np.cumsum(count) - count)
+        self.count = put(self.count, self.n_rows, count)
+        self.side = put(self.side, self.n_rows, side)
+        self.near = put(self.near, self.n_rows, near)
+        self.cand = put(self.cand, self.n_cand, sj)
         self.n_rows += len(keys)
         self.n_cand += len(sj)
         self.rows.update(zip(keys.tolist(), rows.tolist()))
         return rows
-
-
-def _put(buf: np.ndarray, at: int, values: np.ndarray) -> np.ndarray:
-    """``values`` written into ``buf`` from ``at`` on, the buffer doubled when full."""
-    end = at + len(values)
-    if end > len(buf):
-        grown = np.zeros(max(2 * len(buf), end, 1024), buf.dtype)
-        grown[:at] = buf[:at]
-        buf = grown
-    buf[at:end] = values
-    return buf

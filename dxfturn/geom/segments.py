@@ -7,7 +7,6 @@ Metres and local coordinates; nothing here knows about DXF.
 from __future__ import annotations
 
 import functools
-
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
