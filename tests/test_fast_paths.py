@@ -187,6 +187,7 @@ def test_shared_poses_and_lazy_bounds_change_no_check(name, aircraft_code, monke
 
     monkeypatch.setattr(engine._Kinematic, "frames", fresh_frames)
     monkeypatch.setattr(engine._Kinematic, "beta", lambda self, s: self.motion.beta(s))
+    monkeypatch.setattr(engine._Kinematic, "heading", lambda self, s: self.motion.heading(s))
     monkeypatch.setattr(gear._GearProblem, "fine_bound", eager(gear._GearProblem.fine_bound))
     monkeypatch.setattr(obstacles._ObstacleProblem, "fine_bound", eager(obstacles._ObstacleProblem.fine_bound))
     chord = PavementIndex.chord_distance
