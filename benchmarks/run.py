@@ -36,6 +36,7 @@ against route length, pavement polygons, obstacles, centerline vertices and airc
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import math
 import os
@@ -423,6 +424,11 @@ def main(argv=None):
         return 0
     sys.path.insert(0, str(HERE))
     from airport import Spec, generate
+
+    # dxfturn's modules compiled once, as an installed package's are (pip compiles them):
+    # where PYTHONDONTWRITEBYTECODE is set, every child would compile them again, a second
+    # or so counted in each run
+    compileall.compile_dir(REPO / "dxfturn", quiet=1)
 
     scale = args.airport_scale if args.airport_scale is not None else 1.0 if args.full else 0.02 if args.quick else 0.25
     fleet = FLEET[:args.fleet or (3 if args.quick else 20)]

@@ -26,16 +26,22 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
     ``memo`` (id -> (object, digest)) hashes an object met again (a guideline shared by a
     route and its movement, the run's aircraft) once: its digest stands for it.
     """
-    # the leaves first: most of what is fed is numbers, which no memo holds
-    if x is None or isinstance(x, (bool, int, str, bytes)):
-        h.update(repr((type(x).__name__, x)).encode())
+    # the leaves first: most of what is fed is numbers, which no memo holds; the exact
+    # types are looked up at once, their subclasses (an IntEnum) take the same form below
+    kind = type(x)
+    if kind is float:
+        h.update(b"f" + _pack(x))
+        return
+    if kind in _PLAIN or x is None or isinstance(x, (bool, int, str, bytes)):
+        h.update(repr((kind.__name__, x)).encode())
         return
     if isinstance(x, float):
-        h.update(b"f" + struct.pack("<d", x))
+        h.update(b"f" + _pack(x))
         return
     if depth > 40:
         raise ValueError("structure too deep to hash")
-    if memo is not None and not skip and is_dataclass(x) and not isinstance(x, type):
+    names = _field_names(kind)
+    if memo is not None and not skip and names is not None:
         got = memo.get(id(x))
         if got is None and id(x) not in memo:
             memo[id(x)] = None          # x itself is hashed below, its parts through the memo
@@ -53,9 +59,12 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
     elif isinstance(x, shapely.Geometry):
         h.update(b"g" + shapely.to_wkb(x, output_dimension=3, include_srid=False))
     elif isinstance(x, (list, tuple)):
-        h.update(f"[{type(x).__name__}{len(x)}".encode())
+        h.update(f"[{kind.__name__}{len(x)}".encode())
         for v in x:
-            feed(h, v, (), depth + 1, memo)
+            if type(v) is float:        # inline: a guideline's points are tuples of floats
+                h.update(b"f" + _pack(v))
+            else:
+                feed(h, v, (), depth + 1, memo)
     elif isinstance(x, (set, frozenset)):
         h.update(f"{{{len(x)}".encode())
         for d in sorted(digest(v) for v in x):
@@ -65,26 +74,39 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
         for k, v in sorted(x.items(), key=lambda kv: digest(kv[0])):
             feed(h, k, (), depth + 1, memo)
             feed(h, v, (), depth + 1, memo)
-    elif is_dataclass(x):
-        h.update(f"<{type(x).__qualname__}".encode())
-        for f in fields(x):
-            if f.name not in skip:
-                h.update(f.name.encode())
-                feed(h, getattr(x, f.name), (), depth + 1, memo)
+    elif names is not None:
+        h.update(f"<{kind.__qualname__}".encode())
+        for name in names:
+            if name not in skip:
+                h.update(name.encode())
+                feed(h, getattr(x, name), (), depth + 1, memo)
     elif isinstance(x, Path):
         feed(h, str(x), (), depth + 1)
     elif hasattr(x, "__dict__"):
-        h.update(f"<{type(x).__qualname__}".encode())
+        h.update(f"<{kind.__qualname__}".encode())
         # a cached property's value is a function of the rest, kept once first read: left
         # out, so that reading it does not change the object's digest
-        for k in sorted(k for k in vars(x) if not isinstance(getattr(type(x), k, None), functools.cached_property)):
+        for k in sorted(k for k in vars(x) if not isinstance(getattr(kind, k, None), functools.cached_property)):
             h.update(k.encode())
             feed(h, vars(x)[k], (), depth + 1, memo)
     else:
         text = repr(x)
         if " at 0x" in text:      # an object known only by its address: never the same twice
-            raise ValueError(f"cannot hash {type(x).__name__}")
-        h.update(f"r{type(x).__qualname__}:{text}".encode())
+            raise ValueError(f"cannot hash {kind.__name__}")
+        h.update(f"r{kind.__qualname__}:{text}".encode())
+
+
+_pack = struct.Struct("<d").pack
+#: The leaf types fed by their repr, looked up exactly before the isinstance tests.
+_PLAIN = frozenset({bool, int, str, bytes, type(None)})
+
+
+@functools.lru_cache(maxsize=None)
+def _field_names(kind: type) -> tuple[str, ...] | None:
+    """A dataclass type's field names in order (None for any other type)."""
+    if not is_dataclass(kind):
+        return None
+    return tuple(f.name for f in fields(kind))
 
 
 def digest(*parts: Any, skip: tuple = (), memo: dict | None = None, prefix: bytes = b"") -> str:

@@ -576,3 +576,73 @@ def test_end_headings_on_floats_are_headings_own():
     one_by_one = [(i, float(wrap_angle(segs[i].start_heading - segs[i - 1].end_heading)))
                   for i in range(1, len(segs))]
     assert [(k.index, k.angle) for k in g.kinks] == [(i, a) for i, a in one_by_one if abs(a) > TANGENT_TOL]
+
+
+@pytest.mark.parametrize("pieces", [12, 200])
+def test_projection_is_the_first_nearest_segments_own(pieces):
+    """``Guideline.project`` (and ``project_many``) measures through the pieces' arrays
+    (and, beyond 48 pieces, their tree of boxes): the station and distance are those of
+    the first segment at the least distance, each segment measured on its own, bit for bit,
+    for points near and far, vertices included."""
+    rng = np.random.default_rng(pieces)
+    segs, at = [], np.zeros(2)
+    for k in range(pieces):
+        if k % 3 == 2:
+            arc = Arc(tuple(at + rng.normal(0.0, 30.0, 2)), rng.uniform(5.0, 80.0), rng.uniform(-3.0, 3.0),
+                      rng.uniform(-2.0, 2.0))
+            segs.append(arc)
+            at = arc.end
+        else:
+            nxt = at + rng.normal(0.0, 25.0, 2)
+            segs.append(Line(tuple(at), tuple(nxt)))
+            at = nxt
+    g = Guideline(segs)
+    pts = np.vstack([g.point(rng.uniform(0.0, g.length, 300)) + rng.normal(0.0, 20.0, (300, 2)),
+                     rng.normal(0.0, 400.0, (50, 2)), g.point(g.starts)])
+
+    def one_by_one(p):
+        dist = np.array([sg.distance(p[None, :])[0] for sg in g.segments])
+        i = int(np.argmin(dist))
+        return float(g.starts[i] + g.segments[i].project(p[None, :])[0]), float(dist[i])
+
+    expected = [one_by_one(p) for p in pts]
+    assert [g.project(p) for p in pts] == expected
+    stations, dist = g.project_many(pts)
+    assert list(zip(stations.tolist(), dist.tolist())) == expected
+
+
+def test_the_digest_of_each_kind_is_the_one_pinned():
+    """The canonical form is a contract: the incremental store's keys and the aircraft
+    whose analyses are one are read by it. Its fast paths (exact leaf types, dataclass
+    fields remembered per type, floats in a tuple fed inline) give the bytes they gave
+    before; these digests were made by the form before them (02144a9)."""
+    import enum
+    from dataclasses import dataclass, field
+
+    from dxfturn.digest import digest
+
+    class Colour(enum.IntEnum):
+        RED = 1
+
+    @dataclass(frozen=True)
+    class Leaf:
+        x: float
+        pair: tuple = (1.5, -0.0)
+
+    @dataclass
+    class Node:
+        name: str
+        leaves: list = field(default_factory=list)
+        table: dict = field(default_factory=dict)
+
+    class Plain:
+        def __init__(self):
+            self.b, self.a = np.float64(2.5), Path("a/b")
+
+    leaf = Leaf(0.1)
+    value = [None, True, 3, Colour.RED, "s", b"b", 1e300, -0.0, np.float64(1.25), np.int32(7), np.arange(3.0),
+             (leaf, leaf), {"k": 1, 2: "v"}, {3, "t"}, frozenset({1.0}), shapely.Point(1, 2), Path("x"),
+             Node("n", [leaf, Leaf(2.0)], {"a": leaf}), Plain()]
+    assert digest(value) == "e3f82483e4cafa0f1969bfe223d132707785dcf88173173d5d491fde9885f520"
+    assert digest(value, memo={}) == "1500c9062951ad92ce538c00004e262f7568634c33136e62185f16537947829b"
+    assert digest(Node("m"), skip=("leaves",)) == "27257e8f431ef7f2e02b5f04251bef03086d88965cd3ef847f8c5a4c171c1fc7"

@@ -222,3 +222,28 @@ def test_the_keys_are_the_same_in_every_process(tmp_path):
         said.append(int(done.stdout.split()[-1]))
     assert said[0] > 0 and said[1] == 0
     assert len(list(cache.glob("movements-*.pickle"))) == 1
+
+
+def test_the_pavement_windows_are_kept_and_found_again(tmp_path, monkeypatch):
+    """The query of the pavement's edges within each movement's window is kept in the
+    store under the digest of what it reads: a re-check of the same pavement and movements
+    (only a building moved) finds it there and asks the tree only for the obstacles; a
+    moved pavement edge keys a new one. The results are the full run's (tests above)."""
+    from dxfturn.pipeline import cache as cache_module
+
+    asked = []
+    near = cache_module.Windows._near
+    monkeypatch.setattr(cache_module.Windows, "_near",
+                        staticmethod(lambda tree, lines, distance: asked.append(tree) or near(tree, lines, distance)))
+    before, after = network_with_buildings(tmp_path / "before.dxf"), network_with_buildings(tmp_path / "after.dxf", 3.0)
+    cache = tmp_path / "E.cache"
+    pipeline.run(before, "A320", cache=cache)
+    assert len(asked) == 2 and len(list(cache.glob("windows-*.pickle"))) == 1
+    asked.clear()
+    pipeline.run(after, "A320", cache=cache)
+    assert len(asked) == 1 and len(list(cache.glob("windows-*.pickle"))) == 1
+    doc = ezdxf.readfile(after)
+    next(e for e in doc.modelspace() if e.dxf.layer == "PAVEMENT").translate(0.5, 0.0, 0.0)
+    doc.saveas(tmp_path / "paved.dxf")
+    pipeline.run(tmp_path / "paved.dxf", "A320", cache=cache)
+    assert len(list(cache.glob("windows-*.pickle"))) == 2

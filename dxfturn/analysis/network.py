@@ -65,12 +65,18 @@ def curve_groups(results: Sequence[RouteResult]) -> list[CurveGroup]:
                 continue
             items.append((res, c, sw.guideline.point(np.array([(c.station_start + c.station_end) / 2.0]))[0]))
     groups = []
+    # each group's middle in an array: a curve's distances to all of them at once (the
+    # same hypot of the same differences), then the first near group in order it may join
+    middles = np.empty((len(items), 2))
     for res, c, xy in items:
-        for g in groups:
-            if np.hypot(*(g.xy - xy)) < 2.0 and all(m[0] is not res for m in g.members):
+        near = np.flatnonzero(np.hypot(*(middles[:len(groups)] - xy).T) < 2.0)
+        for k in near.tolist():
+            g = groups[k]
+            if all(m[0] is not res for m in g.members):
                 g.members.append((res, c))
                 break
         else:
+            middles[len(groups)] = xy
             groups.append(CurveGroup([(res, c)], xy))
     return groups
 

@@ -180,7 +180,7 @@ def stand_listing(net: Network, stands: Sequence[Stand], ends: dict, routes: Seq
     made there and the note says why.
     """
     pos = {n: np.asarray(net.nodes[n].xy, float) for n in ends}
-    out = []
+    out, drawn = [], None
     for st in stands:
         p = np.array([st.x, st.y], float)
         near = sorted((float(np.hypot(*(xy - p))), n) for n, xy in pos.items())
@@ -210,9 +210,9 @@ def stand_listing(net: Network, stands: Sequence[Stand], ends: dict, routes: Seq
                 note = "no centerline ends at it: its lead-in is constructed along its parked heading"
             out.append(StandInfo(st, node, tuple(e for e, _ in leads), made, end.departure, mvs, note))
             continue
-        passing = [e.id for e in net.edges.values()
-                   if float(np.min(np.hypot(*(e.guideline.point(e.guideline.drawing_stations(1.0)) - p).T)))
-                   <= AT_STAND]
+        if drawn is None:       # every edge through its 1 m drawing stations, once for all stands
+            drawn = [(e.id, e.guideline.point(e.guideline.drawing_stations(1.0))) for e in net.edges.values()]
+        passing = [e for e, xy in drawn if float(np.min(np.hypot(*(xy - p).T))) <= AT_STAND]
         if passing:
             mvs = {}
             for r in routes:

@@ -133,10 +133,22 @@ class Guideline:
 
     def project(self, pt: Sequence[float] | np.ndarray) -> tuple[float, float]:
         """(station, distance) of the guideline's nearest point to ``pt``."""
-        pt = np.atleast_2d(np.asarray(pt, float))
-        dist = np.array([sg.distance(pt)[0] for sg in self.segments])
-        i = int(np.argmin(dist))
-        return float(self.starts[i] + self.segments[i].project(pt)[0]), float(dist[i])
+        s, d = self.project_many(np.atleast_2d(np.asarray(pt, float))[:1])
+        return float(s[0]), float(d[0])
+
+    def project_many(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Stations and distances of the guideline's nearest points to points (n, 2).
+
+        The nearest segment is the first at the least distance, as :meth:`distance`
+        measures it (each segment's own distance, exactly), and the station that of its
+        nearest point, measured point by point.
+        """
+        pts = np.atleast_2d(np.asarray(pts, float))
+        _, j, dist = self._nearest_piece(pts, 0, None, False)
+        out = np.empty(len(pts))
+        for k, i in enumerate(j.tolist()):
+            out[k] = self.starts[i] + self.segments[i].project(pts[k:k + 1])[0]
+        return out, dist
 
     def slice(self, a: float, b: float) -> "Guideline":
         """The part from station ``a`` to ``b``."""

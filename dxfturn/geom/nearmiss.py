@@ -79,21 +79,32 @@ def end_neighbours(guidelines: Sequence[Guideline], closed: Sequence[bool], reac
     """
     if tree is None:
         tree = shapely.STRtree(sampled_lines(guidelines))
-    out = []
+    out, asked = [], []       # asked: (neighbour, end point) to project, by their place in found
     for i, g in enumerate(guidelines):
         if closed[i]:
             continue
         ends = g.point(np.array([0.0, g.length]))
         for k, (station, p) in enumerate(zip((0.0, g.length), ends)):
-            found = []
+            found: list = []
             for j in tree.query(shapely.Point(p).buffer(reach)):
                 j = int(j)
                 if j != i:
-                    st, dist = guidelines[j].project(p)
-                    found.append(Neighbour(j, st, dist))
+                    found.append(len(asked))
+                    asked.append((j, p))
                 elif own_ends:
                     found.append(Neighbour(j, (g.length, 0.0)[k], float(math.hypot(*(p - ends[1 - k])))))
             out.append(End(i, station, p, found))
+    # every end near a centerline projected onto it at once (the same numbers one by one)
+    got: list = [None] * len(asked)
+    by_line: dict = {}
+    for n, (j, _) in enumerate(asked):
+        by_line.setdefault(j, []).append(n)
+    for j, ns in by_line.items():
+        st, dist = guidelines[j].project_many(np.array([asked[n][1] for n in ns]))
+        for n, a, b in zip(ns, st.tolist(), dist.tolist()):
+            got[n] = Neighbour(j, a, b)
+    for end in out:
+        end.neighbours[:] = [got[x] if isinstance(x, int) else x for x in end.neighbours]
     return out
 
 

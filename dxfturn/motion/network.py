@@ -360,14 +360,21 @@ def _link(net: Network, max_kink: float) -> None:
         by_node.setdefault(e.end, []).append((e.id, True))      # arrives at its end going forward
         by_node.setdefault(e.start, []).append((e.id, False))   # arrives at its start going back
     candidates = []
+    heads: dict = {}        # each state's headings once: a node's states are paired k by k
+
+    def head(state: tuple, at: int) -> float:
+        if state not in heads:
+            heads[state] = net.heads(state)
+        return heads[state][at]
+
     for n, arriving in by_node.items():
         for a in arriving:
-            h_in = net.heads(a)[1]
+            h_in = head(a, 1)
             for b in arriving:
                 if b == a:                       # leaving back along the same edge
                     continue
                 out = (b[0], not b[1])          # leave along b's edge the other way
-                turn = abs(float(wrap_angle(net.heads(out)[0] - h_in)))
+                turn = abs(float(wrap_angle(head(out, 0) - h_in)))
                 if turn < max_kink:
                     net.states.add_edge(a, out, node=n, turn=turn)
                 elif turn <= math.radians(MAX_CORNER):

@@ -91,6 +91,14 @@ make a dead end a stand, as they were read), the stands, the pavement, the aircr
 standard, the runway layers, the drawing's frame and every option but those that only run
 or draw. Obstacles enter only through the stand ends, so moving a building elsewhere keeps
 them.
+
+Windows
+-------
+Which pavement edge segments lie within each movement's pavement window is one query of
+the edges' tree (:meth:`Windows._paved`), the dearest part of a re-check that analyses a
+few movements. It is kept too, under the digest of every segment's coordinates in order,
+every window's polyline and every radius: the same pavement and movements find it, any
+change to either makes it again.
 """
 from __future__ import annotations
 
@@ -250,15 +258,16 @@ class Windows:
         geoms = [getattr(o, "geometry", o) for o in self.obstacles]
         self.obs_tree = STRtree(geoms) if geoms else None
 
-    def keys(self, routes: Sequence[Route], settings: Settings,
-             parts: list | None = None) -> list[tuple[str, str, float, float]]:
+    def keys(self, routes: Sequence[Route], settings: Settings, parts: list | None = None,
+             store: "Store | None" = None) -> list[tuple[str, str, float, float]]:
         """For each route: (hash of the pavement and obstacles in its windows, of the
         pavement alone, L, pavement window); ``parts`` as :func:`reach` takes them. The
-        windows of all the routes are found in one query of each tree."""
+        windows of all the routes are found in one query of each tree; the pavement's
+        are kept in ``store`` (see :meth:`_paved`)."""
         reaches = [reach(settings, r, parts) for r in routes]
         lines = [_line(r) for r in routes]
         r_pav = [max(r_obs + PAVEMENT_EXTRA, MAX_MEASURED_WIDTH + PAD) for _, r_obs in reaches]
-        paved = self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
+        paved = self._paved(lines, r_pav, store)
         near = self._near(self.obs_tree, lines, [r_obs for _, r_obs in reaches])
         out = []
         for n, route in enumerate(routes):
@@ -276,6 +285,22 @@ class Windows:
                 feed(h, self.obstacles[int(i)])
             out.append((h.hexdigest(), pkey, reaches[n][0], r_pav[n]))
         return out
+
+    def _paved(self, lines: list, r_pav: list, store: "Store | None") -> list[np.ndarray]:
+        """:meth:`_near` of the pavement's edge segments, kept in ``store`` under the digest
+        of all it reads: every segment's coordinates (the tree is built from them, in
+        their order), every window's polyline and radius. An edit that leaves the
+        pavement and the movements alone (a building moved) then finds the windows in the
+        store: the query of the tree is most of what such a re-check costs."""
+        if self.geometry is None or store is None:
+            return self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
+        name = "windows-" + _digest("pavement windows", shapely.get_coordinates(self.segments),
+                                    [shapely.get_coordinates(line) for line in lines], [float(r) for r in r_pav])
+        got = store.load(name)
+        if got is None:
+            got = self._near(self.seg_tree, lines, r_pav)
+            store.save(name, got)
+        return got
 
     @staticmethod
     def _near(tree: STRtree | None, lines: list, distance: list) -> list[np.ndarray]:
@@ -412,21 +437,25 @@ def _clusters(routes: Sequence[Route], curves: list, network: bool, offset: floa
     return sorted(out.values())
 
 
-def _keys(routes: Sequence[Route], settings: Settings, windows: Windows) -> tuple[list, list, list, list]:
+def _keys(routes: Sequence[Route], settings: Settings, windows: Windows,
+          store: Store | None = None) -> tuple[list, list, list, list]:
     """Each route's geometry key, movement key, (L, pavement window) and paved key (the
     movement key without the obstacles)."""
     gkeys, mkeys, reaches, pkeys = [], [], [], []
-    hashed: dict = {}        # id -> (settings, digest): most routes share the run's own settings
+    hashed: dict = {}        # the route settings' changed fields -> their digest
     memo: dict = {}          # objects several routes share (edges' guidelines), hashed once
     # the aircraft's parts, cut once for every route (a route's own settings change its
     # context and clearances, not the aircraft or the vertical clearance)
     parts = aircraft_parts(settings.aircraft, heights=settings.vertical is not None)
-    for r, (w, paved, big, r_pav) in zip(routes, windows.keys(routes, settings, parts)):
+    for r, (w, paved, big, r_pav) in zip(routes, windows.keys(routes, settings, parts, store)):
         stretches = [settings.stretches(r, d) for d in settings.directions]
         own = settings.for_route(r)
-        if id(own) not in hashed:
-            hashed[id(own)] = (own, _digest(own, skip=GLOBAL_FIELDS))
-        g = _digest(r, stretches, hashed[id(own)][1], memo=memo)
+        # for_route gives the run's settings or a copy whose context and reason are the
+        # route's, with that context's clearance: copies alike in those share one digest
+        alike = None if own is settings else (own.context, own.context_reason)
+        if alike not in hashed:
+            hashed[alike] = _digest(own, skip=GLOBAL_FIELDS)
+        g = _digest(r, stretches, hashed[alike], memo=memo)
         gkeys.append(g)
         mkeys.append(_digest(g, w))
         pkeys.append(_digest(g, paved))
@@ -449,7 +478,7 @@ def analyse_cached(routes: Sequence[Route], settings: Settings, pavement: Any, o
     stats = CacheStats(total=len(routes))
     store = Store(path, stats)
     try:
-        gkeys, mkeys, reaches, pkeys = _keys(routes, settings, Windows(pavement, obstacles))
+        gkeys, mkeys, reaches, pkeys = _keys(routes, settings, Windows(pavement, obstacles), store)
     except ValueError as exc:     # something of the inputs has no canonical form: no cache
         stats.warnings.append(f"the cache is not used: {exc}")
         stats.analysed = len(routes)
