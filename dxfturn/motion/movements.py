@@ -103,7 +103,7 @@ class Movement:
         return out
 
 
-def for_radius(net: Network, radius: float) -> Network:
+def for_radius(net: Network, radius: float, fits: tuple[dict, list] | None = None) -> Network:
     """The network as an aircraft turning corners at ``radius`` drives it.
 
     Each corner passage whose arc fits (:func:`dxfturn.geom.joints.fit_corner`) on its
@@ -111,8 +111,20 @@ def for_radius(net: Network, radius: float) -> Network:
     each path); one whose arc does not fit is removed from the drivable states and listed
     in ``kinks`` with why, unless it turns less than
     :data:`dxfturn.geom.joints.DRIVEN_AS_DRAWN` (then it is driven as drawn). The network itself is left as it is (every aircraft of a fleet
-    derives its own).
+    derives its own). ``fits``: :func:`corner_fits` of the same network and radius, when
+    already made (an incremental check keeps them).
     """
+    joints, kinks = corner_fits(net, radius) if fits is None else fits
+    states = net.states.copy()
+    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints
+                              and math.radians(_) > DRIVEN_AS_DRAWN])
+    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
+
+
+def corner_fits(net: Network, radius: float) -> tuple[dict, list]:
+    """(the joint of each corner passage whose arc fits at ``radius``, the kinks: those
+    whose arc does not fit and that turn more than ``DRIVEN_AS_DRAWN``, with why), as
+    :func:`for_radius` reads them."""
     joints, kinks = {}, []
     for n, a, out, turn in net.corners:
         reach = 2.0 * radius + 10.0
@@ -123,10 +135,7 @@ def for_radius(net: Network, radius: float) -> Network:
             joints[(a, out)] = joint
         elif math.radians(turn) > DRIVEN_AS_DRAWN:
             kinks.append((n, a[0], out[0], turn, why))
-    states = net.states.copy()
-    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints
-                              and math.radians(_) > DRIVEN_AS_DRAWN])
-    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
+    return joints, kinks
 
 
 def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:

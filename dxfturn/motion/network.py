@@ -425,6 +425,6 @@ def _drawn_alternative(drawn: nx.DiGraph, net: Network, a: tuple, out: tuple) ->
 
 
 # the movements live in their own module; their names stay reachable from here
-from dxfturn.motion.movements import (Movement, Undrivable, chain, for_radius, joined, movements,  # noqa: E402,F401
+from dxfturn.motion.movements import (Movement, Undrivable, chain, corner_fits, for_radius, joined, movements,  # noqa: E402,F401,E501
                                       end_node, nearest_state, path_movement, path_states, shortest_states,
                                       start_node)

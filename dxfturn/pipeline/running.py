@@ -179,15 +179,19 @@ def _analyse(ac: Aircraft, aircraft_notes: list, opt: Options, reading: Reading,
     kept: list[str] = []     # the store's warnings on the movements (opt.cache)
     if net is not None:
         radius, why = corner_radius(ac, reading.standard, opt.guide)
-        net = network.for_radius(net, radius)
+        fits = None         # the corners' arcs at this radius: an incremental check keeps them
+        if opt.cache is not None:
+            fits, kept = remembered(opt.cache, "corners", (net, radius), lambda: network.corner_fits(net, radius))
+        net = network.for_radius(net, radius, fits)
         d = ac.datum_length(opt.guide)
         ends = stand_ends(net, reading.sites, stand_depth(ac), opt.stand_departure, reading.pushback, d)
         make = lambda: _network_movements(net, ends, ac, opt, reading, why, d)      # noqa: E731
         if opt.cache is None:
             net, ends, turns, found, skipped, left = make()
         else:
-            (net, ends, turns, found, skipped, left), kept = remembered(
+            (net, ends, turns, found, skipped, left), more = remembered(
                 opt.cache, "movements", _movements_reads(reading, ac, opt, radius, why, ends), make)
+            kept += more
     else:
         found, piece_corners = _rounded(reading.pieces, ac, reading.standard, opt, drawing, left)
         found = [_lined_up(r, ac, reading, opt) for r in found]

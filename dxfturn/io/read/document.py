@@ -88,6 +88,8 @@ class Drawing:
     analysed_layers: set = field(default_factory=set)   # lower case, every role (see focus)
     _used: dict | None = field(default=None, repr=False, compare=False)
     xref_docs: dict = field(default_factory=dict, repr=False, compare=False)   # xrefs.load's, per file
+    #: id -> (entity, centre or None) of the entities whose box was measured (entity_centres)
+    centres: dict = field(default_factory=dict, repr=False, compare=False)
 
     def to_local(self, xy: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """Drawing coordinates (..., 2 or 3) to local metres (..., 2).
@@ -343,21 +345,39 @@ def _where(path: Path, exc: BaseException | None) -> str:
     return f" in the {section} section, near line {target}" if section else f" near line {target}"
 
 
-def entity_centres(entities: Iterable[DXFEntity], metres_per_unit: float) -> Iterator[tuple[object, np.ndarray]]:
-    """(entity, centre) of the entities with a finite, earthly bounding box."""
+def entity_centres(entities: Iterable[DXFEntity], metres_per_unit: float,
+                   known: dict | None = None) -> Iterator[tuple[object, np.ndarray]]:
+    """(entity, centre) of the entities with a finite, earthly bounding box.
+
+    ``known`` (:attr:`Drawing.centres`) keeps each entity's centre once measured: the
+    first origin and :func:`dxfturn.io.read.walk.focus` measure the same entities. It
+    holds the entity itself, so that its ``id`` is never another's while it is kept.
+    """
     for e in entities:
-        try:
-            # absurd values (a bulge of 1e300) overflow inside ezdxf: their readers refuse them
-            with pywarnings.catch_warnings(), np.errstate(all="ignore"):
-                pywarnings.simplefilter("ignore", RuntimeWarning)
-                box = ezbbox.extents([e], fast=True)
-        except Exception:  # noqa: BLE001 - a broken entity is refused by its reader
-            continue
-        if not box.has_data:
-            continue
-        c = np.array([(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2])
-        if np.all(np.isfinite(c)) and float(np.max(np.abs(c))) * metres_per_unit <= ABSURD_COORDINATE:
-            yield e, c
+        got = None if known is None else known.get(id(e))
+        if got is not None and got[0] is e:
+            c = got[1]
+        else:
+            c = _centre(e)
+            if known is not None:
+                known[id(e)] = (e, c)
+        if c is not None and float(np.max(np.abs(c))) * metres_per_unit <= ABSURD_COORDINATE:
+            yield e, c.copy()
+
+
+def _centre(e: DXFEntity) -> np.ndarray | None:
+    """The centre of an entity's bounding box (ezdxf's, fast), None without a finite one."""
+    try:
+        # absurd values (a bulge of 1e300) overflow inside ezdxf: their readers refuse them
+        with pywarnings.catch_warnings(), np.errstate(all="ignore"):
+            pywarnings.simplefilter("ignore", RuntimeWarning)
+            box = ezbbox.extents([e], fast=True)
+    except Exception:  # noqa: BLE001 - a broken entity is refused by its reader
+        return None
+    if not box.has_data:
+        return None
+    c = np.array([(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2])
+    return c if np.all(np.isfinite(c)) else None
 
 
 def choose_origin(drawing: Drawing, entities: Iterable[DXFEntity]) -> tuple:
@@ -366,7 +386,7 @@ def choose_origin(drawing: Drawing, entities: Iterable[DXFEntity]) -> tuple:
     A median, not the centre of the extents: one stray entity far away must not move
     the origin away from everything else.
     """
-    centres = [c for _, c in entity_centres(entities, drawing.metres_per_unit)]
+    centres = [c for _, c in entity_centres(entities, drawing.metres_per_unit, drawing.centres)]
     if not centres:
         return (0.0, 0.0)
     centre = np.median(np.array(centres), axis=0)

@@ -350,7 +350,7 @@ def focus(drawing: Drawing, layers: Iterable[str], progress: Callable[[str], Non
         progress("finding the analysed entities")
     drawing.analysed_layers = {str(name).lower() for name in layers}
     items = {id(it.entity): it for it in Walker(drawing, layers, [])}
-    centres = list(entity_centres((it.entity for it in items.values()), drawing.metres_per_unit))
+    centres = list(entity_centres((it.entity for it in items.values()), drawing.metres_per_unit, drawing.centres))
     if not centres:
         return []
     drawing.origin = (0.0, 0.0)
