@@ -90,15 +90,8 @@ lists: the network, the corner radius, the stand ends (the stands, and the build
 make a dead end a stand, as they were read), the stands, the pavement, the aircraft, the
 standard, the runway layers, the drawing's frame and every option but those that only run
 or draw. Obstacles enter only through the stand ends, so moving a building elsewhere keeps
-them.
-
-Windows
--------
-Which pavement edge segments lie within each movement's pavement window is one query of
-the edges' tree (:meth:`Windows._paved`), the dearest part of a re-check that analyses a
-few movements. It is kept too, under the digest of every segment's coordinates in order,
-every window's polyline and every radius: the same pavement and movements find it, any
-change to either makes it again.
+them. So are the corners' arcs at the aircraft's radius, and the pavement windows
+(:meth:`Windows._paved`).
 """
 from __future__ import annotations
 
@@ -288,10 +281,8 @@ class Windows:
 
     def _paved(self, lines: list, r_pav: list, store: "Store | None") -> list[np.ndarray]:
         """:meth:`_near` of the pavement's edge segments, kept in ``store`` under the digest
-        of all it reads: every segment's coordinates (the tree is built from them, in
-        their order), every window's polyline and radius. An edit that leaves the
-        pavement and the movements alone (a building moved) then finds the windows in the
-        store: the query of the tree is most of what such a re-check costs."""
+        of all it reads: every segment's coordinates in order (the tree's), every window's
+        polyline and radius. The query is the dearest part of a re-check of a few movements."""
         if self.geometry is None or store is None:
             return self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
         name = "windows-" + _digest("pavement windows", shapely.get_coordinates(self.segments),
