@@ -67,11 +67,12 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
                 feed(h, v, (), depth + 1, memo)
     elif isinstance(x, (set, frozenset)):
         h.update(f"{{{len(x)}".encode())
-        for d in sorted(digest(v) for v in x):
+        for d in sorted(_order(v) for v in x):
             h.update(d.encode())
     elif isinstance(x, dict):
         h.update(f"{{d{len(x)}".encode())
-        for k, v in sorted(x.items(), key=lambda kv: digest(kv[0])):
+        # most dicts fed are small (one or two entries): one entry needs no order
+        for k, v in (x.items() if len(x) < 2 else sorted(x.items(), key=lambda kv: _order(kv[0]))):
             feed(h, k, (), depth + 1, memo)
             feed(h, v, (), depth + 1, memo)
     elif names is not None:
@@ -99,6 +100,17 @@ def feed(h: Any, x: Any, skip: tuple = (), depth: int = 0, memo: dict | None = N
 _pack = struct.Struct("<d").pack
 #: The leaf types fed by their repr, looked up exactly before the isinstance tests.
 _PLAIN = frozenset({bool, int, str, bytes, type(None)})
+
+
+def _order(x: Any) -> str:
+    """The digest that orders ``x`` among a set's members or a dict's keys."""
+    return _text_digest(x) if type(x) is str else digest(x)
+
+
+@functools.lru_cache(maxsize=4096)
+def _text_digest(text: str) -> str:
+    # a dict's keys are mostly the same few names (fields, edge ids): each digested once
+    return digest(text)
 
 
 @functools.lru_cache(maxsize=None)

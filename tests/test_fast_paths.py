@@ -614,7 +614,8 @@ def test_projection_is_the_first_nearest_segments_own(pieces):
 def test_the_digest_of_each_kind_is_the_one_pinned():
     """The canonical form is a contract: the incremental store's keys and the aircraft
     whose analyses are one are read by it. Its fast paths (exact leaf types, dataclass
-    fields remembered per type, floats in a tuple fed inline) give the bytes they gave
+    fields remembered per type, floats in a tuple fed inline, a one-entry dict unsorted, a
+    text key's ordering digest remembered) give the bytes they gave
     before; these digests were made by the form before them (02144a9)."""
     import enum
     from dataclasses import dataclass, field
@@ -646,3 +647,30 @@ def test_the_digest_of_each_kind_is_the_one_pinned():
     assert digest(value) == "e3f82483e4cafa0f1969bfe223d132707785dcf88173173d5d491fde9885f520"
     assert digest(value, memo={}) == "1500c9062951ad92ce538c00004e262f7568634c33136e62185f16537947829b"
     assert digest(Node("m"), skip=("leaves",)) == "27257e8f431ef7f2e02b5f04251bef03086d88965cd3ef847f8c5a4c171c1fc7"
+
+
+def test_a_plain_polylines_centre_is_ezdxfs(shared):
+    """The origin's and the focus's centre of an LWPOLYLINE without bulges or widths is
+    worked out from its vertices: ezdxf's fast bounding box's centre, bit for bit, on
+    every such polyline of the shared drawings and the samples."""
+    import ezdxf
+    from ezdxf import bbox, recover
+
+    from dxfturn.io.read.document import _centre, _vertex_centre
+
+    files = sorted(shared.glob("data/*/*.dxf")) + sorted(SAMPLES.glob("*.dxf"))
+    n = 0
+    for path in files:
+        try:
+            doc, _ = recover.readfile(path)
+        except (ezdxf.DXFError, OSError):
+            continue        # a damaged file ezdxf cannot recover: its polylines are not read
+        for e in doc.modelspace().query("LWPOLYLINE"):
+            c = _vertex_centre(e)
+            if c is None:
+                continue
+            box = bbox.extents([e], fast=True)
+            assert c.tolist() == [(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2], path
+            assert _centre(e).tolist() == c.tolist()
+            n += 1
+    assert n > 300, n

@@ -367,6 +367,9 @@ def entity_centres(entities: Iterable[DXFEntity], metres_per_unit: float,
 
 def _centre(e: DXFEntity) -> np.ndarray | None:
     """The centre of an entity's bounding box (ezdxf's, fast), None without a finite one."""
+    c = _vertex_centre(e)
+    if c is not None:
+        return c if np.all(np.isfinite(c)) else None
     try:
         # absurd values (a bulge of 1e300) overflow inside ezdxf: their readers refuse them
         with pywarnings.catch_warnings(), np.errstate(all="ignore"):
@@ -378,6 +381,23 @@ def _centre(e: DXFEntity) -> np.ndarray | None:
         return None
     c = np.array([(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2])
     return c if np.all(np.isfinite(c)) else None
+
+
+def _vertex_centre(e: DXFEntity) -> np.ndarray | None:
+    """ezdxf's box centre of a plain LWPOLYLINE (no bulge, no width, in the world's plane),
+    from its vertices: the same numbers (every such polyline of the shared drawings, in
+    tests) at a tenth of the time. None for any other entity."""
+    if e.dxftype() != "LWPOLYLINE":
+        return None
+    try:
+        if tuple(e.dxf.extrusion) != (0.0, 0.0, 1.0) or e.dxf.const_width:
+            return None
+        pts = np.array(e.get_points("xyseb"), float).reshape(-1, 5)
+    except Exception:  # noqa: BLE001 - ezdxf's own path decides
+        return None
+    if len(pts) == 0 or np.any(pts[:, 2:] != 0.0):
+        return None
+    return (pts[:, :2].min(axis=0) + pts[:, :2].max(axis=0)) / 2
 
 
 def choose_origin(drawing: Drawing, entities: Iterable[DXFEntity]) -> tuple:
