@@ -316,7 +316,8 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         mid = check["median"]
         spread = ", ".join(f"{r['percent']:.0f} % ({r['analysed']})" for r in check["buildings"])
         target("incremental check, one building moved, median", mid["percent"], TARGETS_22["incremental_percent"],
-               "%", f"{mid['cpu']:.1f} CPU s against a full check's {check['full']['cpu']:.1f} s; each building "
+               "%", f"{mid['cpu']:.1f} CPU s against a full check's {check['full']['cpu']:.1f} s (each the least of "
+               f"{check['repeat']} runs); each building "
                f"(movements re-analysed of {mid['movements']}): {spread}")
         results["issue22_krakow"] = {"default": default, "none": none, "sample": many, "library": n_lib,
                                      "incremental": check}
@@ -340,16 +341,22 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
 # ---------------------------------------------------------------------------------- main
 
 
-def _incremental(work: Path, opts: dict) -> dict:
+def _incremental(work: Path, opts: dict, repeat: int = 3) -> dict:
     """A designer's re-check: each of Krakow's buildings in turn moved 3 m, checked (no
-    drawing) through a copy of the store of the unmoved drawing's movement results,
-    against one full check."""
+    drawing) through a fresh copy of the store of the unmoved drawing's movement results,
+    against a full check. Each time is the least of ``repeat`` runs, as timeit takes it:
+    a shared machine only ever adds time, and a re-check of two seconds varied by half
+    from run to run."""
     import ezdxf
 
     check = {**opts, "draw": False}
     store = work / "krakow.cache"
     shutil.rmtree(store, ignore_errors=True)
-    full = measure(KRAKOW, ["A320"], work, check)
+
+    def least(drawing, options):
+        return min((measure(drawing, ["A320"], work, options) for _ in range(repeat)), key=lambda m: m["cpu"])
+
+    full = least(KRAKOW, check)
     measure(KRAKOW, ["A320"], work, {**check, "cache": str(store)})         # fills the store
     count = sum(1 for e in ezdxf.readfile(KRAKOW).modelspace() if e.dxf.layer == "BUILDINGS")
     runs = []
@@ -360,12 +367,16 @@ def _incremental(work: Path, opts: dict) -> dict:
         moved = work / f"krakow_moved_{k}.dxf"
         doc.saveas(moved)
         copy = work / f"krakow_{k}.cache"
-        shutil.rmtree(copy, ignore_errors=True)
-        shutil.copytree(store, copy)
-        again = measure(moved, ["A320"], work, {**check, "cache": str(copy)})
-        runs.append({**again, "percent": 100.0 * again["cpu"] / full["cpu"]})
+        tries = []
+        for _ in range(repeat):         # a re-check writes to its store: a fresh copy each time
+            shutil.rmtree(copy, ignore_errors=True)
+            shutil.copytree(store, copy)
+            tries.append(measure(moved, ["A320"], work, {**check, "cache": str(copy)}))
+        again = min(tries, key=lambda m: m["cpu"])
+        runs.append({**again, "percent": 100.0 * again["cpu"] / full["cpu"],
+                     "cpu_tries": [m["cpu"] for m in tries]})
     runs.sort(key=lambda r: r["percent"])
-    return {"full": full, "buildings": runs, "median": runs[len(runs) // 2]}
+    return {"full": full, "repeat": repeat, "buildings": runs, "median": runs[len(runs) // 2]}
 
 
 def jobs_speedup(work: Path, results: dict):

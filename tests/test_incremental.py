@@ -12,7 +12,7 @@ import pytest
 
 from conftest import REPO, invoke
 from dxfturn import pipeline
-from dxfturn.pipeline.cache import MAGIC, _digest
+from dxfturn.pipeline.store import MAGIC, store_digest
 
 NETWORK = REPO / "samples" / "network.dxf"
 #: Buildings beside the sample network: west and east on the main taxiway, north on the
@@ -100,7 +100,7 @@ def test_the_incremental_result_is_the_full_runs(moved):
     _, again, full = moved
     assert same_report(full.report(), again.report()) == []
     # the drawing too: every feature the same, to the bit
-    assert _digest(full.features) == _digest(again.features)
+    assert store_digest(full.features) == store_digest(again.features)
     assert [r.route is f for r, f in zip(again.routes, again.found)] == [True] * len(again.found)
 
 

@@ -1,25 +1,24 @@
 """Incremental re-checks: each movement's result kept under a hash of exactly what it reads.
 
 Contract: :func:`analyse_cached` returns what :func:`dxfturn.analysis.network.analyse_network`
-(or :func:`dxfturn.analysis.route.analyse_route` per piece) returns for the same
-arguments, with the same results, plus :class:`CacheStats`: how many movements were
-re-analysed and how many came from the store. Results are kept in a directory
-(``E.cache/`` beside an expected file ``E.json``, :func:`dxfturn.regress.store.cache_dir`), one file per
-*cluster*, pickled, loadable only by the same dxfturn version; a file that is damaged,
-of another version or not the one asked for is ignored with a warning, never trusted.
+(or :func:`dxfturn.analysis.route.analyse_route` per piece) returns for the same arguments, with
+the same results, plus :class:`CacheStats`: how many movements were re-analysed and how many
+came from the store. Results are kept in a directory (``E.cache/`` beside an expected file
+``E.json``, :func:`dxfturn.regress.store.cache_dir`), one file per *cluster*
+(:mod:`dxfturn.pipeline.store`: a file damaged, of another version or not the one asked for is
+ignored with a warning, never trusted).
 
 What a movement's result reads, and its key
 -------------------------------------------
-A movement's analysis (:func:`~dxfturn.analysis.route.analyse_route`) reads its route
-(guideline with its history, check stretch, roles, dead ends, handles, name), the
-aircraft, the settings (the wingtip clearance of each stretch, margins, step, fillet
-methods...), the pavement and the obstacles. The *geometry key* hashes the first three
-in a canonical form (floats by their bits, arrays by their bytes, shapely geometry by
-its WKB, dataclasses field by field), with :data:`GLOBAL_FIELDS` of the settings left
-out: the whole network's context table, the stands and the warnings (what the route
-reads of them is hashed as its own context stretches, :meth:`Settings.stretches`, and
-its route settings, :meth:`Settings.for_route`), and what only draws. The *movement
-key* adds the pavement and the obstacles in the movement's window:
+A movement's analysis (:func:`~dxfturn.analysis.route.analyse_route`) reads its route (guideline
+with its history, check stretch, roles, dead ends, handles, name), the aircraft, the settings
+(the wingtip clearance of each stretch, margins, step, fillet methods...), the pavement and the
+obstacles. The *geometry key* hashes the first three in a canonical form (floats by their bits,
+arrays by their bytes, shapely geometry by its WKB, dataclasses field by field), with
+:data:`GLOBAL_FIELDS` of the settings left out: the whole network's context table, the stands
+and the warnings (what the route reads of them is hashed as its own context stretches,
+:meth:`Settings.stretches`, and its route settings, :meth:`Settings.for_route`), and what only
+draws. The *movement key* adds the pavement and the obstacles in the movement's window:
 
 - **Obstacles.** :func:`dxfturn.checks.obstacles.obstacle_clearances` measures a part only
   against objects within ``radius + C + SEARCH_EXTRA + h/2 * speed`` of the part's centre
@@ -49,58 +48,53 @@ key* adds the pavement and the obstacles in the movement's window:
 Clusters
 --------
 In a network the fillets are designed once per *curve group* (the movements whose curves'
-middles lie within 2 m, :func:`dxfturn.analysis.network.curve_groups`), on its worst
-member, against every member's sweep, and each movement's fillets are proved against all
-the groups it is in. A movement's final result therefore depends on the other members of
-its groups, and further: each member's proof updates the group's shared proposals in place
+middles lie within 2 m, :func:`dxfturn.analysis.network.curve_groups`), on its worst member,
+against every member's sweep, and each movement's fillets are proved against all the groups it
+is in. A movement's final result therefore depends on the other members of its groups, and
+further: each member's proof updates the group's shared proposals in place
 (:func:`dxfturn.fillets.route.design_route` adds the exact method's patches and clears
-``verified`` where the route falls short), in the run's order, so what one proof finds
-reaches every movement of every group it shares, transitively. Reuse is therefore by
-connected cluster, not by group. The greedy grouping puts a curve only in a group whose first curve is within
-2 m: the groups of a set of curves linked by "within 2 m" depend only on that set, in
-order. So the movements are joined into clusters (union-find) through their curves within
-2 m of each other; a cluster is stored and reused as a whole, under the hash of its
-members' movement keys in order, and :func:`analyse_network` on any union of clusters (in
-the run's order) gives their members exactly the results of a full run. A movement's
-curves come from its sweep, which only its geometry key decides: the store keeps them per
-geometry key; a movement with a new geometry key is joined to every curve within 2 m of
-its guideline, grown by the guide offset (a superset of its true links); once analysed,
-the clusters are made again from its curves and each is stored on its own. After the analysis the run's groups
-are made again over all results (as a full run makes them) and a group spanning two
-clusters, which cannot happen, would re-run the whole network. The pieces the last step
-draws for each method are made disjoint over the whole run
+``verified`` where the route falls short), in the run's order, so what one proof finds reaches
+every movement of every group it shares, transitively. Reuse is therefore by connected cluster,
+not by group. The greedy grouping puts a curve only in a group whose first curve is within 2 m:
+the groups of a set of curves linked by "within 2 m" depend only on that set, in order. So the
+movements are joined into clusters (union-find) through their curves within 2 m of each other; a
+cluster is stored and reused as a whole, under the hash of its members' movement keys in order,
+and :func:`analyse_network` on any union of clusters (in the run's order) gives their members
+exactly the results of a full run. A movement's curves come from its sweep, which only its
+geometry key decides: the store keeps them per geometry key; a movement with a new geometry key
+is joined to every curve within 2 m of its guideline, grown by the guide offset (a superset of
+its true links); once analysed, the clusters are made again from its curves and each is stored
+on its own. After the analysis the run's groups are made again over all results (as a full run
+makes them) and a group spanning two clusters, which cannot happen, would re-run the whole
+network. The pieces the last step draws for each method are made disjoint over the whole run
 (:func:`dxfturn.analysis.network.disjoint_network_pave`), after reuse, as a full run does.
 
 Obstacles only
 --------------
 The fillets of a cluster are designed and proved from its members' sweeps and the pavement
 (:func:`~dxfturn.analysis.network.analyse_network` passes no obstacle to the design or the
-proofs). So when a stored cluster has the same members with the same *paved keys* (the
-movement keys without the obstacles) and only some members' obstacle windows changed, those
-members alone are swept and checked again and given the stored fillets, references and proofs
+proofs). So when a stored cluster has the same members with the same *paved keys* (the movement
+keys without the obstacles) and only some members' obstacle windows changed, those members alone
+are swept and checked again and given the stored fillets, references and proofs
 (:func:`_recheck_obstacles`); each stored cluster is found by its paved keys through a small
 index file. Moving a building then costs the movements that pass it, not their clusters.
 
 Movements
 ---------
-The movements themselves (:func:`dxfturn.pipeline.running._network_movements`: the
-guidelines through the corners, the histories, the push-backs, the end turns) are kept
-whole by :func:`remembered`, under the digest of everything they read, which the caller
-lists: the network, the corner radius, the stand ends (the stands, and the buildings that
-make a dead end a stand, as they were read), the stands, the pavement, the aircraft, the
-standard, the runway layers, the drawing's frame and every option but those that only run
-or draw. Obstacles enter only through the stand ends, so moving a building elsewhere keeps
-them. So are the corners' arcs at the aircraft's radius, and the pavement windows
-(:meth:`Windows._paved`).
+The movements themselves (:func:`dxfturn.pipeline.running._network_movements`: the guidelines
+through the corners, the histories, the push-backs, the end turns) are kept whole by
+:func:`~dxfturn.pipeline.store.remembered`, under the digest of everything they read, which the caller lists: the
+network, the corner radius, the stand ends (the stands, and the buildings that make a dead end a
+stand, as they were read), the stands, the pavement, the aircraft, the standard, the runway
+layers, the drawing's frame and every option but those that only run or draw. Obstacles enter
+only through the stand ends, so moving a building elsewhere keeps them. So are the corners' arcs
+at the aircraft's radius, and the pavement windows (:meth:`Windows._paved`).
 """
 from __future__ import annotations
 
 import hashlib
 import math
-import os
-import pickle
-import tempfile
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
@@ -108,17 +102,17 @@ import numpy as np
 import shapely
 from shapely import STRtree
 
-from dxfturn import __version__
 from dxfturn.analysis.network import analyse_network, curve_groups, disjoint_network_pave
 from dxfturn.analysis.route import analyse_routes
 from dxfturn.analysis.widths import MAX_MEASURED_WIDTH
 from dxfturn.checks.engine import MAX_STEP
 from dxfturn.checks.obstacles import SEARCH_EXTRA
 from dxfturn.checks.parts import aircraft_parts
-from dxfturn.digest import digest, feed
+from dxfturn.digest import feed
 from dxfturn.geom.pavement import edge_segments
 from dxfturn.motion.roles import PUSH_BACK
 from dxfturn.pipeline.options import DRAWING_SETTINGS
+from dxfturn.pipeline.store import MAGIC, CacheStats, Store, store_digest
 from dxfturn.rules.aircraft.tow import tow_for
 
 if TYPE_CHECKING:
@@ -126,8 +120,6 @@ if TYPE_CHECKING:
     from dxfturn.analysis.settings import Settings
     from dxfturn.model import Obstacle, Route
 
-#: What a cache file starts with; a file of another version or format is not read.
-MAGIC = f"dxfturn-cache 2 {__version__}\n".encode()
 #: Settings fields no movement's result reads as such (the network's, or the drawing's).
 GLOBAL_FIELDS = ("edge_contexts", "stands", "warnings") + DRAWING_SETTINGS
 #: Spacing (m) of the points through which a guideline is taken for its windows: the
@@ -141,51 +133,6 @@ PAD = 5.0
 PAVEMENT_EXTRA = 70.0
 #: Curves whose middles are closer than this (m) may share a group (as curve_groups).
 GROUP_REACH = 2.0
-
-
-@dataclass
-class CacheStats:
-    """What an analysis through the store did.
-
-    Attributes
-    ----------
-    total, analysed, reused : int
-        Movements (or routes) in all; re-analysed; taken from the store.
-    obstacles_only : int
-        Of those re-analysed, the movements only whose obstacles changed (their fillets
-        and proofs taken from the store, :func:`_recheck_obstacles`).
-    unstored : int
-        Movements analysed whose result is not stored (a gear margin beyond its window).
-    warnings : list of str
-        Store files ignored and why.
-    """
-
-    total: int = 0
-    analysed: int = 0
-    reused: int = 0
-    unstored: int = 0
-    warnings: list = field(default_factory=list)
-    obstacles_only: int = 0
-
-    def line(self, what: str = "movements") -> str:
-        """The one line the terminal prints."""
-        only = f" ({self.obstacles_only} for their obstacles only)" if self.obstacles_only else ""
-        text = (f"re-analysed {self.analysed} of {self.total} {what}{only}; {self.reused} from the cache "
-                "(inputs unchanged)")
-        return text + (f"; {self.unstored} not cached (a gear margin beyond its window)" if self.unstored else "")
-
-    def entry(self) -> dict:
-        """The report's ``cache`` entry."""
-        return {"movements": self.total, "analysed": self.analysed, "reused": self.reused,
-                "not_stored": self.unstored, "warnings": list(self.warnings), "summary": self.line()}
-
-
-# -- canonical hashing -------------------------------------------------------------------------
-
-def _digest(*parts: Any, skip: tuple = (), memo: dict | None = None) -> str:
-    """The SHA-256 of ``parts`` in their canonical form (:func:`dxfturn.digest.digest`),
-    after this store's :data:`MAGIC` (its format and dxfturn's version)."""
-    return digest(*parts, skip=skip, memo=memo, prefix=MAGIC)
 
 
 # -- windows -----------------------------------------------------------------------------------
@@ -285,7 +232,7 @@ class Windows:
         polyline and radius. The query is the dearest part of a re-check of a few movements."""
         if self.geometry is None or store is None:
             return self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
-        name = "windows-" + _digest("pavement windows", shapely.get_coordinates(self.segments),
+        name = "windows-" + store_digest("pavement windows", shapely.get_coordinates(self.segments),
                                     [shapely.get_coordinates(line) for line in lines], [float(r) for r in r_pav])
         got = store.load(name)
         if got is None:
@@ -313,76 +260,6 @@ def _local(res: Any, big: float, r_pav: float) -> bool:
             if v is not None and not abs(v) < r_pav - big - PAD:
                 return False
     return True
-
-
-# -- the store ---------------------------------------------------------------------------------
-
-class Store:
-    """Cluster results and movement curves in a directory, written atomically."""
-
-    def __init__(self, path: str | Path, stats: CacheStats) -> None:
-        self.path, self.stats = Path(path), stats
-
-    def _file(self, name: str) -> Path:
-        return self.path / f"{name}.pickle"
-
-    def load(self, name: str) -> Any:
-        """The object stored under ``name``, or None (a bad file ignored with a warning)."""
-        p = self._file(name)
-        if not p.is_file():
-            return None
-        try:
-            blob = p.read_bytes()
-            head, checksum, body = blob[:len(MAGIC)], blob[len(MAGIC):len(MAGIC) + 64], blob[len(MAGIC) + 64:]
-            if head != MAGIC:
-                raise ValueError("written by another dxfturn version or not a dxfturn cache file")
-            if hashlib.sha256(body).hexdigest().encode() != checksum:
-                raise ValueError("its checksum does not match (damaged)")
-            stored_name, value = pickle.loads(body)
-            if stored_name != name:
-                raise ValueError("it holds another entry")
-        except Exception as exc:       # whatever is wrong with it, it is not trusted
-            self.stats.warnings.append(f"cache file {p} ignored: {exc}; it is analysed again and rewritten")
-            return None
-        try:
-            os.utime(p)       # used: a run that saves expected results keeps it (regress.store.prune)
-        except OSError:
-            pass
-        return value
-
-    def save(self, name: str, value: Any) -> None:
-        """Store ``value`` under ``name`` (a failure to write is a warning, not an error)."""
-        try:
-            body = pickle.dumps((name, value), protocol=pickle.HIGHEST_PROTOCOL)
-            self.path.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=self.path, prefix=".tmp-")
-            try:
-                with os.fdopen(fd, "wb") as f:
-                    f.write(MAGIC + hashlib.sha256(body).hexdigest().encode() + body)
-                os.replace(tmp, self._file(name))
-            finally:
-                if os.path.exists(tmp):
-                    os.unlink(tmp)
-        except (OSError, pickle.PicklingError, TypeError, AttributeError) as exc:
-            self.stats.warnings.append(f"cache entry not written to {self.path}: {exc}")
-
-
-def remembered(path: str | Path, what: str, reads: tuple, make: Callable[[], Any]) -> tuple[Any, list[str]]:
-    """``make()``, kept in the store at ``path`` under ``what`` and the digest of ``reads``
-    (everything ``make`` reads: the caller's to give): loaded when kept, else made and
-    kept. Returns the value and the store's warnings (a file ignored or not written;
-    inputs with no canonical form, which make it without the store)."""
-    stats = CacheStats()
-    try:
-        name = f"{what}-{_digest(what, *reads)}"
-    except ValueError as exc:
-        return make(), [f"the cache is not used for the {what}: {exc}"]
-    store = Store(path, stats)
-    value = store.load(name)
-    if value is None:
-        value = make()
-        store.save(name, value)
-    return value, stats.warnings
 
 
 # -- the analysis --------------------------------------------------------------------------------
@@ -445,11 +322,11 @@ def _keys(routes: Sequence[Route], settings: Settings, windows: Windows,
         # route's, with that context's clearance: copies alike in those share one digest
         alike = None if own is settings else (own.context, own.context_reason)
         if alike not in hashed:
-            hashed[alike] = _digest(own, skip=GLOBAL_FIELDS)
-        g = _digest(r, stretches, hashed[alike], memo=memo)
+            hashed[alike] = store_digest(own, skip=GLOBAL_FIELDS)
+        g = store_digest(r, stretches, hashed[alike], memo=memo)
         gkeys.append(g)
-        mkeys.append(_digest(g, w))
-        pkeys.append(_digest(g, paved))
+        mkeys.append(store_digest(g, w))
+        pkeys.append(store_digest(g, paved))
         reaches.append((big, r_pav))
     return gkeys, mkeys, reaches, pkeys
 
@@ -538,7 +415,7 @@ def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
         return got, []
     if pkeys is None:
         return None, []
-    index = store.load(f"paved-{_digest('paved', [pkeys[i] for i in members])}")
+    index = store.load(f"paved-{store_digest('paved', [pkeys[i] for i in members])}")
     if not (isinstance(index, dict) and len(index.get("mkeys", ())) == len(members)):
         return None, []
     got = store.load(_cluster_name(list(index["mkeys"])))
@@ -549,15 +426,15 @@ def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
 
 def _cluster_name(mkeys: list[str]) -> str:
     """The store's name of a cluster whose members have movement keys ``mkeys``, in order."""
-    return f"cluster-{_digest('cluster', mkeys)}"
+    return f"cluster-{store_digest('cluster', mkeys)}"
 
 
 def _save_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str], pkeys: Sequence[str],
                   results: list) -> None:
     """A cluster's results under its movement keys, and where to find them by its paved keys."""
     keys = [mkeys[i] for i in members]
-    store.save(_cluster_name(keys), results)
-    store.save(f"paved-{_digest('paved', [pkeys[i] for i in members])}", {"mkeys": keys})
+    store.save(_cluster_name(keys), [_stored(res) for res in results])
+    store.save(f"paved-{store_digest('paved', [pkeys[i] for i in members])}", {"mkeys": keys})
 
 
 def _recheck_obstacles(changed: Sequence[int], routes: Sequence[Route], results: list, settings: Settings,
@@ -586,6 +463,12 @@ def _analyse(routes: Sequence[Route], settings: Settings, pavement: Any, obstacl
         return analyse_network(routes, settings, pavement, obstacles, progress=say, jobs=jobs, disjoint=disjoint)
     return analyse_routes(list(routes), settings, pavement, obstacles, jobs,
                           lambda n, total: say(f"routes analysed: {n} of {total}")), []
+
+
+def _stored(res: Any) -> Any:
+    """A result as stored: without what :func:`_refreshed` puts back, loaded only to be replaced."""
+    settings = None if res.settings is None else replace(res.settings, **{f: None for f in GLOBAL_FIELDS})
+    return replace(res, route=None, settings=settings)
 
 
 def _refreshed(res: Any, route: Route, settings: Settings) -> Any:

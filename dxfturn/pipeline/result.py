@@ -79,7 +79,7 @@ class Result:
     #: False when the run was made without its drawing (``Options.draw``: a report or a
     #: compatibility matrix alone); such a result has no features and cannot be written
     drawn: bool = True
-    #: what the incremental store gave (:class:`dxfturn.pipeline.cache.CacheStats`), None
+    #: what the incremental store gave (:class:`dxfturn.pipeline.store.CacheStats`), None
     #: without one (``Options.cache``)
     cache_stats: object = None
     #: what ``not_analysed`` says, typed (:class:`dxfturn.model.LeftOut`, one per reason,

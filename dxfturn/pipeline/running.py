@@ -22,6 +22,7 @@ from dxfturn.analysis.route import analyse_route, analyse_routes, measured
 from dxfturn.analysis.settings import Settings, stand_depth
 from dxfturn.analysis.stands import stand_ends, stand_listing
 from dxfturn.checks.gear import gear_points, tyre_edges
+from dxfturn.collector import fewer_collections
 from dxfturn.errors import DxfturnError
 from dxfturn.model import Route
 from dxfturn.io.templates import load_symbol, load_template, symbol_block_name
@@ -31,11 +32,12 @@ from dxfturn.motion.movements import NO_APPROACH
 from dxfturn.motion.runways import on_runways, runway_edges
 from dxfturn.motion.stands import StandEnd, at_stands, pushback_radius
 from dxfturn.parallel import each_job
-from dxfturn.pipeline.cache import analyse_cached, remembered
+from dxfturn.pipeline.cache import analyse_cached
 from dxfturn.pipeline.fleet import fleet_aircraft
 from dxfturn.pipeline.options import DRAWING_SETTINGS, Options
 from dxfturn.pipeline.reading import Reading, read
 from dxfturn.pipeline.result import FleetResult, Result
+from dxfturn.pipeline.store import remembered
 from dxfturn.present import draw
 from dxfturn.present.annotation import place_labels
 from dxfturn.present.network import run_places
@@ -116,11 +118,12 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     say = progress or (lambda text: None)
     template = load_template(opt.layers)
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
-    reading = read(source, opt, template, say)
-    kept = {}
-    for n, result in _each(fleet, opt, reading, say, figures):
-        kept[n] = keep(n, result)
-        del result      # not held while the next aircraft is analysed
+    with fewer_collections():
+        reading = read(source, opt, template, say)
+        kept = {}
+        for n, result in _each(fleet, opt, reading, say, figures):
+            kept[n] = keep(n, result)
+            del result      # not held while the next aircraft is analysed
     return [kept[n] for n in range(len(fleet))]
 
 
@@ -248,7 +251,7 @@ def _network_movements(net: network.Network, ends: dict, ac: Aircraft, opt: Opti
     radius), with stand ends ``ends``: (net, ends, the end turns, the routes, the reasons
     and the typed parts left out). They read the network, the stands, the pavement (the
     end turns), the aircraft, the options and the drawing's frame, never the obstacles:
-    an incremental check keeps them in its store (:func:`dxfturn.pipeline.cache.remembered`).
+    an incremental check keeps them in its store (:func:`dxfturn.pipeline.store.remembered`).
     ``net`` and ``ends`` are returned with the rest so that what is kept refers to them;
     ``d`` is the aircraft's datum length."""
     drawing, pavement = reading.drawing, reading.pavement

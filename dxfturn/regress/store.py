@@ -79,7 +79,7 @@ def cache_dir(expect: str | Path) -> Path:
 def prune(cache: str | Path, since: float) -> None:
     """Remove the store's entries that no run has used since ``since`` (a time): after a
     run that saves expected results they belong to drawings no check compares with.
-    A store entry used is touched (:class:`dxfturn.pipeline.cache.Store`)."""
+    A store entry used is touched (:class:`dxfturn.pipeline.store.Store`)."""
     folder = Path(cache)
     if not folder.is_dir():
         return
