@@ -247,3 +247,40 @@ def test_the_pavement_windows_are_kept_and_found_again(tmp_path, monkeypatch):
     doc.saveas(tmp_path / "paved.dxf")
     pipeline.run(tmp_path / "paved.dxf", "A320", cache=cache)
     assert len(list(cache.glob("windows-*.pickle"))) == 2
+
+
+def test_a_stored_result_holds_no_route_and_no_global_settings(tmp_path):
+    """What a re-check puts back into a stored result (this run's route, the settings'
+    GLOBAL_FIELDS) is not stored: it would be loaded only to be replaced. The results
+    loaded are the full run's (:func:`test_the_incremental_result_is_the_full_runs`)."""
+    import pickle
+
+    from dxfturn.pipeline.cache import GLOBAL_FIELDS
+
+    cache = tmp_path / "E.cache"
+    pipeline.run(network_with_buildings(tmp_path / "a.dxf"), "A320", cache=cache)
+    stored = [r for p in cache.glob("cluster-*.pickle")
+              for r in pickle.loads(p.read_bytes()[len(MAGIC) + 64:])[1]]
+    assert stored and all(r.route is None for r in stored)
+    assert all(getattr(r.settings, f) is None for r in stored for f in GLOBAL_FIELDS)
+
+
+def test_the_collector_is_as_it_was_after_a_run_and_a_load():
+    """A run raises the collector's first threshold and puts it back; a store file's
+    load turns the collector off and on again only if it was on."""
+    import gc
+
+    from dxfturn.collector import FACTOR, fewer_collections, no_collection
+
+    before = gc.get_threshold()
+    with fewer_collections():
+        assert gc.get_threshold() == (before[0] * FACTOR, *before[1:])
+    assert gc.get_threshold() == before
+    for enabled in (True, False):
+        (gc.enable if enabled else gc.disable)()
+        try:
+            with no_collection():
+                assert not gc.isenabled()
+            assert gc.isenabled() is enabled
+        finally:
+            gc.enable()
