@@ -6,7 +6,9 @@ the same results, plus :class:`CacheStats`: how many movements were re-analysed 
 came from the store. Results are kept in a directory (``E.cache/`` beside an expected file
 ``E.json``, :func:`dxfturn.regress.store.cache_dir`), one file per *cluster*
 (:mod:`dxfturn.pipeline.store`: a file damaged, of another version or not the one asked for is
-ignored with a warning, never trusted).
+ignored with a warning, never trusted). A stored result holds neither its route nor the
+settings' :data:`GLOBAL_FIELDS`: a re-check gives it this run's (:func:`_refreshed`), as a fresh
+analysis would have them.
 
 What a movement's result reads, and its key
 -------------------------------------------
@@ -83,12 +85,13 @@ Movements
 ---------
 The movements themselves (:func:`dxfturn.pipeline.running._network_movements`: the guidelines
 through the corners, the histories, the push-backs, the end turns) are kept whole by
-:func:`~dxfturn.pipeline.store.remembered`, under the digest of everything they read, which the caller lists: the
-network, the corner radius, the stand ends (the stands, and the buildings that make a dead end a
-stand, as they were read), the stands, the pavement, the aircraft, the standard, the runway
-layers, the drawing's frame and every option but those that only run or draw. Obstacles enter
-only through the stand ends, so moving a building elsewhere keeps them. So are the corners' arcs
-at the aircraft's radius, and the pavement windows (:meth:`Windows._paved`).
+:func:`~dxfturn.pipeline.store.remembered`, under the digest of everything they read, which the
+caller lists: the network, the corner radius, the stand ends (the stands, and the buildings that
+make a dead end a stand, as they were read), the stands, the pavement, the aircraft, the
+standard, the runway layers, the drawing's frame and every option but those that only run or
+draw. Obstacles enter only through the stand ends, so moving a building elsewhere keeps them. So
+are the corners' arcs at the aircraft's radius, and the pavement windows
+(:meth:`Windows._paved`).
 """
 from __future__ import annotations
 
