@@ -13,22 +13,35 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import threading
 from typing import Iterator
 
 #: How many times the first generation's threshold is raised during a run.
 FACTOR = 10
 
 
+_lock = threading.Lock()
+_open = [0, None]      # blocks open in this process, and the thresholds before the first
+
+
 @contextlib.contextmanager
 def fewer_collections() -> Iterator[None]:
     """The collector's first threshold :data:`FACTOR` times higher inside the block, and
-    as it was after it (the thresholds are the process's: a caller's are restored)."""
-    before = gc.get_threshold()
-    gc.set_threshold(before[0] * FACTOR, *before[1:])
+    as it was after it. The thresholds are the process's: runs in several threads of one
+    process (a study's threaded workers) or one inside another raise them once, and the
+    last to end puts back what was there before the first."""
+    with _lock:
+        if _open[0] == 0:
+            _open[1] = gc.get_threshold()
+            gc.set_threshold(_open[1][0] * FACTOR, *_open[1][1:])
+        _open[0] += 1
     try:
         yield
     finally:
-        gc.set_threshold(*before)
+        with _lock:
+            _open[0] -= 1
+            if _open[0] == 0:
+                gc.set_threshold(*_open[1])
 
 
 @contextlib.contextmanager

@@ -266,14 +266,18 @@ def test_a_stored_result_holds_no_route_and_no_global_settings(tmp_path):
 
 
 def test_the_collector_is_as_it_was_after_a_run_and_a_load():
-    """A run raises the collector's first threshold and puts it back; a store file's
-    load turns the collector off and on again only if it was on."""
+    """A run raises the collector's first threshold and puts it back, once however many
+    runs overlap; a store file's load turns the collector off and on again only if it
+    was on."""
     import gc
 
     from dxfturn.collector import FACTOR, fewer_collections, no_collection
 
     before = gc.get_threshold()
     with fewer_collections():
+        assert gc.get_threshold() == (before[0] * FACTOR, *before[1:])
+        with fewer_collections():         # a run inside a run, or in another thread: raised once
+            assert gc.get_threshold() == (before[0] * FACTOR, *before[1:])
         assert gc.get_threshold() == (before[0] * FACTOR, *before[1:])
     assert gc.get_threshold() == before
     for enabled in (True, False):
