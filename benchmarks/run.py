@@ -353,10 +353,19 @@ def _incremental(work: Path, opts: dict, repeat: int = 3) -> dict:
     store = work / "krakow.cache"
     shutil.rmtree(store, ignore_errors=True)
 
-    def least(drawing, options):
-        return min((measure(drawing, ["A320"], work, options) for _ in range(repeat)), key=lambda m: m["cpu"])
+    def least(drawing, options, fresh=lambda: None):
+        """The run of least CPU of ``repeat``, and every run's CPU; ``fresh()`` before each."""
+        tries = []
+        for _ in range(repeat):
+            fresh()
+            tries.append(measure(drawing, ["A320"], work, options))
+        return min(tries, key=lambda m: m["cpu"]), [m["cpu"] for m in tries]
 
-    full = least(KRAKOW, check)
+    def copied(copy):
+        shutil.rmtree(copy, ignore_errors=True)
+        shutil.copytree(store, copy)
+
+    full, _ = least(KRAKOW, check)
     measure(KRAKOW, ["A320"], work, {**check, "cache": str(store)})         # fills the store
     count = sum(1 for e in ezdxf.readfile(KRAKOW).modelspace() if e.dxf.layer == "BUILDINGS")
     runs = []
@@ -367,14 +376,9 @@ def _incremental(work: Path, opts: dict, repeat: int = 3) -> dict:
         moved = work / f"krakow_moved_{k}.dxf"
         doc.saveas(moved)
         copy = work / f"krakow_{k}.cache"
-        tries = []
-        for _ in range(repeat):         # a re-check writes to its store: a fresh copy each time
-            shutil.rmtree(copy, ignore_errors=True)
-            shutil.copytree(store, copy)
-            tries.append(measure(moved, ["A320"], work, {**check, "cache": str(copy)}))
-        again = min(tries, key=lambda m: m["cpu"])
-        runs.append({**again, "percent": 100.0 * again["cpu"] / full["cpu"],
-                     "cpu_tries": [m["cpu"] for m in tries]})
+        # a re-check writes to its store: a fresh copy for each run
+        again, tries = least(moved, {**check, "cache": str(copy)}, lambda: copied(copy))
+        runs.append({**again, "percent": 100.0 * again["cpu"] / full["cpu"], "cpu_tries": tries})
     runs.sort(key=lambda r: r["percent"])
     return {"full": full, "repeat": repeat, "buildings": runs, "median": runs[len(runs) // 2]}
 

@@ -253,14 +253,13 @@ def test_a_stored_result_holds_no_route_and_no_global_settings(tmp_path):
     """What a re-check puts back into a stored result (this run's route, the settings'
     GLOBAL_FIELDS) is not stored: it would be loaded only to be replaced. The results
     loaded are the full run's (:func:`test_the_incremental_result_is_the_full_runs`)."""
-    import pickle
-
     from dxfturn.pipeline.cache import GLOBAL_FIELDS
+    from dxfturn.pipeline.store import CacheStats, Store
 
     cache = tmp_path / "E.cache"
     pipeline.run(network_with_buildings(tmp_path / "a.dxf"), "A320", cache=cache)
-    stored = [r for p in cache.glob("cluster-*.pickle")
-              for r in pickle.loads(p.read_bytes()[len(MAGIC) + 64:])[1]]
+    store = Store(cache, CacheStats())
+    stored = [r for p in cache.glob("cluster-*.pickle") for r in store.load(p.stem)]
     assert stored and all(r.route is None for r in stored)
     assert all(getattr(r.settings, f) is None for r in stored for f in GLOBAL_FIELDS)
 

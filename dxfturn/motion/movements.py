@@ -116,8 +116,8 @@ def for_radius(net: Network, radius: float, fits: tuple[dict, list] | None = Non
     """
     joints, kinks = corner_fits(net, radius) if fits is None else fits
     states = net.states.copy()
-    states.remove_edges_from([(a, out) for n, a, out, _ in net.corners if (a, out) not in joints
-                              and math.radians(_) > DRIVEN_AS_DRAWN])
+    states.remove_edges_from([(a, out) for _, a, out, turn in net.corners if (a, out) not in joints
+                              and math.radians(turn) > DRIVEN_AS_DRAWN])
     return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
 
 

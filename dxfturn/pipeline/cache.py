@@ -202,7 +202,7 @@ class Windows:
         self.obs_tree = STRtree(geoms) if geoms else None
 
     def keys(self, routes: Sequence[Route], settings: Settings, parts: list | None = None,
-             store: "Store | None" = None) -> list[tuple[str, str, float, float]]:
+             store: Store | None = None) -> list[tuple[str, str, float, float]]:
         """For each route: (hash of the pavement and obstacles in its windows, of the
         pavement alone, L, pavement window); ``parts`` as :func:`reach` takes them. The
         windows of all the routes are found in one query of each tree; the pavement's
@@ -229,14 +229,14 @@ class Windows:
             out.append((h.hexdigest(), pkey, reaches[n][0], r_pav[n]))
         return out
 
-    def _paved(self, lines: list, r_pav: list, store: "Store | None") -> list[np.ndarray]:
+    def _paved(self, lines: list, r_pav: list, store: Store | None) -> list[np.ndarray]:
         """:meth:`_near` of the pavement's edge segments, kept in ``store`` under the digest
         of all it reads: every segment's coordinates in order (the tree's), every window's
         polyline and radius. The query is the dearest part of a re-check of a few movements."""
         if self.geometry is None or store is None:
             return self._near(self.seg_tree if self.geometry is not None else None, lines, r_pav)
         name = "windows-" + store_digest("pavement windows", shapely.get_coordinates(self.segments),
-                                    [shapely.get_coordinates(line) for line in lines], [float(r) for r in r_pav])
+                                         [shapely.get_coordinates(line) for line in lines], [float(r) for r in r_pav])
         got = store.load(name)
         if got is None:
             got = self._near(self.seg_tree, lines, r_pav)
@@ -418,7 +418,7 @@ def _load_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str],
         return got, []
     if pkeys is None:
         return None, []
-    index = store.load(f"paved-{store_digest('paved', [pkeys[i] for i in members])}")
+    index = store.load(_paved_name([pkeys[i] for i in members]))
     if not (isinstance(index, dict) and len(index.get("mkeys", ())) == len(members)):
         return None, []
     got = store.load(_cluster_name(list(index["mkeys"])))
@@ -432,12 +432,17 @@ def _cluster_name(mkeys: list[str]) -> str:
     return f"cluster-{store_digest('cluster', mkeys)}"
 
 
+def _paved_name(pkeys: list[str]) -> str:
+    """The store's name of the index that finds a cluster by its members' paved keys, in order."""
+    return f"paved-{store_digest('paved', pkeys)}"
+
+
 def _save_cluster(store: Store, members: Sequence[int], mkeys: Sequence[str], pkeys: Sequence[str],
                   results: list) -> None:
     """A cluster's results under its movement keys, and where to find them by its paved keys."""
     keys = [mkeys[i] for i in members]
     store.save(_cluster_name(keys), [_stored(res) for res in results])
-    store.save(f"paved-{store_digest('paved', [pkeys[i] for i in members])}", {"mkeys": keys})
+    store.save(_paved_name([pkeys[i] for i in members]), {"mkeys": keys})
 
 
 def _recheck_obstacles(changed: Sequence[int], routes: Sequence[Route], results: list, settings: Settings,
