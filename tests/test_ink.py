@@ -133,3 +133,53 @@ def network_tracks(draw):
 def test_every_exact_track_stays_within_the_chord_tolerance_of_its_layer_ink(tracks):
     out = drawn_once([track(t) for t in tracks], PAPER, 50.0)
     assert worst_gap(tracks, out) <= TOL
+
+
+def _shown_by_definition(tracks, eps, min_length):
+    """:func:`shared_samples` by its definition, one track after another: a sample is
+    shown where it lies within ``eps`` of a segment that an earlier track draws (shapely's
+    distance to every such segment), and short runs are drawn anyway."""
+    from dxfturn.present.ink import _long_runs
+    drawn, out = [], []
+    for t in tracks:
+        near = np.zeros(len(t), bool)
+        if drawn:
+            tree = shapely.STRtree(drawn)
+            hit, _ = tree.query(shapely.points(t), predicate="dwithin", distance=eps)
+            near[hit] = True
+        cov = _long_runs(near, t, min_length)
+        out.append(cov)
+        drawn += [shapely.LineString(t[i:i + 2]) for i in range(len(t) - 1) if not cov[i] and not cov[i + 1]]
+    return out
+
+
+def test_the_tracks_searched_in_batches_show_what_the_definition_shows():
+    """More tracks than one batch (dxfturn.present.ink.BATCH), on three shared lines:
+    each a stretch of its line sampled at its own phase, on it (within a fiftieth of
+    ``eps``) or clearly beside it (ten times ``eps`` off), so that rounding decides no
+    sample. The batched search against the ink gives the definition's answer, track by
+    track."""
+    from dxfturn.present.ink import BATCH
+    rng = np.random.default_rng(7)
+    eps = 0.1 * TOL
+
+    def on_line(k, a, b, phase, off):
+        s = np.arange(a + phase, b, 0.5)
+        if k == 0:
+            xy = np.column_stack([s, np.zeros_like(s)])
+        elif k == 1:
+            xy = np.column_stack([np.zeros_like(s), s])
+        else:                              # a circle of radius 80 m
+            xy = 80.0 * np.column_stack([np.cos(s / 80.0), np.sin(s / 80.0)])
+        return xy + off * np.array([1.0, 1.0]) / math.sqrt(2.0)
+
+    tracks = []
+    for _ in range(3 * BATCH):
+        a = rng.uniform(0.0, 150.0)
+        off = rng.choice([rng.uniform(-0.02, 0.02) * eps, 10.0 * eps])
+        tracks.append(on_line(int(rng.integers(3)), a, a + rng.uniform(20.0, 150.0), rng.uniform(0.0, 0.5), off))
+    got = shared_samples(tracks, eps, 10.0)
+    want = _shown_by_definition(tracks, eps, 10.0)
+    assert sum(int(c.sum()) for c in want) > 1000          # most of the line is shared
+    for g, w in zip(got, want, strict=True):
+        assert np.array_equal(g, w)

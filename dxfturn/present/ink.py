@@ -178,6 +178,14 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     ``min_length`` (metres along the track) are drawn anyway. Greedy in the tracks'
     order, so the first track of a stretch is the one drawn there.
 
+    The tracks are taken :data:`BATCH` at a time. A batch's samples are searched
+    against the segments already drawn by the tracks before it (the ink: each place
+    on it once, however many earlier tracks ran there) and against all segments of
+    its own earlier tracks, whose drawing is settled track by track as now. A segment
+    that is not drawn can show no sample, so leaving the others out changes no
+    answer; it only spares the search the pairs of a line that thirty movements
+    share.
+
     Parameters
     ----------
     tracks : sequence of array (n, 2)
@@ -204,23 +212,39 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     segs, owner, first = np.concatenate(segs), np.concatenate(owner), np.concatenate(first)
     pts = np.concatenate(tracks)
     point_owner = np.repeat(np.arange(len(tracks)), np.diff(starts))
-    pi, si = _near_pairs(pts, point_owner, segs, owner, eps)
-    order = np.argsort(pi, kind="stable")
-    pi, si = pi[order], si[order]
+    seg_start = np.searchsorted(owner, np.arange(len(tracks) + 1))     # track k's: seg_start[k]:seg_start[k+1]
     kept = np.ones(len(pts), bool)      # every sample's, final once its track is done
-    bounds = np.searchsorted(pi, starts)
+    drawn = np.zeros(len(segs), bool)   # both samples kept: on the ink
     out = []
-    for k, t in enumerate(tracks):
-        a, b = bounds[k], bounds[k + 1]
-        s = si[a:b]
-        # a segment of an earlier track is drawn where both its samples are kept
-        shown = kept[first[s]] & kept[first[s] + 1]
-        cov = np.zeros(len(t), bool)
-        cov[pi[a:b][shown] - starts[k]] = True
-        cov = _long_runs(cov, t, min_length)
-        kept[starts[k]:starts[k + 1]] = ~cov
-        out.append(cov)
+    for k0 in range(0, len(tracks), BATCH):
+        k1 = min(k0 + BATCH, len(tracks))
+        a, b = starts[k0], starts[k1]
+        near = np.concatenate([np.flatnonzero(drawn[:seg_start[k0]]), np.arange(seg_start[k0], seg_start[k1])])
+        pi, si = _near_pairs(pts[a:b], point_owner[a:b], segs[near], owner[near], eps) \
+            if b > a and len(near) else (np.zeros(0, int), np.zeros(0, int))
+        pi, si = pi + a, near[si]
+        order = np.argsort(pi, kind="stable")
+        pi, si = pi[order], si[order]
+        bounds = np.searchsorted(pi, starts[k0:k1 + 1])
+        for k in range(k0, k1):
+            lo, hi = bounds[k - k0], bounds[k - k0 + 1]
+            s = si[lo:hi]
+            # a segment of an earlier track is drawn where both its samples are kept
+            shown = kept[first[s]] & kept[first[s] + 1]
+            cov = np.zeros(len(tracks[k]), bool)
+            cov[pi[lo:hi][shown] - starts[k]] = True
+            cov = _long_runs(cov, tracks[k], min_length)
+            kept[starts[k]:starts[k + 1]] = ~cov
+            own = slice(seg_start[k], seg_start[k + 1])
+            drawn[own] = kept[first[own]] & kept[first[own] + 1]
+            out.append(cov)
     return out
+
+
+#: Tracks searched together in :func:`shared_samples`: against each other in full, and
+#: against the ink of the tracks before them (32 measured best on Krakow's layers: a
+#: smaller batch rebuilds the ink's tree more often, a larger one finds more pairs).
+BATCH = 32
 
 
 #: Consecutive samples (or segments) of a track searched as one box: the boxes' tree
