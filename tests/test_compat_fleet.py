@@ -4,11 +4,12 @@ done (:func:`dxfturn.pipeline.running.run_each`, :func:`dxfturn.present.compat.a
 The matrix made that way is the matrix of the whole fleet's results kept together
 (CSV and JSON the same text), with one aircraft's result alive at a time, a twin's
 made from the earlier aircraft's while that one is still held, and the same with
-``--jobs``.
+``--jobs``, where the facts may be made in the worker that analysed the aircraft.
 """
 from __future__ import annotations
 
 import gc
+import os
 import weakref
 
 import numpy as np
@@ -81,6 +82,17 @@ def test_with_jobs_the_matrix_is_the_same(drawing, whole):
     facts = run_each(drawing, list(FLEET), _keeper(order), jobs=2, **OPTIONS)
     assert order == [2, 0, 1, 3]        # the largest first (B744, A320, MD81), the twin right after its aircraft
     assert _texts(matrix_of(facts), drawing) == _texts(compat_matrix(whole), drawing)
+
+
+def test_kept_in_the_workers_the_matrix_is_the_same(drawing, whole):
+    """With ``keep_in_workers`` each aircraft's facts are made in the worker process that
+    analysed it, its twin's too, and only they come back: the same matrix."""
+    def keep(n, result):
+        return os.getpid(), aircraft_facts(result, first=n == 0)
+
+    made = run_each(drawing, list(FLEET), keep, jobs=2, keep_in_workers=True, **OPTIONS)
+    assert os.getpid() not in {pid for pid, _ in made}
+    assert _texts(matrix_of([f for _, f in made]), drawing) == _texts(compat_matrix(whole), drawing)
 
 
 def test_one_aircraft_keeps_its_own_outcome(drawing):

@@ -74,10 +74,11 @@ def compat_cmd(input: Path, fleet: str, output: Path | None, fail_on_violation: 
     status = Status(quiet)
     with OutputLock(*paths.values()):
         study.check_study(paths, input)
-        # each aircraft's run reduced to the matrix's facts as it is done, then let go
-        # the matrix reads no curve's figures: they are not measured (motion.sweep.CurveInfo)
+        # each aircraft's run reduced to the matrix's facts as it is done (in the worker
+        # that made it, with --jobs), then let go; the matrix reads no curve's figures:
+        # they are not measured (motion.sweep.CurveInfo)
         facts = run_each(input, aircraft, lambda n, result: aircraft_facts(result, first=n == 0), options,
-                         progress=status, figures=False)
+                         progress=status, figures=False, keep_in_workers=True)
         status("building the matrix")
         matrix = matrix_of(facts)
         status("writing the matrix and drawing the map")

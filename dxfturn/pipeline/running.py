@@ -92,7 +92,8 @@ def run(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Pat
 
 def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str | Path | Aircraft],
              keep: Callable[[int, Result], T], options: Options | None = None,
-             progress: Callable[[str], None] | None = None, figures: bool = True, **kw) -> list[T]:
+             progress: Callable[[str], None] | None = None, figures: bool = True,
+             keep_in_workers: bool = False, **kw) -> list[T]:
     """:func:`run`, keeping of each aircraft's :class:`Result` only what ``keep`` takes.
 
     ``keep(n, result)`` is called with each aircraft's index in the fleet and its result
@@ -102,7 +103,12 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     and an aircraft's while its twins are given its results) beside what ``keep`` keeps.
     ``figures`` False says that ``keep`` reads no curve's figures and no drawing
     stations (a compatibility study): a fleet's worker processes then do not make them
-    (:func:`dxfturn.analysis.route.measured`). The other parameters are :func:`run`'s.
+    (:func:`dxfturn.analysis.route.measured`). ``keep_in_workers`` says that ``keep``
+    is a function of its arguments alone whose value pickles (a study's facts): with
+    ``jobs`` it is then called in the worker process that made the result, and only
+    its value is sent back (a result is megabytes pickled, its facts a few kilobytes;
+    on Krakow's network the result's trip cost 0.3 CPU s of an aircraft's 3). The other
+    parameters are :func:`run`'s.
 
     Returns
     -------
@@ -120,52 +126,63 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     fleet = [aircraft_for_run(a) for a in fleet_aircraft(aircraft)]
     with fewer_collections():
         reading = read(source, opt, template, say)
-        kept = {}
-        for n, result in _each(fleet, opt, reading, say, figures):
-            kept[n] = keep(n, result)
-            del result      # not held while the next aircraft is analysed
+        kept = dict(_each(fleet, opt, reading, say, keep, figures, keep_in_workers))
     return [kept[n] for n in range(len(fleet))]
 
 
-def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None],
-          figures: bool = True) -> Iterator[tuple[int, Result]]:
-    """(index, result) of each aircraft of ``fleet`` as it is done, holding none after
-    handing it on but while its twins are made from it (see :func:`run_each`); with
-    ``figures``, the curves' figures and drawing stations of an aircraft analysed in a
-    worker process are made there (read here, they would be made one after the other)."""
+def _each(fleet: list, opt: Options, reading: Reading, say: Callable[[str], None], keep: Callable[[int, Result], T],
+          figures: bool = True, in_workers: bool = False) -> Iterator[tuple[int, T]]:
+    """(index, what ``keep`` takes of its result) of each aircraft of ``fleet`` as it is
+    done (:func:`run_each`), holding no result after ``keep`` has it but while its twins
+    are made from it; with ``figures``, the curves' figures and drawing stations of an
+    aircraft analysed in a worker process are made there (read here, they would be made
+    one after the other); with ``in_workers``, ``keep`` is called there too."""
     def one(n: int, ac: Aircraft, aircraft_notes: list, o: Options = opt, twin: Result | None = None) -> Result:
         tell = say if len(fleet) == 1 else (lambda text: say(f"{ac.code} ({n + 1} of {len(fleet)}): {text}"))
         return _analyse(ac, aircraft_notes, o, reading, tell, twin)
 
     if len(fleet) == 1:
-        yield 0, one(0, *fleet[0])
+        yield 0, keep(0, one(0, *fleet[0]))
         return
     # an aircraft whose analysis data is an earlier one's is not analysed again: it is
     # given that one's results (rules.aircraft.twins), right after that one is done
     same = twins([ac for ac, _ in fleet])
     own = [n for n in range(len(fleet)) if same[n] is None]
     twins_of = {n: [m for m in range(len(fleet)) if same[m] == n] for n in own}
-    if opt.jobs == 1:
-        order, made = own, (one(n, *fleet[n]) for n in own)
-    else:
-        # one aircraft per process, the largest first (the longest runs, not left to the
-        # end), each result taken as it comes; the drawing stays in this process
-        serial = replace(opt, jobs=1)
-        order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
-        def worked(n: int) -> Result:
-            result = one(n, *fleet[n], o=serial)
-            for r in result.routes if figures else ():
-                measured(r)
-            return replace(result, drawing=None, template=None, network=None)
 
-        light = each_job(worked, order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
-        # (map, not a generator expression: that would hold the last result while the next is awaited)
-        made = map(lambda r: replace(r, drawing=reading.drawing, template=reading.template,
-                                     network=reading.network), light)
-    for n, result in zip(order, made):
-        yield n, result
+    def kept(n: int, result: Result, o: Options = opt) -> Iterator[tuple[int, T]]:
+        """``keep`` of ``result``, then of each of its twins' (made from it, one at a time)."""
+        yield n, keep(n, result)
         for m in twins_of[n]:
-            yield m, one(m, *fleet[m], twin=result)
+            yield m, keep(m, one(m, *fleet[m], o=o, twin=result))
+
+    if opt.jobs == 1:
+        for n in own:
+            yield from kept(n, one(n, *fleet[n]))
+        return
+    # one aircraft per process, the largest first (the longest runs, not left to the
+    # end), each result taken as it comes; the drawing stays in this process
+    serial = replace(opt, jobs=1)
+    order = sorted(own, key=lambda n: -fleet[n][0].wingspan)
+
+    def worked(n: int) -> Result | list[tuple[int, T]]:
+        result = one(n, *fleet[n], o=serial)
+        if in_workers:
+            return list(kept(n, result, serial))
+        for r in result.routes if figures else ():
+            measured(r)
+        return replace(result, drawing=None, template=None, network=None)
+
+    done = each_job(worked, order, opt.jobs, lambda n, total: say(f"aircraft analysed: {n} of {total}"))
+    if in_workers:
+        for pairs in done:
+            yield from pairs
+        return
+    # (map, not a generator expression: that would hold the last result while the next is awaited)
+    made = map(lambda r: replace(r, drawing=reading.drawing, template=reading.template,
+                                 network=reading.network), done)
+    for n, result in zip(order, made):
+        yield from kept(n, result)
         del result
 
 
