@@ -100,9 +100,16 @@ def _child(job: dict) -> dict:
         options["cache"] = Path(options["cache"])
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall, cpu = time.perf_counter(), time.process_time()
-    # a fleet is one run (the drawing read once, one layer set per aircraft) and one write
-    res = dxfturn.run(src, fleet if len(fleet) > 1 else fleet[0], **options)
-    if options.get("draw", True) is False:     # a check: the run, nothing written
+    compat = options.pop("compat", False)
+    if compat:      # as `dxfturn compat` runs a fleet: each result reduced to its facts in its worker
+        from dxfturn.pipeline.running import run_each
+        from dxfturn.present.compat import aircraft_facts
+        res = run_each(src, fleet, lambda n, r: aircraft_facts(r, first=n == 0), figures=False,
+                       keep_in_workers=True, **{**options, "draw": False, "fillets": "none"})
+    else:
+        # a fleet is one run (the drawing read once, one layer set per aircraft) and one write
+        res = dxfturn.run(src, fleet if len(fleet) > 1 else fleet[0], **options)
+    if compat or options.get("draw", True) is False:     # a check: the run, nothing written
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         workers = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -306,8 +313,8 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         target("Krakow network, A320, --fillet none", none["cpu"], TARGETS_22["krakow_none_cpu"], "CPU s",
                f"wall {none['wall']:.1f} s")
         codes, n_lib = _library_sample(sample)
-        # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed
-        many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "draw": False, "fillets": "none"})
+        # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed, facts kept
+        many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "compat": True})
         estimate = many["wall"] / len(codes) * n_lib / 60.0
         target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
                f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
