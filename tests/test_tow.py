@@ -148,3 +148,26 @@ def test_placed_turns_the_tug_with_the_nose_wheel_to_the_left_for_positive_angle
     # turned 90 deg counter-clockwise: the tug's front (x > 0 in its frame) is now at y > 0
     assert np.isclose(left[:, 1].max(), t.tug_length - t.behind_nose_gear)
     assert np.allclose(left[:, 0].mean(), w) and Polygon(left).exterior.is_ccw
+
+
+def test_the_towed_aircraft_is_one_object_per_aircraft_and_tow():
+    """Every push-back of a run checks the same towed aircraft (its steering limit the
+    tow's), so what is derived from it and remembered by identity (its parts) is made
+    once, not once per push-back."""
+    import dataclasses
+
+    from dxfturn.checks.parts import _cut, aircraft_parts
+
+    a = ac.find_aircraft("A320")
+    t = ac.tow_for(a)
+    towed = t.towed(a)
+    assert towed is t.towed(a) and towed is not a
+    assert towed.max_steering_angle == t.steering_limit_deg
+    assert np.array_equal(towed.outline, a.outline)
+    aircraft_parts(towed)
+    misses = _cut.cache_info().misses
+    for _ in range(5):
+        aircraft_parts(t.towed(a))
+    assert _cut.cache_info().misses == misses
+    other = dataclasses.replace(t, steering_limit_deg=t.steering_limit_deg - 5.0)
+    assert other.towed(a) is not towed and other.towed(a).max_steering_angle == t.steering_limit_deg - 5.0

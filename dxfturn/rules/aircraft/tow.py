@@ -23,6 +23,7 @@ import functools
 import math
 import tomllib
 import dataclasses
+from collections.abc import Hashable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -145,8 +146,16 @@ class Tow:
         return self.outline() @ np.array([[c, s], [-s, c]]) + np.array([nose_gear_x, 0.0])
 
     def towed(self, aircraft: Aircraft) -> Aircraft:
-        """The aircraft as the checks see it under tow: its steering limit the tow limit."""
-        return dataclasses.replace(aircraft, max_steering_angle=self.steering_limit_deg)
+        """The aircraft as the checks see it under tow: its steering limit the tow limit.
+
+        One object for one aircraft and tow (remembered): what the checks derive from an
+        aircraft once and remember by its identity (its parts,
+        :func:`dxfturn.checks.parts.aircraft_parts`) is then derived once for all of a
+        run's push-backs, not once for each (34 times for a C150 on Krakow's stands).
+        """
+        if not isinstance(aircraft, Hashable):      # (a test's stand-in)
+            return _towed.__wrapped__(self, aircraft)
+        return _towed(self, aircraft)
 
     def describe(self) -> str:
         """One line: the limit and the tug, each with its provenance."""
@@ -154,6 +163,12 @@ class Tow:
             f", {self.behind_nose_gear:g} m of it behind the nose gear")
         return (f"tow steering limit {self.steering_limit_deg:g} deg ({self.steering_limit_source}) · "
                 f"tug {self.kind} {self.tug_length:g} x {self.tug_width:g} m{bar} ({self.tug_source})")
+
+
+@functools.lru_cache(maxsize=64)
+def _towed(tow: Tow, aircraft: Aircraft) -> Aircraft:
+    """:meth:`Tow.towed`, remembered (an Aircraft is compared by identity)."""
+    return dataclasses.replace(aircraft, max_steering_angle=tow.steering_limit_deg)
 
 
 def tow_problems(tow: Tow) -> list[str]:
