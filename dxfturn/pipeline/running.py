@@ -106,8 +106,8 @@ def run_each(source: str | Path, aircraft: str | Path | Aircraft | Sequence[str 
     (:func:`dxfturn.analysis.route.measured`). ``keep_in_workers`` says that ``keep``
     is a function of its arguments alone whose value pickles (a study's facts): with
     ``jobs`` it is then called in the worker process that made the result, and only
-    its value is sent back (a result is megabytes pickled, its facts a few kilobytes;
-    on Krakow's network the result's trip cost 0.3 CPU s of an aircraft's 3). The other
+    its value is sent back (on Krakow's network a light type's result is 3.6 MB pickled,
+    its facts 0.1 MB; the result's trip cost some 0.4 CPU s of an aircraft's 4). The other
     parameters are :func:`run`'s.
 
     Returns

@@ -181,7 +181,7 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     The tracks are taken :data:`BATCH` at a time. A batch's samples are searched
     against the segments already drawn by the tracks before it (the ink: each place
     on it once, however many earlier tracks ran there) and against all segments of
-    its own earlier tracks, whose drawing is settled track by track as now. A segment
+    its own earlier tracks, whose drawing is settled track by track, in order. A segment
     that is not drawn can show no sample, so leaving the others out changes no
     answer; it only spares the search the pairs of a line that thirty movements
     share.
@@ -242,8 +242,8 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
 
 
 #: Tracks searched together in :func:`shared_samples`: against each other in full, and
-#: against the ink of the tracks before them (32 measured best on Krakow's layers: a
-#: smaller batch rebuilds the ink's tree more often, a larger one finds more pairs).
+#: against the ink of the tracks before them (of 4, 8, 16 and 32, 32 was the fastest on
+#: Krakow's layers: a smaller batch rebuilds the ink's tree more often).
 BATCH = 32
 
 
