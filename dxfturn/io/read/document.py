@@ -368,8 +368,13 @@ def entity_centres(entities: Iterable[DXFEntity], metres_per_unit: float,
 def _centre(e: DXFEntity) -> np.ndarray | None:
     """The centre of an entity's bounding box (ezdxf's, fast), None without a finite one."""
     c = _vertex_centre(e)
-    if c is not None:
-        return c if np.all(np.isfinite(c)) else None
+    if c is None:
+        c = _box_centre(e)
+    return c if c is not None and np.all(np.isfinite(c)) else None
+
+
+def _box_centre(e: DXFEntity) -> np.ndarray | None:
+    """The centre of ezdxf's fast bounding box of ``e``, None when it has none."""
     try:
         # absurd values (a bulge of 1e300) overflow inside ezdxf: their readers refuse them
         with pywarnings.catch_warnings(), np.errstate(all="ignore"):
@@ -379,8 +384,7 @@ def _centre(e: DXFEntity) -> np.ndarray | None:
         return None
     if not box.has_data:
         return None
-    c = np.array([(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2])
-    return c if np.all(np.isfinite(c)) else None
+    return np.array([(box.extmin.x + box.extmax.x) / 2, (box.extmin.y + box.extmax.y) / 2])
 
 
 def _vertex_centre(e: DXFEntity) -> np.ndarray | None:
