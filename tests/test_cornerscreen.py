@@ -78,8 +78,10 @@ def test_fit_corner_finds_the_same_joint_with_the_screen(seed, monkeypatch):
     after = _digitised(rng, 60, rng.uniform(15.0, 80.0), True, rng.uniform(0.5, 1.5) * rng.choice([-1, 1]))
     for radius in (5.0, 20.0, 45.0, 120.0):
         joints._first_fit.cache_clear()
+        joints.HORIZONS.clear()
         screened = fit_corner(before, after, radius)
         joints._first_fit.cache_clear()
+        joints.HORIZONS.clear()
         monkeypatch.setattr(joints, "unfit_pairs", lambda a, b, i, j, *rest: np.zeros(len(i), bool))
         plain = fit_corner(before, after, radius)
         monkeypatch.undo()

@@ -25,6 +25,9 @@ order in which a minimum is taken):
 - A line's and an arc's ``start_heading`` and ``end_heading`` are worked out on floats;
   the reference is ``heading()`` at their ends, bit for bit, and a guideline's kinks
   (its jumps wrapped at once) are those of the jumps wrapped one by one.
+- :func:`dxfturn.checks.obstacles._boxes_near_track` screens a movement's obstacles
+  by the box of its track grown by its parts' offsets and reaches; where it finds none,
+  each part's own screen (:func:`dxfturn.checks.obstacles._near_boxes`) finds none.
 """
 from pathlib import Path
 
@@ -674,3 +677,38 @@ def test_a_plain_polylines_centre_is_ezdxfs(shared):
             assert _centre(e).tolist() == c.tolist()
             n += 1
     assert n > 300, n
+
+
+def test_a_track_clear_of_every_box_leaves_every_parts_screen_empty():
+    """Random tracks (curving, at up to 3 km from the origin), parts (offsets up to 40 m,
+    reaches up to 60 m) and obstacle boxes placed around the track's reach, many of
+    them just beyond it: where the track's screen finds no box, no part's does; and it
+    lets some boxes through that no part's screen keeps (it is only a screen)."""
+    from dxfturn.checks.obstacles import _boxes_near_track, _near_boxes
+
+    class _P:
+        def __init__(self, c):
+            self.centre = c
+
+    rng = np.random.default_rng(11)
+    cleared = kept_only_by_track = 0
+    for _ in range(400):
+        origin = rng.uniform(-3000.0, 3000.0, 2)
+        s = np.linspace(0.0, rng.uniform(5.0, 300.0), int(rng.integers(2, 60)))
+        psi = rng.uniform(-np.pi, np.pi) + rng.uniform(-0.05, 0.05) * s
+        u = origin + np.cumsum(np.stack([np.cos(psi), np.sin(psi)], axis=1), axis=0)
+        e = np.stack([np.cos(psi), np.sin(psi)], axis=1)
+        n = np.stack([-np.sin(psi), np.cos(psi)], axis=1)
+        parts = [_P(rng.uniform(-40.0, 40.0, 2)) for _ in range(int(rng.integers(1, 8)))]
+        reaches = list(rng.uniform(0.5, 60.0, len(parts)))
+        lo, hi = u.min(axis=0), u.max(axis=0)
+        grow = max(abs(p.centre[0]) + abs(p.centre[1]) + r for p, r in zip(parts, reaches))
+        corner = rng.uniform(lo - grow - 80.0, hi + grow + 60.0, (int(rng.integers(1, 6)), 2))
+        boxes = np.hstack([corner, corner + rng.uniform(0.1, 15.0, corner.shape)])
+        near = _boxes_near_track(u, parts, reaches, boxes)
+        any_part = any(len(_near_boxes(u + p.centre[0] * e + p.centre[1] * n, r, boxes))
+                       for p, r in zip(parts, reaches))
+        assert near or not any_part
+        cleared += not near
+        kept_only_by_track += near and not any_part
+    assert cleared > 60 and kept_only_by_track > 30, (cleared, kept_only_by_track)

@@ -240,3 +240,42 @@ def test_a_drawn_push_back_line_that_cannot_be_towed_is_not_analysed(tmp_path):
     assert any("push-back from stand Stand 5 not analysed" in w and "turn on the spot" in w
                for w in rep["incomplete_reasons"])
     assert rep["verdict"] != "pass"
+
+
+def test_the_search_for_a_push_back_ends_past_its_first_stop_on_a_straight(tmp_path, monkeypatch):
+    """A push-back path is joined on piece by piece until it runs on past its stop on a
+    straight; a vertex left before that stop is not searched for along the rest of the
+    taxilane (the tow ends at the stop). Here every stop is made to have such a vertex,
+    on a taxilane cut into 20 m pieces by stubs: each way out of the lead-in joins at
+    most three paths, not the fifteen of the taxilane's 300 m, and no push-back is made."""
+    import ezdxf
+    from dxfturn.motion import stands
+
+    doc = ezdxf.readfile(stand(tmp_path, name="base.dxf"))
+    for x in range(20, 300, 20):
+        for side in (-1, 1):
+            doc.modelspace().add_lwpolyline([(side * x, 0), (side * x, -30)], dxfattribs={"layer": "TWY_CL"})
+    path = tmp_path / "stubs.dxf"
+    doc.saveas(path)
+    joins = []
+    real_joined = stands.joined
+
+    def counted(net, states):
+        joins.append(len(states))
+        return real_joined(net, states)
+
+    monkeypatch.setattr(stands, "joined", counted)
+    monkeypatch.setattr(stands, "untowable", lambda g, radius, upto=math.inf: "a vertex" if upto < math.inf else "")
+    found = []
+    real_first_end = stands._first_end
+
+    def first_end(*args):
+        joins.clear()
+        out = real_first_end(*args)
+        found.append((out, len(joins)))
+        return out
+
+    monkeypatch.setattr(stands, "_first_end", first_end)
+    rep = pipeline.run(path, "A320", fillets="none").report()
+    assert found and all(out is None and 1 <= n <= 3 for out, n in found), found
+    assert "push-back" not in by_role(rep)

@@ -167,6 +167,27 @@ def _near_boxes(centre: np.ndarray, reach: float, boxes: np.ndarray) -> np.ndarr
     return np.flatnonzero(meets.any(axis=1))
 
 
+def _boxes_near_track(u: np.ndarray, parts: Sequence[Part], reaches: Sequence[float], boxes: np.ndarray) -> bool:
+    """Whether any obstacle's box may meet the square :func:`_near_boxes` makes for some
+    part at some station: False only where every part's screen would find no box.
+
+    A part's centre ``u + x e + y n`` (``e``, ``n`` unit vectors) lies within
+    ``|x| + |y|`` of U in each coordinate, so the box of the centres lies in the box of U
+    grown by that much; grown again by the part's reach and more than its round-off
+    slack, it holds every square :func:`_near_boxes` tests. Most movements pass no object
+    at all (some 99 % of a fleet's checks on an airport): their parts need not be placed.
+    """
+    if not len(boxes) or not len(u):
+        return bool(len(boxes))
+    lo, hi = u.min(axis=0), u.max(axis=0)
+    size = float(np.abs(u).max())
+    grow = max(abs(float(p.centre[0])) + abs(float(p.centre[1])) + float(r) for p, r in zip(parts, reaches))
+    # round-off: far above _near_boxes' slack (1e-9 of the reach and the coordinates)
+    r = grow * (1.0 + 1e-6) + 1e-6 * (1.0 + size)
+    return bool(((boxes[:, 0] <= hi[0] + r) & (boxes[:, 2] >= lo[0] - r) & (boxes[:, 1] <= hi[1] + r)
+                 & (boxes[:, 3] >= lo[1] - r)).any())
+
+
 def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray,
                     req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(part index, obstacle index, station index) of every sample where an obstacle
@@ -177,15 +198,20 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
     can move in half the largest step, so that an obstacle out of reach at two
     neighbouring samples is clear by more than C + ``search_extra`` between them.
     """
-    tree = STRtree(geoms)
     boxes = shapely.bounds(geoms)
     u, e, n = kin.frames(st)
     hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
+    reaches = []
+    for i, p in enumerate(parts):
+        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
+        reaches.append(p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max))
+    if not _boxes_near_track(u, parts, reaches, boxes):
+        return None
+    tree = STRtree(geoms)
     pair_part, pair_obs, key_station = [], [], []
     for i, p in enumerate(parts):
         centre = u + p.centre[0] * e + p.centre[1] * n
-        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
-        reach = p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max)
+        reach = reaches[i]
         near = _near_boxes(centre, reach, boxes)
         if not len(near):
             continue

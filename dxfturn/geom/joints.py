@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dxfturn.geom.cornerscreen import unfit_pairs
+from dxfturn.geom.fithorizon import FitHorizons
 from dxfturn.geom.guideline import slice_chain
 from dxfturn.geom.segments import Arc, Line
 
@@ -36,6 +37,8 @@ from dxfturn.geom.vectors import left_normal, line_intersection, unit, wrap_angl
 #: After this many pairs refused one by one, the rest of a corner's pairs are screened
 #: together (:mod:`dxfturn.geom.cornerscreen`); the joint found is the same.
 SCREEN_AFTER = 8
+#: The fits that found a joint, by the pieces that decided them (:func:`fit_corner`).
+HORIZONS = FitHorizons()
 #: Ends closer than this touch: nothing is bridged (metres).
 TOUCH = 1e-6
 #: Pieces whose directions differ by less than this and that lie on one line within
@@ -322,14 +325,22 @@ def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: floa
     span = max(3.0 * tangent_length(radius, min(abs(turn), math.radians(150.0))), 40.0) if span is None else span
     near_a, back = _near_pieces(before, span, most, back=True)
     near_b, ahead = _near_pieces(after, span, most, back=False)
-    return _first_fit(tuple(near_a), tuple(back), tuple(near_b), tuple(ahead), radius, reach, span, tries)
+    pieces, how = (tuple(near_a), tuple(back), tuple(near_b), tuple(ahead)), (radius, reach, tries)
+    # a fit decided by pieces these share (the same pair fits again: dxfturn.geom.fithorizon)
+    joint = HORIZONS.known(*pieces, how)
+    if joint is not None:
+        return joint, ""
+    joint, why, pair = _first_fit(*pieces, radius, reach, span, tries)
+    if pair is not None:
+        HORIZONS.keep(*pieces, how, pair, joint)
+    return joint, why
 
 
 @functools.lru_cache(maxsize=8192)
 def _first_fit(near_a: tuple, back: tuple, near_b: tuple, ahead: tuple, radius: float, reach: float,
-               span: float, tries: int) -> tuple[Joint | None, str]:
+               span: float, tries: int) -> tuple[Joint | None, str, tuple[int, int] | None]:
     """:func:`fit_corner` on the pieces it reads (nearest the corner first, with their
-    distances from it).
+    distances from it), and the pair of pieces that fitted (None when none did).
 
     A pure function of values (the pieces are frozen dataclasses, compared and hashed by
     their defining points), remembered: the movements of a network pass each corner many
@@ -355,9 +366,9 @@ def _first_fit(near_a: tuple, back: tuple, near_b: tuple, ahead: tuple, radius: 
             why = why or reason
             continue
         return Joint("corner", joint.cut_before + back[i], joint.cut_after + ahead[j], joint.between, joint.turn,
-                     joint.vertex, joint.radius, joint.gap), ""
+                     joint.vertex, joint.radius, joint.gap), "", (i, j)
     return None, (f"no R {radius:.1f} m arc is tangent to both legs within {span:.0f} m of the corner "
-                  f"(nearest: {why})")
+                  f"(nearest: {why})"), None
 
 
 def _near_pieces(path: Sequence[Segment], span: float, most: int, back: bool) -> tuple[list, list]:
