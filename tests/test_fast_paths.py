@@ -712,3 +712,29 @@ def test_a_track_clear_of_every_box_leaves_every_parts_screen_empty():
         cleared += not near
         kept_only_by_track += near and not any_part
     assert cleared > 60 and kept_only_by_track > 30, (cleared, kept_only_by_track)
+
+
+def test_cell_rows_from_the_table_are_the_rows_by_key(monkeypatch):
+    """The cells' rows looked up in the dense table (while it stays within TABLE_CELLS)
+    are the rows by key: the same cells, made once each, in the same order, whether the
+    points come near the table's first window, far from it (the table grows), or so far
+    that it would be too large (the rows by key, the table kept for the points it covers)."""
+    from dxfturn.geom import edgecells
+
+    rng = np.random.default_rng(21)
+    t = np.linspace(0.0, 2.0 * np.pi, 800, endpoint=False)
+    ring = np.stack([400.0 * np.cos(t), 250.0 * np.sin(t)], axis=1) + rng.normal(0.0, 0.3, (len(t), 2))
+    batches = [rng.uniform(-420.0, 420.0, (n, 2)) for n in (5, 300, 2000)]
+    batches += [rng.uniform(-60.0, 60.0, (50, 2)) + [3000.0, -2000.0]]        # far: the table grows
+    batches += [rng.uniform(-1.0, 1.0, (20, 2)) + [2.0e5, 0.0], batches[1]]  # too far: by key
+    out = {}
+    for cap in (edgecells.TABLE_CELLS, 0):
+        monkeypatch.setattr(edgecells, "TABLE_CELLS", cap)
+        cells = PavementIndex(shapely.Polygon(ring)).cells()
+        out[cap] = [cells.distance(p) for p in batches] + [(cells.n_rows, dict(cells.rows))]
+        assert (cells.table is not None) == (cap > 0)
+    for a, b in zip(out[edgecells.TABLE_CELLS], out[0]):
+        if isinstance(a[1], dict):
+            assert a == b
+        else:
+            assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])

@@ -134,6 +134,18 @@ class _Kinematic:
             pos = np.searchsorted(self._s, s)
         return self._row[pos]
 
+    def nearest_known(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """For each station of ``s``: U at the nearest station whose pose is remembered,
+        and how far in station that is (0 where it is ``s`` itself); None when none is.
+        Nothing is made: a screen reads the poses the checks before it made."""
+        s = np.asarray(s, float).ravel()
+        if not len(self._s) or not len(s):
+            return None
+        pos = np.searchsorted(self._s, s)
+        lo, hi = np.clip(pos - 1, 0, len(self._s) - 1), np.clip(pos, 0, len(self._s) - 1)
+        pick = np.where(np.abs(self._s[hi] - s) <= np.abs(s - self._s[lo]), hi, lo)
+        return self._pose[self._row[pick], 0:2], np.abs(self._s[pick] - s)
+
     def frames(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """U, the heading unit and the left normal unit at stations ``s``."""
         rows = self._rows(s)        # first: it may grow ``_pose``

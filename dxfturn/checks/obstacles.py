@@ -199,12 +199,21 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
     neighbouring samples is clear by more than C + ``search_extra`` between them.
     """
     boxes = shapely.bounds(geoms)
-    u, e, n = kin.frames(st)
     hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
     reaches = []
     for i, p in enumerate(parts):
         c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
         reaches.append(p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max))
+    known = kin.nearest_known(st)
+    if known is not None:
+        # first from the poses already made (a stretch's ends are new stations): U is at
+        # most speed(0) per metre of station from the nearest one, doubled for the
+        # numerical curves' slack (the engine's)
+        u0, off = known
+        extra = 2.0 * float(off.max()) * float(np.max(kin.speed(0.0)))
+        if not _boxes_near_track(u0, parts, [r + extra for r in reaches], boxes):
+            return None
+    u, e, n = kin.frames(st)
     if not _boxes_near_track(u, parts, reaches, boxes):
         return None
     tree = STRtree(geoms)

@@ -62,6 +62,12 @@ CELL = 4.0
 #: A cell key is ``i * KEY_SHIFT + j`` of its column i and row j: one for each cell of
 #: columns and rows within +-2**31 (a grid 1.7e10 m wide at 4 m cells).
 KEY_SHIFT = 1 << 32
+#: Most cells (entries) the dense table of the cells' rows may hold (:meth:`EdgeCells._row`):
+#: 16 MB, an airport of some 16 by 16 km at 4 m cells; beyond it the rows are looked up
+#: by key.
+TABLE_CELLS = 1 << 22
+#: Cells added on each side when the table grows to take in new ones.
+TABLE_PAD = 64
 #: Relative round-off slack of the cells' reaches (the distances are found to some
 #: 1e-16 of the coordinates; this is a million times more).
 SLACK = 1e-10
@@ -141,7 +147,11 @@ class EdgeCells:
         self.side = np.zeros(0, np.int8)
         self.near = np.zeros(0)             # the distance from its centre to its nearest segment
         self.cand = np.zeros(0, np.int64)
+        self.ij = np.zeros((0, 2), np.int64)     # each row's column and row of the grid
         self.n_rows = self.n_cand = 0
+        # the rows by cell over a window of the grid (-1: not made), while it is small
+        self.table: np.ndarray | None = None
+        self.origin = np.zeros(2, np.int64)
 
     def distance(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Distance of each point (n, 2) to the nearest segment, and the side of its
@@ -173,14 +183,44 @@ class EdgeCells:
         return out
 
     def _row(self, xy: np.ndarray) -> np.ndarray:
-        """The row of each point's cell, the missing cells made."""
+        """The row of each point's cell, the missing cells made: from the dense table of
+        rows where it covers them (an index, no search), else by key."""
         ij = np.floor(xy / self.cell).astype(np.int64)
+        if len(ij) and self._covers(ij):
+            at = ij - self.origin
+            rows = self.table[at[:, 0], at[:, 1]].astype(np.int64)
+            miss = np.flatnonzero(rows < 0)
+            if len(miss):
+                # the missing cells once each, in key order (as the search by key makes them)
+                keys, first, back = np.unique(ij[miss, 0] * KEY_SHIFT + ij[miss, 1], return_index=True,
+                                              return_inverse=True)
+                rows[miss] = self._add(keys, ij[miss[first]])[back.ravel()]
+            return rows
         keys, first, back = np.unique(ij[:, 0] * KEY_SHIFT + ij[:, 1], return_index=True, return_inverse=True)
         rows = np.fromiter((self.rows.get(k, -1) for k in keys.tolist()), np.int64, len(keys))
         miss = np.flatnonzero(rows < 0)
         if len(miss):
             rows[miss] = self._add(keys[miss], ij[first[miss]])
         return rows[back.ravel()]
+
+    def _covers(self, ij: np.ndarray) -> bool:
+        """Whether the table covers the cells ``ij``, grown to if it stays within
+        :data:`TABLE_CELLS`."""
+        lo, hi = ij.min(axis=0), ij.max(axis=0)
+        if self.table is not None:
+            end = self.origin + self.table.shape
+            if (lo >= self.origin).all() and (hi < end).all():
+                return True
+            lo, hi = np.minimum(lo, self.origin), np.maximum(hi, end - 1)
+        lo, hi = lo - TABLE_PAD, hi + TABLE_PAD
+        shape = hi - lo + 1
+        if int(shape[0]) * int(shape[1]) > TABLE_CELLS:
+            return False
+        self.table = np.full(tuple(int(n) for n in shape), -1, np.int32)
+        self.origin = lo
+        made = self.ij[:self.n_rows] - lo
+        self.table[made[:, 0], made[:, 1]] = np.arange(self.n_rows)
+        return True
 
     def _candidates(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The segments of the cells ``row``, cell after cell; where each cell's start
@@ -213,5 +253,10 @@ class EdgeCells:
         self.cand = put(self.cand, self.n_cand, sj)
         self.n_rows += len(keys)
         self.n_cand += len(sj)
+        self.ij = put(self.ij, self.n_rows - len(keys), ij)
         self.rows.update(zip(keys.tolist(), rows.tolist()))
+        if self.table is not None:
+            at = ij - self.origin
+            inside = ((at >= 0) & (at < self.table.shape)).all(axis=1)
+            self.table[at[inside, 0], at[inside, 1]] = rows[inside]
         return rows

@@ -253,10 +253,7 @@ def _first_end(net: Network, lead: list, nxt: tuple[str, bool], d: float) -> tup
     """The shortest push-back path from ``lead`` through ``nxt`` that reaches its end:
     the states, joined (guideline, bounds, joints), the stop station and whether it
     stops on a straight; None when the turn onto ``nxt`` cannot be made. The taxilane
-    is followed only as far as needed, so a defect further along does not matter: a
-    piece more is joined on while the path ends before its stop (the turn's leg, or a
-    vertex near the end, may need it), and no more once it runs on past a stop on a
-    straight, towable before it or not (the tow ends there)."""
+    is followed only as far as needed, so a defect further along does not matter."""
     after = _downstream(net, nxt, SEARCH)
     best = None
     for k in range(len(after) + 1):
@@ -270,12 +267,6 @@ def _first_end(net: Network, lead: list, nxt: tuple[str, bool], d: float) -> tup
         g, bounds, _ = eased(g, bounds, net.radius)
         stop, straight = _end_station(g, bounds[len(lead)], END_PAST_TURN * d)
         if untowable(g, net.radius, stop):
-            if straight and stop < g.length - 1e-6:
-                # the vertex lies before the straight the push-back stops on, and the path
-                # already runs on past that stop: the tow ends there, so taxilane joined
-                # on beyond it is not part of the push-back (dxfturn's rule: the search
-                # ends; on Krakow's library run it changes no push-back, see CHANGELOG)
-                break
             # a vertex near the path's end may be eased once the next piece is joined on
             continue
         if stop > d + 1e-6:
