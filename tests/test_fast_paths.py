@@ -25,6 +25,9 @@ order in which a minimum is taken):
 - A line's and an arc's ``start_heading`` and ``end_heading`` are worked out on floats;
   the reference is ``heading()`` at their ends, bit for bit, and a guideline's kinks
   (its jumps wrapped at once) are those of the jumps wrapped one by one.
+- :func:`dxfturn.motion.kinematics.line_end` and ``arc_end`` work out one segment's end
+  on numpy scalars: bit for bit :func:`~dxfturn.motion.kinematics.propagate_line`'s and
+  ``propagate_arc``'s one-station arrays.
 - :func:`dxfturn.checks.obstacles._boxes_near_track` screens a movement's obstacles
   by the box of its track grown by its parts' offsets and reaches; where it finds none,
   each part's own screen (:func:`dxfturn.checks.obstacles._near_boxes`) finds none.
@@ -738,3 +741,19 @@ def test_cell_rows_from_the_table_are_the_rows_by_key(monkeypatch):
             assert a == b
         else:
             assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_a_segments_end_on_scalars_is_the_arrays_own():
+    """Lines and arcs of every kind (radius below, at and above the datum length: the
+    three closed forms), lengths from 0 to 300 m (below 1e-5 m the series branch), any
+    starting angle, both turns: the scalar end is the array's, bit for bit."""
+    from dxfturn.motion.kinematics import arc_end, line_end, propagate_arc, propagate_line
+
+    rng = np.random.default_rng(5)
+    for _ in range(20000):
+        b0, d = rng.uniform(-3.1, 3.1), rng.uniform(1.0, 40.0)
+        s = rng.uniform(0.0, 1e-5) if rng.random() < 0.2 else rng.uniform(0.0, 300.0)
+        r = d if rng.random() < 0.05 else (rng.uniform(0.5, 5.0) if rng.random() < 0.5 else rng.uniform(5.0, 2000.0))
+        sign = rng.choice([-1.0, 1.0])
+        assert line_end(b0, s, d) == propagate_line(b0, np.array([s]), d)[0]
+        assert arc_end(b0, s, r, sign, d) == propagate_arc(b0, np.array([s]), r, sign, d)[0]

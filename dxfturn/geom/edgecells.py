@@ -77,26 +77,45 @@ def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distance of each point p[k] to the segment a[k]-b[k], by the formula of GEOS's
     ``Distance::pointToSegment`` (square roots of sums, not hypot), so that it gives
     the numbers shapely's distances give (tested bit for bit)."""
+    return _to_segments(p[:, 0], p[:, 1], *segment_terms(a, b))
+
+
+def segment_terms(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, ...]:
+    """What :func:`segment_distance` works out of each segment a[k]-b[k] alone: its ends'
+    coordinates, its run and rise, their squared length and its root. Worked out once for
+    segments measured many times (a pavement's edges, a chord against its candidates) and
+    indexed, they are the same numbers."""
     dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
     len2 = dx * dx + dy * dy
-    px, py = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
-    qx, qy = p[:, 0] - b[:, 0], p[:, 1] - b[:, 1]
+    return a[:, 0], a[:, 1], b[:, 0], b[:, 1], dx, dy, len2, np.sqrt(len2)
+
+
+def _to_segments(x: np.ndarray, y: np.ndarray, ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray,
+                 dx: np.ndarray, dy: np.ndarray, len2: np.ndarray, root: np.ndarray) -> np.ndarray:
+    """:func:`segment_distance` of the points (x, y) from the segments' terms
+    (:func:`segment_terms`)."""
+    px, py = x - ax, y - ay
+    qx, qy = x - bx, y - by
     with np.errstate(divide="ignore", invalid="ignore"):
         r = (px * dx + py * dy) / len2
-        s = ((a[:, 1] - p[:, 1]) * dx - (a[:, 0] - p[:, 0]) * dy) / len2
-    across = np.abs(s) * np.sqrt(len2)
+        s = ((ay - y) * dx - (ax - x) * dy) / len2
+    across = np.abs(s) * root
     return np.where((len2 == 0) | (r <= 0.0), np.sqrt(px * px + py * py),
                     np.where(r >= 1.0, np.sqrt(qx * qx + qy * qy), across))
 
 
-def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
+def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
+                           ab: tuple | None = None, cd: tuple | None = None) -> np.ndarray:
     """Distance of each segment a[k]-b[k] to the segment c[k]-d[k], by the formula of
     GEOS's ``Distance::segmentToSegment``: 0 where they meet (by its own test), else the
     least of the four end-to-segment distances (:func:`segment_distance`). Tested bit
-    for bit against shapely, touching and crossing pairs included."""
+    for bit against shapely, touching and crossing pairs included. ``ab`` and ``cd``:
+    the segments' terms (:func:`segment_terms`) when worked out already."""
     ax, ay, bx, by, cx, cy, dx, dy = a[:, 0], a[:, 1], b[:, 0], b[:, 1], c[:, 0], c[:, 1], d[:, 0], d[:, 1]
-    out = np.minimum(np.minimum(segment_distance(a, c, d), segment_distance(b, c, d)),
-                     np.minimum(segment_distance(c, a, b), segment_distance(d, a, b)))
+    ab = segment_terms(a, b) if ab is None else ab
+    cd = segment_terms(c, d) if cd is None else cd
+    out = np.minimum(np.minimum(_to_segments(ax, ay, *cd), _to_segments(bx, by, *cd)),
+                     np.minimum(_to_segments(cx, cy, *ab), _to_segments(dx, dy, *ab)))
     boxes = ((np.minimum(ax, bx) <= np.maximum(cx, dx)) & (np.maximum(ax, bx) >= np.minimum(cx, dx))
              & (np.minimum(ay, by) <= np.maximum(cy, dy)) & (np.maximum(ay, by) >= np.minimum(cy, dy)))
     denom = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx)
@@ -105,8 +124,8 @@ def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.nd
         s = ((ay - cy) * (bx - ax) - (ax - cx) * (by - ay)) / denom
     out = np.where(boxes & (denom != 0) & (r >= 0) & (r <= 1) & (s >= 0) & (s <= 1), 0.0, out)
     # a segment of length 0 is a point (GEOS tests a-b first)
-    out = np.where((cx == dx) & (cy == dy), segment_distance(d, a, b), out)
-    return np.where((ax == bx) & (ay == by), segment_distance(a, c, d), out)
+    out = np.where((cx == dx) & (cy == dy), _to_segments(dx, dy, *ab), out)
+    return np.where((ax == bx) & (ay == by), _to_segments(ax, ay, *cd), out)
 
 
 def _slack(reach: np.ndarray, centre: np.ndarray) -> np.ndarray:
@@ -139,6 +158,7 @@ class EdgeCells:
         self.tree, self.nearest, self.area, self.cell = tree, nearest, area, float(cell)
         self.half = self.cell * np.sqrt(0.5)        # the cells' half-diagonal
         self.ends = shapely.get_coordinates(segments).reshape(-1, 2, 2)
+        self.terms = tuple(np.ascontiguousarray(t) for t in segment_terms(self.ends[:, 0], self.ends[:, 1]))
         self.rows: dict[int, int] = {}
         # per cell (row): where its segments start in ``cand``, how many, its side (+1
         # inside, -1 outside, 0 an edge may cross it)
@@ -159,7 +179,7 @@ class EdgeCells:
         row = self._row(xy)
         j, at, count = self._candidates(row)
         member = np.repeat(np.arange(len(xy)), count)
-        d = segment_distance(xy[member], self.ends[j, 0], self.ends[j, 1])
+        d = _to_segments(xy[member, 0], xy[member, 1], *(t[j] for t in self.terms))
         # every cell keeps its centre's nearest segment: no point has an empty run
         return np.minimum.reduceat(d, at), self.side[row]
 
@@ -177,8 +197,11 @@ class EdgeCells:
         k = np.flatnonzero(row >= 0)
         if len(k):
             j, at, count = self._candidates(row[k])
-            member = k[np.repeat(np.arange(len(k)), count)]
-            d = chord_segment_distance(a[member], b[member], self.ends[j, 0], self.ends[j, 1])
+            at_k = np.repeat(np.arange(len(k)), count)
+            member = k[at_k]
+            chords = segment_terms(a[k], b[k])
+            d = chord_segment_distance(a[member], b[member], self.ends[j, 0], self.ends[j, 1],
+                                       tuple(t[at_k] for t in chords), tuple(t[j] for t in self.terms))
             out[k] = np.minimum.reduceat(d, at)
         return out
 

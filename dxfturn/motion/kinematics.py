@@ -90,6 +90,37 @@ def propagate_arc(beta0: float | np.ndarray, s: np.ndarray, radius: float, sign:
     return sign * 2.0 * np.arctan2(p, q)
 
 
+def line_end(beta0: float, length: float, d: float) -> np.float64:
+    """:func:`propagate_line` of one station, on numpy scalars: the same operations in the
+    same order, so the same numbers (``tests/test_fast_paths.py``), without the arrays
+    (a motion's start works out one end per segment, thousands per route)."""
+    half = np.float64(beta0) / 2.0
+    return 2.0 * np.arctan2(np.sin(half) * np.exp(-np.float64(length) / d), np.cos(half))
+
+
+def arc_end(beta0: float, length: float, radius: float, sign: float, d: float) -> np.float64:
+    """:func:`propagate_arc` of one station, on numpy scalars (see :func:`line_end`): the
+    branch the arrays select elementwise is taken, the other not worked out."""
+    s, radius, sign = np.float64(length), np.float64(radius), np.float64(sign)
+    theta = s / radius
+    x = radius / d
+    g = x * x - 1.0
+    b0 = sign * np.float64(beta0)
+    p0, q0 = np.sin(b0 / 2.0), np.cos(b0 / 2.0)
+    hyperbolic = g >= 0
+    k = np.sqrt(np.abs(g))
+    half = k * theta / 2.0
+    c = np.float64(1.0) if hyperbolic else np.cos(half)
+    if np.abs(half) < 1e-6:     # _sinc_like's series (x**2 of an array is its square)
+        sinc = 1.0 - half * half / (3.0 if hyperbolic else 6.0)
+    else:
+        sinc = (np.tanh(half) if hyperbolic else np.sin(half)) / half
+    sigma = theta * sinc
+    p = c * p0 + sigma * (-x / 2.0 * p0 + 0.5 * q0)
+    q = c * q0 + sigma * (-0.5 * p0 + x / 2.0 * q0)
+    return sign * 2.0 * np.arctan2(p, q)
+
+
 def _rate(beta: float | np.ndarray, kappa: float | np.ndarray, d: float) -> float | np.ndarray:
     return kappa - np.sin(beta) / d
 
@@ -165,7 +196,13 @@ class Motion:
             # cannot: the steering angle takes the whole jump
             beta = float(wrap_angle(beta + kinks.get(i, 0.0)))
             self.segment_beta.append(beta)
-            beta = float(self._segment_beta(i, np.array([seg.length]))[0])
+            # each end on scalars (line_end, arc_end: the arrays' numbers); curves integrated
+            if isinstance(seg, Line):
+                beta = float(line_end(beta, seg.length, self.d))
+            elif isinstance(seg, Arc):
+                beta = float(arc_end(beta, seg.length, seg.radius, seg.sign, self.d))
+            else:
+                beta = float(self._segment_beta(i, np.array([seg.length]))[0])
 
     def _segment_beta(self, i: int, local: np.ndarray) -> np.ndarray:
         seg, b0 = self.guideline.segments[i], self.segment_beta[i]
