@@ -231,7 +231,10 @@ class Motion:
         """:meth:`beta` at stations located on the guideline (segment, local station)."""
         out = np.empty(len(idx))
         # straights and arcs at once: a densely drawn centerline has tens of thousands of them
-        b0 = np.asarray(self.segment_beta)
+        b0 = self.__dict__.get("_b0")
+        if b0 is None or len(b0) != len(self.segment_beta):
+            # the starting angles as an array once (a motion pickled without it makes it here)
+            b0 = self._b0 = np.asarray(self.segment_beta)
         straight = self.guideline._lines.row[idx] >= 0
         if straight.any():
             out[straight] = propagate_line(b0[idx[straight]], local[straight], self.d)
