@@ -757,3 +757,34 @@ def test_a_segments_end_on_scalars_is_the_arrays_own():
         sign = rng.choice([-1.0, 1.0])
         assert line_end(b0, s, d) == propagate_line(b0, np.array([s]), d)[0]
         assert arc_end(b0, s, r, sign, d) == propagate_arc(b0, np.array([s]), r, sign, d)[0]
+
+
+def test_the_end_of_a_motion_on_scalars_is_its_beta_there():
+    """Random chains of lines and arcs (1 to 40 pieces, some a few millimetres long, arcs
+    tighter and wider than the datum length), any starting angle: the steering angle at
+    the end on scalars (``Motion.end_beta``, a movement's history's state) is ``beta`` at
+    the guideline's length, bit for bit."""
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.segments import Arc, Line
+    from dxfturn.motion.kinematics import Motion
+
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        p, h, pieces = np.zeros(2), rng.uniform(-3.0, 3.0), []
+        for _ in range(int(rng.integers(1, 40))):
+            length = rng.uniform(0.001, 0.01) if rng.random() < 0.1 else rng.uniform(0.5, 80.0)
+            if rng.random() < 0.5:
+                q = p + length * np.array([np.cos(h), np.sin(h)])
+                pieces.append(Line(tuple(p), tuple(q)))
+            else:
+                r, sign = rng.uniform(2.0, 400.0), rng.choice([-1.0, 1.0])
+                c = p + sign * r * np.array([-np.sin(h), np.cos(h)])
+                arc = Arc(tuple(c), r, float(np.arctan2(p[1] - c[1], p[0] - c[0])), sign * length / r)
+                pieces.append(arc)
+                q, h = np.asarray(arc.end, float), float(arc.end_heading)
+            p = q
+            if rng.random() < 0.2:
+                h += rng.uniform(-1.0, 1.0)           # a vertex: the steering angle jumps
+        g = Guideline(pieces)
+        m = Motion(g, rng.uniform(2.0, 40.0), rng.uniform(-0.5, 0.5))
+        assert m.end_beta() == m.beta(np.array([g.length]))[0]

@@ -99,6 +99,17 @@ def tangent_length(radius: float, turn: float) -> float:
 
 
 def corner_arc(a: Segment, b: Segment, radius: float, reach: float = 0.0) -> tuple[Joint | None, str]:
+    """:func:`_corner_arc`, remembered: a pure function of its legs (frozen pieces,
+    compared and hashed by their values) and numbers. A push-back's path is eased again
+    for each piece joined on, and its corners' fits try the same pairs of legs each time
+    (a free-form curve, which does not hash, is worked out every time)."""
+    try:
+        return _remembered_corner_arc(a, b, radius, reach)
+    except TypeError:
+        return _corner_arc(a, b, radius, reach)
+
+
+def _corner_arc(a: Segment, b: Segment, radius: float, reach: float = 0.0) -> tuple[Joint | None, str]:
     """The arc of ``radius`` tangent to the leg ``a`` (travelled to its end) and the leg
     ``b`` (travelled from its start), each a line or an arc.
 
@@ -307,6 +318,10 @@ def _arc_from(p: np.ndarray, h: float, q: np.ndarray) -> Line | Arc:
     sign = 1.0 if r > 0 else -1.0
     sweep = sign * float(np.mod(sign * (a1 - a0), 2.0 * math.pi))
     return Arc(tuple(centre), abs(r), a0, sweep)
+
+
+#: :func:`_corner_arc` remembered (some 40,000 legs' pairs, a few MB).
+_remembered_corner_arc = functools.lru_cache(maxsize=1 << 16)(_corner_arc)
 
 
 def fit_corner(before: Sequence[Segment], after: Sequence[Segment], radius: float, reach: float = 0.0,

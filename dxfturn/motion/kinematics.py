@@ -248,6 +248,23 @@ class Motion:
             out[rest[m]] = self._segment_beta(i, local[rest[m]])
         return wrap_angle(out)
 
+    def end_beta(self) -> float:
+        """The steering angle at the guideline's end: ``beta`` there, the same number
+        (the segment :meth:`~dxfturn.geom.guideline.Guideline.locate` finds, its closed form
+        on scalars, wrapped as the arrays are) without the guideline's arrays, which a
+        movement's history, asked for its end only, would make for nothing."""
+        g = self.guideline
+        s = float(np.clip(g.length, 0.0, g.length))
+        i = int(np.clip(np.searchsorted(g.starts, s, side="right") - 1, 0, len(g.segments) - 1))
+        seg, local = g.segments[i], s - g.starts[i]
+        if isinstance(seg, Line):
+            out = line_end(self.segment_beta[i], local, self.d)
+        elif isinstance(seg, Arc):
+            out = arc_end(self.segment_beta[i], local, seg.radius, seg.sign, self.d)
+        else:
+            out = self._segment_beta(i, np.array([local]))[0]
+        return float(wrap_angle(float(out)))
+
     def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""
         s = np.atleast_1d(np.asarray(s, dtype=float))

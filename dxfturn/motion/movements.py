@@ -320,7 +320,7 @@ def _start_state(states_before: Sequence[tuple[str, bool]], net: Network, d: flo
         return memo[key]
     try:
         g = chain(net, states_before)
-        beta = float(Motion(g, d).beta(np.array([g.length]))[0])
+        beta = Motion(g, d).end_beta()
     except Undrivable:
         beta = 0.0
     if memo is not None:
