@@ -788,3 +788,59 @@ def test_the_end_of_a_motion_on_scalars_is_its_beta_there():
         g = Guideline(pieces)
         m = Motion(g, rng.uniform(2.0, 40.0), rng.uniform(-0.5, 0.5))
         assert m.end_beta() == m.beta(np.array([g.length]))[0]
+
+
+def test_stretches_shown_clear_at_once_are_each_clear():
+    """Where the stretches of a movement are shown clear of every obstacle at once
+    (:func:`dxfturn.checks.obstacles.stretches_clear`), each stretch's own screen finds
+    nothing near too: random routes of lines and arcs, an A320's parts, buildings placed
+    around the route at up to 400 m, stretches with clearances of 4.5 to 10.5 m."""
+    from dxfturn.checks.engine import _Kinematic
+    from dxfturn.checks.obstacles import SEARCH_EXTRA, _pairs_in_reach, _required, stretches_clear
+    from dxfturn.checks.parts import aircraft_parts
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.segments import Arc, Line
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.motion.sampling import sample_stations
+
+    ac = aircraft.find_aircraft("A320")
+    parts = aircraft_parts(ac)
+    rng = np.random.default_rng(13)
+    shown = kept = 0
+    for _ in range(80):
+        p, h, pieces = np.zeros(2), rng.uniform(-3.0, 3.0), []
+        for _ in range(int(rng.integers(1, 5))):
+            length = rng.uniform(20.0, 120.0)
+            if rng.random() < 0.5:
+                q = p + length * np.array([np.cos(h), np.sin(h)])
+                pieces.append(Line(tuple(p), tuple(q)))
+            else:
+                r, sign = rng.uniform(40.0, 200.0), rng.choice([-1.0, 1.0])
+                c = p + sign * r * np.array([-np.sin(h), np.cos(h)])
+                arc = Arc(tuple(c), r, float(np.arctan2(p[1] - c[1], p[0] - c[0])), sign * length / r)
+                pieces.append(arc)
+                q, h = np.asarray(arc.end, float), float(arc.end_heading)
+            p = q
+        g = Guideline(pieces)
+        motion = Motion(g, ac.datum_length("cockpit"))
+        kin = _Kinematic(motion)
+        stations = sample_stations(motion, 1.0, None, 1.0, kin.heading)
+        centre = g.point(np.array([rng.uniform(0.0, g.length)]))[0]
+        corners = centre + rng.uniform(-400.0, 400.0, (3, 2))
+        obstacles = [shapely.box(*xy, *(xy + rng.uniform(5.0, 60.0, 2))) for xy in corners]
+        cuts = np.sort(rng.uniform(0.0, g.length, int(rng.integers(1, 4))))
+        ends = np.concatenate([[0.0], cuts, [g.length]])
+        todo = []
+        for a, b in zip(ends[:-1], ends[1:]):
+            inside = stations[(stations >= a) & (stations <= b)]
+            st = np.concatenate([[a] if not len(inside) or inside[0] > a else [], inside,
+                                 [b] if not len(inside) or inside[-1] < b else []])
+            todo.append((st, float(rng.uniform(4.5, 10.5))))
+        clear = stretches_clear(kin, parts, obstacles, [st for st, _ in todo], [c for _, c in todo], SEARCH_EXTRA)
+        own = [_pairs_in_reach(kin, parts, np.asarray(obstacles, dtype=object), st,
+                               _required(c, [q.name for q in parts]), SEARCH_EXTRA) is None for st, c in todo]
+        assert not clear or all(own)
+        shown += clear
+        kept += not clear and all(own)
+    # most shown clear at once; some near an obstacle (not clear), so the claim is tested both ways
+    assert shown >= 25 and shown + kept < 80, (shown, kept)

@@ -188,6 +188,47 @@ def _boxes_near_track(u: np.ndarray, parts: Sequence[Part], reaches: Sequence[fl
                  & (boxes[:, 3] >= lo[1] - r)).any())
 
 
+def _reaches(kin: _Kinematic, parts: Sequence[Part], st: np.ndarray, req_part: np.ndarray,
+             search_extra: float) -> list[float]:
+    """How far from each part's centre an obstacle is looked for on stations ``st``
+    (:func:`_pairs_in_reach`)."""
+    hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
+    reaches = []
+    for i, p in enumerate(parts):
+        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
+        reaches.append(p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max))
+    return reaches
+
+
+def _clear_of_known(kin: _Kinematic, parts: Sequence[Part], st: np.ndarray, reaches: Sequence[float],
+                    boxes: np.ndarray) -> bool:
+    """Whether no part comes within its reach of an obstacle's box at stations ``st``,
+    shown from the poses already made (a stretch's ends are new stations): U is at most
+    speed(0) per metre of station from the nearest one, doubled for the numerical
+    curves' slack (the engine's). False when it cannot be shown so."""
+    known = kin.nearest_known(st)
+    if known is None:
+        return False
+    u0, off = known
+    extra = 2.0 * float(off.max()) * float(np.max(kin.speed(0.0)))
+    return not _boxes_near_track(u0, parts, [r + extra for r in reaches], boxes)
+
+
+def stretches_clear(kin: _Kinematic, parts: Sequence[Part], obstacles: Sequence, stations: Sequence[np.ndarray],
+                    clearances: Sequence, search_extra: float) -> bool:
+    """Whether the screen of :func:`_pairs_in_reach` finds nothing near on every one of
+    the stretches (its stations and clearance each): shown once for all of them, on all
+    their stations with the largest clearance and step of any (each stretch's own
+    screen tests a smaller box grown by less, so it finds nothing either)."""
+    geoms, _, _ = _obstacle_items(obstacles)
+    if not len(geoms) or not stations:
+        return False
+    req = np.max([_required(c, [p.name for p in parts]) for c in clearances], axis=0)
+    st = np.concatenate(stations)
+    reaches = np.max([_reaches(kin, parts, s, req, search_extra) for s in stations], axis=0)
+    return _clear_of_known(kin, parts, st, list(reaches), shapely.bounds(geoms))
+
+
 def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, st: np.ndarray,
                     req_part: np.ndarray, search_extra: float) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(part index, obstacle index, station index) of every sample where an obstacle
@@ -199,20 +240,9 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
     neighbouring samples is clear by more than C + ``search_extra`` between them.
     """
     boxes = shapely.bounds(geoms)
-    hmax = float(np.max(np.diff(st))) if len(st) > 1 else 0.0
-    reaches = []
-    for i, p in enumerate(parts):
-        c = max(float(req_part[i]), 0.0) if np.isfinite(req_part[i]) else 0.0
-        reaches.append(p.radius + c + search_extra + 0.5 * hmax * kin.speed(p.r_max))
-    known = kin.nearest_known(st)
-    if known is not None:
-        # first from the poses already made (a stretch's ends are new stations): U is at
-        # most speed(0) per metre of station from the nearest one, doubled for the
-        # numerical curves' slack (the engine's)
-        u0, off = known
-        extra = 2.0 * float(off.max()) * float(np.max(kin.speed(0.0)))
-        if not _boxes_near_track(u0, parts, [r + extra for r in reaches], boxes):
-            return None
+    reaches = _reaches(kin, parts, st, req_part, search_extra)
+    if _clear_of_known(kin, parts, st, reaches, boxes):
+        return None
     u, e, n = kin.frames(st)
     if not _boxes_near_track(u, parts, reaches, boxes):
         return None
@@ -241,7 +271,7 @@ def _pairs_in_reach(kin: _Kinematic, parts: Sequence[Part], geoms: np.ndarray, s
 
 def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_range=None, step=1.0,
                         max_step=MAX_STEP, stations=None, search_extra=SEARCH_EXTRA, parts=None,
-                        vertical=None, overflights=None, kinematic=None):
+                        vertical=None, overflights=None, kinematic=None, clear=False):
     """Clearance from each part of the moving plan outline to the obstacles.
 
     Parameters
@@ -269,6 +299,8 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
         object closer in plan than C, their heights apart by ``vertical`` or more).
     kinematic : _Kinematic, optional
         See :func:`~dxfturn.checks.gear.gear_margins`.
+    clear : bool
+        No obstacle comes near, already shown (:func:`stretches_clear`): none is measured.
 
     Returns
     -------
@@ -289,7 +321,7 @@ def obstacle_clearances(motion, aircraft, obstacles, clearance=None, station_ran
            for i, p in enumerate(parts)}
     if not len(geoms) or len(st) == 0:
         return out, [], notes
-    pairs = _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra)
+    pairs = None if clear else _pairs_in_reach(kin, parts, geoms, st, req_part, search_extra)
     if pairs is None:
         return out, [], [none_near_note(lab, search_extra) for lab in out]
     pp, po, ps = pairs

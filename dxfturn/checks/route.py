@@ -10,7 +10,7 @@ from dxfturn.motion.sampling import sample_stations
 
 from dxfturn.checks.engine import MAX_STEP, _Kinematic
 from dxfturn.checks.gear import gear_margins
-from dxfturn.checks.obstacles import SEARCH_EXTRA, none_near_note, obstacle_clearances
+from dxfturn.checks.obstacles import SEARCH_EXTRA, none_near_note, obstacle_clearances, stretches_clear
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.checks.steering import steering_checks
 from dxfturn.checks.tug import tug_clearance
@@ -158,15 +158,20 @@ def _stretched_clearances(motion: Motion, aircraft: Aircraft, obstacles: list,
     """
     out, violations, notes = {}, [], []
     parts = aircraft_parts(aircraft, heights=vertical is not None)      # cut once for every stretch
+    todo = []
     for a, b, c in stretches:
         inside = stations[(stations >= a) & (stations <= b)]
         st = np.concatenate([[a] if not len(inside) or inside[0] > a else [], inside,
                              [b] if not len(inside) or inside[-1] < b else []])
-        if b - a <= 1e-9:
-            continue
+        if b - a > 1e-9:
+            todo.append((st, c))
+    # most movements pass no object at all: shown once for all their stretches
+    clear = kinematic is not None and stretches_clear(kinematic, parts, obstacles, [st for st, _ in todo],
+                                                      [c for _, c in todo], search_extra)
+    for st, c in todo:
         minima, v, n = obstacle_clearances(motion, aircraft, obstacles, c, stations=st, search_extra=search_extra,
                                            parts=parts, vertical=vertical, overflights=overflights,
-                                           kinematic=kinematic)
+                                           kinematic=kinematic, clear=clear)
         violations += v
         notes += [x for x in n if x not in notes and not x.startswith("no obstacle within ")]
         for label, m in minima.items():
