@@ -121,10 +121,26 @@ def for_radius(net: Network, radius: float, fits: tuple[dict, list] | None = Non
     return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
 
 
+#: The last network's corner fits by radius (:func:`corner_fits`): the network held, so
+#: that it is known by identity; a fleet's aircraft turn at a few radii (4 in the library).
+_FITS: list = [None, {}]
+
+
 def corner_fits(net: Network, radius: float) -> tuple[dict, list]:
     """(the joint of each corner passage whose arc fits at ``radius``, the kinks: those
     whose arc does not fit and that turn more than ``DRIVEN_AS_DRAWN``, with why), as
-    :func:`for_radius` reads them."""
+    :func:`for_radius` reads them; remembered for the last network (a pure function of
+    the network and the radius), each caller given its own dict and list."""
+    if _FITS[0] is not net:
+        _FITS[:] = [net, {}]
+    if radius not in _FITS[1]:
+        _FITS[1][radius] = _corner_fits(net, radius)
+    joints, kinks = _FITS[1][radius]
+    return dict(joints), list(kinks)
+
+
+def _corner_fits(net: Network, radius: float) -> tuple[dict, list]:
+    """:func:`corner_fits` worked out."""
     joints, kinks = {}, []
     for n, a, out, turn in net.corners:
         reach = 2.0 * radius + 10.0
