@@ -844,3 +844,27 @@ def test_stretches_shown_clear_at_once_are_each_clear():
         kept += not clear and all(own)
     # most shown clear at once; some near an obstacle (not clear), so the claim is tested both ways
     assert shown >= 25 and shown + kept < 80, (shown, kept)
+
+
+def test_gear_values_on_the_grid_are_the_values_channel_by_channel():
+    """The gear check's first samples, every tyre edge at every station with the
+    stations' poses looked up once (``_GearProblem.grid_values``), are its values asked
+    channel by channel, bit for bit: an A320 on a curving route over a wobbly pavement."""
+    from dxfturn.checks.engine import _Kinematic
+    from dxfturn.checks.gear import _GearProblem, gear_points
+    from dxfturn.geom.guideline import Guideline
+    from dxfturn.geom.pavement import PavementIndex
+    from dxfturn.geom.segments import Arc, Line
+    from dxfturn.motion.kinematics import Motion
+
+    ac = aircraft.find_aircraft("A320")
+    arc = Arc((60.0, 50.0), 50.0, -np.pi / 2, np.pi / 2)
+    g = Guideline([Line((0.0, 0.0), (60.0, 0.0)), arc, Line(tuple(arc.end), (110.0, 120.0))])
+    t = np.linspace(0.0, 2.0 * np.pi, 700, endpoint=False)
+    wobble = 140.0 + 3.0 * np.sin(9.0 * t)
+    index = PavementIndex(shapely.Polygon(np.stack([55.0 + wobble * np.cos(t), 50.0 + wobble * np.sin(t)], axis=1)))
+    kin = _Kinematic(Motion(g, ac.datum_length("cockpit")))
+    problem = _GearProblem(kin, [(p[2], p[3]) for p in gear_points(ac)], index)
+    st = np.linspace(0.0, g.length, 337)
+    ch, s = np.repeat(np.arange(len(problem.pts)), len(st)), np.tile(st, len(problem.pts))
+    assert np.array_equal(problem.grid_values(st), problem.values(ch, s))

@@ -314,7 +314,10 @@ def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, re
 def _initial(problem: Problem, n_channels: int, stations: np.ndarray) -> Samples:
     ch = np.repeat(np.arange(n_channels), len(stations))
     s = np.tile(stations, n_channels)
-    return ch, s, problem.values(ch, s), np.zeros(len(s), bool)
+    # every channel at every station: a problem that can, takes the stations' poses once
+    grid = getattr(problem, "grid_values", None)
+    f = grid(stations) if grid is not None else problem.values(ch, s)
+    return ch, s, f, np.zeros(len(s), bool)
 
 
 def _required(value: float | Mapping[str, float] | None, parts: Sequence[str],

@@ -88,6 +88,14 @@ class _GearProblem:
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return self.index.signed_distance(self.positions(ch, s))
 
+    def grid_values(self, stations: np.ndarray) -> np.ndarray:
+        """:meth:`values` of every channel at every station, channel after channel (as the
+        engine's first samples are): the stations' frames looked up once, each position
+        the same sum in the same order as :meth:`positions`."""
+        u, e, n = self.kin.frames(stations)
+        p = self.pts[:, None, :]
+        return self.index.signed_distance((u[None] + p[..., :1] * e[None] + p[..., 1:] * n[None]).reshape(-1, 2))
+
     def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
                     fb: np.ndarray) -> np.ndarray:
         return 0.5 * (fa + fb - (sb - sa) * self.kin.speed(self.r[ch]))
