@@ -453,3 +453,42 @@ def nose_in_stand(folder: Path, kind: str = "misc", name: str = "s.dxf") -> Path
     p = msp.add_point((0, 60), dxfattribs={"layer": "STANDS"})
     p.set_xdata("AIRPORT_SRC", [(1000, "name=Stand 5"), (1000, "heading_true=0.0"), (1000, f"type={kind}")])
     return save(folder, doc, name)
+
+
+def digitised_curve(rng: np.random.Generator, n: int, radius: float, forward: bool, heading: float = 0.0) -> list:
+    """A curve of ``radius`` digitised as ``n`` chords of about a metre, with 1 cm noise,
+    ending (``forward`` False) or starting at the origin, leaving it at ``heading``."""
+    from dxfturn.geom.segments import Line
+
+    ang = np.cumsum(rng.uniform(0.5, 1.5, n)) / radius
+    pts = radius * np.stack([np.sin(ang), 1.0 - np.cos(ang)], axis=1) + rng.normal(0.0, 0.01, (n, 2))
+    pts = np.vstack([[0.0, 0.0], pts])
+    if not forward:
+        pts = -pts[::-1]
+    c, s = math.cos(heading), math.sin(heading)
+    pts = pts @ np.array([[c, s], [-s, c]])
+    return [Line(tuple(p), tuple(q)) for p, q in zip(pts[:-1], pts[1:])]
+
+
+def random_chain(rng: np.random.Generator, pieces: int, length, radius, vertex: float = 0.0) -> list:
+    """``pieces`` lines and arcs end to end from the origin in a random direction, each
+    tangent to the one before (or at a vertex of up to 1 radian, with probability
+    ``vertex``); ``length()`` and ``radius()`` draw each piece's length and arc radius."""
+    from dxfturn.geom.segments import Arc, Line
+
+    p, h, out = np.zeros(2), rng.uniform(-3.0, 3.0), []
+    for _ in range(pieces):
+        size = length()
+        if rng.random() < 0.5:
+            q = p + size * np.array([np.cos(h), np.sin(h)])
+            out.append(Line(tuple(p), tuple(q)))
+        else:
+            r, sign = radius(), rng.choice([-1.0, 1.0])
+            c = p + sign * r * np.array([-np.sin(h), np.cos(h)])
+            arc = Arc(tuple(c), r, float(np.arctan2(p[1] - c[1], p[0] - c[0])), sign * size / r)
+            out.append(arc)
+            q, h = np.asarray(arc.end, float), float(arc.end_heading)
+        p = q
+        if rng.random() < vertex:
+            h += rng.uniform(-1.0, 1.0)           # a vertex: the steering angle jumps
+    return out

@@ -17,6 +17,7 @@ import math
 import numpy as np
 import pytest
 
+from conftest import digitised_curve
 from dxfturn.geom import joints
 from dxfturn.geom.cornerscreen import unfit_pairs
 from dxfturn.geom.joints import COLLINEAR_TURN, corner_arc, fit_corner
@@ -58,24 +59,11 @@ def test_no_pair_screened_out_takes_an_arc():
     assert screened >= 0.95 * refused
 
 
-def _digitised(rng: np.random.Generator, n: int, radius: float, forward: bool, heading: float = 0.0) -> list[Line]:
-    """A curve of ``radius`` digitised as ``n`` chords of about a metre, with 1 cm noise,
-    ending (``forward`` False) or starting at the origin, leaving it at ``heading``."""
-    ang = np.cumsum(rng.uniform(0.5, 1.5, n)) / radius
-    pts = radius * np.stack([np.sin(ang), 1.0 - np.cos(ang)], axis=1) + rng.normal(0.0, 0.01, (n, 2))
-    pts = np.vstack([[0.0, 0.0], pts])
-    if not forward:
-        pts = -pts[::-1]
-    c, s = math.cos(heading), math.sin(heading)
-    pts = pts @ np.array([[c, s], [-s, c]])
-    return [Line(tuple(p), tuple(q)) for p, q in zip(pts[:-1], pts[1:])]
-
-
 @pytest.mark.parametrize("seed", range(6))
 def test_fit_corner_finds_the_same_joint_with_the_screen(seed, monkeypatch):
     rng = np.random.default_rng(seed)
-    before = _digitised(rng, 60, rng.uniform(15.0, 80.0), False)
-    after = _digitised(rng, 60, rng.uniform(15.0, 80.0), True, rng.uniform(0.5, 1.5) * rng.choice([-1, 1]))
+    before = digitised_curve(rng, 60, rng.uniform(15.0, 80.0), False)
+    after = digitised_curve(rng, 60, rng.uniform(15.0, 80.0), True, rng.uniform(0.5, 1.5) * rng.choice([-1, 1]))
     for radius in (5.0, 20.0, 45.0, 120.0):
         joints._first_fit.cache_clear()
         joints.HORIZONS.clear()

@@ -38,6 +38,7 @@ import numpy as np
 import pytest
 import shapely
 
+from conftest import random_chain
 import dxfturn
 from dxfturn.rules import aircraft
 from dxfturn.geom import extrema
@@ -765,26 +766,13 @@ def test_the_end_of_a_motion_on_scalars_is_its_beta_there():
     the end on scalars (``Motion.end_beta``, a movement's history's state) is ``beta`` at
     the guideline's length, bit for bit."""
     from dxfturn.geom.guideline import Guideline
-    from dxfturn.geom.segments import Arc, Line
     from dxfturn.motion.kinematics import Motion
 
     rng = np.random.default_rng(9)
     for _ in range(300):
-        p, h, pieces = np.zeros(2), rng.uniform(-3.0, 3.0), []
-        for _ in range(int(rng.integers(1, 40))):
-            length = rng.uniform(0.001, 0.01) if rng.random() < 0.1 else rng.uniform(0.5, 80.0)
-            if rng.random() < 0.5:
-                q = p + length * np.array([np.cos(h), np.sin(h)])
-                pieces.append(Line(tuple(p), tuple(q)))
-            else:
-                r, sign = rng.uniform(2.0, 400.0), rng.choice([-1.0, 1.0])
-                c = p + sign * r * np.array([-np.sin(h), np.cos(h)])
-                arc = Arc(tuple(c), r, float(np.arctan2(p[1] - c[1], p[0] - c[0])), sign * length / r)
-                pieces.append(arc)
-                q, h = np.asarray(arc.end, float), float(arc.end_heading)
-            p = q
-            if rng.random() < 0.2:
-                h += rng.uniform(-1.0, 1.0)           # a vertex: the steering angle jumps
+        pieces = random_chain(rng, int(rng.integers(1, 40)),
+                              lambda: rng.uniform(0.001, 0.01) if rng.random() < 0.1 else rng.uniform(0.5, 80.0),
+                              lambda: rng.uniform(2.0, 400.0), vertex=0.2)
         g = Guideline(pieces)
         m = Motion(g, rng.uniform(2.0, 40.0), rng.uniform(-0.5, 0.5))
         assert m.end_beta() == m.beta(np.array([g.length]))[0]
@@ -799,7 +787,6 @@ def test_stretches_shown_clear_at_once_are_each_clear():
     from dxfturn.checks.obstacles import SEARCH_EXTRA, _pairs_in_reach, _required, stretches_clear
     from dxfturn.checks.parts import aircraft_parts
     from dxfturn.geom.guideline import Guideline
-    from dxfturn.geom.segments import Arc, Line
     from dxfturn.motion.kinematics import Motion
     from dxfturn.motion.sampling import sample_stations
 
@@ -808,19 +795,8 @@ def test_stretches_shown_clear_at_once_are_each_clear():
     rng = np.random.default_rng(13)
     shown = kept = 0
     for _ in range(80):
-        p, h, pieces = np.zeros(2), rng.uniform(-3.0, 3.0), []
-        for _ in range(int(rng.integers(1, 5))):
-            length = rng.uniform(20.0, 120.0)
-            if rng.random() < 0.5:
-                q = p + length * np.array([np.cos(h), np.sin(h)])
-                pieces.append(Line(tuple(p), tuple(q)))
-            else:
-                r, sign = rng.uniform(40.0, 200.0), rng.choice([-1.0, 1.0])
-                c = p + sign * r * np.array([-np.sin(h), np.cos(h)])
-                arc = Arc(tuple(c), r, float(np.arctan2(p[1] - c[1], p[0] - c[0])), sign * length / r)
-                pieces.append(arc)
-                q, h = np.asarray(arc.end, float), float(arc.end_heading)
-            p = q
+        pieces = random_chain(rng, int(rng.integers(1, 5)), lambda: rng.uniform(20.0, 120.0),
+                              lambda: rng.uniform(40.0, 200.0))
         g = Guideline(pieces)
         motion = Motion(g, ac.datum_length("cockpit"))
         kin = _Kinematic(motion)

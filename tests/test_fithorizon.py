@@ -15,23 +15,11 @@ import math
 import numpy as np
 import pytest
 
+from conftest import digitised_curve
 from dxfturn.geom import joints
 from dxfturn.geom.fithorizon import FitHorizons
 from dxfturn.geom.joints import fit_corner
 from dxfturn.geom.segments import Arc, Line
-
-
-def _digitised(rng: np.random.Generator, n: int, radius: float, forward: bool, heading: float = 0.0) -> list:
-    """A curve of ``radius`` digitised as ``n`` chords of about a metre, with 1 cm noise,
-    ending (``forward`` False) or starting at the origin, leaving it at ``heading``."""
-    ang = np.cumsum(rng.uniform(0.5, 1.5, n)) / radius
-    pts = radius * np.stack([np.sin(ang), 1.0 - np.cos(ang)], axis=1) + rng.normal(0.0, 0.01, (n, 2))
-    pts = np.vstack([[0.0, 0.0], pts])
-    if not forward:
-        pts = -pts[::-1]
-    c, s = math.cos(heading), math.sin(heading)
-    pts = pts @ np.array([[c, s], [-s, c]])
-    return [Line(tuple(p), tuple(q)) for p, q in zip(pts[:-1], pts[1:])]
 
 
 def _grown(rng: np.random.Generator, path: list, pieces: int) -> list:
@@ -75,9 +63,9 @@ def test_a_fit_remembered_by_its_deciding_pieces_is_the_fit_made_afresh(seed, mo
 
     monkeypatch.setattr(kept, "known", counted)
     for _ in range(4):
-        before = _digitised(rng, 40, rng.uniform(15.0, 80.0), False)
+        before = digitised_curve(rng, 40, rng.uniform(15.0, 80.0), False)
         turn = rng.uniform(0.3, 1.5) * rng.choice([-1, 1])
-        after = _grown(rng, _digitised(rng, int(rng.integers(1, 6)), rng.uniform(15.0, 80.0), True, turn), 12)
+        after = _grown(rng, digitised_curve(rng, int(rng.integers(1, 6)), rng.uniform(15.0, 80.0), True, turn), 12)
         for radius in (5.0, 20.0, 45.0):
             # as a push-back's path grows: the same corner, the pieces ahead one more each time
             for m in range(1, len(after) + 1):
