@@ -182,6 +182,11 @@ class _Kinematic:
         return self.slack[seg] * h * h / 8.0 * (k + 2.0 * smax / self.d) * self.speed(r)
 
 
+def _place(u: np.ndarray, e: np.ndarray, n: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """World coordinates (n, k, 2) of body points pts (k, 2) at poses (u, e, n) (n, 2)."""
+    return u[:, None, :] + pts[None, :, :1] * e[:, None, :] + pts[None, :, 1:] * n[:, None, :]
+
+
 # --------------------------------------------------------------------------- engine
 
 

@@ -8,8 +8,8 @@ import numpy as np
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _may_keep, _refine, _required,
-                                   _summaries)
+from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _initial, _Kinematic, _may_keep, _place, _refine,
+                                   _required, _summaries)
 from dxfturn.geom.pavement import PavementIndex
 from dxfturn.model import Violation
 
@@ -92,9 +92,8 @@ class _GearProblem:
         """:meth:`values` of every channel at every station, channel after channel (as the
         engine's first samples are): the stations' frames looked up once, each position
         the same sum in the same order as :meth:`positions`."""
-        u, e, n = self.kin.frames(stations)
-        p = self.pts[:, None, :]
-        return self.index.signed_distance((u[None] + p[..., :1] * e[None] + p[..., 1:] * n[None]).reshape(-1, 2))
+        placed = _place(*self.kin.frames(stations), self.pts)      # (station, channel, 2)
+        return self.index.signed_distance(placed.transpose(1, 0, 2).reshape(-1, 2))
 
     def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
                     fb: np.ndarray) -> np.ndarray:

@@ -25,7 +25,8 @@ from shapely import STRtree
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import MAX_STEP, TOL_VALUE, _add_overall, _Kinematic, _may_keep, _refine, _required, _summaries
+from dxfturn.checks.engine import (MAX_STEP, TOL_VALUE, _add_overall, _Kinematic, _may_keep, _place, _refine, _required,
+                                   _summaries)
 from dxfturn.checks.parts import aircraft_parts
 from dxfturn.model import HeightBand, Overflight, Violation
 
@@ -40,11 +41,6 @@ SEARCH_EXTRA = 10.0
 #: What an unknown height is taken as: from the ground up, without limit.
 WALL = HeightBand(0.0, math.inf, "height unknown: a wall from the ground up", known=False)
 
-
-
-def _place(u: np.ndarray, e: np.ndarray, n: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """World coordinates (n, k, 2) of body points pts (k, 2) at poses (u, e, n) (n, 2)."""
-    return u[:, None, :] + pts[None, :, :1] * e[:, None, :] + pts[None, :, 1:] * n[:, None, :]
 
 
 class _ObstacleProblem:

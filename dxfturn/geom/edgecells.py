@@ -104,16 +104,19 @@ def _to_segments(x: np.ndarray, y: np.ndarray, ax: np.ndarray, ay: np.ndarray, b
                     np.where(r >= 1.0, np.sqrt(qx * qx + qy * qy), across))
 
 
-def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
-                           ab: tuple | None = None, cd: tuple | None = None) -> np.ndarray:
+def chord_segment_distance(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
     """Distance of each segment a[k]-b[k] to the segment c[k]-d[k], by the formula of
     GEOS's ``Distance::segmentToSegment``: 0 where they meet (by its own test), else the
     least of the four end-to-segment distances (:func:`segment_distance`). Tested bit
-    for bit against shapely, touching and crossing pairs included. ``ab`` and ``cd``:
-    the segments' terms (:func:`segment_terms`) when worked out already."""
-    ax, ay, bx, by, cx, cy, dx, dy = a[:, 0], a[:, 1], b[:, 0], b[:, 1], c[:, 0], c[:, 1], d[:, 0], d[:, 1]
-    ab = segment_terms(a, b) if ab is None else ab
-    cd = segment_terms(c, d) if cd is None else cd
+    for bit against shapely, touching and crossing pairs included."""
+    return _chord_to_segments(segment_terms(a, b), segment_terms(c, d))
+
+
+def _chord_to_segments(ab: tuple, cd: tuple) -> np.ndarray:
+    """:func:`chord_segment_distance` from the two segments' terms (:func:`segment_terms`),
+    their ends' coordinates read from them."""
+    ax, ay, bx, by = ab[:4]
+    cx, cy, dx, dy = cd[:4]
     out = np.minimum(np.minimum(_to_segments(ax, ay, *cd), _to_segments(bx, by, *cd)),
                      np.minimum(_to_segments(cx, cy, *ab), _to_segments(dx, dy, *ab)))
     boxes = ((np.minimum(ax, bx) <= np.maximum(cx, dx)) & (np.maximum(ax, bx) >= np.minimum(cx, dx))
@@ -198,10 +201,8 @@ class EdgeCells:
         if len(k):
             j, at, count = self._candidates(row[k])
             at_k = np.repeat(np.arange(len(k)), count)
-            member = k[at_k]
             chords = segment_terms(a[k], b[k])
-            d = chord_segment_distance(a[member], b[member], self.ends[j, 0], self.ends[j, 1],
-                                       tuple(t[at_k] for t in chords), tuple(t[j] for t in self.terms))
+            d = _chord_to_segments(tuple(t[at_k] for t in chords), tuple(t[j] for t in self.terms))
             out[k] = np.minimum.reduceat(d, at)
         return out
 

@@ -196,13 +196,18 @@ class Motion:
             # cannot: the steering angle takes the whole jump
             beta = float(wrap_angle(beta + kinks.get(i, 0.0)))
             self.segment_beta.append(beta)
-            # each end on scalars (line_end, arc_end: the arrays' numbers); curves integrated
-            if isinstance(seg, Line):
-                beta = float(line_end(beta, seg.length, self.d))
-            elif isinstance(seg, Arc):
-                beta = float(arc_end(beta, seg.length, seg.radius, seg.sign, self.d))
-            else:
-                beta = float(self._segment_beta(i, np.array([seg.length]))[0])
+            beta = self._segment_end(i, seg.length)
+
+    def _segment_end(self, i: int, local: float) -> float:
+        """``_segment_beta`` of segment ``i`` at one local station: lines and arcs on
+        scalars (:func:`line_end`, :func:`arc_end`: the arrays' numbers), curves
+        integrated."""
+        seg, b0 = self.guideline.segments[i], self.segment_beta[i]
+        if isinstance(seg, Line):
+            return float(line_end(b0, local, self.d))
+        if isinstance(seg, Arc):
+            return float(arc_end(b0, local, seg.radius, seg.sign, self.d))
+        return float(self._segment_beta(i, np.array([local]))[0])
 
     def _segment_beta(self, i: int, local: np.ndarray) -> np.ndarray:
         seg, b0 = self.guideline.segments[i], self.segment_beta[i]
@@ -256,14 +261,7 @@ class Motion:
         g = self.guideline
         s = float(np.clip(g.length, 0.0, g.length))
         i = int(np.clip(np.searchsorted(g.starts, s, side="right") - 1, 0, len(g.segments) - 1))
-        seg, local = g.segments[i], s - g.starts[i]
-        if isinstance(seg, Line):
-            out = line_end(self.segment_beta[i], local, self.d)
-        elif isinstance(seg, Arc):
-            out = arc_end(self.segment_beta[i], local, seg.radius, seg.sign, self.d)
-        else:
-            out = self._segment_beta(i, np.array([local]))[0]
-        return float(wrap_angle(float(out)))
+        return float(wrap_angle(self._segment_end(i, s - g.starts[i])))
 
     def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""
