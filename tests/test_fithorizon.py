@@ -42,7 +42,9 @@ def _grown(rng: np.random.Generator, path: list, pieces: int) -> list:
 
 
 def _fresh(before: list, after: list, radius: float) -> tuple:
+    """The fit with nothing remembered: no fit, no horizon, no corner arc."""
     joints._first_fit.cache_clear()
+    joints._remembered_corner_arc.cache_clear()
     joints.HORIZONS.clear()
     return fit_corner(before, after, radius)
 
