@@ -843,4 +843,119 @@ def test_gear_values_on_the_grid_are_the_values_channel_by_channel():
     problem = _GearProblem(kin, [(p[2], p[3]) for p in gear_points(ac)], index)
     st = np.linspace(0.0, g.length, 337)
     ch, s = np.repeat(np.arange(len(problem.pts)), len(st)), np.tile(st, len(problem.pts))
-    assert np.array_equal(problem.grid_values(st), problem.values(ch, s))
+    f, lower = problem.grid_values(st)
+    # a pavement without a tree is measured everywhere (see the next test for one with)
+    assert not lower.any() and np.array_equal(f, problem.values(ch, s))
+
+
+def test_refinement_from_lower_bounds_is_the_refinement_from_the_values():
+    """``engine._refine`` given lower bounds for any samples (``lower``) splits exactly
+    where it splits given the values: the same samples, minima and violation runs, bit
+    for bit, both ways a bound is measured after all taken (at the start; for an
+    interval whose cheap bound is below its threshold or that ends a violation run).
+    A toy problem: sums of sines with their Lipschitz cheap bound, random
+    thresholds near their minima, random bounds at random samples."""
+    import inspect
+    from dxfturn.checks import engine
+    from dxfturn.checks.engine import _refine, _summaries
+
+    class Sines:
+        def __init__(self, amp, freq, phase):
+            self.amp, self.freq, self.phase = amp, freq, phase
+            self.lip = np.abs(amp * freq).sum(axis=1)
+
+        def values(self, ch, s):
+            return (self.amp[ch] * np.sin(self.freq[ch] * s[:, None] + self.phase[ch])).sum(axis=1)
+
+        def cheap_bound(self, ch, sa, sb, fa, fb):
+            return 0.5 * (fa + fb - (sb - sa) * self.lip[ch])
+
+    rng = np.random.default_rng(5)
+    ways = set()
+    real_measure = engine._measure
+
+    def seen(problem, ch, s, f, lazy, at):
+        ways.add(inspect.currentframe().f_back.f_lineno)
+        real_measure(problem, ch, s, f, lazy, at)
+
+    for case in range(80):
+        n_ch = int(rng.integers(1, 4))
+        toy = Sines(rng.uniform(0.2, 2.0, (n_ch, 3)), rng.uniform(0.05, 1.5, (n_ch, 3)),
+                    rng.uniform(0.0, 6.3, (n_ch, 3)))
+        st = np.sort(np.concatenate([[0.0, 60.0], rng.uniform(0.0, 60.0, 50)]))
+        ch, s = np.repeat(np.arange(n_ch), len(st)), np.tile(st, n_ch)
+        f = toy.values(ch, s)
+        required = np.array([rng.uniform(-2.0, 1.0) for _ in range(n_ch)])
+        group = np.zeros(n_ch, int) if rng.random() < 0.5 else np.arange(n_ch)
+        lower = rng.random(len(s)) < 0.7
+        bound = np.where(lower, f - rng.exponential(0.3, len(s)), f)
+        gap = np.zeros(len(s), bool)
+        engine._measure = seen
+        try:
+            a = _refine(toy, ch, s, bound, gap, required, group, 1e-3, lower=lower)
+        finally:
+            engine._measure = real_measure
+        b = _refine(toy, ch, s, f, gap, required, group, 1e-3)
+        for x, y in zip(a[:2] + a[3:], b[:2] + b[3:]):
+            assert np.array_equal(x, y), case
+        assert (a[2] <= b[2]).all()
+        assert _summaries(*a, required, n_ch) == _summaries(*b, required, n_ch), case
+    assert len(ways) == 2, ways
+
+
+def test_gear_check_measures_only_the_samples_its_decisions_need():
+    """Tyre edges whose cells show them inside and farther from the edge than their
+    channel's nearest point can be are given as lower bounds
+    (``PavementIndex.signed_distance_or_bound``) and measured only when a decision needs
+    them (``engine._refine``'s ``lower``): the refined samples, minima and violation
+    runs are those of the values measured everywhere, bit for bit. Random routes of an
+    A320 on a band of pavement (over 2,000 edges, so with a tree) that widens along
+    part of the route, under random required margins (violations and clear runs)."""
+    from dxfturn.checks import engine
+    from dxfturn.checks.engine import TOL_VALUE, _initial, _Kinematic, _refine, _required, _summaries
+    from dxfturn.checks.gear import _GearProblem, gear_points
+    from dxfturn.motion.kinematics import Motion
+    from dxfturn.motion.sampling import sample_stations
+
+    ac = aircraft.find_aircraft("A320")
+    pts = gear_points(ac)
+    rng = np.random.default_rng(11)
+    measured, bounded, cases = 0, 0, 0
+    real_measure = engine._measure
+
+    def counting(problem, ch, s, f, lazy, at):
+        nonlocal measured
+        before = int(lazy.sum())
+        real_measure(problem, ch, s, f, lazy, at)
+        measured += before - int(lazy.sum())
+
+    for case in range(12):
+        g = Guideline(random_chain(rng, 5, lambda: rng.uniform(15.0, 60.0), lambda: rng.uniform(25.0, 80.0)))
+        track = g.point(np.linspace(0.0, g.length, 400))
+        line, first = shapely.LineString(track), shapely.LineString(track[:200])
+        band = shapely.union(line.buffer(rng.uniform(7.0, 11.0)), first.buffer(rng.uniform(25.0, 40.0)))
+        index = PavementIndex(shapely.segmentize(band, 0.15))
+        assert index.tree is not None
+        kin = _Kinematic(Motion(g, ac.datum_length("cockpit")))
+        problem = _GearProblem(kin, [(p[2], p[3]) for p in pts], index)
+        st = sample_stations(kin.motion, 1.0, None, 1.0)
+        required = _required({"default": rng.uniform(2.0, 6.0), "nose gear": rng.uniform(4.0, 9.0)},
+                             [p[0] for p in pts])
+        group = np.arange(len(pts))
+        ch, s, f, gap, lower = _initial(problem, len(pts), st)
+        exact = problem.values(ch, s)
+        assert np.array_equal(f[~lower], exact[~lower]) and (f[lower] <= exact[lower]).all()
+        engine._measure = counting
+        try:
+            a = _refine(problem, ch, s, f, gap, required, group, TOL_VALUE, lower=lower)
+        finally:
+            engine._measure = real_measure
+        b = _refine(problem, ch, s, exact, gap, required, group, TOL_VALUE)
+        for x, y in zip(a[:2] + a[3:], b[:2] + b[3:]):
+            assert np.array_equal(x, y), case
+        assert (a[2] <= b[2]).all()
+        assert _summaries(*a, required, len(pts)) == _summaries(*b, required, len(pts)), case
+        bounded += int(lower.sum())
+        cases += bool(_summaries(*b, required, len(pts))[1])
+    # the claim is tested where it bites: many bounds, some measured after all, violations
+    assert bounded > 3000 and measured >= 10 and cases >= 3, (bounded, measured, cases)

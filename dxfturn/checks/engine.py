@@ -198,7 +198,7 @@ def _may_keep(most: np.ndarray, near: np.ndarray, need: np.ndarray) -> np.ndarra
 
 
 def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray,
-            group: np.ndarray, tol_value: float, refine_min: bool = True) -> Samples:
+            group: np.ndarray, tol_value: float, refine_min: bool = True, lower: np.ndarray | None = None) -> Samples:
     """Branch and bound on sampled channels (see the module docstring).
 
     Parameters
@@ -218,15 +218,45 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
     tol_value : float
     refine_min : bool
         Refine the group minima (always refines violations).
+    lower : bool array, optional
+        True where ``f`` is only a lower bound of the sample's value: it is measured
+        (``values``) when a decision needs it, and the samples, their minima and
+        violation runs are those of the values measured everywhere (see below).
 
     Returns
     -------
-    ch, s, f, gap : arrays, refined and sorted.
+    ch, s, f, gap : arrays, refined and sorted; ``f`` a lower bound where it was given
+    as one and never needed.
+
+    Notes
+    -----
+    Why a lower bound ``b <= v`` may stand for a sample's value ``v``. It is kept only
+    while ``b >= required`` and ``b`` is above the least measured value of its channel
+    (so of its group): then ``v`` is neither below the threshold nor the channel's or
+    the group's minimum, so the violation runs, the minima and every interval's
+    threshold are the same with ``b`` as with ``v`` (the minima only fall as samples are
+    added). What remains is the
+    intervals' bounds, and ``cheap_bound`` grows with the end values. An interval
+    bounded from a ``b`` whose cheap bound is below its threshold, or that ends a
+    violation run (whose threshold, the run's least value, rises when the run is split),
+    has its ends measured first and is bounded as with ``v`` (the fine bound too). The
+    others' thresholds only fall (the group minima do), and their cheap bound from ``b``
+    reaches the threshold: so did theirs from ``v``, which is at least as high, and no
+    fine bound was worked out there either. Such an interval is kept whole with ``b``
+    as with ``v``, now and at every later step. So every interval is split exactly
+    where it is split with the values measured everywhere.
     """
-    ch, s, f, gap = np.asarray(ch), np.asarray(s, float), np.asarray(f, float), np.asarray(gap, bool)
+    ch, s, f, gap = np.asarray(ch), np.asarray(s, float), np.array(f, float), np.asarray(gap, bool)
     lb = np.full(len(s), np.nan)
     n_groups = int(group.max()) + 1 if len(group) else 0
     fine = getattr(problem, "fine_bound", None)
+    bounded = lower is not None and bool(np.any(lower))
+    if bounded:
+        lazy = np.array(lower, bool)
+        # (the least of its channel, at least its group's: so the channels' minima hold too)
+        least = np.full(len(required), np.inf)
+        np.minimum.at(least, ch[~lazy], f[~lazy])
+        _measure(problem, ch, s, f, lazy, np.flatnonzero(lazy & ((f < required[ch]) | (f <= least[ch]))))
     for _ in range(_MAX_ITER):
         n = len(s)
         if n < 2:
@@ -255,6 +285,13 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
         idx = np.flatnonzero(new)
         if len(idx):
             cb = problem.cheap_bound(ch[idx], s[idx], s[idx + 1], f[idx], f[idx + 1])
+            if bounded:
+                ends = lazy[idx] | lazy[idx + 1]
+                ask = ends & ((cb < thr[idx]) | in_run[idx])
+                if ask.any():
+                    j = idx[ask]
+                    _measure(problem, ch, s, f, lazy, np.concatenate([j, j + 1]))
+                    cb[ask] = problem.cheap_bound(ch[j], s[j], s[j + 1], f[j], f[j + 1])
             lb[idx] = cb
             if fine is not None:
                 weak = cb < thr[idx]
@@ -276,7 +313,19 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
         f = np.insert(f, idx + 1, fm)
         gap = np.insert(gap, idx + 1, False)
         lb = np.insert(lb, idx + 1, np.nan)
+        if bounded:
+            lazy = np.insert(lazy, idx + 1, False)
     return ch, s, f, gap
+
+
+def _measure(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, lazy: np.ndarray,
+             at: np.ndarray) -> None:
+    """Measure the samples ``at`` whose value ``f`` is only a lower bound (``lazy``), in place."""
+    at = np.unique(at)
+    at = at[lazy[at]]
+    if len(at):
+        f[at] = problem.values(ch[at], s[at])
+        lazy[at] = False
 
 
 def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, required: np.ndarray,
@@ -316,13 +365,18 @@ def _summaries(ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap: np.ndarray, re
     return minima, runs
 
 
-def _initial(problem: Problem, n_channels: int, stations: np.ndarray) -> Samples:
+def _initial(problem: Problem, n_channels: int, stations: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The first samples (every channel at every station, channel after channel) and
+    where their value is only a lower bound (:func:`_refine`'s ``lower``)."""
     ch = np.repeat(np.arange(n_channels), len(stations))
     s = np.tile(stations, n_channels)
-    # every channel at every station: a problem that can, takes the stations' poses once
+    # a problem that can takes the stations' poses once, and may bound what it need not measure
     grid = getattr(problem, "grid_values", None)
-    f = grid(stations) if grid is not None else problem.values(ch, s)
-    return ch, s, f, np.zeros(len(s), bool)
+    if grid is not None:
+        f, lower = grid(stations)
+    else:
+        f, lower = problem.values(ch, s), np.zeros(len(s), bool)
+    return ch, s, f, np.zeros(len(s), bool), lower
 
 
 def _required(value: float | Mapping[str, float] | None, parts: Sequence[str],

@@ -88,12 +88,15 @@ class _GearProblem:
     def values(self, ch: np.ndarray, s: np.ndarray) -> np.ndarray:
         return self.index.signed_distance(self.positions(ch, s))
 
-    def grid_values(self, stations: np.ndarray) -> np.ndarray:
+    def grid_values(self, stations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`values` of every channel at every station, channel after channel (as the
-        engine's first samples are): the stations' frames looked up once, each position
-        the same sum in the same order as :meth:`positions`."""
+        engine's first samples are), or lower bounds of them where a tyre edge cannot
+        come nearest the edge of all its stations (``lower``: see
+        :meth:`PavementIndex.signed_distance_or_bound`). The stations' frames are looked
+        up once, each position the same sum in the same order as :meth:`positions`."""
         placed = _place(*self.kin.frames(stations), self.pts)      # (station, channel, 2)
-        return self.index.signed_distance(placed.transpose(1, 0, 2).reshape(-1, 2))
+        return self.index.signed_distance_or_bound(placed.transpose(1, 0, 2).reshape(-1, 2),
+                                                   np.repeat(np.arange(len(self.pts)), len(stations)))
 
     def cheap_bound(self, ch: np.ndarray, sa: np.ndarray, sb: np.ndarray, fa: np.ndarray,
                     fb: np.ndarray) -> np.ndarray:
@@ -156,8 +159,8 @@ def gear_margins(motion: Motion, aircraft: Aircraft,
     problem = _GearProblem(kin, [(p[2], p[3]) for p in pts], index)
     st = sample_stations(motion, step, station_range, max_step) if stations is None else stations
     required = _required(margin, [p[0] for p in pts])
-    ch, s, f, gap = _initial(problem, len(pts), st)
-    ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.arange(len(pts)), TOL_VALUE)
+    ch, s, f, gap, lower = _initial(problem, len(pts), st)
+    ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.arange(len(pts)), TOL_VALUE, lower=lower)
     minima, runs = _summaries(ch, s, f, gap, required, len(pts))
     # where each minimum and each run's worst point are, in one call
     found = [c for c in range(len(pts)) if minima[c] is not None]

@@ -115,7 +115,7 @@ def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[flo
     else:
         levels.insert(0, (float(limit), "violation"))
     required = -np.array([lv for lv, _ in levels])
-    ch, s, f, gap = _initial(problem, len(levels), st)
+    ch, s, f, gap, _ = _initial(problem, len(levels), st)
     ch, s, f, gap = _refine(problem, ch, s, f, gap, required, np.zeros(len(levels), int), TOL_ANGLE)
     minima, runs = _summaries(ch, s, f, gap, required, len(levels))
 

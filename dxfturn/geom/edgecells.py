@@ -176,15 +176,29 @@ class EdgeCells:
         self.table: np.ndarray | None = None
         self.origin = np.zeros(2, np.int64)
 
-    def distance(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def distance(self, xy: np.ndarray, row: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Distance of each point (n, 2) to the nearest segment, and the side of its
-        cell (+1 inside, -1 outside, 0 unknown: an edge may cross the cell)."""
-        row = self._row(xy)
+        cell (+1 inside, -1 outside, 0 unknown: an edge may cross the cell); ``row``:
+        the points' cells when :meth:`bounds` found them."""
+        row = self._row(xy) if row is None else row
         j, at, count = self._candidates(row)
         member = np.repeat(np.arange(len(xy)), count)
         d = _to_segments(xy[member, 0], xy[member, 1], *(t[j] for t in self.terms))
         # every cell keeps its centre's nearest segment: no point has an empty run
         return np.minimum.reduceat(d, at), self.side[row]
+
+    def bounds(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Bounds of each point's distance from its cell alone, nothing measured: the
+        point is within the half-diagonal ``r`` of its cell's centre, whose distance ``D``
+        is known, so its distance is at most ``D + r`` (``hi``) and at least ``D - r``
+        (``lo``, signed: given only where the cell lies inside, -inf elsewhere), each
+        widened by the slack (:func:`_slack`) to hold for the numbers :meth:`distance`
+        works out. Also the points' rows, for :meth:`distance`."""
+        row = self._row(xy)
+        near = self.near[row]
+        slack = _slack(near + self.half, xy)
+        lo = np.where(self.side[row] > 0, near - self.half - slack, -np.inf)
+        return row, lo, near + self.half + slack
 
     def chord_distance(self, a: np.ndarray, b: np.ndarray, near: np.ndarray) -> np.ndarray:
         """Distance of each chord a[k]-b[k] to the nearest segment, given ``near``: the

@@ -114,12 +114,50 @@ class PavementIndex:
             d, side = self.edge_distance(shapely.points(xy)), np.zeros(len(xy), np.int8)
         else:
             d, side = self.cells().distance(xy)
-        # the side of a point in a cell no edge crosses is its cell's; the others are tested
+        return self._signed(xy, d, side)
+
+    def _signed(self, xy: np.ndarray, d: np.ndarray, side: np.ndarray) -> np.ndarray:
+        """The distances ``d`` of the points ``xy`` signed: the side of a point in a cell
+        no edge crosses is its cell's (``side``); the others are tested."""
         inside = side > 0
         test = np.flatnonzero(side == 0)
         if len(test):
             inside[test] = shapely.intersects_xy(self.geometry, xy[test, 0], xy[test, 1])
         return np.where(inside, d, -d)
+
+    def signed_distance_or_bound(self, xy: np.ndarray, group: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`signed_distance` of the points (n, 2), but for the points that cannot
+        be the nearest of their ``group`` (n,): there a lower bound of it, and ``lower``
+        True.
+
+        A point's cell bounds its distance (:meth:`EdgeCells.bounds`). Where the cell
+        lies inside and its lower bound exceeds the least upper bound in the point's
+        group, the point is farther than that group's nearest point: a gear check's
+        track on a wide taxiway (some 70 % of a library's tyre-edge samples on Krakow),
+        which :func:`dxfturn.checks.engine._refine` measures only if a decision needs
+        it. The other points are measured as :meth:`signed_distance` measures them,
+        bit for bit. Only a pavement with a tree is bounded (every call then measures
+        through the cells, whatever its size: a point measured later in a small call
+        gets the same number); elsewhere every point is measured.
+        """
+        xy = np.atleast_2d(np.asarray(xy, float))
+        lower = np.zeros(len(xy), bool)
+        if self.tree is None or not len(xy) or not np.isfinite(xy).all():
+            return self.signed_distance(xy), lower
+        cells = self.cells()
+        row, lo, hi = cells.bounds(xy)
+        group = np.asarray(group, np.int64)
+        least = np.full(int(group.max()) + 1, np.inf)
+        np.minimum.at(least, group, hi)
+        # strictly farther: the group's nearest point, whose lower bound is at most its
+        # upper bound, is always measured
+        lower = lo > least[group]
+        out = lo.copy()
+        keep = np.flatnonzero(~lower)
+        if len(keep):
+            d, side = cells.distance(xy[keep], row[keep])
+            out[keep] = self._signed(xy[keep], d, side)
+        return out, lower
 
     def cells(self) -> EdgeCells:
         """The grid of the nearest edges' candidates (:mod:`dxfturn.geom.edgecells`),
