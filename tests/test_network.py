@@ -188,3 +188,41 @@ def test_remembered_histories_give_the_same_movements(drawing, request, monkeypa
     monkeypatch.setattr(mv_module, "_histories", lambda net, state, d, memo=None: plain(net, state, d))
     assert made() == remembered
     assert len(remembered) >= 12
+
+
+@pytest.mark.parametrize("drawing", ["samples", "krakow"])
+def test_paths_joined_again_are_the_paths_joined_afresh(drawing, request, monkeypatch):
+    """A fleet's joins are remembered across its aircraft (:data:`movements._JOINED`,
+    keyed by what a join reads): every aircraft's movements, push-backs and taxi-outs
+    included, are the ones made with nothing remembered, fact for fact; and later
+    aircraft do find earlier joins."""
+    from pathlib import Path
+
+    from dxfturn.motion import movements as mv_module
+    from dxfturn.pipeline.running import run_each
+    from dxfturn.present.compat import aircraft_facts
+
+    path = (Path(dxfturn.__file__).parents[1] / "samples" / "network.dxf" if drawing == "samples"
+            else request.getfixturevalue("shared") / "data" / "real-airports" / "EPKK_Krakow.dxf")
+    layers = ("PAVEMENT_HOLES",) if drawing == "krakow" else ()
+    fleet = "C150,PA22,C172" if drawing == "krakow" else "A320,B738,A20N"
+    asked, found = [], []
+    plain = mv_module._joined
+
+    def counted(net, states):
+        found.append(1)
+        return plain(net, states)
+
+    def facts() -> list:
+        return list(run_each(path, fleet, lambda n, r: aircraft_facts(r), figures=False, exclusion_layers=layers,
+                             fillets="none", draw=False))
+
+    monkeypatch.setattr(mv_module, "_joined", counted)
+    real = mv_module.joined
+    monkeypatch.setattr(mv_module, "joined", lambda net, states: asked.append(1) or real(net, states))
+    mv_module._JOINED[:] = [None, {}]
+    remembered = facts()
+    assert len(found) < 0.8 * len(asked), (len(found), len(asked))
+    monkeypatch.setattr(mv_module, "JOINED_KEPT", 0)        # nothing kept: every join made afresh
+    mv_module._JOINED[:] = [None, {}]
+    assert facts() == remembered

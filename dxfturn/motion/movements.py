@@ -9,6 +9,7 @@ their bridges (:mod:`dxfturn.geom.joints`). Metres and local coordinates; core: 
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
@@ -170,7 +171,50 @@ class Undrivable(DxfturnError):
     """A path whose joints cannot all be made (two corners closer than their arcs)."""
 
 
+#: The paths last joined (:func:`joined`), for one network's edges: the edges held, so
+#: that they are known by identity. A fleet's aircraft turn the corners at a few radii
+#: (4 in the library) and drive the same states from the same junctions (some 70 % of a
+#: light fleet's joins on Krakow are asked again); a push-back search's paths, at each
+#: type's own tow radius, pass through and are let go first.
+_JOINED: list = [None, OrderedDict()]
+#: How many joined paths are kept (some 40 MB at most).
+JOINED_KEPT = 1 << 13
+
+
 def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline, list[float], list]:
+    """The path of ``states`` as one guideline, its pieces joined exactly (:func:`_joined`).
+
+    A join reads the states' pieces (the network's edges), the radius and snap of the
+    network and, of its joints, only which of the path's passages are corners whose arc
+    fits (each arc is fitted again on this path): with those the same, the path is the
+    same, and it is remembered by them (:data:`_JOINED`). The guideline is shared (it is
+    never changed once made); the lists are each caller's own. A path that cannot be
+    joined raises the same :class:`Undrivable` again.
+    """
+    states = list(states)
+    key = (net.radius, net.snap, tuple(states),
+           tuple((a, b) in net.joints for a, b in zip(states[:-1], states[1:])))
+    if _JOINED[0] is not net.edges:
+        _JOINED[:] = [net.edges, OrderedDict()]
+    memo = _JOINED[1]
+    made = memo.get(key)
+    if made is None:
+        try:
+            made = _joined(net, states)
+        except Undrivable as exc:
+            made = str(exc)
+        memo[key] = made
+        if len(memo) > JOINED_KEPT:
+            memo.popitem(last=False)
+    else:
+        memo.move_to_end(key)
+    if isinstance(made, str):
+        raise Undrivable(made)
+    g, bounds, joints = made
+    return g, list(bounds), list(joints)
+
+
+def _joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline, list[float], list]:
     """The path of ``states`` as one guideline, its pieces joined exactly.
 
     The states' pieces are laid end to end (the *raw* path, stations summed over the
