@@ -226,3 +226,38 @@ def test_paths_joined_again_are_the_paths_joined_afresh(drawing, request, monkey
     monkeypatch.setattr(mv_module, "JOINED_KEPT", 0)        # nothing kept: every join made afresh
     mv_module._JOINED[:] = [None, {}]
     assert facts() == remembered
+
+
+def test_drivable_states_remembered_by_the_corners_that_fit():
+    """A network driven at a radius (``for_radius``) shares the drivable states of any
+    radius at which the same corner passages fit (``movements._driven``): the same
+    states and passages, attributes and all, as the network's own states less the
+    passages that do not fit; frozen, so that no aircraft can change another's."""
+    from pathlib import Path
+
+    import networkx as nx
+
+    from dxfturn.io.templates import load_template
+    from dxfturn.motion import movements as mv_module
+    from dxfturn.pipeline.options import Options
+    from dxfturn.pipeline.reading import read
+
+    opt = Options()
+    opt.validate()
+    reading = read(Path(dxfturn.__file__).parents[1] / "samples" / "network.dxf", opt, load_template(opt.layers),
+                   lambda text: None)
+    base = reading.network
+    kept = {}
+    for radius in (3.0, 3.5, 20.0, 30.0, 45.0, 60.0, 3.0, 200.0):
+        net = network.for_radius(base, radius)
+        fresh = base.states.copy()
+        fresh.remove_edges_from([(a, out) for _, a, out, turn in base.corners if (a, out) not in net.joints
+                                 and math.radians(turn) > mv_module.DRIVEN_AS_DRAWN])
+        assert dict(net.states.nodes(data=True)) == dict(fresh.nodes(data=True))
+        assert sorted(net.states.edges(data=True), key=repr) == sorted(fresh.edges(data=True), key=repr)
+        assert nx.is_frozen(net.states)
+        kept.setdefault(frozenset(net.joints), set()).add(id(net.states))
+    # one graph for each set of fitting corners, and some radii share one
+    assert all(len(ids) == 1 for ids in kept.values()) and len(kept) < 7
+    with pytest.raises(nx.NetworkXError):
+        net.states.add_edge(*list(net.states.nodes)[:2])

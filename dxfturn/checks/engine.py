@@ -34,6 +34,22 @@ no farther from an object than the part at either end) stays below ``need``, the
 threshold the interval is split under, the problem may return any value below ``need``.
 The interval is split all the same, and that bound is never read again.
 
+First samples given as lower bounds. A problem may give, for some first samples, only
+a lower bound ``b`` of the value ``v`` (a tyre edge whose pavement cell shows it far
+from the edge: :meth:`dxfturn.geom.pavement.PavementIndex.signed_distance_or_bound`).
+The refinement is then that of the values measured everywhere, sample for sample. A
+bound is kept only while ``b >= required`` and ``b`` is above the least measured value
+of its channel (so of its group): then ``v`` is neither below the threshold nor a
+minimum, so the violation runs, the minima and every interval's threshold are the same
+with ``b`` as with ``v`` (the minima only fall as samples are added). What remains is
+the intervals' bounds, and the cheap bound grows with the end values. An interval
+bounded from a ``b`` whose cheap bound is below its threshold, or that ends a violation
+run (whose threshold, the run's least value, rises when the run is split), has its ends
+measured first and is bounded as with ``v`` (the fine bound too). The others'
+thresholds only fall, and their cheap bound from ``b`` reaches the threshold: so did
+the one from ``v``, at least as high, and no fine bound was worked out there either.
+Such an interval is kept whole with ``b`` as with ``v``, now and at every later step.
+
 The bounds are rigorous on lines and arcs (closed-form motion). On numeric curves
 (splines, ellipses: RK4 and Hermite interpolation) the second-derivative bound is
 doubled to cover the numerical motion; there it is a safe estimate rather than a proof.
@@ -205,8 +221,7 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
     ----------
     problem : object
         ``values(ch, s)``, ``cheap_bound(ch, sa, sb, fa, fb)`` and optionally
-        ``fine_bound(ch, sa, sb, fa, fb, need)``: vectorised over pairs (``need``: see
-        the module docstring).
+        ``fine_bound(ch, sa, sb, fa, fb, need)``, vectorised over pairs (``need``: above).
     ch, s, f : arrays
         Samples sorted by channel then station.
     gap : bool array
@@ -219,44 +234,17 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
     refine_min : bool
         Refine the group minima (always refines violations).
     lower : bool array, optional
-        True where ``f`` is only a lower bound of the sample's value: it is measured
-        (``values``) when a decision needs it, and the samples, their minima and
-        violation runs are those of the values measured everywhere (see below).
+        Where ``f`` is a lower bound, measured when needed (see the module docstring).
 
     Returns
     -------
-    ch, s, f, gap : arrays, refined and sorted; ``f`` a lower bound where it was given
-    as one and never needed.
-
-    Notes
-    -----
-    Why a lower bound ``b <= v`` may stand for a sample's value ``v``. It is kept only
-    while ``b >= required`` and ``b`` is above the least measured value of its channel
-    (so of its group): then ``v`` is neither below the threshold nor the channel's or
-    the group's minimum, so the violation runs, the minima and every interval's
-    threshold are the same with ``b`` as with ``v`` (the minima only fall as samples are
-    added). What remains is the
-    intervals' bounds, and ``cheap_bound`` grows with the end values. An interval
-    bounded from a ``b`` whose cheap bound is below its threshold, or that ends a
-    violation run (whose threshold, the run's least value, rises when the run is split),
-    has its ends measured first and is bounded as with ``v`` (the fine bound too). The
-    others' thresholds only fall (the group minima do), and their cheap bound from ``b``
-    reaches the threshold: so did theirs from ``v``, which is at least as high, and no
-    fine bound was worked out there either. Such an interval is kept whole with ``b``
-    as with ``v``, now and at every later step. So every interval is split exactly
-    where it is split with the values measured everywhere.
+    ch, s, f, gap : arrays, refined and sorted (``f`` a bound where one was never needed).
     """
     ch, s, f, gap = np.asarray(ch), np.asarray(s, float), np.array(f, float), np.asarray(gap, bool)
     lb = np.full(len(s), np.nan)
     n_groups = int(group.max()) + 1 if len(group) else 0
     fine = getattr(problem, "fine_bound", None)
-    bounded = lower is not None and bool(np.any(lower))
-    if bounded:
-        lazy = np.array(lower, bool)
-        # (the least of its channel, at least its group's: so the channels' minima hold too)
-        least = np.full(len(required), np.inf)
-        np.minimum.at(least, ch[~lazy], f[~lazy])
-        _measure(problem, ch, s, f, lazy, np.flatnonzero(lazy & ((f < required[ch]) | (f <= least[ch]))))
+    lazy = _kept_bounds(problem, ch, s, f, required, lower)
     for _ in range(_MAX_ITER):
         n = len(s)
         if n < 2:
@@ -284,14 +272,7 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
         new = valid & np.isnan(lb[:-1]) & (width > H_MIN)
         idx = np.flatnonzero(new)
         if len(idx):
-            cb = problem.cheap_bound(ch[idx], s[idx], s[idx + 1], f[idx], f[idx + 1])
-            if bounded:
-                ends = lazy[idx] | lazy[idx + 1]
-                ask = ends & ((cb < thr[idx]) | in_run[idx])
-                if ask.any():
-                    j = idx[ask]
-                    _measure(problem, ch, s, f, lazy, np.concatenate([j, j + 1]))
-                    cb[ask] = problem.cheap_bound(ch[j], s[j], s[j + 1], f[j], f[j + 1])
+            cb = _cheap_bounds(problem, ch, s, f, lazy, idx, thr[idx], in_run[idx])
             lb[idx] = cb
             if fine is not None:
                 weak = cb < thr[idx]
@@ -308,14 +289,40 @@ def _refine(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, gap:
         mid = 0.5 * (s[idx] + s[idx + 1])
         fm = problem.values(ch[idx], mid)
         lb[idx] = np.nan
-        ch = np.insert(ch, idx + 1, ch[idx])
-        s = np.insert(s, idx + 1, mid)
-        f = np.insert(f, idx + 1, fm)
-        gap = np.insert(gap, idx + 1, False)
-        lb = np.insert(lb, idx + 1, np.nan)
-        if bounded:
-            lazy = np.insert(lazy, idx + 1, False)
+        ch, s, f = np.insert(ch, idx + 1, ch[idx]), np.insert(s, idx + 1, mid), np.insert(f, idx + 1, fm)
+        gap, lb = np.insert(gap, idx + 1, False), np.insert(lb, idx + 1, np.nan)
+        lazy = None if lazy is None else np.insert(lazy, idx + 1, False)
     return ch, s, f, gap
+
+
+def _kept_bounds(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, required: np.ndarray,
+                 lower: np.ndarray | None) -> np.ndarray | None:
+    """Where the samples' ``f`` stays a lower bound (``lower``, those that may stand for
+    their value: see the module docstring; the others measured, in place); None where
+    none is."""
+    if lower is None or not np.any(lower):
+        return None
+    lazy = np.array(lower, bool)
+    # (the least of its channel, at least its group's: so the channels' minima hold too)
+    least = np.full(len(required), np.inf)
+    np.minimum.at(least, ch[~lazy], f[~lazy])
+    _measure(problem, ch, s, f, lazy, np.flatnonzero(lazy & ((f < required[ch]) | (f <= least[ch]))))
+    return lazy
+
+
+def _cheap_bounds(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, lazy: np.ndarray | None,
+                  idx: np.ndarray, thr: np.ndarray, in_run: np.ndarray) -> np.ndarray:
+    """The cheap bounds of the intervals ``idx`` (thresholds ``thr``); the ends given as
+    lower bounds (``lazy``) of those below their threshold or in a violation run are
+    measured first (see the module docstring)."""
+    cb = problem.cheap_bound(ch[idx], s[idx], s[idx + 1], f[idx], f[idx + 1])
+    if lazy is not None:
+        ask = (lazy[idx] | lazy[idx + 1]) & ((cb < thr) | in_run)
+        if ask.any():
+            j = idx[ask]
+            _measure(problem, ch, s, f, lazy, np.concatenate([j, j + 1]))
+            cb[ask] = problem.cheap_bound(ch[j], s[j], s[j + 1], f[j], f[j + 1])
+    return cb
 
 
 def _measure(problem: Problem, ch: np.ndarray, s: np.ndarray, f: np.ndarray, lazy: np.ndarray,

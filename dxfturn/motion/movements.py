@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import networkx as nx
@@ -102,57 +102,6 @@ class Movement:
                 if not out or out[-1] != h:
                     out.append(h)
         return out
-
-
-def for_radius(net: Network, radius: float, fits: tuple[dict, list] | None = None) -> Network:
-    """The network as an aircraft turning corners at ``radius`` drives it.
-
-    Each corner passage whose arc fits (:func:`dxfturn.geom.joints.fit_corner`) on its
-    straightest approach and exit keeps it (``joints``; :func:`joined` fits it again on
-    each path); one whose arc does not fit is removed from the drivable states and listed
-    in ``kinks`` with why, unless it turns less than
-    :data:`dxfturn.geom.joints.DRIVEN_AS_DRAWN` (then it is driven as drawn). The network itself is left as it is (every aircraft of a fleet
-    derives its own). ``fits``: :func:`corner_fits` of the same network and radius, when
-    already made (an incremental check keeps them).
-    """
-    joints, kinks = corner_fits(net, radius) if fits is None else fits
-    states = net.states.copy()
-    states.remove_edges_from([(a, out) for _, a, out, turn in net.corners if (a, out) not in joints
-                              and math.radians(turn) > DRIVEN_AS_DRAWN])
-    return replace(net, states=states, joints=joints, kinks=kinks, radius=radius)
-
-
-#: The last network's corner fits by radius (:func:`corner_fits`): the network held, so
-#: that it is known by identity; a fleet's aircraft turn at a few radii (4 in the library).
-_FITS: list = [None, {}]
-
-
-def corner_fits(net: Network, radius: float) -> tuple[dict, list]:
-    """(the joint of each corner passage whose arc fits at ``radius``, the kinks: those
-    whose arc does not fit and that turn more than ``DRIVEN_AS_DRAWN``, with why), as
-    :func:`for_radius` reads them; remembered for the last network (a pure function of
-    the network and the radius), each caller given its own dict and list."""
-    if _FITS[0] is not net:
-        _FITS[:] = [net, {}]
-    if radius not in _FITS[1]:
-        _FITS[1][radius] = _corner_fits(net, radius)
-    joints, kinks = _FITS[1][radius]
-    return dict(joints), list(kinks)
-
-
-def _corner_fits(net: Network, radius: float) -> tuple[dict, list]:
-    """:func:`corner_fits` worked out."""
-    joints, kinks = {}, []
-    for n, a, out, turn in net.corners:
-        reach = 2.0 * radius + 10.0
-        before = [sg for st in _walk(net, a, reach, back=True)[::-1] + [a] for sg in net.guideline(st).segments]
-        after = [sg for st in [out] + _walk(net, out, reach, back=False) for sg in net.guideline(st).segments]
-        joint, why = fit_corner(before, after, radius, reach=net.snap)
-        if joint is not None:
-            joints[(a, out)] = joint
-        elif math.radians(turn) > DRIVEN_AS_DRAWN:
-            kinks.append((n, a[0], out[0], turn, why))
-    return joints, kinks
 
 
 def chain(net: Network, states: Iterable[tuple[str, bool]]) -> Guideline:

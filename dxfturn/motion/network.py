@@ -18,7 +18,7 @@ Drivable
     a *corner* drawn without an arc (a vertex of one centerline, where the network also
     splits it, or a line ending on another at an angle): a pilot turns there, and the turn analysed
     is the arc tangent to both legs of the radius the aircraft needs
-    (:func:`dxfturn.motion.movements.for_radius`, :mod:`dxfturn.rules.corners`). A corner is not made where the
+    (:func:`dxfturn.motion.driven.for_radius`, :mod:`dxfturn.rules.corners`). A corner is not made where the
     drawing has its own curve for the same movement (a drivable path from within
     :data:`ALTERNATIVE_REACH` before the corner to within it after). A corner whose arc
     does not fit its legs cannot be driven: it is a *kink*, and what it leaves unchecked
@@ -425,6 +425,7 @@ def _drawn_alternative(drawn: nx.DiGraph, net: Network, a: tuple, out: tuple) ->
 
 
 # the movements live in their own module; their names stay reachable from here
-from dxfturn.motion.movements import (Movement, Undrivable, chain, corner_fits, for_radius, joined, movements,  # noqa: E402,F401,E501
+from dxfturn.motion.movements import (Movement, Undrivable, chain, joined, movements,  # noqa: E402,F401
                                       end_node, nearest_state, path_movement, path_states, shortest_states,
                                       start_node)
+from dxfturn.motion.driven import corner_fits, for_radius  # noqa: E402,F401

@@ -103,7 +103,7 @@ def at_stands(net: Network, movements: Sequence[Movement], ends: Mapping[int, St
     Parameters
     ----------
     net : Network
-        The network as the aircraft drives it (:func:`dxfturn.motion.movements.for_radius`).
+        The network as the aircraft drives it (:func:`dxfturn.motion.driven.for_radius`).
     movements : sequence of Movement
         :func:`dxfturn.motion.movements.movements` of ``net``.
     ends : mapping of node -> StandEnd

@@ -294,7 +294,7 @@ def aircraft_facts(run: Any, bound: Mapping[str, str | None] | None = None, firs
     ``bound``: route entry id -> bounding aircraft (default :func:`bounded_by`). The
     map's geometry is taken with ``first`` (the fleet's first aircraft) only: it is the
     same for every aircraft of a fleet, since every aircraft's network has the edges the
-    reading made (:func:`dxfturn.motion.movements.for_radius` derives its own network
+    reading made (:func:`dxfturn.motion.driven.for_radius` derives its own network
     keeping them) and every stand listing lists every stand read, so the first aircraft
     gives each element's centerlines and each stand's position and lead-in.
     """

@@ -1,6 +1,6 @@
 """What is drawn for the corners drawn without an arc: the arc analysed at each.
 
-A corner's arc (:func:`dxfturn.motion.movements.for_radius`, fitted again on each path
+A corner's arc (:func:`dxfturn.motion.driven.for_radius`, fitted again on each path
 by :func:`dxfturn.motion.movements.joined`) is a stated assumption about how a pilot
 turns there, so the designer sees it: on its own layer (template key ``corner_arcs``),
 each arc once, labelled with its radius. Typed network in, :class:`Feature` out.
