@@ -959,3 +959,26 @@ def test_gear_check_measures_only_the_samples_its_decisions_need():
         cases += bool(_summaries(*b, required, len(pts))[1])
     # the claim is tested where it bites: many bounds, some measured after all, violations
     assert bounded > 3000 and measured >= 10 and cases >= 3, (bounded, measured, cases)
+
+
+def test_steering_places_are_the_motions_nose_gear_positions():
+    """The steering check places its worst angle and its violations at the nose gear
+    from the poses it made (``steering_checks``' ``nose``): ``Motion.body_points`` of
+    the nose gear at those stations, bit for bit, on random routes (tight arcs, and
+    vertices, so that the limit is exceeded)."""
+    from dxfturn.checks.steering import steering_checks
+    from dxfturn.motion.kinematics import Motion
+
+    ac = aircraft.find_aircraft("A320")
+    w = float(ac.nose_gear_to_main_gear)
+    rng = np.random.default_rng(3)
+    places = 0
+    for _ in range(10):
+        g = Guideline(random_chain(rng, 5, lambda: rng.uniform(10.0, 40.0), lambda: rng.uniform(12.0, 60.0), 0.6))
+        motion = Motion(g, ac.datum_length("cockpit"))
+        summary, violations, _ = steering_checks(motion, ac)
+        at = [(summary["station"], summary["x"], summary["y"])] + [(v.station, v.x, v.y) for v in violations]
+        for sta, x, y in at:
+            assert np.array_equal(motion.body_points(np.array([sta]), w, 0.0)[0], [x, y])
+        places += len(violations)
+    assert places >= 3, places

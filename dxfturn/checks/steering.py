@@ -120,7 +120,9 @@ def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[flo
     minima, runs = _summaries(ch, s, f, gap, required, len(levels))
 
     def nose(sta: float) -> np.ndarray:
-        return motion.body_points(np.array([sta]), w, 0.0)[0]
+        # motion.body_points(sta, w, 0)'s sum from the poses the check made (a sample's)
+        u, e, n = kin.frames(np.array([sta]))
+        return (u + w * e + 0.0 * n)[0]
 
     summary = {}
     if minima[0] is not None:
