@@ -285,6 +285,8 @@ def _library_sample(sample: int) -> tuple[list[str], int]:
 
     ranked = sorted(library(), key=lambda a: (letter(a), a.wingspan, a.code))
     n = len(ranked)
+    if not sample:      # the whole library
+        return [a.code for a in ranked], n
     return [ranked[int((i + 0.5) * n / sample)].code for i in range(sample)], n
 
 
@@ -315,10 +317,16 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         codes, n_lib = _library_sample(sample)
         # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed, facts kept
         many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "compat": True})
-        estimate = many["wall"] / len(codes) * n_lib / 60.0
-        target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"], "min",
-               f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, {many['cpu']:.0f} CPU s, "
-               f"--jobs 0 on {os.cpu_count()} cores), no fillets, nothing drawn (as compat runs it)")
+        if sample:
+            estimate = many["wall"] / len(codes) * n_lib / 60.0
+            target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"],
+                   "min", f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, "
+                   f"{many['cpu']:.0f} CPU s, --jobs 0 on {os.cpu_count()} cores), no fillets, nothing drawn (as "
+                   "compat runs it)")
+        else:
+            target(f"library ({n_lib} types) on Krakow's network, wall", many["wall"] / 60.0,
+                   TARGETS_22["library_wall_min"], "min", f"MEASURED: every type, {many['cpu']:.0f} CPU s, --jobs 0 "
+                   f"on {os.cpu_count()} cores, no fillets, nothing drawn (as compat runs it)")
         check = _incremental(work, opts)
         mid = check["median"]
         spread = ", ".join(f"{r['percent']:.0f} % ({r['analysed']})" for r in check["buildings"])
@@ -438,7 +446,7 @@ def main(argv=None):
                     help="issue 22's targets only (Krakow default and --fillet none, 20 vs 1 aircraft, the "
                          "library on Krakow estimated; with --full the 198 km airport too)")
     ap.add_argument("--sample", type=int, default=6, help="aircraft measured for the library estimate (default 6, spread over "
-                         "the library by code letter and wingspan)")
+                         "the library by code letter and wingspan; 0: the whole library, measured, about 10 min)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
