@@ -22,7 +22,7 @@ PACKAGE = ROOT / "dxfturn"
 
 #: The layers, lowest first. A module may import from its own layer or below.
 LAYERS = [
-    {"units", "values", "errors", "model", "resources", "parallel", "digest", "collector"},
+    {"units", "values", "errors", "model", "resources", "parallel", "digest", "collector", "remember"},
     {"geom"}, {"motion"}, {"rules"}, {"checks"}, {"fillets"}, {"analysis"},
     {"present"}, {"io"}, {"pipeline"}, {"regress"}, {"cli"},
 ]

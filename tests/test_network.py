@@ -220,11 +220,11 @@ def test_paths_joined_again_are_the_paths_joined_afresh(drawing, request, monkey
     monkeypatch.setattr(mv_module, "_joined", counted)
     real = mv_module.joined
     monkeypatch.setattr(mv_module, "joined", lambda net, states: asked.append(1) or real(net, states))
-    mv_module._JOINED[:] = [None, {}]
+    mv_module._JOINED.clear()
     remembered = facts()
     assert len(found) < 0.8 * len(asked), (len(found), len(asked))
-    monkeypatch.setattr(mv_module, "JOINED_KEPT", 0)        # nothing kept: every join made afresh
-    mv_module._JOINED[:] = [None, {}]
+    monkeypatch.setattr(mv_module._JOINED, "kept", 0)       # nothing kept: every join made afresh
+    mv_module._JOINED.clear()
     assert facts() == remembered
 
 

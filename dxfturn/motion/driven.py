@@ -10,7 +10,6 @@ both for the last network. Metres and local coordinates; core: no DXF.
 from __future__ import annotations
 
 import math
-from collections import OrderedDict
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -18,6 +17,7 @@ import networkx as nx
 
 from dxfturn.geom.joints import DRIVEN_AS_DRAWN, fit_corner
 from dxfturn.motion.movements import _walk
+from dxfturn.remember import ForLast
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -40,11 +40,9 @@ def for_radius(net: Network, radius: float, fits: tuple[dict, list] | None = Non
 
 
 #: The last network's drivable states by the corner passages that fit (:func:`_driven`):
-#: the network held, so that it is known by identity. A fleet's aircraft turn its corners
-#: at a few radii, and many tow radii fit the same corners.
-_DRIVEN: list = [None, OrderedDict()]
-#: How many of them are kept (a copy of the network's states each).
-DRIVEN_KEPT = 8
+#: a fleet's aircraft turn its corners at a few radii, and many tow radii fit the same
+#: corners. At most 8 (a copy of the network's states each) are kept.
+_DRIVEN = ForLast(kept=8)
 
 
 def _driven(net: Network, joints: Mapping) -> nx.DiGraph:
@@ -52,26 +50,18 @@ def _driven(net: Network, joints: Mapping) -> nx.DiGraph:
     ``joints``) and turn more than ``DRIVEN_AS_DRAWN``: a function of which passages
     fit, remembered by them (:data:`_DRIVEN`) and frozen (shared, so never changed:
     networkx refuses any change)."""
-    if _DRIVEN[0] is not net:
-        _DRIVEN[:] = [net, OrderedDict()]
-    memo = _DRIVEN[1]
-    key = frozenset(joints)
-    states = memo.get(key)
-    if states is None:
+    def make() -> nx.DiGraph:
         states = net.states.copy()
         states.remove_edges_from([(a, out) for _, a, out, turn in net.corners if (a, out) not in joints
                                   and math.radians(turn) > DRIVEN_AS_DRAWN])
-        memo[key] = nx.freeze(states)
-        if len(memo) > DRIVEN_KEPT:
-            memo.popitem(last=False)
-    else:
-        memo.move_to_end(key)
-    return states
+        return nx.freeze(states)
+
+    return _DRIVEN.get(net, frozenset(joints), make)
 
 
-#: The last network's corner fits by radius (:func:`corner_fits`): the network held, so
-#: that it is known by identity; a fleet's aircraft turn at a few radii (4 in the library).
-_FITS: list = [None, {}]
+#: The last network's corner fits by radius (:func:`corner_fits`): a fleet's aircraft turn
+#: at a few radii (4 in the library), and each type tows at its own.
+_FITS = ForLast()
 
 
 def corner_fits(net: Network, radius: float) -> tuple[dict, list]:
@@ -79,11 +69,7 @@ def corner_fits(net: Network, radius: float) -> tuple[dict, list]:
     whose arc does not fit and that turn more than ``DRIVEN_AS_DRAWN``, with why), as
     :func:`for_radius` reads them; remembered for the last network (a pure function of
     the network and the radius), each caller given its own dict and list."""
-    if _FITS[0] is not net:
-        _FITS[:] = [net, {}]
-    if radius not in _FITS[1]:
-        _FITS[1][radius] = _corner_fits(net, radius)
-    joints, kinks = _FITS[1][radius]
+    joints, kinks = _FITS.get(net, radius, lambda: _corner_fits(net, radius))
     return dict(joints), list(kinks)
 
 

@@ -9,7 +9,6 @@ their bridges (:mod:`dxfturn.geom.joints`). Metres and local coordinates; core: 
 from __future__ import annotations
 
 import math
-from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -21,6 +20,7 @@ from dxfturn.geom.guideline import Guideline, slice_chain
 from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, replaced
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
+from dxfturn.remember import ForLast
 from dxfturn.motion.network import HISTORY_TOL, MAX_CORNER, STATE_TOL, Network, Node
 
 if TYPE_CHECKING:
@@ -120,14 +120,12 @@ class Undrivable(DxfturnError):
     """A path whose joints cannot all be made (two corners closer than their arcs)."""
 
 
-#: The paths last joined (:func:`joined`), for one network's edges: the edges held, so
-#: that they are known by identity. A fleet's aircraft turn the corners at a few radii
-#: (4 in the library) and drive the same states from the same junctions (some 70 % of a
-#: light fleet's joins on Krakow are asked again); a push-back search's paths, at each
-#: type's own tow radius, pass through and are let go first.
-_JOINED: list = [None, OrderedDict()]
-#: How many joined paths are kept (some 40 MB at most).
-JOINED_KEPT = 1 << 13
+#: The paths last joined (:func:`joined`), for one network's edges. A fleet's aircraft
+#: turn the corners at a few radii (4 in the library) and drive the same states from the
+#: same junctions (some 70 % of a light fleet's joins on Krakow are asked again); a
+#: push-back search's paths, at each type's own tow radius, pass through and are let go
+#: first. At most 8,192 paths (some 40 MB) are kept.
+_JOINED = ForLast(kept=1 << 13)
 
 
 def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline, list[float], list]:
@@ -143,20 +141,14 @@ def joined(net: Network, states: Sequence[tuple[str, bool]]) -> tuple[Guideline,
     states = list(states)
     key = (net.radius, net.snap, tuple(states),
            tuple((a, b) in net.joints for a, b in zip(states[:-1], states[1:])))
-    if _JOINED[0] is not net.edges:
-        _JOINED[:] = [net.edges, OrderedDict()]
-    memo = _JOINED[1]
-    made = memo.get(key)
-    if made is None:
+
+    def make() -> tuple | str:
         try:
-            made = _joined(net, states)
+            return _joined(net, states)
         except Undrivable as exc:
-            made = str(exc)
-        memo[key] = made
-        if len(memo) > JOINED_KEPT:
-            memo.popitem(last=False)
-    else:
-        memo.move_to_end(key)
+            return str(exc)
+
+    made = _JOINED.get(net.edges, key, make)
     if isinstance(made, str):
         raise Undrivable(made)
     g, bounds, joints = made
