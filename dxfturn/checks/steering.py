@@ -8,7 +8,7 @@ import numpy as np
 
 from dxfturn.motion.sampling import sample_stations
 
-from dxfturn.checks.engine import MAX_STEP, TOL_ANGLE, _initial, _Kinematic, _refine, _summaries
+from dxfturn.checks.engine import MAX_STEP, TOL_ANGLE, _initial, _Kinematic, _place, _refine, _summaries
 from dxfturn.geom.segments import Curve
 from dxfturn.model import Violation
 
@@ -120,9 +120,8 @@ def steering_checks(motion: Motion, aircraft: Aircraft, station_range: tuple[flo
     minima, runs = _summaries(ch, s, f, gap, required, len(levels))
 
     def nose(sta: float) -> np.ndarray:
-        # motion.body_points(sta, w, 0)'s sum from the poses the check made (a sample's)
-        u, e, n = kin.frames(np.array([sta]))
-        return (u + w * e + 0.0 * n)[0]
+        # motion.body_points(sta, w, 0)'s sum, from the poses the check made (a sample's)
+        return _place(*kin.frames(np.array([sta])), np.array([[w, 0.0]]))[0, 0]
 
     summary = {}
     if minima[0] is not None:

@@ -141,9 +141,8 @@ class PavementIndex:
         gets the same number); elsewhere every point is measured.
         """
         xy = np.atleast_2d(np.asarray(xy, float))
-        lower = np.zeros(len(xy), bool)
         if self.tree is None or not len(xy) or not np.isfinite(xy).all():
-            return self.signed_distance(xy), lower
+            return self.signed_distance(xy), np.zeros(len(xy), bool)
         cells = self.cells()
         row, lo, hi = cells.bounds(xy)
         group = np.asarray(group, np.int64)

@@ -258,10 +258,8 @@ class Motion:
         (the segment :meth:`~dxfturn.geom.guideline.Guideline.locate` finds, its closed form
         on scalars, wrapped as the arrays are) without the guideline's arrays, which a
         movement's history, asked for its end only, would make for nothing."""
-        g = self.guideline
-        s = float(np.clip(g.length, 0.0, g.length))
-        i = int(np.clip(np.searchsorted(g.starts, s, side="right") - 1, 0, len(g.segments) - 1))
-        return float(wrap_angle(self._segment_end(i, s - g.starts[i])))
+        i, local = self.guideline.locate(self.guideline.length)
+        return float(wrap_angle(self._segment_end(int(i), float(local))))
 
     def heading(self, s: np.ndarray) -> np.ndarray:
         """Aircraft heading psi (direction U -> S), radians."""

@@ -20,8 +20,8 @@ from dxfturn.geom.guideline import Guideline, slice_chain
 from dxfturn.geom.joints import DRIVEN_AS_DRAWN, bridge, fit_corner, replaced
 from dxfturn.geom.vectors import wrap_angle
 from dxfturn.motion.kinematics import Motion
-from dxfturn.remember import ForLast
 from dxfturn.motion.network import HISTORY_TOL, MAX_CORNER, STATE_TOL, Network, Node
+from dxfturn.remember import ForLast
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Sequence
