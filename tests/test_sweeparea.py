@@ -130,6 +130,45 @@ def test_a_straight_needs_only_its_ends_and_a_curve_keeps_its_chords():
             assert np.max(np.hypot(*(p - a - t[:, None] * d).T)) <= SWEEP_TOLERANCE + 1e-9
 
 
+def _greedy_chord_poses(rings: np.ndarray, tolerance: float, window: int) -> list[int]:
+    """chord_poses by its definition, span by span: from each kept pose the furthest
+    within ``window`` poses whose span's bound (length times the sine of its turning,
+    halved) stays within ``tolerance`` for every vertex."""
+    n = len(rings)
+    d = np.diff(rings, axis=0)
+    seg, ang = np.hypot(d[..., 0], d[..., 1]), np.arctan2(d[..., 1], d[..., 0])
+    keep, i = [0], 0
+    while i < n - 1:
+        j = i + 1
+        while j + 1 < min(n, i + window):
+            turn = np.abs((np.diff(ang[i:j + 1], axis=0) + math.pi) % (2.0 * math.pi) - math.pi)
+            turn = np.where((seg[i + 1:j + 1] == 0.0) | (seg[i:j] == 0.0), 0.0, turn)
+            length, turned = seg[i:j + 1].sum(axis=0), turn.sum(axis=0)
+            if np.max(length * np.sin(np.minimum(turned, math.pi / 2)) / 2) > tolerance:
+                break
+            j += 1
+        i = j
+        keep.append(i)
+    return keep
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_kept_poses_are_the_greedy_ones_span_by_span(seed):
+    # chord_poses bounds the spans a few at a time; the greedy by its definition, each
+    # span summed afresh, keeps the same poses (random outlines on random routes,
+    # straights and tight curves; the sums agree to rounding, the tolerance is not met
+    # exactly by any span of these poses)
+    rng = np.random.default_rng(seed)
+    g = Guideline([Line((0.0, 0.0), (30.0, 0.0)),
+                   Arc(center=(30.0, 25.0), radius=25.0, start_angle=-math.pi / 2, sweep=rng.uniform(0.3, 2.0))])
+    sw = Sweep(g, A320)
+    st = np.sort(rng.uniform(0.0, g.length, 400))
+    outline = rng.uniform(-20.0, 20.0, (7, 2))
+    rings = sw.motion.body_points(st, outline[:, 0], outline[:, 1])
+    for tol in (0.002, 0.01, 0.05):
+        assert list(chord_poses(rings, tol)) == _greedy_chord_poses(rings, tol, 256)
+
+
 def test_a_rotating_bar_sweeps_two_fans_not_its_hull():
     # a bar turning about its middle by 10 degrees in 1 degree steps: its two ends'
     # fans, not the rhombus of its two positions

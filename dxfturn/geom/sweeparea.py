@@ -21,8 +21,12 @@ import shapely
 
 #: How far (metres) a vertex's path may leave the chord between two poses kept.
 SWEEP_TOLERANCE = 0.01
-#: Poses looked ahead at once when choosing the next kept pose.
+#: Poses looked ahead at most when choosing the next kept pose (a vertex's path is not
+#: followed further without a pose kept).
 WINDOW = 256
+#: Poses looked ahead first; the look doubles until a span exceeds the tolerance (on
+#: Krakow's movements a kept pose is 4 poses from the last on average).
+LOOK = 8
 
 
 def chord_poses(rings: np.ndarray, tolerance: float = SWEEP_TOLERANCE) -> np.ndarray:
@@ -48,10 +52,20 @@ def chord_poses(rings: np.ndarray, tolerance: float = SWEEP_TOLERANCE) -> np.nda
     keep, i = [0], 0
     while i < n - 1:
         hi = min(n, i + WINDOW)
-        # span i .. j (j = i+1 .. hi-1): its length, and its turning at rings i+1 .. j-1
-        bound = (length[i + 1:hi] - length[i]) * np.sin(np.minimum(turned[i + 1:hi] - turned[i + 1], math.pi / 2)) / 2
-        over = np.flatnonzero(bound.max(axis=1) > tolerance)
-        i += max(1, int(over[0]) if len(over) else hi - i - 1)
+        # the first span i .. j (j = i+1 .. hi-1) over the tolerance ends the step at
+        # j - 1, else the window does at hi - 1; the spans are bounded a few at a time
+        # (most steps end within a few poses) in the same arithmetic as all at once
+        lo, ahead, step = i + 1, LOOK, hi - i - 1
+        while lo < hi:
+            top = min(hi, lo + ahead)
+            # span i .. j: its length, and its turning at rings i+1 .. j-1
+            bound = (length[lo:top] - length[i]) * np.sin(np.minimum(turned[lo:top] - turned[i + 1], math.pi / 2)) / 2
+            over = np.flatnonzero(bound.max(axis=1) > tolerance)
+            if len(over):
+                step = lo + int(over[0]) - i - 1
+                break
+            lo, ahead = top, 2 * ahead
+        i += max(1, step)
         keep.append(i)
     return np.asarray(keep)
 

@@ -184,7 +184,8 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     its own earlier tracks, whose drawing is settled track by track, in order. A segment
     that is not drawn can show no sample, so leaving the others out changes no
     answer; it only spares the search the pairs of a line that thirty movements
-    share.
+    share. The ink is searched first: a sample it shows is shown whatever the batch's
+    own tracks draw, so only the others are searched against those.
 
     Parameters
     ----------
@@ -219,10 +220,16 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     for k0 in range(0, len(tracks), BATCH):
         k1 = min(k0 + BATCH, len(tracks))
         a, b = starts[k0], starts[k1]
-        near = np.concatenate([np.flatnonzero(drawn[:seg_start[k0]]), np.arange(seg_start[k0], seg_start[k1])])
-        pi, si = _near_pairs(pts[a:b], point_owner[a:b], segs[near], owner[near], eps) \
-            if b > a and len(near) else (np.zeros(0, int), np.zeros(0, int))
-        pi, si = pi + a, near[si]
+        # the ink (every segment of it drawn, by a track of an earlier batch) first
+        on_ink = np.zeros(b - a, bool)
+        ink = np.flatnonzero(drawn[:seg_start[k0]])
+        if b > a and len(ink):
+            on_ink[_near_pairs(pts[a:b], point_owner[a:b], segs[ink], owner[ink], eps)[0]] = True
+        rest = np.flatnonzero(~on_ink)
+        own = np.arange(seg_start[k0], seg_start[k1])
+        pi, si = _near_pairs(pts[a:b][rest], point_owner[a:b][rest], segs[own], owner[own], eps) \
+            if len(rest) and len(own) else (np.zeros(0, int), np.zeros(0, int))
+        pi, si = rest[pi] + a, own[si]
         order = np.argsort(pi, kind="stable")
         pi, si = pi[order], si[order]
         bounds = np.searchsorted(pi, starts[k0:k1 + 1])
@@ -231,7 +238,7 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
             s = si[lo:hi]
             # a segment of an earlier track is drawn where both its samples are kept
             shown = kept[first[s]] & kept[first[s] + 1]
-            cov = np.zeros(len(tracks[k]), bool)
+            cov = on_ink[starts[k] - a:starts[k + 1] - a].copy()
             cov[pi[lo:hi][shown] - starts[k]] = True
             cov = _long_runs(cov, tracks[k], min_length)
             kept[starts[k]:starts[k + 1]] = ~cov
@@ -250,6 +257,10 @@ BATCH = 32
 #: Consecutive samples (or segments) of a track searched as one box: the boxes' tree
 #: finds which stretches of two tracks come near, numpy the distances within them.
 CHUNK = 4
+#: Chunk pairs measured in one numpy call by :func:`_near_pairs` (of 1,024, 4,096 and
+#: 16,384 on Krakow's layers, 4,096 the fastest: fewer calls, and the arrays of one
+#: still in the processor's cache).
+PAIRS = 4096
 
 
 def _near_pairs(pts: np.ndarray, pt_track: np.ndarray, segs: np.ndarray, seg_track: np.ndarray,
@@ -260,7 +271,7 @@ def _near_pairs(pts: np.ndarray, pt_track: np.ndarray, segs: np.ndarray, seg_tra
     Points and segments are each cut into chunks of :data:`CHUNK` consecutive ones of a
     track; an STRtree of the segment chunks' boxes grown by ``eps`` finds the point
     chunks that may come near, and the exact distances of their points and segments
-    are numpy's (:func:`_segment_distance`), a batch of chunk pairs at a time.
+    are numpy's (:func:`_segment_distance`), :data:`PAIRS` chunk pairs at a time.
     """
     p_start, p_len = _chunks(pt_track)
     s_start, s_len = _chunks(seg_track)
@@ -274,8 +285,8 @@ def _near_pairs(pts: np.ndarray, pt_track: np.ndarray, segs: np.ndarray, seg_tra
     pc, sc = pc[keep], sc[keep]
     ar = np.arange(CHUNK)
     out_p, out_s = [], []
-    for a in range(0, len(pc), 1024):
-        b_pc, b_sc = pc[a:a + 1024], sc[a:a + 1024]
+    for a in range(0, len(pc), PAIRS):
+        b_pc, b_sc = pc[a:a + PAIRS], sc[a:a + PAIRS]
         P = p_start[b_pc][:, None] + ar                     # (B, C) point indices
         S = s_start[b_sc][:, None] + ar                     # (B, C) segment indices
         valid = (ar < p_len[b_pc][:, None])[:, :, None] & (ar < s_len[b_sc][:, None])[:, None, :]
