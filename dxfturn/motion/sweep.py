@@ -18,7 +18,7 @@ from dxfturn.geom.extrema import refine_max
 from dxfturn.geom.segments import Arc, Curve
 from dxfturn.geom.sweeparea import swept_area
 from dxfturn.geom.guideline import Guideline
-from dxfturn.motion.kinematics import Motion
+from dxfturn.motion.kinematics import Motion, place
 from dxfturn.motion.sampling import even_stations, sample_stations, split_turns
 from dxfturn.motion.towing import TowedMotion
 
@@ -348,34 +348,36 @@ class Sweep:
         return np.degrees(self.motion.nose_steering(s, self.wheelbase))
 
     # -- tracks -------------------------------------------------------------------
-    def track(self, x: float | np.ndarray, y: float | np.ndarray,
-              stations: np.ndarray | None = None) -> np.ndarray:
-        """Drawing positions of body point (x, y) at the drawing stations."""
-        return self.motion.body_points(self.stations if stations is None else stations, x, y)
-
     def tracks(self) -> list[Track]:
         """Every track a designer gets in the drawing, in local metres."""
         ac = self.aircraft
-        out = [Track("nose_gear", "nose gear", "", self.track(ac.nose_gear_to_main_gear, 0.0)),
-               Track("main_gear_centre", "main gear centre", "", self.track(0.0, 0.0))]
+        # every track at the one pose of the drawing stations (body_points is place at
+        # the pose: the same numbers as a pose per track)
+        u, psi = self.motion.pose(self.stations)
+
+        def at(x: float, y: float) -> np.ndarray:
+            return place(u, psi, x, y)
+
+        out = [Track("nose_gear", "nose gear", "", at(ac.nose_gear_to_main_gear, 0.0)),
+               Track("main_gear_centre", "main gear centre", "", at(0.0, 0.0))]
         outer = max(ac.gear_legs, key=lambda g: g.y_outer)
         for side, sgn in (("left", 1.0), ("right", -1.0)):
             out.append(Track("main_gear_outer", f"outer main wheel, {side}", side,
-                             self.track(outer.x, sgn * outer.y_outer)))
+                             at(outer.x, sgn * outer.y_outer)))
             if len(ac.gear_legs) > 1:
                 for leg in ac.gear_legs:
                     out.append(Track("main_gear_legs", f"{leg.name} gear outer wheel, {side}", side,
-                                     self.track(leg.x, sgn * leg.y_outer)))
-            tip = self.track(ac.wingtip[0], sgn * ac.wingtip[1])
+                                     at(leg.x, sgn * leg.y_outer)))
+            tip = at(ac.wingtip[0], sgn * ac.wingtip[1])
             out.append(Track("wingtip", f"wingtip, {side}", side, tip))
             out.append(Track("stabiliser", f"horizontal stabiliser tip, {side}", side,
-                             self.track(ac.stabiliser_tip[0], sgn * ac.stabiliser_tip[1])))
+                             at(ac.stabiliser_tip[0], sgn * ac.stabiliser_tip[1])))
             if self.margin is not None:
                 # main gear points move along the aircraft axis (no side slip), so the
                 # sideways body offset is the true normal offset of the wheel track
                 for leg in ac.gear_legs:
                     out.append(Track("gear_margin", f"{leg.name} gear edge margin {self.margin:g} m, {side}",
-                                     side, self.track(leg.x, sgn * (leg.y_outer + self.margin))))
+                                     side, at(leg.x, sgn * (leg.y_outer + self.margin))))
             if self.clearance is not None:
                 out.append(Track("wingtip_clearance", f"wingtip clearance {self.clearance:g} m, {side}",
                                  side, normal_offset(tip, sgn * self.clearance)))
