@@ -108,6 +108,26 @@ def test_a_straight_is_one_line():
     assert len(fit.vertices) == 2 and fit.bulges.tolist() == [0.0]
 
 
+def test_the_bulges_through_many_points_are_each_points_three_point_bulge():
+    # the vectorised bulges (dxfturn.geom.arcfit._bulges_through) against the scalar
+    # formula, on points off the chord's line and on it (inside the chord: a line, 0;
+    # outside: no arc, infinite), in one call and with the in-line points left out
+    from dxfturn.geom.arcfit import _bulges_through
+    rng = np.random.default_rng(3)
+    a, b = np.array([-3.0, 1.0]), np.array([5.0, 2.0])
+    off = rng.uniform(-10.0, 10.0, (200, 2))
+    t = np.array([0.25, 0.5, -0.5, 1.5])
+    on = a + t[:, None] * (b - a)
+    on[1] = [1.0, 1.5]                      # the chord's middle, exactly on it
+    on = on[[1, 2, 3]]
+    want = [three_point_bulge(a, m, b) for m in off]
+    got_off = _bulges_through(a, b, off)
+    np.testing.assert_allclose(got_off, want, rtol=1e-9)
+    both = _bulges_through(a, b, np.concatenate([off, on]))
+    assert np.array_equal(both[:len(off)], got_off)     # the same numbers with the in-line points
+    assert both[len(off)] == 0.0 and np.isinf(both[len(off) + 1:]).all()
+
+
 def test_three_point_bulge_is_counter_clockwise_positive():
     assert three_point_bulge(np.array([1.0, 0.0]), np.array([0.0, 1.0]), np.array([-1.0, 0.0])) == \
         pytest.approx(1.0)

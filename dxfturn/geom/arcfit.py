@@ -154,10 +154,12 @@ def _bulges_through(a: np.ndarray, b: np.ndarray, m: np.ndarray) -> np.ndarray:
     """The bulge of the arc from ``a`` to ``b`` through each of the points ``m`` (n, 2)
     (:func:`three_point_bulge`, vectorised: cot(angle / 2) = (|u| |v| + u.v) / |u x v|);
     infinite where a point is in line with the chord but off it."""
-    u, v = a - m, b - m
-    u0, u1, v0, v1 = u[:, 0], u[:, 1], v[:, 0], v[:, 1]
+    m0, m1 = m[:, 0], m[:, 1]
+    u0, u1, v0, v1 = a[0] - m0, a[1] - m1, b[0] - m0, b[1] - m1
     cross = u0 * v1 - u1 * v0
     top = np.hypot(u0, u1) * np.hypot(v0, v1) + (u0 * v0 + u1 * v1)
+    if cross.all():     # no point in line with the chord: the usual case, in one division
+        return -top / cross
     line = cross == 0.0
     # dividing by 1 where in line, replaced below: no division by zero to silence
     out = -top / np.where(line, 1.0, cross)
@@ -170,8 +172,9 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
 
     The arcs from ``a`` to ``b`` are one family: an arc passes within ``tolerance`` of a
     point when it crosses the point's stroke of that length either side of it, in any
-    direction (conservative: a stroke off the radius reaches less far). Each stroke admits the bulges between those of its two ends; the
-    middle of what all admit is checked exactly (:func:`_arc_fits`).
+    direction (conservative: a stroke off the radius reaches less far). Each stroke
+    admits the bulges between those of its two ends; the middle of what all admit is
+    checked exactly (:func:`_arc_fits`).
     """
     a, b = pts[0], pts[-1]
     d = b - a
@@ -181,14 +184,16 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
     inner = pts[1:-1]
     # strokes along the radii of the arc through the middle point (nearly the fitted
     # arc's own radii, the shortest strokes), across the chord where that is a line
-    n = np.array([-d[1], d[0]]) / c
     # (in floats: the same values as on the arrays, without numpy scalars' cost)
     guess = three_point_bulge(a.tolist(), inner[len(inner) // 2].tolist(), b.tolist())
     if 1e-6 < abs(guess) <= MAX_BULGE:
         rel = inner - _circle(a, b, guess)[0]
         n = rel / np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-300)[:, None]
+    else:
+        n = np.array([-d[1], d[0]]) / c
     # both ends of every stroke in one call (the same values as two)
-    ends = _bulges_through(a, b, np.concatenate([inner - tolerance * n, inner + tolerance * n]))
+    reach = tolerance * n
+    ends = _bulges_through(a, b, np.concatenate([inner - reach, inner + reach]))
     lo, hi = ends[:len(inner)], ends[len(inner):]
     # (the cheaper of the two tests that reject first; method calls skip numpy's wrappers)
     bottom, top = float(np.minimum(lo, hi).max()), float(np.maximum(lo, hi).min())
