@@ -722,7 +722,9 @@ def test_cell_rows_from_the_table_are_the_rows_by_key(monkeypatch):
     """The cells' rows looked up in the dense table (while it stays within TABLE_CELLS)
     are the rows by key: the same cells, made once each, in the same order, whether the
     points come near the table's first window, far from it (the table grows), or so far
-    that it would be too large (the rows by key, the table kept for the points it covers)."""
+    that it would be too large (the rows by key, the table kept for the points it covers),
+    and then far from the table again (it grows, and the cells made by key beyond it stay
+    found by key: the 198 km airport's run once failed there)."""
     from dxfturn.geom import edgecells
 
     rng = np.random.default_rng(21)
@@ -731,6 +733,7 @@ def test_cell_rows_from_the_table_are_the_rows_by_key(monkeypatch):
     batches = [rng.uniform(-420.0, 420.0, (n, 2)) for n in (5, 300, 2000)]
     batches += [rng.uniform(-60.0, 60.0, (50, 2)) + [3000.0, -2000.0]]        # far: the table grows
     batches += [rng.uniform(-1.0, 1.0, (20, 2)) + [2.0e5, 0.0], batches[1]]  # too far: by key
+    batches += [rng.uniform(-60.0, 60.0, (30, 2)) + [-3000.0, 2500.0], batches[-2]]   # grows again
     out = {}
     for cap in (edgecells.TABLE_CELLS, 0):
         monkeypatch.setattr(edgecells, "TABLE_CELLS", cap)

@@ -256,8 +256,11 @@ class EdgeCells:
             return False
         self.table = np.full(tuple(int(n) for n in shape), -1, np.int32)
         self.origin = lo
+        # the cells made so far that the window holds; those beyond it (made by key while
+        # the table could not have grown to them) are found by key, as they were
         made = self.ij[:self.n_rows] - lo
-        self.table[made[:, 0], made[:, 1]] = np.arange(self.n_rows)
+        inside = np.flatnonzero(((made >= 0) & (made < shape)).all(axis=1))
+        self.table[made[inside, 0], made[inside, 1]] = inside
         return True
 
     def _candidates(self, row: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

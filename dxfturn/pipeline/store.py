@@ -102,7 +102,14 @@ class Store:
         return value
 
     def save(self, name: str, value: Any) -> None:
-        """Store ``value`` under ``name`` (a failure to write is a warning, not an error)."""
+        """Store ``value`` under ``name`` (a failure to write is a warning, not an error).
+
+        Atomic by a rename, but not :func:`dxfturn.io.files.replace_atomically`: an
+        entry needs no durability (a lost one is analysed again, a damaged one is
+        caught by its checksum), so it is not flushed to the disk, nor held back until
+        a :class:`~dxfturn.io.files.FileSet`'s outputs are in place, and the folder is
+        not searched for stale temporaries at each of a run's hundreds of entries.
+        """
         try:
             body = pickle.dumps((name, value), protocol=pickle.HIGHEST_PROTOCOL)
             self.path.mkdir(parents=True, exist_ok=True)
