@@ -63,8 +63,8 @@ CELL = 4.0
 #: columns and rows within +-2**31 (a grid 1.7e10 m wide at 4 m cells).
 KEY_SHIFT = 1 << 32
 #: Most cells (entries) the dense table of the cells' rows may hold (:meth:`EdgeCells._row`):
-#: 16 MB, an airport of some 16 by 16 km at 4 m cells; beyond it the rows are looked up
-#: by key.
+#: 16 MB, a window of some 8 by 8 km at 4 m cells; beyond it the rows are looked up by
+#: key.
 TABLE_CELLS = 1 << 22
 #: Cells added on each side when the table grows to take in new ones.
 TABLE_PAD = 64
