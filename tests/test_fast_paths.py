@@ -544,14 +544,8 @@ def test_cell_point_distance_of_a_direct_window():
     assert np.array_equal(np.abs(signed), shapely.distance(index.edges, shapely.points(pts)))
 
 
-def test_sides_at_once_are_each_pieces_own():
-    """The side of each point's nearest piece, taken for all straights and all arcs at
-    once, is each piece's own ``side`` bit for bit (inside an arc's span, beyond it on
-    either end, and on lines)."""
-    from dxfturn.geom.nearest import _Arcs, _Lines, _signed
-    from dxfturn.geom.segments import Arc, Line
-
-    rng = np.random.default_rng(6)
+def _random_pieces(rng: np.random.Generator) -> list:
+    """120 pieces, lines and arcs in turn, of random places, sizes, radii and turns."""
     pieces = []
     for k in range(120):
         if k % 2:
@@ -560,6 +554,33 @@ def test_sides_at_once_are_each_pieces_own():
         else:
             a = rng.normal(0.0, 50.0, 2)
             pieces.append(Line(tuple(a), tuple(a + rng.normal(0.0, 20.0, 2))))
+    return pieces
+
+
+def test_pairwise_distances_at_once_are_each_pieces_own():
+    """The distance of each point to its piece, taken for all straights and all arcs of
+    the pairs at once (``_PieceIndex._exact``), is each piece's own ``distance`` bit for
+    bit: inside an arc's span, beyond it on either end, near its centre, and on lines."""
+    from dxfturn.geom.nearest import _PieceIndex
+
+    rng = np.random.default_rng(16)
+    pieces = _random_pieces(rng)
+    pts = np.concatenate([rng.normal(0.0, 80.0, (20000, 2)),
+                          [sg.center for sg in pieces[1::2]] + rng.normal(0.0, 1e-9, (60, 2))])
+    i = np.arange(len(pts))
+    j = rng.integers(0, len(pieces), len(pts))
+    got = _PieceIndex(pieces)._exact(i, j, pts)
+    assert np.array_equal(got, [pieces[k].distance(p[None, :])[0] for k, p in zip(j, pts)])
+
+
+def test_sides_at_once_are_each_pieces_own():
+    """The side of each point's nearest piece, taken for all straights and all arcs at
+    once, is each piece's own ``side`` bit for bit (inside an arc's span, beyond it on
+    either end, and on lines)."""
+    from dxfturn.geom.nearest import _Arcs, _Lines, _signed
+
+    rng = np.random.default_rng(6)
+    pieces = _random_pieces(rng)
     pts = rng.normal(0.0, 80.0, (20000, 2))
     j = rng.integers(0, len(pieces), len(pts))
     dist = rng.uniform(0.1, 5.0, len(pts))

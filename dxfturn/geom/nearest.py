@@ -149,6 +149,17 @@ class _Arcs:
             return polar + sign * (np.pi / 2)
         return self.center[rows] + radius[:, None] * unit(polar)
 
+    def distance(self, rows: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """``Arc.distance`` of each point to the arc of the same position in ``rows``
+        (the same operations in the same order: each arc's own numbers)."""
+        dx, dy = pts[:, 0] - self.center[rows, 0], pts[:, 1] - self.center[rows, 1]
+        radial = np.abs(np.hypot(dx, dy) - self.radius[rows])
+        start, end = self.start[rows], self.end[rows]
+        ends = np.minimum(np.hypot(pts[:, 0] - start[:, 0], pts[:, 1] - start[:, 1]),
+                          np.hypot(pts[:, 0] - end[:, 0], pts[:, 1] - end[:, 1]))
+        within = np.mod(self.sign[rows] * (np.arctan2(dy, dx) - self.start_angle[rows]), TAU) <= self.span[rows]
+        return np.where(within, radial, ends)
+
     def distances(self, pts: np.ndarray, out: np.ndarray) -> np.ndarray:
         """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
         if not len(self.radius):
@@ -201,7 +212,11 @@ class _PieceIndex:
         rows = self.lines.row[j]
         straight = rows >= 0
         out[straight] = self.lines.distance(rows[straight], pts[i[straight]])
-        for k in np.unique(j[~straight]):
+        arc_rows = self.arcs.row[j]
+        arc = arc_rows >= 0
+        if arc.any():
+            out[arc] = self.arcs.distance(arc_rows[arc], pts[i[arc]])
+        for k in np.unique(j[~(straight | arc)]):
             m = j == k
             out[m] = self.pieces[k].distance(pts[i[m]])
         return out
