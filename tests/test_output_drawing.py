@@ -128,6 +128,14 @@ def test_the_bulges_through_many_points_are_each_points_three_point_bulge():
     assert both[len(off)] == 0.0 and np.isinf(both[len(off) + 1:]).all()
 
 
+def test_an_arc_of_no_sweep_is_no_arc():
+    # strokes that admit only the chord's line (here the mean of what they admit is a
+    # bulge of exactly 0) give no arc, not a division by the zero sweep (found by an
+    # independent review: the points repeat their last, which fit_arcs itself drops)
+    from dxfturn.geom.arcfit import _arc_bulge
+    assert _arc_bulge(np.array([[1.0, 3.0], [2.0, -3.0], [2.0, -3.0]]), 0.0) is None
+
+
 def test_three_point_bulge_is_counter_clockwise_positive():
     assert three_point_bulge(np.array([1.0, 0.0]), np.array([0.0, 1.0]), np.array([-1.0, 0.0])) == \
         pytest.approx(1.0)

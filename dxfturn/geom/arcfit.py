@@ -204,6 +204,8 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
     if (((t <= 0.0) | (t >= 1.0)) & (np.sign(lo) != np.sign(hi))).any():
         return None
     bulge = min(max((bottom + top) / 2.0, -MAX_BULGE), MAX_BULGE)
+    if bulge == 0.0:
+        return None     # the line, which :func:`_line_fits` refused (an arc of no sweep has no centre)
     return bulge if _arc_fits(pts, bulge, tolerance) else None
 
 
