@@ -317,16 +317,12 @@ def targets_22(work: Path, results: dict, sample: int, full: bool) -> None:
         codes, n_lib = _library_sample(sample)
         # as `dxfturn compat` runs a fleet: nothing drawn, no fillets designed, facts kept
         many = measure(KRAKOW, codes, work, {**opts, "jobs": 0, "compat": True})
-        if sample:
-            estimate = many["wall"] / len(codes) * n_lib / 60.0
-            target(f"library ({n_lib} types) on Krakow's network, wall", estimate, TARGETS_22["library_wall_min"],
-                   "min", f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, "
-                   f"{many['cpu']:.0f} CPU s, --jobs 0 on {os.cpu_count()} cores), no fillets, nothing drawn (as "
-                   "compat runs it)")
-        else:
-            target(f"library ({n_lib} types) on Krakow's network, wall", many["wall"] / 60.0,
-                   TARGETS_22["library_wall_min"], "min", f"MEASURED: every type, {many['cpu']:.0f} CPU s, --jobs 0 "
-                   f"on {os.cpu_count()} cores, no fillets, nothing drawn (as compat runs it)")
+        # a sample's wall time scaled to the library's size, or the whole library's
+        minutes = many["wall"] / len(codes) * n_lib / 60.0
+        how = (f"ESTIMATE from {len(codes)} aircraft ({','.join(codes)}: {many['wall']:.0f} s wall, "
+               f"{many['cpu']:.0f} CPU s)" if sample else f"MEASURED: every type, {many['cpu']:.0f} CPU s")
+        target(f"library ({n_lib} types) on Krakow's network, wall", minutes, TARGETS_22["library_wall_min"], "min",
+               f"{how}, --jobs 0 on {os.cpu_count()} cores, no fillets, nothing drawn (as compat runs it)")
         check = _incremental(work, opts)
         mid = check["median"]
         spread = ", ".join(f"{r['percent']:.0f} % ({r['analysed']})" for r in check["buildings"])

@@ -127,8 +127,8 @@ def _far_middle(pts: np.ndarray, d: np.ndarray, length2: float, tolerance: float
 def _arc_fits(pts: np.ndarray, bulge: float, tolerance: float) -> bool:
     """Every point within ``tolerance`` of the arc of ``bulge`` from the first point to
     the last, met in order along it (the arc follows the points, never doubles back)."""
-    if not abs(bulge) <= MAX_BULGE:
-        return False
+    if bulge == 0.0 or not abs(bulge) <= MAX_BULGE:
+        return False        # (a bulge of 0 is the line, an arc of no sweep, with no centre)
     centre, radius, start, sweep = _circle(pts[0], pts[-1], bulge)
     rel = pts - centre
     # angle of each point along the arc from its start, in the arc's own sense
@@ -204,8 +204,6 @@ def _arc_bulge(pts: np.ndarray, tolerance: float) -> float | None:
     if (((t <= 0.0) | (t >= 1.0)) & (np.sign(lo) != np.sign(hi))).any():
         return None
     bulge = min(max((bottom + top) / 2.0, -MAX_BULGE), MAX_BULGE)
-    if bulge == 0.0:
-        return None     # the line, which :func:`_line_fits` refused (an arc of no sweep has no centre)
     return bulge if _arc_fits(pts, bulge, tolerance) else None
 
 

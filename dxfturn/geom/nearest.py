@@ -161,17 +161,13 @@ class _Arcs:
         return np.where(within, radial, ends)
 
     def distances(self, pts: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``."""
+        """``Arc.distance`` of every point to every arc, into the arcs' rows of ``out``
+        (:meth:`distance` of every pair)."""
         if not len(self.radius):
             return out
-        col = lambda a: a[:, None]            # noqa: E731  (arcs down, points across)
-        dx = pts[None, :, 0] - col(self.center[:, 0])
-        dy = pts[None, :, 1] - col(self.center[:, 1])
-        radial = np.abs(np.hypot(dx, dy) - col(self.radius))
-        ends = np.minimum(np.hypot(pts[None, :, 0] - col(self.start[:, 0]), pts[None, :, 1] - col(self.start[:, 1])),
-                          np.hypot(pts[None, :, 0] - col(self.end[:, 0]), pts[None, :, 1] - col(self.end[:, 1])))
-        rel = np.mod(col(self.sign) * (np.arctan2(dy, dx) - col(self.start_angle)), TAU)
-        out[self.row >= 0] = np.where(rel <= col(self.span), radial, ends)
+        rows = np.arange(len(self.radius))
+        pairs = self.distance(np.repeat(rows, len(pts)), np.tile(pts, (len(rows), 1)))
+        out[self.row >= 0] = pairs.reshape(len(rows), len(pts))
         return out
 
 

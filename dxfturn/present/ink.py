@@ -220,14 +220,15 @@ def shared_samples(tracks: Sequence[np.ndarray], eps: float, min_length: float) 
     for k0 in range(0, len(tracks), BATCH):
         k1 = min(k0 + BATCH, len(tracks))
         a, b = starts[k0], starts[k1]
+        bp, bo = pts[a:b], point_owner[a:b]
         # the ink (every segment of it drawn, by a track of an earlier batch) first
         on_ink = np.zeros(b - a, bool)
         ink = np.flatnonzero(drawn[:seg_start[k0]])
         if b > a and len(ink):
-            on_ink[_near_pairs(pts[a:b], point_owner[a:b], segs[ink], owner[ink], eps)[0]] = True
+            on_ink[_near_pairs(bp, bo, segs[ink], owner[ink], eps)[0]] = True
         rest = np.flatnonzero(~on_ink)
         own = np.arange(seg_start[k0], seg_start[k1])
-        pi, si = _near_pairs(pts[a:b][rest], point_owner[a:b][rest], segs[own], owner[own], eps) \
+        pi, si = _near_pairs(bp[rest], bo[rest], segs[own], owner[own], eps) \
             if len(rest) and len(own) else (np.zeros(0, int), np.zeros(0, int))
         pi, si = rest[pi] + a, own[si]
         order = np.argsort(pi, kind="stable")
